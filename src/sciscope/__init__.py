@@ -1,0 +1,69 @@
+"""sciscope: a viewer for 3D geometry data and the quantities on it.
+
+The module-level functions follow polyscope's Python API, so ``import sciscope as ps``
+runs polyscope scripts.
+"""
+
+from __future__ import annotations
+
+from ._appearance import (
+    get_background_color,
+    get_ground_plane_height,
+    get_ground_plane_mode,
+    get_SSAA_factor,
+    set_background_color,
+    set_exposure,
+    set_ground_plane_height,
+    set_ground_plane_height_factor,
+    set_ground_plane_height_mode,
+    set_ground_plane_mode,
+    set_SSAA_factor,
+    set_white_level,
+)
+from ._output import init, is_initialized, screenshot, screenshot_to_buffer
+from ._registration import (
+    get_all_structures,
+    get_point_cloud,
+    get_surface_mesh,
+    has_point_cloud,
+    has_surface_mesh,
+    register_point_cloud,
+    register_surface_mesh,
+    remove_all_structures,
+    remove_point_cloud,
+    remove_surface_mesh,
+)
+from ._view import (
+    get_bounding_box,
+    get_buffer_size,
+    get_camera_view_matrix,
+    get_front_dir,
+    get_length_scale,
+    get_up_dir,
+    get_vertical_fov_degrees,
+    get_view_as_json,
+    get_view_camera_position,
+    get_view_center,
+    get_view_projection_mode,
+    get_window_size,
+    look_at,
+    look_at_dir,
+    reset_camera_to_home_view,
+    screen_coords_to_world_ray,
+    set_automatically_compute_scene_extents,
+    set_bounding_box,
+    set_camera_view_matrix,
+    set_front_dir,
+    set_length_scale,
+    set_up_dir,
+    set_vertical_fov_degrees,
+    set_view_as_json,
+    set_view_from_json,
+    set_view_projection_mode,
+    set_window_size,
+)
+from .core.colormaps import known_colormaps
+from .core.materials import load_blendable_material, load_static_material
+from .structures import PointCloud, SurfaceMesh
+
+__version__ = "0.1.0"

@@ -1,0 +1,76 @@
+"""Scene appearance options: ground plane, background, tone mapping, SSAA."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .core.scene import scene
+from .core.typing import GroundPlaneHeightMode
+from .core.validation import as_array, check_bool, check_enum, check_int, check_number
+
+GROUND_MODES = ("none", "tile")
+
+
+def set_ground_plane_mode(mode: str) -> None:
+    """'tile' (default) or 'none'."""
+    if not isinstance(mode, str) or mode not in GROUND_MODES:
+        raise ValueError(f"'mode' must be one of {list(GROUND_MODES)}, got {mode!r}")
+    scene.options.set("ground_plane_mode", mode)
+
+
+def get_ground_plane_mode() -> str:
+    return scene.options.ground_plane_mode
+
+
+def set_ground_plane_height_mode(mode: str) -> None:
+    scene.options.set("ground_plane_height_mode",
+                      check_enum("mode", mode, GroundPlaneHeightMode))
+
+
+def set_ground_plane_height_factor(h: float, is_relative: bool = True) -> None:
+    """Automatic mode: lower the ground by ``h`` (times the length scale if relative)."""
+    value = check_number("h", h)
+    relative = check_bool("is_relative", is_relative)
+    scene.options.set("ground_plane_height_factor", value)
+    scene.options.set("ground_plane_height_factor_relative", relative)
+    scene.options.set("ground_plane_height_mode", "automatic")
+
+
+def set_ground_plane_height(h: float) -> None:
+    """Manual mode: the ground's coordinate along the up axis."""
+    scene.options.set("ground_plane_height", check_number("h", h))
+    scene.options.set("ground_plane_height_mode", "manual")
+
+
+def get_ground_plane_height() -> float:
+    return scene.ground_height()
+
+
+def set_background_color(color: Any) -> None:
+    """RGB (alpha 1) or RGBA in [0, 1]."""
+    arr = as_array("color", color, ((3, 4),), float)
+    if arr.min() < 0 or arr.max() > 1:
+        raise ValueError(f"'color' components must lie in [0, 1], got {arr.tolist()}")
+    rgba = tuple(float(c) for c in arr) + ((1.0,) if arr.shape[0] == 3 else ())
+    scene.options.set("background_color", rgba)
+
+
+def get_background_color() -> tuple[float, float, float, float]:
+    return scene.options.background_color
+
+
+def set_SSAA_factor(n: int) -> None:  # noqa: N802 (polyscope's name)
+    """Render at n x n the pixels and average (1 to 4)."""
+    scene.options.set("ssaa_factor", check_int("n", n, low=1, high=4))
+
+
+def get_SSAA_factor() -> int:  # noqa: N802
+    return scene.options.ssaa_factor
+
+
+def set_exposure(e: float) -> None:
+    scene.options.set("exposure", check_number("e", e, low=0.0, low_open=True))
+
+
+def set_white_level(w: float) -> None:
+    scene.options.set("white_level", check_number("w", w, low=0.0, low_open=True))

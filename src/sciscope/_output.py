@@ -1,0 +1,105 @@
+"""Initialization and image output: init, screenshot, screenshot_to_buffer."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import numpy as np
+
+from .core.scene import scene
+from .core.validation import check_bool
+
+_state = {"initialized": False, "backend": None, "screenshot_index": 0}
+
+# Polyscope backend strings, mapped onto rendercanvas backends (None: choose automatically).
+BACKENDS = {
+    None: None,
+    "": None,
+    "auto": None,
+    "openGL3_glfw": "glfw",
+    "openGL3_egl": "offscreen",
+    "openGL_mock": "offscreen",
+    "glfw": "glfw",
+    "qt": "qt",
+    "jupyter": "jupyter",
+    "offscreen": "offscreen",
+}
+
+
+def init(backend: str | None = None) -> None:
+    """Create the GPU device. ``backend`` takes polyscope's strings or a rendercanvas name.
+
+    Raises
+    ------
+    ValueError
+        For an unknown backend name.
+    RuntimeError
+        When no GPU adapter exists (the message names the driver to install).
+    """
+    if backend not in BACKENDS:
+        raise ValueError(f"'backend' must be one of {[b for b in BACKENDS if b]}, got {backend!r}")
+    from .render.engine import get_engine
+
+    get_engine()
+    _state["initialized"] = True
+    _state["backend"] = BACKENDS[backend]
+
+
+def is_initialized() -> bool:
+    return _state["initialized"]
+
+
+def screenshot_to_buffer(transparent_bg: bool = True, vertical_flip: bool = True,
+                         include_UI: bool = False) -> np.ndarray:  # noqa: N803
+    """Render the scene at the window size: (H, W, 4) uint8 RGBA, top row first."""
+    check_bool("transparent_bg", transparent_bg)
+    check_bool("vertical_flip", vertical_flip)
+    check_bool("include_UI", include_UI)
+    from .render.engine import get_engine
+
+    img = get_engine().render_to_array(scene, transparent_bg=transparent_bg)
+    return img if vertical_flip else img[::-1].copy()
+
+
+def screenshot(filename: str | os.PathLike | None = None, transparent_bg: bool = True,
+               include_UI: bool = False) -> str:  # noqa: N803
+    """Save a PNG (or JPEG, by extension) of the scene; returns the path written.
+
+    Without a filename, writes ``screenshot_000000.png`` and counts up. The file is
+    written to a temporary name and moved into place, so it is never left truncated.
+    """
+    if filename is None:
+        filename = f"screenshot_{_state['screenshot_index']:06d}.png"
+        _state["screenshot_index"] += 1
+    if not isinstance(filename, (str, os.PathLike)):
+        raise TypeError(f"'filename' must be a path, got {type(filename).__name__}")
+    path = os.fspath(filename)
+    ext = os.path.splitext(path)[1].lower()
+    formats = {".png": "PNG", ".jpg": "JPEG", ".jpeg": "JPEG", ".bmp": "BMP", ".tga": "TGA"}
+    if ext not in formats:
+        raise ValueError(f"'filename' must end in one of {sorted(formats)}, got {path!r}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise FileNotFoundError(f"'filename' folder does not exist: {folder}")
+    img = screenshot_to_buffer(transparent_bg=transparent_bg, include_UI=include_UI)
+    save_image(img, path, formats[ext])
+    return path
+
+
+def save_image(img: np.ndarray, path: str, fmt: str = "PNG") -> None:
+    """Write an RGBA uint8 image atomically (temporary file, then rename)."""
+    from PIL import Image
+
+    pil = Image.fromarray(img, "RGBA")
+    if fmt in ("JPEG", "BMP"):
+        pil = pil.convert("RGB")
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".sciscope-", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            pil.save(fh, format=fmt)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise

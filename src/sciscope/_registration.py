@@ -1,0 +1,64 @@
+"""register_* / get_* / has_* / remove_* for every structure type."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .core.scene import scene
+from .core.validation import check_name
+from .structures import PointCloud, SurfaceMesh
+from .structures.structure import Structure
+
+
+def _register(structure: Structure) -> Any:
+    return scene.registry.add(structure)
+
+
+def register_point_cloud(name: str, points: Any, **options: Any) -> PointCloud:
+    """Register a point cloud from (N, 3) or (N, 2) positions; replaces one of the same name.
+
+    Options (polyscope's keywords): ``enabled``, ``radius`` (relative to the length scale),
+    ``point_render_mode`` ('sphere' or 'quad'), ``color``, ``material``, ``transparency``.
+
+    Raises
+    ------
+    ValueError, TypeError
+        For malformed positions or options; nothing is registered then.
+    """
+    return _register(PointCloud(name, points, **options))
+
+
+def register_surface_mesh(name: str, vertices: Any, faces: Any, **options: Any) -> SurfaceMesh:
+    """Register a polygon mesh: (V, 3) vertices and (F, k) faces or a list of index lists.
+
+    Rows of a face array may be padded with -1 to mix polygon degrees. Options:
+    ``enabled``, ``color``, ``edge_color``, ``smooth_shade``, ``edge_width``, ``material``,
+    ``back_face_policy``, ``back_face_color``, ``transparency``.
+    """
+    return _register(SurfaceMesh(name, vertices, faces, **options))
+
+
+def _getter(cls):
+    def get(name: str):
+        return scene.registry.get(cls.type_name, check_name("name", name))
+
+    def has(name: str) -> bool:
+        return scene.registry.has(cls.type_name, check_name("name", name))
+
+    def remove(name: str, error_if_absent: bool = True) -> None:
+        scene.registry.remove_by_name(cls.type_name, check_name("name", name), error_if_absent)
+
+    return get, has, remove
+
+
+get_point_cloud, has_point_cloud, remove_point_cloud = _getter(PointCloud)
+get_surface_mesh, has_surface_mesh, remove_surface_mesh = _getter(SurfaceMesh)
+
+
+def remove_all_structures() -> None:
+    """Remove every registered structure."""
+    scene.registry.clear()
+
+
+def get_all_structures() -> list[Structure]:
+    return list(scene.registry)

@@ -1,0 +1,149 @@
+"""Camera and view functions with polyscope's names."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .core.scene import scene
+from .core.validation import as_array, check_bool, check_number
+
+
+def _user_view() -> None:
+    scene._home_pending = False
+
+
+def look_at(camera_location: Any, target: Any, fly_to: bool = False) -> None:
+    """Place the camera at ``camera_location`` looking at ``target`` (up: the up direction)."""
+    check_bool("fly_to", fly_to)
+    scene.camera.look_at(camera_location, target)
+    _user_view()
+
+
+def look_at_dir(camera_location: Any, target: Any, up_dir: Any, fly_to: bool = False) -> None:
+    """Place the camera at ``camera_location`` looking along ``target`` with ``up_dir`` up."""
+    check_bool("fly_to", fly_to)
+    scene.camera.look_at_dir(camera_location, target, up_dir)
+    _user_view()
+
+
+def set_view_projection_mode(mode: str) -> None:
+    """'perspective' or 'orthographic'."""
+    scene.camera.set_projection_mode(mode)
+
+
+def get_view_projection_mode() -> str:
+    return scene.camera.projection_mode
+
+
+def set_vertical_fov_degrees(fov: float) -> None:
+    scene.camera.set_fov(fov)
+
+
+def get_vertical_fov_degrees() -> float:
+    return scene.camera.fov_deg
+
+
+def set_up_dir(up_dir: str) -> None:
+    """'x_up', 'y_up', 'z_up' or their 'neg_' versions."""
+    scene.camera.set_up_dir(up_dir)
+
+
+def get_up_dir() -> str:
+    return scene.camera.up_dir
+
+
+def set_front_dir(front_dir: str) -> None:
+    scene.camera.set_front_dir(front_dir)
+
+
+def get_front_dir() -> str:
+    return scene.camera.front_dir
+
+
+def reset_camera_to_home_view() -> None:
+    """Frame the scene as polyscope's home view does."""
+    scene.reset_camera_to_home_view()
+
+
+def set_camera_view_matrix(mat: Any) -> None:
+    """Set the 4x4 world-to-camera matrix."""
+    m = as_array("mat", mat, (4, 4), np.float64)
+    scene.camera.set_view(m)
+    _user_view()
+
+
+def get_camera_view_matrix() -> np.ndarray:
+    scene.prepare_camera()
+    return scene.camera.view.copy()
+
+
+def get_view_camera_position() -> np.ndarray:
+    scene.prepare_camera()
+    return scene.camera.position
+
+
+def get_view_center() -> np.ndarray:
+    return scene.camera.view_center.copy()
+
+
+def get_view_as_json() -> str:
+    scene.prepare_camera()
+    return scene.camera.to_json()
+
+
+def set_view_from_json(json_str: str, fly_to: bool = False) -> None:
+    check_bool("fly_to", fly_to)
+    scene.camera.from_json(json_str)
+    _user_view()
+
+
+set_view_as_json = set_view_from_json
+
+
+def set_window_size(width: int, height: int) -> None:
+    """Size of the window and of screenshots, in pixels."""
+    scene.camera.set_window_size(width, height)
+
+
+def get_window_size() -> tuple[int, int]:
+    return scene.camera.width, scene.camera.height
+
+
+def get_buffer_size() -> tuple[int, int]:
+    return get_window_size()
+
+
+def screen_coords_to_world_ray(screen_coords: Any) -> np.ndarray:
+    """Unit world direction of the view ray through a pixel (x, y from the top left)."""
+    scene.prepare_camera()
+    return scene.camera.screen_coords_to_world_ray(screen_coords)
+
+
+def set_length_scale(length_scale: float) -> None:
+    scene._user_length_scale = check_number("length_scale", length_scale, low=0.0, low_open=True)
+
+
+def get_length_scale() -> float:
+    return scene.length_scale
+
+
+def set_bounding_box(low: Any, high: Any) -> None:
+    lo = as_array("low", low, (3,), np.float64)
+    hi = as_array("high", high, (3,), np.float64)
+    if np.any(lo > hi):
+        raise ValueError("'low' must be <= 'high' in every coordinate")
+    scene._user_bbox = (lo, hi)
+
+
+def get_bounding_box() -> tuple[np.ndarray, np.ndarray]:
+    low, high, _ = scene.extents()
+    return low.copy(), high.copy()
+
+
+def set_automatically_compute_scene_extents(b: bool) -> None:
+    scene.automatically_compute_scene_extents = check_bool("b", b)
+    if scene.automatically_compute_scene_extents:
+        scene._user_bbox = None
+        scene._user_length_scale = None

@@ -1,0 +1,1 @@
+"""Scene data without any GPU code: registry, options, camera math, colormaps, materials."""

@@ -1,0 +1,90 @@
+"""Option objects: one documented source of truth per structure, quantity and scene.
+
+Each field is tagged with a *tier*. Changing a ``uniform`` field only rewrites a uniform
+buffer; changing a ``pipeline`` field makes the renderer rebuild its pipeline. Renderers
+compare the per-tier versions with the ones they last saw.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+TIERS = ("uniform", "pipeline", "data")
+
+
+def option(default: Any, *, tier: str = "uniform", doc: str = "") -> Any:
+    """Declare an option field with its rebuild tier and a one-line description."""
+    if tier not in TIERS:
+        raise ValueError(f"tier must be one of {TIERS}")
+    meta = {"tier": tier, "doc": doc}
+    if isinstance(default, (list, dict, set)):
+        return field(default_factory=lambda: type(default)(default), metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+@dataclass(frozen=True)
+class Scaled:
+    """A length that is either absolute or relative to the scene length scale."""
+
+    value: float
+    relative: bool = True
+
+    def resolve(self, length_scale: float) -> float:
+        return self.value * length_scale if self.relative else self.value
+
+
+@dataclass
+class Options:
+    """Base class: tracked option fields with per-tier versions and change listeners."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_versions", {t: 0 for t in TIERS})
+        object.__setattr__(self, "_listeners", [])
+        object.__setattr__(self, "_user_set", set())
+
+    @classmethod
+    def field_names(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+    @classmethod
+    def field_info(cls, name: str) -> dict:
+        for f in dataclasses.fields(cls):
+            if f.name == name:
+                return dict(f.metadata)
+        raise KeyError(name)
+
+    def set(self, name: str, value: Any, *, user: bool = True) -> None:
+        """Write one option; bump its tier's version and notify listeners on change."""
+        if name not in self.field_names():
+            raise AttributeError(f"{type(self).__name__} has no option '{name}'")
+        old = getattr(self, name)
+        if user:
+            self._user_set.add(name)
+        if _same(old, value):
+            return
+        setattr(self, name, value)
+        tier = self.field_info(name).get("tier", "uniform")
+        self._versions[tier] += 1
+        for listener in list(self._listeners):
+            listener(self, name, value)
+
+    def set_passive(self, name: str, value: Any) -> None:
+        """Change a default only if the user never set this option."""
+        if name not in self._user_set:
+            self.set(name, value, user=False)
+
+    def version(self, tier: str) -> int:
+        return self._versions[tier]
+
+    def add_listener(self, fn: Callable[[Options, str, Any], None]) -> None:
+        self._listeners.append(fn)
+
+
+def _same(a: Any, b: Any) -> bool:
+    try:
+        return bool(a == b)
+    except (ValueError, TypeError):
+        return a is b

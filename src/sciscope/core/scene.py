@@ -1,0 +1,94 @@
+"""Scene-wide options and the one scene every public function works on."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .camera import Camera
+from .options import Options, option
+from .registry import Registry
+
+
+@dataclass
+class SceneOptions(Options):
+    background_color: tuple[float, float, float, float] = option(
+        (1.0, 1.0, 1.0, 0.0), doc="RGBA clear color (alpha used for transparent screenshots)"
+    )
+    ground_plane_mode: str = option("tile", tier="pipeline", doc="'none' or 'tile'")
+    ground_plane_height_mode: str = option("automatic", doc="'automatic' or 'manual'")
+    ground_plane_height: float = option(0.0, doc="height of the ground along up in manual mode")
+    ground_plane_height_factor: float = option(
+        0.0, doc="automatic mode: offset below the scene, as a fraction of the length scale"
+    )
+    ground_plane_height_factor_relative: bool = option(True, doc="factor is relative")
+    transparency_mode: str = option("none", tier="pipeline", doc="'none', 'simple', 'pretty'")
+    exposure: float = option(1.0, doc="tone mapping exposure")
+    white_level: float = option(0.75, doc="tone mapping white level")
+    gamma: float = option(2.2, doc="display gamma (applied by the sRGB target)")
+    ssaa_factor: int = option(1, tier="pipeline", doc="supersampling factor 1-4")
+
+
+class Scene:
+    """The registry, the camera and the scene options, plus automatic view state."""
+
+    def __init__(self) -> None:
+        self.registry = Registry()
+        self.camera = Camera()
+        self.options = SceneOptions()
+        self.automatically_compute_scene_extents = True
+        self._extents_version = -1
+        self._extents = (-np.ones(3), np.ones(3), 1.0)
+        self._home_pending = True
+        self._user_length_scale: float | None = None
+        self._user_bbox: tuple[np.ndarray, np.ndarray] | None = None
+
+    def extents(self) -> tuple[np.ndarray, np.ndarray, float]:
+        """(bbox_low, bbox_high, length_scale), recomputed when structures changed."""
+        if self.automatically_compute_scene_extents and \
+                self._extents_version != self.registry.version:
+            self._extents = self.registry.extents()
+            self._extents_version = self.registry.version
+        low, high, ls = self._extents
+        if self._user_bbox is not None:
+            low, high = self._user_bbox
+        if self._user_length_scale is not None:
+            ls = self._user_length_scale
+        return low, high, ls
+
+    @property
+    def length_scale(self) -> float:
+        return self.extents()[2]
+
+    def prepare_camera(self) -> None:
+        """Frame the home view once after the first structures are registered."""
+        if self._home_pending and len(self.registry):
+            low, high, ls = self.extents()
+            self.camera.reset_to_home(low, high, ls)
+            self._home_pending = False
+
+    def reset_camera_to_home_view(self) -> None:
+        low, high, ls = self.extents()
+        self.camera.reset_to_home(low, high, ls)
+        self._home_pending = False
+
+    def ground_height(self) -> float:
+        """World height of the ground plane along the up axis."""
+        from .camera import axis_vector
+
+        if self.options.ground_plane_height_mode == "manual":
+            return float(self.options.ground_plane_height)
+        low, high, ls = self.extents()
+        up = axis_vector(self.camera.up_dir)
+        # Coordinate along the up axis (signed: for 'neg_y_up' heights grow toward -y).
+        bottom = min(float(np.dot(up, low)), float(np.dot(up, high)))
+        factor = self.options.ground_plane_height_factor
+        offset = factor * ls if self.options.ground_plane_height_factor_relative else factor
+        return bottom - offset - 1e-4 * ls
+
+    def reset(self) -> None:
+        self.__init__()
+
+
+scene = Scene()

@@ -1,0 +1,170 @@
+"""Argument checks used by every public entry.
+
+Each check raises ``ValueError`` or ``TypeError`` naming the argument, before any state
+changes, so a rejected call leaves the scene as it was.
+"""
+
+from __future__ import annotations
+
+import math
+import typing
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+
+def _describe(values: Any) -> str:
+    if isinstance(values, np.ndarray):
+        return f"array of shape {values.shape} and dtype {values.dtype}"
+    return type(values).__name__
+
+
+def as_array(
+    name: str,
+    values: Any,
+    shape: Sequence[int | None | tuple[int, ...]],
+    dtype: type | np.dtype = np.float32,
+    *,
+    finite: bool = True,
+    count: int | None = None,
+) -> np.ndarray:
+    """Convert ``values`` to a C-contiguous array of ``dtype`` and check its shape.
+
+    ``shape`` lists one entry per axis: an int (exact), ``None`` (any) or a tuple of
+    allowed sizes. ``count`` fixes the first axis. Integer targets reject fractional
+    and negative input; float targets reject NaN/inf when ``finite``.
+    """
+    if values is None:
+        raise TypeError(f"'{name}' must be an array, got None")
+    if isinstance(values, (str, bytes, dict, set)):
+        raise TypeError(f"'{name}' must be a numeric array, got {type(values).__name__}")
+    try:
+        arr = np.asarray(values)
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"'{name}' could not be read as an array: {exc}") from None
+    if arr.dtype == object or arr.dtype.kind in "USVMm":
+        raise TypeError(f"'{name}' must hold numbers, got {_describe(arr)}")
+    if arr.dtype.kind == "c":
+        raise TypeError(f"'{name}' must hold real numbers, got complex values")
+    if arr.ndim != len(shape):
+        expect = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
+        raise ValueError(f"'{name}' must have shape {expect}, got {_describe(arr)}")
+    for axis, want in enumerate(shape):
+        have = arr.shape[axis]
+        if want is None:
+            continue
+        allowed = want if isinstance(want, tuple) else (want,)
+        if have not in allowed:
+            choices = " or ".join(str(a) for a in allowed)
+            raise ValueError(
+                f"'{name}' must have {choices} entries along axis {axis}, got {_describe(arr)}"
+            )
+    if count is not None and arr.shape[0] != count:
+        raise ValueError(f"'{name}' must have {count} entries (one per element), got {arr.shape[0]}")
+    target = np.dtype(dtype)
+    if target.kind in "iu":
+        if arr.dtype.kind == "b":
+            raise TypeError(f"'{name}' must hold integer indices, got booleans")
+        if arr.dtype.kind == "f":
+            if arr.size and not np.all(np.isfinite(arr)):
+                raise ValueError(f"'{name}' must hold finite integer indices")
+            if arr.size and not np.all(arr == np.round(arr)):
+                raise ValueError(f"'{name}' must hold whole numbers, got fractional values")
+        if arr.size and arr.min() < 0 and target.kind == "u":
+            raise ValueError(f"'{name}' must not hold negative indices (min is {arr.min()})")
+        if arr.size and arr.max() > np.iinfo(target).max:
+            raise ValueError(f"'{name}' holds an index too large for {target} ({arr.max()})")
+    elif target.kind == "f":
+        if arr.dtype.kind == "b":
+            raise TypeError(f"'{name}' must hold numbers, got booleans")
+        if finite and arr.size:
+            with np.errstate(all="ignore"):
+                ok = np.isfinite(arr).all()
+            if not ok:
+                raise ValueError(f"'{name}' must hold finite values (found NaN or inf)")
+    return np.ascontiguousarray(arr, dtype=target)
+
+
+def check_indices(name: str, indices: np.ndarray, upper: int) -> None:
+    """Check that every index lies in ``[0, upper)``."""
+    if indices.size and (indices.min() < 0 or indices.max() >= upper):
+        raise ValueError(
+            f"'{name}' holds indices outside [0, {upper}): min {indices.min()}, max {indices.max()}"
+        )
+
+
+def check_enum(name: str, value: Any, alias: Any) -> str:
+    """Check that ``value`` is one of the strings of a ``Literal`` alias."""
+    allowed = typing.get_args(alias)
+    if not isinstance(value, str) or value not in allowed:
+        raise ValueError(f"'{name}' must be one of {list(allowed)}, got {value!r}")
+    return value
+
+
+def check_number(
+    name: str,
+    value: Any,
+    *,
+    low: float | None = None,
+    high: float | None = None,
+    low_open: bool = False,
+) -> float:
+    """Check a real, finite number, optionally inside ``[low, high]``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"'{name}' must be a number, got {type(value).__name__}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"'{name}' must be finite, got {v}")
+    if low is not None and (v < low or (low_open and v == low)):
+        bound = ">" if low_open else ">="
+        raise ValueError(f"'{name}' must be {bound} {low}, got {v}")
+    if high is not None and v > high:
+        raise ValueError(f"'{name}' must be <= {high}, got {v}")
+    return v
+
+
+def check_int(name: str, value: Any, *, low: int | None = None, high: int | None = None) -> int:
+    """Check a whole number, optionally inside ``[low, high]``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"'{name}' must be an integer, got {type(value).__name__}")
+    v = int(value)
+    if low is not None and v < low:
+        raise ValueError(f"'{name}' must be >= {low}, got {v}")
+    if high is not None and v > high:
+        raise ValueError(f"'{name}' must be <= {high}, got {v}")
+    return v
+
+
+def check_bool(name: str, value: Any) -> bool:
+    """Check a boolean (numpy bools included)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"'{name}' must be True or False, got {type(value).__name__}")
+    return bool(value)
+
+
+def check_color(name: str, value: Any, channels: tuple[int, ...] = (3,)) -> tuple[float, ...]:
+    """Check an RGB (or RGBA) color with components in [0, 1]."""
+    arr = as_array(name, value, (channels,), np.float64)
+    if arr.min() < 0.0 or arr.max() > 1.0:
+        raise ValueError(f"'{name}' components must lie in [0, 1], got {arr.tolist()}")
+    return tuple(float(c) for c in arr)
+
+
+def check_vec3(name: str, value: Any) -> np.ndarray:
+    """Check a finite 3-vector."""
+    return as_array(name, value, (3,), np.float64)
+
+
+def check_name(name: str, value: Any) -> str:
+    """Check a structure or quantity name."""
+    if not isinstance(value, str) or not value:
+        raise TypeError(f"'{name}' must be a non-empty string, got {value!r}")
+    return value
+
+
+def check_no_extra_kwargs(where: str, kwargs: dict) -> None:
+    """Reject keyword options nobody consumed, naming them."""
+    if kwargs:
+        names = ", ".join(sorted(kwargs))
+        raise TypeError(f"{where}() got unexpected keyword argument(s): {names}")

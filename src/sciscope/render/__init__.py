@@ -1,0 +1,1 @@
+"""The wgpu engine: device, frame graph, renderers. The only layer that imports wgpu."""

@@ -1,0 +1,83 @@
+"""The composite pass: SSAA resolve, tone mapping and background, into the output."""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from .layout import COMPOSITE
+from .resources import BU, SS, create_uniform, uniform_entry
+from .shader import shader_module
+
+
+def srgb_to_linear(c) -> np.ndarray:
+    c = np.asarray(c, dtype=np.float64)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+class CompositePass:
+    def __init__(self, device: wgpu.GPUDevice):
+        self.device = device
+        self.uniform = create_uniform(device, COMPOSITE, "composite uniform")
+        self.background = device.create_buffer(size=16, usage=BU.UNIFORM | BU.COPY_DST)
+        self.layout = device.create_bind_group_layout(
+            label="composite",
+            entries=[
+                {"binding": 0, "visibility": SS.FRAGMENT,
+                 "texture": {"sample_type": "unfilterable-float", "view_dimension": "2d"}},
+                uniform_entry(1, COMPOSITE, SS.FRAGMENT),
+                {"binding": 2, "visibility": SS.FRAGMENT,
+                 "buffer": {"type": "uniform", "min_binding_size": 16}},
+            ],
+        )
+        self._pipelines: dict[tuple, wgpu.GPURenderPipeline] = {}
+        self._bind: tuple | None = None
+
+    def _pipeline(self, target_format: str, transparent_bg: bool) -> wgpu.GPURenderPipeline:
+        key = (target_format, transparent_bg)
+        if key not in self._pipelines:
+            module = shader_module(self.device, "composite.wgsl")
+            layout = self.device.create_pipeline_layout(bind_group_layouts=[self.layout])
+            encode = not target_format.endswith("-srgb")
+            self._pipelines[key] = self.device.create_render_pipeline(
+                label="composite", layout=layout,
+                vertex={"module": module, "entry_point": "vs_main"},
+                fragment={
+                    "module": module, "entry_point": "fs_main",
+                    "targets": [{"format": target_format}],
+                    "constants": {"ENCODE_SRGB": encode, "TRANSPARENT_BG": transparent_bg},
+                },
+                primitive={"topology": "triangle-list"},
+            )
+        return self._pipelines[key]
+
+    def encode(self, encoder, scene_color: wgpu.GPUTexture, target: wgpu.GPUTextureView,
+               target_format: str, scene, ssaa: int, transparent_bg: bool) -> None:
+        u = COMPOSITE.new()
+        u["exposure"] = scene.options.exposure
+        u["white_level"] = scene.options.white_level
+        u["ssaa"] = ssaa
+        u["encode_srgb"] = int(not target_format.endswith("-srgb"))
+        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
+        bg = np.zeros(4, np.float32)
+        bg[:3] = srgb_to_linear(scene.options.background_color[:3])
+        bg[3] = scene.options.background_color[3]
+        self.device.queue.write_buffer(self.background, 0, bg.tobytes())
+        if self._bind is None or self._bind[0] is not scene_color:
+            group = self.device.create_bind_group(
+                layout=self.layout,
+                entries=[
+                    {"binding": 0, "resource": scene_color.create_view()},
+                    {"binding": 1, "resource": {"buffer": self.uniform}},
+                    {"binding": 2, "resource": {"buffer": self.background}},
+                ],
+            )
+            self._bind = (scene_color, group)
+        rpass = encoder.begin_render_pass(color_attachments=[{
+            "view": target, "load_op": "clear", "store_op": "store",
+            "clear_value": (0.0, 0.0, 0.0, 0.0),
+        }])
+        rpass.set_pipeline(self._pipeline(target_format, transparent_bg))
+        rpass.set_bind_group(0, self._bind[1])
+        rpass.draw(3)
+        rpass.end()

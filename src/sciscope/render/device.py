@@ -1,0 +1,80 @@
+"""Adapter and device selection."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import wgpu
+
+NO_ADAPTER_HELP = (
+    "sciscope found no GPU adapter. On Linux without a GPU, install the Vulkan CPU "
+    "renderer: `sudo apt-get install mesa-vulkan-drivers` (it provides lavapipe). "
+    "Set SCISCOPE_ADAPTER to a part of an adapter's name to pick one explicitly."
+)
+
+OPTIONAL_FEATURES = ("float32-blendable", "timestamp-query", "float32-filterable")
+
+
+@dataclass
+class DeviceInfo:
+    device: wgpu.GPUDevice
+    adapter: wgpu.GPUAdapter
+    features: frozenset[str]
+    max_storage_binding: int
+
+    @property
+    def adapter_name(self) -> str:
+        info = self.adapter.info
+        return f"{info.get('device', '?')} ({info.get('backend_type', '?')})"
+
+
+_current: DeviceInfo | None = None
+
+
+def _pick_adapter() -> wgpu.GPUAdapter:
+    wanted = os.environ.get("SCISCOPE_ADAPTER", "").strip().lower()
+    if wanted:
+        for adapter in wgpu.gpu.enumerate_adapters_sync():
+            info = adapter.info
+            label = " ".join(str(info.get(k, "")) for k in ("device", "vendor", "description"))
+            if wanted in label.lower() or wanted == str(info.get("adapter_type", "")).lower():
+                return adapter
+        names = [a.info.get("device", "?") for a in wgpu.gpu.enumerate_adapters_sync()]
+        raise RuntimeError(f"SCISCOPE_ADAPTER={wanted!r} matches no adapter; found {names}")
+    adapter = wgpu.gpu.request_adapter_sync(power_preference="high-performance")
+    if adapter is None:
+        raise RuntimeError(NO_ADAPTER_HELP)
+    return adapter
+
+
+def get_device() -> DeviceInfo:
+    """The shared device, created on first use with the limits sciscope relies on."""
+    global _current
+    if _current is not None:
+        return _current
+    try:
+        adapter = _pick_adapter()
+    except RuntimeError as exc:
+        if "SCISCOPE_ADAPTER" in str(exc) and "matches no adapter" in str(exc):
+            raise
+        raise RuntimeError(f"{NO_ADAPTER_HELP} ({exc})") from None
+    features = [f for f in OPTIONAL_FEATURES if f in adapter.features]
+    limits = adapter.limits
+    required_limits = {
+        "max-storage-buffer-binding-size": limits["max-storage-buffer-binding-size"],
+        "max-buffer-size": limits["max-buffer-size"],
+        "max-storage-buffers-per-shader-stage": min(
+            limits["max-storage-buffers-per-shader-stage"], 16
+        ),
+    }
+    device = adapter.request_device_sync(
+        label="sciscope", required_features=features, required_limits=required_limits
+    )
+    _current = DeviceInfo(
+        device=device,
+        adapter=adapter,
+        features=frozenset(features),
+        max_storage_binding=int(limits["max-storage-buffer-binding-size"]),
+    )
+    return _current

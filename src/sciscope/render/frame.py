@@ -1,0 +1,144 @@
+"""The frame graph: scene pass into an HDR target, then one composite pass to the output.
+
+The window, the notebook widget, ``screenshot()`` and headless runs all call
+:meth:`FrameGraph.render` with their own output texture; nothing else draws the scene.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import wgpu
+
+from ..core.camera import axis_vector
+from ..core.scene import Scene
+from .composite import CompositePass
+from .ground import GroundRenderer
+from .layout import CAMERA
+from .renderer import StructureRenderer, renderer_class_for
+from .resources import TU, SharedResources, create_uniform
+
+HDR_FORMAT = "rgba16float"
+DEPTH_FORMAT = "depth32float"
+
+
+@dataclass
+class FrameContext:
+    """What renderers see of the current frame."""
+
+    device: wgpu.GPUDevice
+    shared: SharedResources
+    scene: Scene
+    camera_bind_group: wgpu.GPUBindGroup
+    length_scale: float
+    width: int
+    height: int
+
+
+class FrameGraph:
+    """Targets, renderers and passes of one output (a window or offscreen images)."""
+
+    def __init__(self, device: wgpu.GPUDevice, shared: SharedResources):
+        self.device = device
+        self.shared = shared
+        self.camera_uniform = create_uniform(device, CAMERA, "camera")
+        self.camera_bind_group = device.create_bind_group(
+            layout=shared.camera_layout,
+            entries=[{"binding": 0, "resource": {"buffer": self.camera_uniform}}],
+        )
+        self.renderers: dict[int, StructureRenderer] = {}
+        self.ground = GroundRenderer(device, shared)
+        self.composite = CompositePass(device)
+        self._targets: tuple[int, int, wgpu.GPUTexture, wgpu.GPUTexture] | None = None
+        self.frames_rendered = 0
+
+    # --- targets ------------------------------------------------------------------------
+    def _scene_targets(self, width: int, height: int):
+        if self._targets is None or self._targets[:2] != (width, height):
+            color = self.device.create_texture(
+                label="scene hdr", size=(width, height, 1), format=HDR_FORMAT,
+                usage=TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING,
+            )
+            depth = self.device.create_texture(
+                label="scene depth", size=(width, height, 1), format=DEPTH_FORMAT,
+                usage=TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING,
+            )
+            self._targets = (width, height, color, depth)
+        return self._targets[2], self._targets[3]
+
+    # --- renderers --------------------------------------------------------------------
+    def _sync_renderers(self, frame: FrameContext) -> list[StructureRenderer]:
+        live = {}
+        for structure in frame.scene.registry:
+            key = id(structure)
+            r = self.renderers.get(key)
+            if r is None or r.structure is not structure:
+                r = renderer_class_for(structure)(frame, structure)
+            live[key] = r
+        for key, r in self.renderers.items():
+            if key not in live or live[key] is not r:
+                r.release()
+        self.renderers = live
+        shown = [r for r in live.values() if r.structure.options.enabled]
+        for r in shown:
+            r.sync(frame)
+        return shown
+
+    def _write_camera(self, scene: Scene, width: int, height: int, ls: float) -> None:
+        cam = scene.camera
+        u = CAMERA.new()
+        u["view"] = cam.view.T
+        u["proj"] = cam.projection(ls).T
+        u["inv_view"] = np.linalg.inv(cam.view).T
+        u["viewport"] = (width, height, 1.0 / width, 1.0 / height)
+        u["up_dir"] = axis_vector(cam.up_dir)
+        u["is_ortho"] = int(cam.projection_mode == "orthographic")
+        u["length_scale"] = ls
+        u["ground_height"] = scene.ground_height()
+        u["exposure"] = scene.options.exposure
+        u["white_level"] = scene.options.white_level
+        self.device.queue.write_buffer(self.camera_uniform, 0, u.tobytes())
+
+    # --- the frame ----------------------------------------------------------------------
+    def render(self, scene: Scene, target: wgpu.GPUTextureView, target_format: str,
+               width: int, height: int, transparent_bg: bool = False) -> None:
+        """Draw the scene into ``target`` (``width`` x ``height`` pixels)."""
+        scene.prepare_camera()
+        ssaa = int(scene.options.ssaa_factor)
+        sw, sh = width * ssaa, height * ssaa
+        ls = scene.length_scale
+        self._write_camera(scene, sw, sh, ls)
+        frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls, sw, sh)
+        shown = self._sync_renderers(frame)
+        color, depth = self._scene_targets(sw, sh)
+
+        opaque = [r for r in shown if not r.is_transparent()]
+        eye = scene.camera.position
+        transparent = sorted(
+            (r for r in shown if r.is_transparent()),
+            key=lambda r: -float(np.linalg.norm(np.mean(r.structure.bounding_box(), 0) - eye)),
+        )
+        encoder = self.device.create_command_encoder(label="frame")
+        rpass = encoder.begin_render_pass(
+            color_attachments=[{
+                "view": color.create_view(), "load_op": "clear", "store_op": "store",
+                "clear_value": (0.0, 0.0, 0.0, 0.0),
+            }],
+            depth_stencil_attachment={
+                "view": depth.create_view(), "depth_load_op": "clear",
+                "depth_store_op": "store", "depth_clear_value": 1.0,
+            },
+        )
+        for r in opaque:
+            r.draw("opaque", rpass, frame)
+        if scene.options.ground_plane_mode != "none" and len(scene.registry):
+            self.ground.draw(rpass, frame)
+        for r in transparent:
+            r.draw("transparent", rpass, frame)
+        rpass.end()
+        self.composite.encode(
+            encoder, color, target, target_format, scene, ssaa, transparent_bg
+        )
+        self.device.queue.submit([encoder.finish()])
+        self.frames_rendered += 1

@@ -1,0 +1,68 @@
+"""The ground plane renderer ('tile' mode): a quad below the scene, fading with distance."""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from ..core.camera import axis_vector
+from .layout import GROUND
+from .renderer import ALPHA_BLEND
+from .resources import create_uniform, uniform_entry
+
+
+class GroundRenderer:
+    def __init__(self, device: wgpu.GPUDevice, shared):
+        self.device = device
+        self.shared = shared
+        self.uniform = create_uniform(device, GROUND, "ground uniform")
+        self.layout = device.create_bind_group_layout(
+            label="ground", entries=[uniform_entry(0, GROUND)]
+        )
+        self.bind_group = device.create_bind_group(
+            layout=self.layout, entries=[{"binding": 0, "resource": {"buffer": self.uniform}}]
+        )
+        self._pipeline = None
+
+    def _get_pipeline(self, frame) -> wgpu.GPURenderPipeline:
+        if self._pipeline is None:
+            from .frame import DEPTH_FORMAT, HDR_FORMAT
+            from .shader import shader_module
+
+            module = shader_module(self.device, "ground.wgsl")
+            layout = self.device.create_pipeline_layout(
+                bind_group_layouts=[self.shared.camera_layout, self.layout]
+            )
+            self._pipeline = self.device.create_render_pipeline(
+                label="ground", layout=layout,
+                vertex={"module": module, "entry_point": "vs_main"},
+                fragment={"module": module, "entry_point": "fs_main",
+                          "targets": [{"format": HDR_FORMAT, "blend": ALPHA_BLEND}]},
+                primitive={"topology": "triangle-list"},
+                depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": False,
+                               "depth_compare": "less"},
+            )
+        return self._pipeline
+
+    def draw(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
+        scene = frame.scene
+        low, high, ls = scene.extents()
+        up = axis_vector(scene.camera.up_dir)
+        center = 0.5 * (low + high)
+        height = scene.ground_height()
+        center = center - np.dot(center, up) * up + height * up
+        # Two in-plane axes: the non-up world axes, in a right-handed order.
+        axis_u = np.roll(np.abs(up), 1) if up.sum() > 0 else np.roll(np.abs(up), 1)
+        axis_v = np.cross(up, axis_u)
+        u = GROUND.new()
+        u["center"] = (*center, 1.0)
+        u["axis_u"] = (*axis_u, 0.0)
+        u["axis_v"] = (*axis_v, 0.0)
+        u["normal"] = (*up, 0.0)
+        u["tile_size"] = 0.5 * ls
+        u["extent"] = 4.5 * ls
+        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
+        rpass.set_pipeline(self._get_pipeline(frame))
+        rpass.set_bind_group(0, frame.camera_bind_group)
+        rpass.set_bind_group(1, self.bind_group)
+        rpass.draw(6)

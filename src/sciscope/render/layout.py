@@ -1,0 +1,127 @@
+"""Uniform layouts declared once in Python: numpy dtypes with WGSL offsets, and WGSL text.
+
+WGSL alignment rules: vec3 aligns to 16 bytes (size 12), vec2 to 8, mat4x4 and vec4 to 16;
+a struct's size rounds up to its largest alignment.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_TYPES = {
+    # wgsl type: (numpy base, shape, align, size)
+    "f32": (np.float32, (), 4, 4),
+    "u32": (np.uint32, (), 4, 4),
+    "i32": (np.int32, (), 4, 4),
+    "vec2f": (np.float32, (2,), 8, 8),
+    "vec3f": (np.float32, (3,), 16, 12),
+    "vec4f": (np.float32, (4,), 16, 16),
+    "vec4u": (np.uint32, (4,), 16, 16),
+    "mat4x4f": (np.float32, (4, 4), 16, 64),
+}
+
+
+class UniformLayout:
+    """A uniform struct: ordered (name, wgsl type) fields -> dtype and WGSL declaration."""
+
+    def __init__(self, name: str, fields: list[tuple[str, str]]):
+        self.name = name
+        self.fields = fields
+        names, formats, offsets = [], [], []
+        offset, max_align = 0, 4
+        for fname, wtype in fields:
+            base, shape, align, size = _TYPES[wtype]
+            offset = _round_up(offset, align)
+            names.append(fname)
+            formats.append((base, shape) if shape else base)
+            offsets.append(offset)
+            offset += size
+            max_align = max(max_align, align)
+        self.size = _round_up(offset, max_align)
+        self.dtype = np.dtype(
+            {"names": names, "formats": formats, "offsets": offsets, "itemsize": self.size}
+        )
+
+    def wgsl(self) -> str:
+        lines = [f"struct {self.name} {{"]
+        lines += [f"    {fname}: {wtype}," for fname, wtype in self.fields]
+        lines.append("};")
+        return "\n".join(lines)
+
+    def new(self) -> np.ndarray:
+        return np.zeros((), dtype=self.dtype)
+
+
+def _round_up(value: int, align: int) -> int:
+    return (value + align - 1) // align * align
+
+
+CAMERA = UniformLayout(
+    "CameraUniforms",
+    [
+        ("view", "mat4x4f"),
+        ("proj", "mat4x4f"),
+        ("inv_view", "mat4x4f"),
+        ("viewport", "vec4f"),  # width, height, 1/width, 1/height
+        ("up_dir", "vec3f"),
+        ("is_ortho", "u32"),
+        ("length_scale", "f32"),
+        ("ground_height", "f32"),
+        ("exposure", "f32"),
+        ("white_level", "f32"),
+    ],
+)
+
+STRUCTURE = UniformLayout(
+    "StructureUniforms",
+    [
+        ("model", "mat4x4f"),
+        ("normal_model", "mat4x4f"),
+        ("color", "vec4f"),
+        ("edge_color", "vec4f"),
+        ("back_color", "vec4f"),
+        ("radius", "f32"),
+        ("edge_width", "f32"),
+        ("alpha", "f32"),
+        ("smooth_shade", "u32"),
+        ("back_policy", "u32"),
+        ("element_count", "u32"),
+    ],
+)
+
+QUANTITY = UniformLayout(
+    "QuantityUniforms",
+    [
+        ("missing_color", "vec4f"),
+        ("vmin", "f32"),
+        ("vmax", "f32"),
+        ("isoline_period", "f32"),
+        ("isoline_darkness", "f32"),
+        ("isolines_enabled", "u32"),
+        ("categorical", "u32"),
+    ],
+)
+
+GROUND = UniformLayout(
+    "GroundUniforms",
+    [
+        ("center", "vec4f"),
+        ("axis_u", "vec4f"),
+        ("axis_v", "vec4f"),
+        ("normal", "vec4f"),
+        ("extent", "f32"),
+        ("tile_size", "f32"),
+    ],
+)
+
+COMPOSITE = UniformLayout(
+    "CompositeUniforms",
+    [
+        ("exposure", "f32"),
+        ("white_level", "f32"),
+        ("ssaa", "u32"),
+        ("encode_srgb", "u32"),
+    ],
+)
+
+ALL_LAYOUTS = (CAMERA, STRUCTURE, QUANTITY, GROUND, COMPOSITE)

@@ -1,0 +1,93 @@
+"""Point cloud renderer: instanced sphere impostors read from a positions storage buffer."""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from ..structures.point_cloud import PointCloud
+from .renderer import StructureRenderer, build_pipeline, register_renderer
+from .resources import (
+    create_storage,
+    sampler_entry,
+    storage_entry,
+    texture_entry,
+    uniform_entry,
+    write_storage,
+)
+from .layout import STRUCTURE
+
+
+@register_renderer(PointCloud)
+class PointCloudRenderer(StructureRenderer):
+    shader = "point_cloud.wgsl"
+
+    def __init__(self, frame, structure: PointCloud):
+        super().__init__(frame, structure)
+        self.group_layout = self.shared.bind_layout(
+            "point cloud",
+            [uniform_entry(0, STRUCTURE), texture_entry(1, "2d-array"), sampler_entry(2),
+             storage_entry(3), storage_entry(4)],
+        )
+        self.positions: wgpu.GPUBuffer | None = None
+        self.radii: wgpu.GPUBuffer | None = None
+        self._data_version = -1
+        self._radii_key = None
+        self._bind_key = None
+        self.bind_group = None
+
+    def sync(self, frame) -> None:
+        pc: PointCloud = self.structure
+        if pc.data_version != self._data_version:
+            self.positions = write_storage(self.device, self.positions, pc.points, pc.name)
+            self._data_version = pc.data_version
+            self.stats["data_uploads"] += 1
+        radii = pc.point_radii(frame.length_scale)
+        rq = pc.options.radius_quantity
+        radii_key = (rq, pc.quantities[rq].data_version if rq in pc.quantities else -1,
+                     pc.options.radius, pc.options.radius_autoscale, frame.length_scale)
+        if radii is None:
+            if self.radii is None:
+                self.radii = create_storage(self.device, np.zeros(4, np.float32), "no radii")
+        elif radii_key != self._radii_key:
+            self.radii = write_storage(self.device, self.radii, radii, f"{pc.name} radii")
+            self._radii_key = radii_key
+        self.quantity.sync(self.shown_quantity())
+        self.write_structure_uniform(
+            frame,
+            color=(*pc.options.color, 1.0),
+            radius=pc.options.radius.resolve(frame.length_scale),
+            element_count=pc.n_points(),
+        )
+        matcap = self.shared.matcap_view(pc.options.material)
+        bind_key = (id(self.positions), id(self.radii), id(matcap))
+        if bind_key != self._bind_key:
+            self.bind_group = self.device.create_bind_group(
+                layout=self.group_layout,
+                entries=[
+                    {"binding": 0, "resource": {"buffer": self.uniform}},
+                    {"binding": 1, "resource": matcap},
+                    {"binding": 2, "resource": self.shared.sampler},
+                    {"binding": 3, "resource": {"buffer": self.positions}},
+                    {"binding": 4, "resource": {"buffer": self.radii}},
+                ],
+            )
+            self._bind_key = bind_key
+
+    def draw(self, pass_kind: str, rpass, frame) -> None:
+        pc: PointCloud = self.structure
+        if pc.n_points() == 0:
+            return
+        constants = self.base_constants()
+        constants["HAS_RADII"] = pc.options.radius_quantity is not None
+        constants["QUAD_MODE"] = pc.options.point_render_mode == "quad"
+        pipeline = build_pipeline(
+            frame, self.shader,
+            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
+            constants, transparent=pass_kind == "transparent",
+        )
+        rpass.set_pipeline(pipeline)
+        rpass.set_bind_group(0, frame.camera_bind_group)
+        rpass.set_bind_group(1, self.bind_group)
+        rpass.set_bind_group(2, self.quantity.bind_group)
+        rpass.draw(6, pc.n_points())

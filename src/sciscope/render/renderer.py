@@ -1,0 +1,139 @@
+"""The renderer protocol: one renderer class per structure class, found through the MRO."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import wgpu
+
+from ..core.materials import is_flat
+from ..structures.structure import Structure
+from .layout import STRUCTURE
+from .quantity import QuantityBinding, quantity_kind
+from .resources import create_uniform
+
+if TYPE_CHECKING:
+    from .frame import FrameContext
+
+_RENDERERS: dict[type, type] = {}
+
+# Blend state for structures with transparency < 1 (premultiplied accumulation of alpha).
+ALPHA_BLEND = {
+    "color": {"src_factor": "src-alpha", "dst_factor": "one-minus-src-alpha", "operation": "add"},
+    "alpha": {"src_factor": "one", "dst_factor": "one-minus-src-alpha", "operation": "add"},
+}
+OPAQUE_BLEND = {
+    "color": {"src_factor": "src-alpha", "dst_factor": "zero", "operation": "add"},
+    "alpha": {"src_factor": "one", "dst_factor": "zero", "operation": "add"},
+}
+
+
+def register_renderer(structure_cls: type):
+    """Class decorator: use this renderer for ``structure_cls`` and its subclasses."""
+
+    def wrap(renderer_cls: type) -> type:
+        _RENDERERS[structure_cls] = renderer_cls
+        return renderer_cls
+
+    return wrap
+
+
+def renderer_class_for(structure: Structure) -> type:
+    for cls in type(structure).__mro__:
+        if cls in _RENDERERS:
+            return _RENDERERS[cls]
+    raise TypeError(f"no renderer is registered for {type(structure).__name__}")
+
+
+class StructureRenderer:
+    """Owns the GPU resources of one structure and records its draws.
+
+    ``sync`` compares the structure's versions with the last ones seen and re-uploads or
+    rebuilds only what changed; ``draw`` records the draws of one pass.
+    """
+
+    shader: str = ""
+    passes: tuple[str, ...] = ("opaque", "transparent")
+
+    def __init__(self, frame: FrameContext, structure: Structure):
+        self.device: wgpu.GPUDevice = frame.device
+        self.shared = frame.shared
+        self.structure = structure
+        self.uniform = create_uniform(self.device, STRUCTURE, f"{structure.name} uniform")
+        self.quantity = QuantityBinding(self.device, self.shared, structure.name)
+        self.stats = {"data_uploads": 0, "pipeline_builds": 0, "uniform_writes": 0}
+
+    # --- protocol -----------------------------------------------------------------------
+    def sync(self, frame: FrameContext) -> None:
+        raise NotImplementedError
+
+    def draw(self, pass_kind: str, rpass: wgpu.GPURenderPassEncoder, frame: FrameContext):
+        raise NotImplementedError
+
+    def is_transparent(self) -> bool:
+        return self.structure.options.transparency < 1.0 or self._quantity_has_alpha()
+
+    def _quantity_has_alpha(self) -> bool:
+        q = self.structure.dominant_quantity()
+        return bool(getattr(q, "has_alpha", False))
+
+    # --- shared helpers -------------------------------------------------------------------
+    def shown_quantity(self):
+        return self.structure.dominant_quantity()
+
+    def base_constants(self) -> dict:
+        q = self.shown_quantity()
+        return {
+            "QUANTITY_KIND": quantity_kind(q),
+            "MATERIAL_FLAT": is_flat(self.structure.options.material),
+        }
+
+    def write_structure_uniform(self, frame: FrameContext, **fields) -> None:
+        u = STRUCTURE.new()
+        model = self.structure.options.transform.astype(np.float64)
+        # Matrices go to WGSL column-major: numpy row-major data of the transpose.
+        u["model"] = model.T
+        # Normals transform by inverse(model)^T; its transpose is inverse(model).
+        u["normal_model"] = np.linalg.inv(model)
+        u["alpha"] = self.structure.options.transparency
+        for key, value in fields.items():
+            u[key] = value
+        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
+        self.stats["uniform_writes"] += 1
+
+    def release(self) -> None:
+        """Drop GPU objects now rather than at garbage collection."""
+        for value in list(vars(self).values()):
+            if isinstance(value, wgpu.GPUBuffer):
+                value.destroy()
+
+
+def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constants: dict,
+                   transparent: bool, cull_mode: str = "none") -> wgpu.GPURenderPipeline:
+    """A scene-pass pipeline of an entry shader, shared through the per-device cache."""
+    from .frame import DEPTH_FORMAT, HDR_FORMAT
+    from .shader import shader_module
+
+    key = (entry, tuple(id(g) for g in group_layouts), tuple(sorted(constants.items())),
+           transparent, cull_mode)
+
+    def build():
+        device = frame.device
+        module = shader_module(device, entry)
+        layout = device.create_pipeline_layout(bind_group_layouts=group_layouts)
+        vertex_constants = {k: v for k, v in constants.items() if k != "MATERIAL_FLAT"}
+        return device.create_render_pipeline(
+            label=entry, layout=layout,
+            vertex={"module": module, "entry_point": "vs_main", "constants": vertex_constants},
+            fragment={
+                "module": module, "entry_point": "fs_main", "constants": constants,
+                "targets": [{"format": HDR_FORMAT,
+                             "blend": ALPHA_BLEND if transparent else OPAQUE_BLEND}],
+            },
+            primitive={"topology": "triangle-list", "cull_mode": cull_mode},
+            depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": True,
+                           "depth_compare": "less"},
+        )
+
+    return frame.shared.pipeline(key, build)

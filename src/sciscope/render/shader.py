@@ -1,0 +1,64 @@
+"""Shader composition: ``#include`` of shared snippets and generated uniform structs.
+
+``#include "snippets/x.wgsl"`` pastes a snippet once per module; ``#struct Name`` is
+replaced by the WGSL declaration of the Python-side layout of that name (layout.py), so
+each struct is written exactly once, in Python.
+"""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+
+import wgpu
+
+from .layout import ALL_LAYOUTS
+
+_INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.MULTILINE)
+_STRUCT = re.compile(r"^\s*#struct\s+(\w+)\s*$", re.MULTILINE)
+_LAYOUTS = {layout.name: layout for layout in ALL_LAYOUTS}
+
+
+def read_source(path: str) -> str:
+    return resources.files("sciscope.shaders").joinpath(path).read_text()
+
+
+def compose(entry: str) -> str:
+    """Resolve includes and struct directives of a shader file into one WGSL text."""
+    seen_includes: set[str] = set()
+    seen_structs: set[str] = set()
+
+    def expand(text: str) -> str:
+        def include(match: re.Match) -> str:
+            path = match.group(1)
+            if path in seen_includes:
+                return ""
+            seen_includes.add(path)
+            return expand(read_source(path))
+
+        def struct(match: re.Match) -> str:
+            name = match.group(1)
+            if name not in _LAYOUTS:
+                raise KeyError(f"shader asks for unknown uniform struct {name!r}")
+            if name in seen_structs:
+                return ""
+            seen_structs.add(name)
+            return _LAYOUTS[name].wgsl()
+
+        text = _INCLUDE.sub(include, text)
+        return _STRUCT.sub(struct, text)
+
+    return expand(read_source(entry))
+
+
+_modules: dict[tuple[int, str], wgpu.GPUShaderModule] = {}
+
+
+def shader_module(device: wgpu.GPUDevice, entry: str) -> wgpu.GPUShaderModule:
+    """The compiled module of an entry shader (composed and compiled once per device)."""
+    key = (id(device), entry)
+    module = _modules.get(key)
+    if module is None:
+        module = device.create_shader_module(label=entry, code=compose(entry))
+        _modules[key] = module
+    return module

@@ -1,0 +1,111 @@
+"""Surface mesh renderer: non-indexed triangles that pull every attribute by index."""
+
+from __future__ import annotations
+
+import wgpu
+
+from ..structures.surface_mesh import SurfaceMesh
+from .layout import STRUCTURE
+from .renderer import StructureRenderer, build_pipeline, register_renderer
+from .resources import (
+    sampler_entry,
+    storage_entry,
+    texture_entry,
+    uniform_entry,
+    write_storage,
+)
+
+LOCATION_CODES = {"vertices": 0, "faces": 1, "corners": 2, "edges": 3, "halfedges": 4}
+BACK_POLICY_CODES = {"identical": 0, "different": 1, "custom": 2, "cull": 0}
+TOPOLOGY_BUFFERS = ("tri_corners", "corner_vertex", "tri_face", "tri_edges", "tri_halfedges")
+
+
+@register_renderer(SurfaceMesh)
+class SurfaceMeshRenderer(StructureRenderer):
+    shader = "surface_mesh.wgsl"
+
+    def __init__(self, frame, structure: SurfaceMesh):
+        super().__init__(frame, structure)
+        self.group_layout = self.shared.bind_layout(
+            "surface mesh",
+            [uniform_entry(0, STRUCTURE), texture_entry(1, "2d-array"), sampler_entry(2)]
+            + [storage_entry(b) for b in range(3, 10)],
+        )
+        self.buffers: dict[str, wgpu.GPUBuffer] = {}
+        self._data_version = -1
+        self._bind_key = None
+        self.bind_group = None
+        self._upload_topology()
+
+    def _upload_topology(self) -> None:
+        mesh: SurfaceMesh = self.structure
+        tri = mesh.triangulation
+        arrays = {
+            "tri_corners": tri.corners,
+            "corner_vertex": mesh.polygons.corner_vertex,
+            "tri_face": tri.face,
+            "tri_edges": tri.edge,
+            "tri_halfedges": tri.halfedge,
+        }
+        for key, arr in arrays.items():
+            self.buffers[key] = write_storage(self.device, None, arr, f"{mesh.name} {key}")
+
+    def sync(self, frame) -> None:
+        mesh: SurfaceMesh = self.structure
+        if mesh.data_version != self._data_version:
+            for key, arr in (("positions", mesh.vertices), ("normals", mesh.vertex_normals())):
+                self.buffers[key] = write_storage(self.device, self.buffers.get(key), arr,
+                                                  f"{mesh.name} {key}")
+            self._data_version = mesh.data_version
+            self.stats["data_uploads"] += 1
+        self.quantity.sync(self.shown_quantity())
+        o = mesh.options
+        self.write_structure_uniform(
+            frame,
+            color=(*o.color, 1.0),
+            edge_color=(*o.edge_color, 1.0),
+            back_color=(*o.back_face_color, 1.0),
+            edge_width=o.edge_width * max(1, frame.scene.options.ssaa_factor),
+            smooth_shade=int(o.smooth_shade),
+            back_policy=BACK_POLICY_CODES[o.back_face_policy],
+            element_count=mesh.n_faces(),
+        )
+        matcap = self.shared.matcap_view(o.material)
+        order = ("positions", "normals") + TOPOLOGY_BUFFERS
+        bind_key = (id(matcap),) + tuple(id(self.buffers[k]) for k in order)
+        if bind_key != self._bind_key:
+            entries = [
+                {"binding": 0, "resource": {"buffer": self.uniform}},
+                {"binding": 1, "resource": matcap},
+                {"binding": 2, "resource": self.shared.sampler},
+            ]
+            entries += [{"binding": 3 + i, "resource": {"buffer": self.buffers[k]}}
+                        for i, k in enumerate(order)]
+            self.bind_group = self.device.create_bind_group(layout=self.group_layout,
+                                                            entries=entries)
+            self._bind_key = bind_key
+
+    def draw(self, pass_kind: str, rpass, frame) -> None:
+        mesh: SurfaceMesh = self.structure
+        n_tri = mesh.triangulation.corners.shape[0]
+        if n_tri == 0:
+            return
+        constants = self.base_constants()
+        q = self.shown_quantity()
+        constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
+        cull = "back" if mesh.options.back_face_policy == "cull" else "none"
+        pipeline = build_pipeline(
+            frame, self.shader,
+            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
+            constants, transparent=pass_kind == "transparent", cull_mode=cull,
+        )
+        rpass.set_pipeline(pipeline)
+        rpass.set_bind_group(0, frame.camera_bind_group)
+        rpass.set_bind_group(1, self.bind_group)
+        rpass.set_bind_group(2, self.quantity.bind_group)
+        rpass.draw(3 * n_tri)
+
+    def release(self) -> None:
+        for buf in self.buffers.values():
+            buf.destroy()
+        super().release()

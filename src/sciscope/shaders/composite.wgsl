@@ -1,0 +1,63 @@
+// composite: resolves the scene target into the output once: SSAA box filter, tone map
+// (exposure, extended Reinhard on luminance with a white level), then the background.
+// The output target applies the sRGB encoding; ENCODE_SRGB does it here when it cannot.
+// Bind groups: 0 t_scene (rgba16float, premultiplied), u_composite (CompositeUniforms).
+#struct CompositeUniforms
+@group(0) @binding(0) var t_scene: texture_2d<f32>;
+@group(0) @binding(1) var<uniform> u_composite: CompositeUniforms;
+@group(0) @binding(2) var<uniform> u_background: vec4f;
+
+override ENCODE_SRGB: bool = false;
+override TRANSPARENT_BG: bool = false;
+
+@vertex
+fn vs_main(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4f {
+    let uv = vec2f(f32((vi << 1u) & 2u), f32(vi & 2u));
+    return vec4f(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+fn tonemap(c: vec3f) -> vec3f {
+    let e = c * u_composite.exposure;
+    let lum = dot(e, vec3f(0.2126, 0.7152, 0.0722));
+    if (lum <= 0.0) {
+        return e;
+    }
+    let w2 = u_composite.white_level * u_composite.white_level;
+    let mapped = lum * (1.0 + lum / w2) / (1.0 + lum);
+    return e * (mapped / lum);
+}
+
+fn linear_to_srgb(c: vec3f) -> vec3f {
+    let lo = c * 12.92;
+    let hi = 1.055 * pow(c, vec3f(1.0 / 2.4)) - 0.055;
+    return select(hi, lo, c <= vec3f(0.0031308));
+}
+
+@fragment
+fn fs_main(@builtin(position) frag: vec4f) -> @location(0) vec4f {
+    let n = u_composite.ssaa;
+    let base = vec2u(frag.xy) * n;
+    var acc = vec4f(0.0);
+    for (var j = 0u; j < n; j++) {
+        for (var i = 0u; i < n; i++) {
+            acc += textureLoad(t_scene, base + vec2u(i, j), 0);
+        }
+    }
+    acc = acc / f32(n * n);
+    let a = clamp(acc.a, 0.0, 1.0);
+    var rgb = vec3f(0.0);
+    if (a > 0.0) {
+        rgb = clamp(tonemap(acc.rgb / a), vec3f(0.0), vec3f(1.0));
+    }
+    var out: vec4f;
+    if (TRANSPARENT_BG) {
+        out = vec4f(select(u_background.rgb, rgb, a > 0.0), a);
+    } else {
+        let bg = u_background.rgb;
+        out = vec4f(rgb * a + bg * (1.0 - a), 1.0);
+    }
+    if (ENCODE_SRGB) {
+        out = vec4f(linear_to_srgb(out.rgb), out.a);
+    }
+    return out;
+}

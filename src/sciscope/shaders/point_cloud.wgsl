@@ -1,0 +1,107 @@
+// point_cloud: points as ray-cast sphere impostors (or flat camera-facing squares).
+// Snippets: camera, color, matcap, quantity.
+// Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_radii);
+//              2 quantity (values per point).
+// Each instance is one point; six vertices make the billboard that bounds its silhouette.
+#include "snippets/camera.wgsl"
+#include "snippets/color.wgsl"
+#include "snippets/matcap.wgsl"
+#include "snippets/quantity.wgsl"
+#struct StructureUniforms
+@group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
+@group(1) @binding(3) var<storage, read> b_positions: array<f32>;
+@group(1) @binding(4) var<storage, read> b_radii: array<f32>;
+
+override HAS_RADII: bool = false;
+override QUAD_MODE: bool = false;
+
+struct VertexOut {
+    @builtin(position) clip: vec4f,
+    @location(0) view_pos: vec3f,
+    @location(1) @interpolate(flat) center: vec3f,
+    @location(2) @interpolate(flat) radius: f32,
+    @location(3) @interpolate(flat) index: u32,
+};
+
+const CORNERS = array<vec2f, 6>(
+    vec2f(-1.0, -1.0), vec2f(1.0, -1.0), vec2f(1.0, 1.0),
+    vec2f(-1.0, -1.0), vec2f(1.0, 1.0), vec2f(-1.0, 1.0),
+);
+
+@vertex
+fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) -> VertexOut {
+    let p = vec3f(b_positions[3u * point], b_positions[3u * point + 1u],
+                  b_positions[3u * point + 2u]);
+    let world = u_structure.model * vec4f(p, 1.0);
+    let center = (u_camera.view * world).xyz;
+    var radius = u_structure.radius;
+    if (HAS_RADII) {
+        radius = b_radii[point];
+    }
+    var right = vec3f(1.0, 0.0, 0.0);
+    var up = vec3f(0.0, 1.0, 0.0);
+    var half = radius;
+    if (u_camera.is_ortho == 0u && !QUAD_MODE) {
+        // Billboard through the center, facing the eye, sized to the tangent cone.
+        let d = length(center);
+        let dir = center / max(d, 1e-30);
+        var helper = vec3f(0.0, 1.0, 0.0);
+        if (abs(dir.y) > 0.99) {
+            helper = vec3f(1.0, 0.0, 0.0);
+        }
+        right = normalize(cross(dir, helper));
+        up = cross(right, dir);
+        half = radius * d / sqrt(max(d * d - radius * radius, 1e-30));
+    }
+    let corner = CORNERS[vi];
+    let pos = center + (corner.x * right + corner.y * up) * half;
+    var out: VertexOut;
+    out.clip = view_to_clip(pos);
+    out.view_pos = pos;
+    out.center = center;
+    out.radius = radius;
+    out.index = point;
+    if (radius <= 0.0) {
+        out.clip = vec4f(2.0, 2.0, 2.0, 1.0);  // culled: outside the clip volume
+    }
+    return out;
+}
+
+struct FragmentOut {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+};
+
+fn point_color(index: u32) -> vec4f {
+    if (QUANTITY_KIND == 1u) {
+        return scalar_color(scalar_value(index));
+    }
+    if (QUANTITY_KIND == 2u) {
+        return element_rgba(index);
+    }
+    return vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> FragmentOut {
+    var hit = in.view_pos;
+    var normal = vec3f(0.0, 0.0, 1.0);
+    if (!QUAD_MODE) {
+        let origin = view_ray_origin(in.view_pos);
+        let dir = view_ray_dir(in.view_pos);
+        let oc = origin - in.center;
+        let b = dot(oc, dir);
+        let c = dot(oc, oc) - in.radius * in.radius;
+        let h = b * b - c;
+        if (h < 0.0) {
+            discard;
+        }
+        hit = origin + (-b - sqrt(h)) * dir;
+        normal = (hit - in.center) / in.radius;
+    }
+    let base = point_color(in.index);
+    var out: FragmentOut;
+    out.color = vec4f(light_surface(base.rgb, normal), base.a * u_structure.alpha);
+    out.depth = depth_of_view_point(hit);
+    return out;
+}

@@ -1,0 +1,167 @@
+// surface_mesh: triangles pulled by index from storage buffers, attributes at their own
+// location (vertices, faces, corners, edges, halfedges), with a wireframe from barycentrics.
+// Snippets: camera, color, matcap, quantity.
+// Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_normals,
+//              b_tri_corners, b_corner_vertex, b_tri_face, b_tri_edges, b_tri_halfedges);
+//              2 quantity.
+#include "snippets/camera.wgsl"
+#include "snippets/color.wgsl"
+#include "snippets/matcap.wgsl"
+#include "snippets/quantity.wgsl"
+#struct StructureUniforms
+@group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
+@group(1) @binding(3) var<storage, read> b_positions: array<f32>;
+@group(1) @binding(4) var<storage, read> b_normals: array<f32>;
+@group(1) @binding(5) var<storage, read> b_tri_corners: array<u32>;
+@group(1) @binding(6) var<storage, read> b_corner_vertex: array<u32>;
+@group(1) @binding(7) var<storage, read> b_tri_face: array<u32>;
+@group(1) @binding(8) var<storage, read> b_tri_edges: array<u32>;
+@group(1) @binding(9) var<storage, read> b_tri_halfedges: array<u32>;
+
+// Where the quantity lives: 0 vertices, 1 faces, 2 corners, 3 edges, 4 halfedges.
+override QUANTITY_LOCATION: u32 = 0u;
+const NO_EDGE: u32 = 0xffffffffu;
+
+struct VertexOut {
+    @builtin(position) clip: vec4f,
+    @location(0) view_pos: vec3f,
+    @location(1) normal: vec3f,
+    @location(2) bary: vec3f,
+    @location(3) value: f32,
+    @location(4) rgba: vec4f,
+    @location(5) @interpolate(flat) tri: u32,
+};
+
+fn read_vec3(buf_index: u32, which: u32) -> vec3f {
+    if (which == 0u) {
+        return vec3f(b_positions[3u * buf_index], b_positions[3u * buf_index + 1u],
+                     b_positions[3u * buf_index + 2u]);
+    }
+    return vec3f(b_normals[3u * buf_index], b_normals[3u * buf_index + 1u],
+                 b_normals[3u * buf_index + 2u]);
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
+    let tri = vi / 3u;
+    let k = vi % 3u;
+    let corner = b_tri_corners[3u * tri + k];
+    let vertex = b_corner_vertex[corner];
+    let world = u_structure.model * vec4f(read_vec3(vertex, 0u), 1.0);
+    let view_pos = (u_camera.view * world).xyz;
+    let n_world = (u_structure.normal_model * vec4f(read_vec3(vertex, 1u), 0.0)).xyz;
+    var out: VertexOut;
+    out.clip = view_to_clip(view_pos);
+    out.view_pos = view_pos;
+    out.normal = (u_camera.view * vec4f(n_world, 0.0)).xyz;
+    out.bary = vec3f(f32(k == 0u), f32(k == 1u), f32(k == 2u));
+    out.tri = tri;
+    out.value = 0.0;
+    out.rgba = vec4f(0.0);
+    // Vertex and corner values interpolate across the triangle; corner values stay sharp
+    // across seams because each triangle reads its own corners.
+    if (QUANTITY_LOCATION == 0u || QUANTITY_LOCATION == 2u) {
+        var element = vertex;
+        if (QUANTITY_LOCATION == 2u) {
+            element = corner;
+        }
+        if (QUANTITY_KIND == 1u) {
+            out.value = scalar_value(element);
+        } else if (QUANTITY_KIND == 2u) {
+            out.rgba = element_rgba(element);
+        }
+    }
+    return out;
+}
+
+// The drawn side of the triangle nearest to the fragment (sides 0:(0,1) 1:(1,2) 2:(2,0)).
+fn nearest_side(tri: u32, bary: vec3f, ids_are_halfedges: bool) -> u32 {
+    // Distance to side (0,1) is bary.z, to (1,2) bary.x, to (2,0) bary.y.
+    let dist = array<f32, 3>(bary.z, bary.x, bary.y);
+    var best = NO_EDGE;
+    var best_d = 1e30;
+    for (var s = 0u; s < 3u; s++) {
+        var id = b_tri_edges[3u * tri + s];
+        if (ids_are_halfedges) {
+            id = b_tri_halfedges[3u * tri + s];
+        }
+        if (id != NO_EDGE && dist[s] < best_d) {
+            best_d = dist[s];
+            best = id;
+        }
+    }
+    return best;
+}
+
+fn base_color(in: VertexOut) -> vec4f {
+    if (QUANTITY_KIND == 0u) {
+        return vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
+    }
+    var element = 0u;
+    if (QUANTITY_LOCATION == 1u) {
+        element = b_tri_face[in.tri];
+    } else if (QUANTITY_LOCATION >= 3u) {
+        element = nearest_side(in.tri, in.bary, QUANTITY_LOCATION == 4u);
+    }
+    if (QUANTITY_KIND == 1u) {
+        if (QUANTITY_LOCATION == 0u || QUANTITY_LOCATION == 2u) {
+            return scalar_color(in.value);
+        }
+        return scalar_color(scalar_value(element));
+    }
+    if (QUANTITY_LOCATION == 0u || QUANTITY_LOCATION == 2u) {
+        return in.rgba;
+    }
+    return element_rgba(element);
+}
+
+// Pixel distance to the nearest real (non-interior) side, from screen-space derivatives.
+fn wire_distance(tri: u32, bary: vec3f) -> f32 {
+    let px = bary / max(fwidth(bary), vec3f(1e-6));
+    let dist = array<f32, 3>(px.z, px.x, px.y);
+    var best = 1e30;
+    for (var s = 0u; s < 3u; s++) {
+        if (b_tri_edges[3u * tri + s] != NO_EDGE) {
+            best = min(best, dist[s]);
+        }
+    }
+    return best;
+}
+
+@fragment
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
+    var n = normalize(in.normal);
+    if (u_structure.smooth_shade == 0u) {
+        n = normalize(cross(dpdx(in.view_pos), dpdy(in.view_pos)));
+        // Screen-space derivatives flip with the y axis; face the normal to the viewer.
+        if (dot(n, view_ray_dir(in.view_pos)) > 0.0) {
+            n = -n;
+        }
+    } else if (!front) {
+        n = -n;
+    }
+    var color = base_color(in);
+    if (!front) {
+        if (u_structure.back_policy == 1u) {
+            color = vec4f(color.rgb * 0.4, color.a);
+        } else if (u_structure.back_policy == 2u) {
+            color = vec4f(srgb_to_linear(u_structure.back_color.rgb), color.a);
+        }
+    }
+    var rgb = light_surface(color.rgb, n);
+    let width = u_structure.edge_width;
+    let d = wire_distance(in.tri, in.bary);
+    let wire = wire_distance_coverage(d, width);
+    if (wire > 0.0) {
+        let edge = light_surface(srgb_to_linear(u_structure.edge_color.rgb), n);
+        rgb = mix(rgb, edge, wire);
+    }
+    return vec4f(rgb, color.a * u_structure.alpha);
+}
+
+fn wire_distance_coverage(d: f32, width: f32) -> f32 {
+    if (width <= 0.0) {
+        return 0.0;
+    }
+    return 1.0 - smoothstep(width * 0.5 - 0.5, width * 0.5 + 0.5, d);
+}

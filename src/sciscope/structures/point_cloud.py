@@ -1,0 +1,122 @@
+"""Point clouds: positions with per-point quantities, drawn as spheres or flat quads."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..core.options import Scaled, option
+from ..core.palette import next_unique_color
+from ..core.typing import PointRenderMode
+from ..core.validation import (
+    as_array,
+    check_bool,
+    check_enum,
+    check_name,
+    check_number,
+)
+from .structure import Structure, StructureOptions
+
+DEFAULT_POINT_RADIUS = 0.005
+
+
+def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray:
+    """(n, 3) or (n, 2) finite numbers -> (n, 3) float32 (2D gets z = 0)."""
+    arr = as_array(name, values, (None, (2, 3)), np.float32, count=count)
+    if arr.shape[1] == 2:
+        arr = np.concatenate([arr, np.zeros((arr.shape[0], 1), np.float32)], axis=1)
+    return arr
+
+
+@dataclass
+class PointCloudOptions(StructureOptions):
+    color: tuple[float, float, float] = option((0.5, 0.5, 0.5), doc="base color")
+    radius: Scaled = option(Scaled(DEFAULT_POINT_RADIUS), doc="point radius")
+    point_render_mode: str = option("sphere", tier="pipeline", doc="'sphere' or 'quad'")
+    radius_quantity: str | None = option(None, tier="pipeline", doc="scalar giving radii")
+    radius_autoscale: bool = option(True, doc="scale the radius quantity to max = radius")
+
+
+class PointCloud(Structure):
+    """A set of points, each drawn as a ray-cast sphere (or a flat disc in 'quad' mode)."""
+
+    type_name = "Point Cloud"
+    default_location = "points"
+
+    def __init__(self, name: str, points: Any, **options: Any):
+        check_name("name", name)
+        self.points = as_positions("points", points)
+        self.points.setflags(write=False)
+        super().__init__(name, PointCloudOptions())
+        self.options.set("color", next_unique_color(), user=False)
+        self._apply_kwargs(options, "register_point_cloud")
+
+    def element_counts(self) -> dict[str, int]:
+        return {"points": self.points.shape[0]}
+
+    def object_positions(self) -> np.ndarray:
+        return self.points
+
+    def n_points(self) -> int:
+        return int(self.points.shape[0])
+
+    def update_point_positions(self, new_positions: Any) -> None:
+        """Move the points (same count); written into the existing GPU buffer."""
+        pts = as_positions("new_positions", new_positions, count=self.points.shape[0])
+        pts.setflags(write=False)
+        self.points = pts
+        self.data_version += 1
+        self._changed()
+
+    # --- options ----------------------------------------------------------------------
+    def set_color(self, color) -> None:
+        self.options.set("color", self._check_color("color", color))
+
+    def get_color(self) -> tuple[float, float, float]:
+        return self.options.color
+
+    def set_radius(self, rad: float, relative: bool = True) -> None:
+        """Point radius; relative to the scene length scale unless ``relative=False``."""
+        r = check_number("rad", rad, low=0.0)
+        self.options.set("radius", Scaled(r, check_bool("relative", relative)))
+
+    def get_radius(self) -> float:
+        return self.options.radius.value
+
+    def set_point_render_mode(self, mode: str) -> None:
+        self.options.set("point_render_mode", check_enum("mode", mode, PointRenderMode))
+
+    def get_point_render_mode(self) -> str:
+        return self.options.point_render_mode
+
+    def set_point_radius_quantity(self, quantity_name: str, autoscale: bool = True) -> None:
+        """Size each point by a scalar quantity (autoscale: largest value = radius)."""
+        q = self.get_quantity(quantity_name)
+        if q.kind != "scalar":
+            raise ValueError(f"'quantity_name' {quantity_name!r} is not a scalar quantity")
+        if not np.all(np.nan_to_num(q.values, nan=0.0) >= 0):
+            raise ValueError(f"'quantity_name' {quantity_name!r} has negative values")
+        self.options.set("radius_autoscale", check_bool("autoscale", autoscale))
+        self.options.set("radius_quantity", quantity_name)
+
+    def clear_point_radius_quantity(self) -> None:
+        self.options.set("radius_quantity", None)
+
+    def point_radii(self, length_scale: float) -> np.ndarray | None:
+        """Per-point radii in world units when a radius quantity is set, else None."""
+        name = self.options.radius_quantity
+        if name is None or name not in self._quantities:
+            return None
+        vals = np.nan_to_num(self._quantities[name].values, nan=0.0).astype(np.float32)
+        if self.options.radius_autoscale:
+            top = float(vals.max()) if vals.size else 0.0
+            base = self.options.radius.resolve(length_scale)
+            return vals * (base / top) if top > 0 else np.full_like(vals, base)
+        return vals
+
+    def remove_quantity(self, name: str, error_if_absent: bool = False) -> None:
+        if name == self.options.radius_quantity:
+            self.clear_point_radius_quantity()
+        super().remove_quantity(name, error_if_absent)

@@ -1,0 +1,151 @@
+"""Polygon bookkeeping for surface meshes: corners, fan triangulation, edges, halfedges."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..core.validation import as_array
+
+NO_EDGE = np.uint32(0xFFFFFFFF)
+
+
+@dataclass(frozen=True)
+class Polygons:
+    """Faces in compressed form: ``corner_vertex[face_start[f]:face_start[f+1]]``."""
+
+    corner_vertex: np.ndarray  # (C,) uint32, the vertex of each corner
+    face_start: np.ndarray  # (F+1,) int64
+
+    @property
+    def n_faces(self) -> int:
+        return self.face_start.shape[0] - 1
+
+    @property
+    def n_corners(self) -> int:
+        return self.corner_vertex.shape[0]
+
+    def degrees(self) -> np.ndarray:
+        return np.diff(self.face_start)
+
+
+def read_faces(faces: Any, n_vertices: int) -> Polygons:
+    """Accept an (F, k) array (padded with -1 for smaller polygons) or a list of lists."""
+    if isinstance(faces, np.ndarray) or _is_rectangular(faces):
+        arr = as_array("faces", faces, (None, None), np.int64)
+        if arr.shape[0] and arr.shape[1] < 3:
+            raise ValueError(f"'faces' rows must have at least 3 vertices, got {arr.shape[1]}")
+        valid = arr >= 0
+        if arr.size and not np.all(valid[:, :3]):
+            raise ValueError("'faces' rows must start with 3 valid indices (-1 pads the end)")
+        if arr.size and np.any(valid[:, 1:] & ~valid[:, :-1]):
+            raise ValueError("'faces' padding (-1) must only appear at the end of a row")
+        degrees = valid.sum(axis=1)
+        corner_vertex = arr[valid]
+    else:
+        if not hasattr(faces, "__len__"):
+            raise TypeError(f"'faces' must be an array or a list of lists, got {type(faces).__name__}")
+        rows = []
+        for i, row in enumerate(faces):
+            r = as_array(f"faces[{i}]", row, (None,), np.int64)
+            if r.shape[0] < 3:
+                raise ValueError(f"'faces[{i}]' must have at least 3 vertices, got {r.shape[0]}")
+            rows.append(r)
+        degrees = np.array([len(r) for r in rows], dtype=np.int64)
+        corner_vertex = np.concatenate(rows) if rows else np.zeros(0, np.int64)
+    if corner_vertex.size and (corner_vertex.min() < 0 or corner_vertex.max() >= n_vertices):
+        raise ValueError(
+            f"'faces' holds vertex indices outside [0, {n_vertices}): "
+            f"min {corner_vertex.min()}, max {corner_vertex.max()}"
+        )
+    face_start = np.zeros(degrees.shape[0] + 1, np.int64)
+    np.cumsum(degrees, out=face_start[1:])
+    return Polygons(corner_vertex.astype(np.uint32), face_start)
+
+
+def _is_rectangular(faces: Any) -> bool:
+    try:
+        lengths = {len(row) for row in faces}
+    except TypeError:
+        return False
+    return len(lengths) <= 1
+
+
+@dataclass(frozen=True)
+class Triangulation:
+    """Fan triangulation of polygons, keeping the map back to faces, corners and edges."""
+
+    corners: np.ndarray  # (T, 3) uint32 corner ids
+    face: np.ndarray  # (T,) uint32 polygon id
+    edge: np.ndarray  # (T, 3) uint32 edge id of sides (0,1),(1,2),(2,0); NO_EDGE if interior
+    halfedge: np.ndarray  # (T, 3) uint32 halfedge id of the same sides; NO_EDGE if interior
+
+
+def triangulate(poly: Polygons, edge_of_halfedge: np.ndarray) -> Triangulation:
+    """Fan-triangulate every polygon: (c0, ci, ci+1) for i = 1 .. d-2."""
+    deg = poly.degrees()
+    n_tri_per_face = deg - 2
+    n_tri = int(n_tri_per_face.sum())
+    face = np.repeat(np.arange(poly.n_faces, dtype=np.int64), n_tri_per_face)
+    first_tri = np.zeros(poly.n_faces, np.int64)
+    if poly.n_faces > 1:
+        np.cumsum(n_tri_per_face[:-1], out=first_tri[1:])
+    local = np.arange(n_tri, dtype=np.int64) - first_tri[face] + 1  # i in 1..d-2
+    base = poly.face_start[face]
+    c0, c1, c2 = base, base + local, base + local + 1
+    corners = np.stack([c0, c1, c2], axis=1)
+    d = deg[face]
+    # Halfedge h starts at corner h and goes to the next corner of its face.
+    he = np.full((n_tri, 3), NO_EDGE, np.uint32)
+    first_side = local == 1
+    he[first_side, 0] = c0[first_side]
+    he[:, 1] = c1
+    last_side = local + 1 == d - 1
+    he[last_side, 2] = c2[last_side]
+    edge = np.full((n_tri, 3), NO_EDGE, np.uint32)
+    real = he != NO_EDGE
+    edge[real] = edge_of_halfedge[he[real]]
+    return Triangulation(corners.astype(np.uint32), face.astype(np.uint32), edge, he)
+
+
+def halfedges(poly: Polygons) -> tuple[np.ndarray, np.ndarray]:
+    """(tail, tip) vertex of each halfedge; halfedge h leaves corner h."""
+    c = np.arange(poly.n_corners, dtype=np.int64)
+    face_of_corner = np.repeat(np.arange(poly.n_faces), poly.degrees())
+    start, end = poly.face_start[face_of_corner], poly.face_start[face_of_corner + 1]
+    nxt = np.where(c + 1 == end, start, c + 1)
+    return poly.corner_vertex, poly.corner_vertex[nxt]
+
+
+def edges_from_halfedges(tail: np.ndarray, tip: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unique undirected edges in order of first appearance, and each halfedge's edge id."""
+    if tail.size == 0:
+        return np.zeros((0, 2), np.uint32), np.zeros(0, np.uint32)
+    lo = np.minimum(tail, tip).astype(np.uint64)
+    hi = np.maximum(tail, tip).astype(np.uint64)
+    key = (lo << np.uint64(32)) | hi
+    uniq, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(order.size)
+    edge_of_halfedge = rank[inverse].astype(np.uint32)
+    ekey = uniq[order]
+    edges = np.stack([ekey >> np.uint64(32), ekey & np.uint64(0xFFFFFFFF)], axis=1)
+    return edges.astype(np.uint32), edge_of_halfedge
+
+
+def vertex_normals(positions: np.ndarray, tri_vertices: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals, (V, 3) float32 (zero-area neighborhoods get +z)."""
+    p = positions.astype(np.float64)
+    a, b, c = p[tri_vertices[:, 0]], p[tri_vertices[:, 1]], p[tri_vertices[:, 2]]
+    fn = np.cross(b - a, c - a)
+    n = np.zeros_like(p)
+    for k in range(3):
+        n += np.stack(
+            [np.bincount(tri_vertices[:, k], weights=fn[:, j], minlength=p.shape[0])
+             for j in range(3)], axis=1)
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    out = np.where(length > 0, n / np.maximum(length, 1e-300), np.array([0.0, 0.0, 1.0]))
+    return out.astype(np.float32)

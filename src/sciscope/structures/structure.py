@@ -1,0 +1,258 @@
+"""The base class of every structure: options, quantities, transforms, bounding box."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..core.materials import check_material
+from ..core.options import Options, option
+from ..core.validation import as_array, check_bool, check_color, check_name, check_number
+from ..quantities import ColorQuantity, Quantity, ScalarQuantity
+
+
+@dataclass
+class StructureOptions(Options):
+    enabled: bool = option(True, doc="drawn in the scene")
+    transparency: float = option(1.0, tier="pipeline", doc="opacity in [0, 1]; 1 is opaque")
+    material: str = option("clay", tier="pipeline", doc="matcap material name")
+    transform: np.ndarray = field(
+        default_factory=lambda: np.eye(4), metadata={"tier": "uniform", "doc": "object to world"}
+    )
+
+
+_NOT_OPTIONS = ("transform", "position")
+
+
+class Structure:
+    """Data and options of one registered object. Subclasses define ``LOCATIONS``."""
+
+    type_name: ClassVar[str] = "Structure"
+    #: default ``defined_on`` of ``add_*_quantity``
+    default_location: ClassVar[str] = "vertices"
+
+    def __init__(self, name: str, options: StructureOptions):
+        self.name = check_name("name", name)
+        self.options = options
+        self._quantities: dict[str, Quantity] = {}
+        self.data_version = 0
+        self.quantity_version = 0
+        self._registry = None
+
+    # --- locations and data -----------------------------------------------------------
+    def element_counts(self) -> dict[str, int]:
+        """Element count per location name (``{'vertices': V, 'faces': F, ...}``)."""
+        raise NotImplementedError
+
+    def object_positions(self) -> np.ndarray:
+        """(n, 3) float32 positions that define the bounding box, in object space."""
+        raise NotImplementedError
+
+    def _location_count(self, defined_on: str, where: str) -> int:
+        counts = self.element_counts()
+        if not isinstance(defined_on, str) or defined_on not in counts:
+            raise ValueError(
+                f"{where}: 'defined_on' must be one of {list(counts)}, got {defined_on!r}"
+            )
+        return counts[defined_on]
+
+    # --- quantities -------------------------------------------------------------------
+    @property
+    def quantities(self) -> Mapping[str, Quantity]:
+        """Read-only mapping name -> quantity."""
+        return MappingProxyType(self._quantities)
+
+    def _attach(self, quantity: Quantity, enabled: bool | None) -> Quantity:
+        old = self._quantities.get(quantity.name)
+        was_enabled = old is not None and old.is_enabled()
+        self._quantities[quantity.name] = quantity
+        self.quantity_version += 1
+        if enabled or (enabled is None and was_enabled):
+            quantity.set_enabled(True)
+        self._changed()
+        return quantity
+
+    def add_scalar_quantity(self, name: str, values: Any, defined_on: str | None = None,
+                            datatype: str = "standard", **options: Any) -> ScalarQuantity:
+        """Add (or replace) a scalar quantity; NaN values are drawn in the missing color.
+
+        Keyword options follow polyscope: ``enabled``, ``cmap``, ``vminmax``,
+        ``isolines_enabled``, ``isoline_width``, ``isoline_darkness``.
+        """
+        check_name("name", name)
+        loc = defined_on or self.default_location
+        count = self._location_count(loc, "add_scalar_quantity")
+        q = ScalarQuantity(self, name, values, loc, count, datatype)
+        enabled = q._configure(dict(options), "add_scalar_quantity")
+        return self._attach(q, enabled)
+
+    def add_color_quantity(self, name: str, values: Any, defined_on: str | None = None,
+                           **options: Any) -> ColorQuantity:
+        """Add (or replace) an RGB/RGBA color quantity (floats in [0, 1] or uint8)."""
+        check_name("name", name)
+        loc = defined_on or self.default_location
+        count = self._location_count(loc, "add_color_quantity")
+        q = ColorQuantity(self, name, values, loc, count)
+        enabled = q._configure(dict(options), "add_color_quantity")
+        return self._attach(q, enabled)
+
+    def get_quantity(self, name: str) -> Quantity:
+        try:
+            return self._quantities[name]
+        except KeyError:
+            raise ValueError(f"'{self.name}' has no quantity named {name!r}") from None
+
+    def has_quantity(self, name: str) -> bool:
+        return name in self._quantities
+
+    def remove_quantity(self, name: str, error_if_absent: bool = False) -> None:
+        if name not in self._quantities:
+            if error_if_absent:
+                raise ValueError(f"'{self.name}' has no quantity named {name!r}")
+            return
+        del self._quantities[name]
+        self.quantity_version += 1
+        self._changed()
+
+    def remove_all_quantities(self) -> None:
+        self._quantities.clear()
+        self.quantity_version += 1
+        self._changed()
+
+    def _make_dominant(self, quantity: Quantity) -> None:
+        for other in self._quantities.values():
+            if other is not quantity and other.dominant and other.is_enabled():
+                other.options.set("enabled", False)
+
+    def dominant_quantity(self) -> Quantity | None:
+        """The enabled quantity that colors the structure, if any."""
+        for q in self._quantities.values():
+            if q.dominant and q.is_enabled():
+                return q
+        return None
+
+    # --- common options -----------------------------------------------------------------
+    def set_enabled(self, new_val: bool = True) -> None:
+        self.options.set("enabled", check_bool("new_val", new_val))
+        self._changed()
+
+    def is_enabled(self) -> bool:
+        return bool(self.options.enabled)
+
+    def set_transparency(self, alpha: float) -> None:
+        """Opacity in [0, 1]."""
+        self.options.set("transparency", check_number("alpha", alpha, low=0.0, high=1.0))
+
+    def get_transparency(self) -> float:
+        return self.options.transparency
+
+    def set_material(self, mat: str) -> None:
+        self.options.set("material", check_material("mat", mat))
+
+    def get_material(self) -> str:
+        return self.options.material
+
+    def _check_color(self, name: str, color: Any) -> tuple[float, float, float]:
+        return check_color(name, color)
+
+    # --- transforms -----------------------------------------------------------------------
+    def set_transform(self, transform: Any) -> None:
+        """Set the 4x4 object-to-world matrix."""
+        mat = as_array("transform", transform, (4, 4), np.float64)
+        if abs(np.linalg.det(mat[:3, :3])) < 1e-300:
+            raise ValueError("'transform' must be invertible")
+        self.options.set("transform", mat)
+        self._changed()
+
+    def get_transform(self) -> np.ndarray:
+        return self.options.transform.copy()
+
+    def reset_transform(self) -> None:
+        self.set_transform(np.eye(4))
+
+    def set_position(self, position: Any) -> None:
+        """Place the object-space origin at ``position``."""
+        p = as_array("position", position, (3,), np.float64)
+        mat = self.get_transform()
+        mat[:3, 3] = p
+        self.set_transform(mat)
+
+    def get_position(self) -> np.ndarray:
+        return self.options.transform[:3, 3].copy()
+
+    def translate(self, vec: Any) -> None:
+        """Move the structure by ``vec`` in world space."""
+        v = as_array("vec", vec, (3,), np.float64)
+        mat = self.get_transform()
+        mat[:3, 3] += v
+        self.set_transform(mat)
+
+    def center_bounding_box(self) -> None:
+        """Translate so the world bounding box is centered at the origin."""
+        low, high = self.bounding_box()
+        self.translate(-(low + high) / 2.0)
+
+    def rescale_to_unit(self) -> None:
+        """Scale about the origin so the length scale becomes 1."""
+        ls = self.length_scale()
+        if ls <= 0:
+            return
+        scale = np.eye(4)
+        scale[:3, :3] /= ls
+        self.set_transform(scale @ self.get_transform())
+
+    # --- extents ----------------------------------------------------------------------------
+    def bounding_box(self) -> tuple[np.ndarray, np.ndarray]:
+        """World-space (low, high) corners, NaN-free positions assumed."""
+        pos = self.object_positions()
+        if pos.shape[0] == 0:
+            origin = self.options.transform[:3, 3]
+            return origin.copy(), origin.copy()
+        low = pos.min(axis=0).astype(np.float64)
+        high = pos.max(axis=0).astype(np.float64)
+        corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
+                            for z in (low[2], high[2])])
+        mat = self.options.transform
+        world = corners @ mat[:3, :3].T + mat[:3, 3]
+        return world.min(axis=0), world.max(axis=0)
+
+    def length_scale(self) -> float:
+        """Twice the largest distance of a point from its bounding-box center (object
+        space), scaled by the transform's volume factor, as polyscope measures it."""
+        pos = self.object_positions()
+        if pos.shape[0] == 0:
+            return 0.0
+        center = 0.5 * (pos.min(axis=0).astype(np.float64) + pos.max(axis=0))
+        radius = float(np.sqrt(((pos - center) ** 2).sum(axis=1).max()))
+        scale = abs(np.linalg.det(self.options.transform[:3, :3])) ** (1.0 / 3.0)
+        return 2.0 * radius * scale
+
+    def _apply_kwargs(self, kwargs: dict, where: str) -> None:
+        """Apply register_* keyword options through the public ``set_<name>`` setters."""
+        from ..core.validation import check_no_extra_kwargs
+
+        unknown = {}
+        for key, value in kwargs.items():
+            setter = getattr(self, f"set_{key}", None)
+            if setter is None or key in _NOT_OPTIONS:
+                unknown[key] = value
+            elif value is not None:
+                setter(value)
+        check_no_extra_kwargs(where, unknown)
+
+    # --- registry ---------------------------------------------------------------------------
+    def _changed(self) -> None:
+        if self._registry is not None:
+            self._registry.version += 1
+
+    def remove(self) -> None:
+        """Remove this structure from the scene."""
+        if self._registry is not None:
+            self._registry.remove(self)
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} '{self.name}'>"

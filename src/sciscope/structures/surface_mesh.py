@@ -1,0 +1,162 @@
+"""Surface meshes: vertices and polygonal faces with quantities on any mesh element."""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..core.options import option
+from ..core.palette import next_unique_color
+from ..core.typing import BackFacePolicy
+from ..core.validation import check_bool, check_enum, check_name, check_number
+from .point_cloud import as_positions
+from .polygons import (
+    Polygons,
+    Triangulation,
+    edges_from_halfedges,
+    halfedges,
+    read_faces,
+    triangulate,
+    vertex_normals,
+)
+from .structure import Structure, StructureOptions
+
+
+@dataclass
+class SurfaceMeshOptions(StructureOptions):
+    color: tuple[float, float, float] = option((0.5, 0.5, 0.5), doc="surface color")
+    edge_color: tuple[float, float, float] = option((0.0, 0.0, 0.0), doc="wireframe color")
+    edge_width: float = option(0.0, doc="wireframe width in pixels; 0 hides edges")
+    smooth_shade: bool = option(False, doc="interpolate vertex normals instead of flat faces")
+    back_face_policy: str = option("different", tier="pipeline",
+                                   doc="'identical', 'different', 'custom' or 'cull'")
+    back_face_color: tuple[float, float, float] = option((1.0, 0.5, 0.5),
+                                                         doc="color of back faces ('custom')")
+
+
+class SurfaceMesh(Structure):
+    """A polygon mesh. Faces may mix degrees; they are fan-triangulated for drawing only."""
+
+    type_name = "Surface Mesh"
+    default_location = "vertices"
+
+    def __init__(self, name: str, vertices: Any, faces: Any, **options: Any):
+        check_name("name", name)
+        verts = as_positions("vertices", vertices)
+        poly = read_faces(faces, verts.shape[0])
+        verts.setflags(write=False)
+        self.vertices = verts
+        self.polygons = poly
+        super().__init__(name, SurfaceMeshOptions())
+        self.options.set("color", next_unique_color(), user=False)
+        self._apply_kwargs(options, "register_surface_mesh")
+
+    # --- topology (cached; topology never changes after registration) ----------------------
+    @functools.cached_property
+    def _halfedges(self) -> tuple[np.ndarray, np.ndarray]:
+        return halfedges(self.polygons)
+
+    @functools.cached_property
+    def _edges(self) -> tuple[np.ndarray, np.ndarray]:
+        return edges_from_halfedges(*self._halfedges)
+
+    @property
+    def edges(self) -> np.ndarray:
+        """(E, 2) uint32 unique undirected edges, in order of first appearance in the faces."""
+        return self._edges[0]
+
+    @functools.cached_property
+    def triangulation(self) -> Triangulation:
+        return triangulate(self.polygons, self._edges[1])
+
+    @functools.cached_property
+    def triangle_vertices(self) -> np.ndarray:
+        """(T, 3) uint32 vertex ids of the drawing triangles."""
+        return self.polygons.corner_vertex[self.triangulation.corners]
+
+    def vertex_normals(self) -> np.ndarray:
+        """(V, 3) area-weighted normals of the current positions (cached per version)."""
+        cache = getattr(self, "_normals_cache", None)
+        if cache is None or cache[0] != self.data_version:
+            cache = (self.data_version, vertex_normals(self.vertices, self.triangle_vertices))
+            self._normals_cache = cache
+        return cache[1]
+
+    def element_counts(self) -> dict[str, int]:
+        return {
+            "vertices": self.vertices.shape[0],
+            "faces": self.polygons.n_faces,
+            "edges": self.edges.shape[0],
+            "halfedges": self.polygons.n_corners,
+            "corners": self.polygons.n_corners,
+        }
+
+    def object_positions(self) -> np.ndarray:
+        return self.vertices
+
+    def n_vertices(self) -> int:
+        return int(self.vertices.shape[0])
+
+    def n_faces(self) -> int:
+        return self.polygons.n_faces
+
+    def n_edges(self) -> int:
+        return int(self.edges.shape[0])
+
+    def n_corners(self) -> int:
+        return self.polygons.n_corners
+
+    def n_halfedges(self) -> int:
+        return self.polygons.n_corners
+
+    def update_vertex_positions(self, vertices: Any) -> None:
+        """Move the vertices (same count); written into the existing GPU buffer."""
+        verts = as_positions("vertices", vertices, count=self.vertices.shape[0])
+        verts.setflags(write=False)
+        self.vertices = verts
+        self.data_version += 1
+        self._changed()
+
+    # --- options ------------------------------------------------------------------------
+    def set_color(self, color) -> None:
+        self.options.set("color", self._check_color("color", color))
+
+    def get_color(self):
+        return self.options.color
+
+    def set_edge_color(self, color) -> None:
+        self.options.set("edge_color", self._check_color("color", color))
+
+    def get_edge_color(self):
+        return self.options.edge_color
+
+    def set_edge_width(self, width: float) -> None:
+        """Wireframe width in pixels (0 hides the wireframe)."""
+        self.options.set("edge_width", check_number("width", width, low=0.0, high=32.0))
+
+    def get_edge_width(self) -> float:
+        return self.options.edge_width
+
+    def set_smooth_shade(self, val: bool) -> None:
+        self.options.set("smooth_shade", check_bool("val", val))
+
+    def get_smooth_shade(self) -> bool:
+        return self.options.smooth_shade
+
+    def set_back_face_policy(self, policy: str) -> None:
+        self.options.set("back_face_policy", check_enum("policy", policy, BackFacePolicy))
+
+    def get_back_face_policy(self) -> str:
+        return self.options.back_face_policy
+
+    def set_back_face_color(self, color) -> None:
+        self.options.set("back_face_color", self._check_color("color", color))
+
+    def get_back_face_color(self):
+        return self.options.back_face_color
+
+
+__all__ = ["SurfaceMesh", "SurfaceMeshOptions", "Polygons"]
