@@ -219,10 +219,11 @@ class Camera:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
             raise ValueError(f"'json_str' is not valid JSON: {exc}") from None
-        if not isinstance(data, dict) or "viewMat" not in data:
-            raise ValueError("'json_str' must be an object with a 'viewMat' entry")
+        if not isinstance(data, dict):
+            raise ValueError("'json_str' must hold a JSON object")
+        # As in polyscope, missing keys keep their current values.
         try:
-            mat = np.asarray(data["viewMat"], dtype=np.float64)
+            mat = np.asarray(data.get("viewMat", self.view), dtype=np.float64)
         except (TypeError, ValueError):
             raise ValueError("'viewMat' must hold 16 numbers") from None
         if mat.size != 16 or not np.all(np.isfinite(mat)):

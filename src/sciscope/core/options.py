@@ -12,6 +12,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 TIERS = ("uniform", "pipeline", "data")
 
 
@@ -84,6 +86,10 @@ class Options:
 
 
 def _same(a: Any, b: Any) -> bool:
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        # Elementwise == has no truth value; compare whole arrays (shape and values).
+        a_arr, b_arr = np.asarray(a), np.asarray(b)
+        return a_arr.shape == b_arr.shape and bool(np.array_equal(a_arr, b_arr))
     try:
         return bool(a == b)
     except (ValueError, TypeError):

@@ -78,11 +78,14 @@ def as_array(
     elif target.kind == "f":
         if arr.dtype.kind == "b":
             raise TypeError(f"'{name}' must hold numbers, got booleans")
-        if finite and arr.size:
-            with np.errstate(all="ignore"):
-                ok = np.isfinite(arr).all()
-            if not ok:
-                raise ValueError(f"'{name}' must hold finite values (found NaN or inf)")
+        # Check after the cast: finite float64 values can overflow float32 to inf.
+        with np.errstate(all="ignore"):
+            out = np.ascontiguousarray(arr, dtype=target)
+        if finite and out.size and not np.isfinite(out).all():
+            if np.isfinite(arr).all():
+                raise ValueError(f"'{name}' holds values too large for {target}")
+            raise ValueError(f"'{name}' must hold finite values (found NaN or inf)")
+        return out
     return np.ascontiguousarray(arr, dtype=target)
 
 

@@ -1,0 +1,128 @@
+"""Point clouds on the real renderer: silhouettes, radii, updates, quad mode."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sciscope as ps
+from sciscope.render.engine import get_engine
+
+from .pixels import (
+    alpha_mask,
+    mask_radius_px,
+    ortho_radius_px,
+    perspective_radius_px,
+    row_half_width,
+)
+
+pytestmark = pytest.mark.render
+
+
+def _single_sphere(radius: float) -> ps.PointCloud:
+    ps.set_ground_plane_mode("none")
+    pc = ps.register_point_cloud("p", np.zeros((1, 3)))
+    pc.set_radius(radius, relative=False)
+    return pc
+
+
+@pytest.mark.parametrize("distance", [3.0, 5.0])
+def test_sphere_silhouette_matches_perspective_radius(offscreen_128, distance):
+    _single_sphere(0.4)
+    ps.look_at((0, 0, distance), (0, 0, 0))
+    img = ps.screenshot_to_buffer(transparent_bg=True)
+    mask = alpha_mask(img)
+    expect = perspective_radius_px(0.4, distance, 45.0, 128)
+    assert row_half_width(mask, 64) == pytest.approx(expect, abs=1.0)
+    assert mask_radius_px(mask) == pytest.approx(expect, abs=1.0)
+
+
+def test_sphere_silhouette_matches_orthographic_radius(offscreen_128):
+    _single_sphere(0.25)
+    ps.set_length_scale(1.0)
+    ps.set_view_projection_mode("orthographic")
+    ps.look_at((0, 0, 5), (0, 0, 0))
+    img = ps.screenshot_to_buffer(transparent_bg=True)
+    mask = alpha_mask(img)
+    expect = ortho_radius_px(0.25, 1.0, 45.0, 128)
+    assert row_half_width(mask, 64) == pytest.approx(expect, abs=1.0)
+    assert mask_radius_px(mask) == pytest.approx(expect, abs=1.0)
+
+
+def test_sphere_depth_orders_intersecting_spheres(offscreen_128):
+    """Two overlapping spheres: the nearer one covers the center pixel (frag_depth)."""
+    ps.set_ground_plane_mode("none")
+    pc = ps.register_point_cloud("p", np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.3]]))
+    pc.set_radius(0.4, relative=False)
+    pc.add_color_quantity("c", np.array([[1.0, 0, 0], [0, 0, 1.0]]), enabled=True)
+    pc.set_material("flat")
+    ps.look_at((0, 0, 4), (0, 0, 0))
+    img = ps.screenshot_to_buffer()
+    center = img[64, 64, :3].astype(int)
+    assert center[2] > 200 and center[0] < 30
+    # Seen from behind, the other sphere wins.
+    ps.look_at((0, 0, -4), (0, 0, 0))
+    img = ps.screenshot_to_buffer()
+    center = img[64, 64, :3].astype(int)
+    assert center[0] > 200 and center[2] < 30
+
+
+def test_quad_mode_draws_squares(offscreen_128):
+    pc = _single_sphere(0.25)
+    ps.set_length_scale(1.0)
+    ps.set_view_projection_mode("orthographic")
+    ps.look_at((0, 0, 5), (0, 0, 0))
+    pc.set_point_render_mode("quad")
+    mask = alpha_mask(ps.screenshot_to_buffer())
+    side = ortho_radius_px(0.25, 1.0, 45.0, 128) * 2
+    assert mask.sum() == pytest.approx(side * side, rel=0.1)
+
+
+def test_radius_quantity_sizes_each_point(offscreen_128):
+    ps.set_ground_plane_mode("none")
+    pc = ps.register_point_cloud("p", np.array([[-1.0, 0, 0], [1.0, 0, 0]]))
+    pc.add_scalar_quantity("r", np.array([1.0, 0.5]))
+    pc.set_radius(0.3, relative=False)
+    pc.set_point_radius_quantity("r", autoscale=True)
+    ps.set_length_scale(2.0)
+    ps.set_view_projection_mode("orthographic")
+    ps.look_at((0, 0, 5), (0, 0, 0))
+    mask = alpha_mask(ps.screenshot_to_buffer())
+    left, right = mask[:, :64], mask[:, 64:]
+    expect = ortho_radius_px(0.3, 2.0, 45.0, 128)
+    assert mask_radius_px(left) == pytest.approx(expect, abs=1.0)
+    assert mask_radius_px(right) == pytest.approx(expect / 2, abs=1.0)
+
+
+def test_update_point_positions_reuses_buffer_and_moves_points(offscreen_128):
+    pc = _single_sphere(0.3)
+    ps.look_at((0, 0, 5), (0, 0, 0))
+    before = alpha_mask(ps.screenshot_to_buffer())
+    renderer = get_engine().frame_graph.renderers[id(pc)]
+    buffer = renderer.positions
+    uploads = renderer.stats["data_uploads"]
+    pc.update_point_positions(np.array([[1.0, 0.0, 0.0]]))
+    after = alpha_mask(ps.screenshot_to_buffer())
+    assert renderer.positions is buffer
+    assert renderer.stats["data_uploads"] == uploads + 1
+    cols_before = np.nonzero(before.any(axis=0))[0].mean()
+    cols_after = np.nonzero(after.any(axis=0))[0].mean()
+    assert cols_after > cols_before + 10
+
+
+def test_transform_moves_structure(offscreen_128):
+    pc = _single_sphere(0.3)
+    ps.look_at((0, 0, 5), (0, 0, 0))
+    base = alpha_mask(ps.screenshot_to_buffer())
+    pc.translate((0.0, 1.0, 0.0))
+    moved = alpha_mask(ps.screenshot_to_buffer())
+    rows_base = np.nonzero(base.any(axis=1))[0].mean()
+    rows_moved = np.nonzero(moved.any(axis=1))[0].mean()
+    assert rows_moved < rows_base - 10  # up in the world is up in the image
+
+
+def test_many_points_render(offscreen_128):
+    pts = np.random.default_rng(1).normal(size=(20000, 3))
+    ps.register_point_cloud("cloud", pts)
+    mask = alpha_mask(ps.screenshot_to_buffer())
+    assert mask.sum() > 500
