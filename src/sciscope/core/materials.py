@@ -74,12 +74,15 @@ def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4).astype(np.float32)
 
 
-def _register(mat_name: str, images: np.ndarray) -> None:
-    global _user_version
+def _check_new_name(mat_name: str) -> None:
     if not isinstance(mat_name, str) or not mat_name:
         raise TypeError("'mat_name' must be a non-empty string")
     if mat_name in BUILTIN_MATERIALS:
         raise ValueError(f"'mat_name' {mat_name!r} is a built-in material name")
+
+
+def _register(mat_name: str, images: np.ndarray) -> None:
+    global _user_version
     images.setflags(write=False)
     _user_materials[mat_name] = images
     _user_version += 1
@@ -87,6 +90,7 @@ def _register(mat_name: str, images: np.ndarray) -> None:
 
 def load_static_material(mat_name: str, filename) -> None:
     """Load a matcap image as a material that ignores the base color."""
+    _check_new_name(mat_name)
     img = _read_image(filename)
     _register(mat_name, np.stack([img] * 4))
 
@@ -98,6 +102,7 @@ def load_blendable_material(mat_name: str, filenames=None, filename_base=None,
     Pass ``filenames`` as four paths, or ``filename_base`` and ``filename_ext`` to read
     ``{base}_r{ext}``, ``{base}_g{ext}``, ``{base}_b{ext}`` and ``{base}_k{ext}``.
     """
+    _check_new_name(mat_name)
     if filenames is None:
         if not isinstance(filename_base, str) or not isinstance(filename_ext, str):
             raise TypeError("give 'filenames' (four paths) or 'filename_base' and 'filename_ext'")

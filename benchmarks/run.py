@@ -1,0 +1,157 @@
+"""Compare sciscope with polyscope: every scenario, each library in a fresh process.
+
+Run ``python benchmarks/run.py`` (``make bench``); ``--help`` lists the options.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from datetime import datetime
+from pathlib import Path
+
+import libs
+import numpy as np
+import report
+import scenarios
+from worker import RESULT_PREFIX, parse_size
+
+HERE = Path(__file__).resolve().parent
+WORKER = HERE / "worker.py"
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", default="1280x720", help="window size WxH (default 1280x720)")
+    parser.add_argument("--repeats", type=int, help="timed frames per metric (default 10)")
+    parser.add_argument("--cold-repeats", type=int, help="cold-start processes (default 3)")
+    parser.add_argument("--budget", type=float, default=60.0,
+                        help="seconds one timed loop may take before it stops early (min 3 frames)")
+    parser.add_argument("--quick", action="store_true",
+                        help="3 frames per metric and 1 cold start: a smoke run")
+    parser.add_argument("--scenarios", default=",".join(scenarios.ALL_SCENARIOS),
+                        help=f"comma-separated subset of {','.join(scenarios.ALL_SCENARIOS)}")
+    parser.add_argument("--timeout", type=float, default=600.0,
+                        help="seconds before a worker process is given up on")
+    parser.add_argument("--results-dir", type=Path, default=HERE / "results")
+    parser.add_argument("--machine", help="label for the results file (default: the adapter)")
+    args = parser.parse_args(argv)
+    parse_size(args.size)  # fail early on a malformed size
+    args.scenarios = [s.strip() for s in args.scenarios.split(",") if s.strip()]
+    unknown = sorted(set(args.scenarios) - set(scenarios.ALL_SCENARIOS))
+    if unknown:
+        parser.error(f"unknown scenarios {unknown}; choose from {scenarios.ALL_SCENARIOS}")
+    if args.repeats is None:
+        args.repeats = 3 if args.quick else 10
+    if args.cold_repeats is None:
+        args.cold_repeats = 1 if args.quick else 3
+    return args
+
+
+def run_worker(worker_args: list[str], cwd: str, timeout: float) -> tuple[dict, float]:
+    """Run worker.py in a new process; its result (or an 'error') and the wall time."""
+    cmd = [sys.executable, str(WORKER), *worker_args]
+    t0 = time.perf_counter()
+    try:
+        proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"error": f"timed out after {timeout:.0f} s"}, time.perf_counter() - t0
+    wall = time.perf_counter() - t0
+    for line in reversed(proc.stdout.splitlines()):
+        if line.startswith(RESULT_PREFIX):
+            return json.loads(line[len(RESULT_PREFIX):]), wall
+    tail = (proc.stderr.strip().splitlines() or ["no output"])[-1]
+    return {"error": f"worker exited with code {proc.returncode}: {tail}"}, wall
+
+
+def run_scenario(name: str, lib: str, args, cwd: str) -> dict:
+    worker_args = ["--lib", lib, "--scenario", name, "--size", args.size,
+                   "--repeats", str(args.repeats), "--budget", str(args.budget)]
+    result, wall = run_worker(worker_args, cwd, args.timeout)
+    result["process_wall_s"] = wall
+    return result
+
+
+def run_cold_start(lib_names, args, cwd: str) -> dict[str, dict]:
+    """Time whole processes (after one untimed run each to warm the OS file cache)."""
+    verts, faces = scenarios.icosphere(scenarios.COLD_START_SUBDIVISIONS)
+    data = str(Path(cwd) / "cold_start_mesh.npz")
+    np.savez(data, verts=verts, faces=faces)
+    runs: dict[str, list[tuple[dict, float]]] = {lib: [] for lib in lib_names}
+    for i in range(args.cold_repeats + 1):
+        for lib in lib_names:  # interleaved, so drift in machine load hits both alike
+            png = str(Path(cwd) / f"cold_{lib}_{i}.png")
+            worker_args = ["--lib", lib, "--scenario", scenarios.COLD_START, "--size", args.size,
+                           "--data", data, "--png", png]
+            result, wall = run_worker(worker_args, cwd, args.timeout)
+            if not result.get("error") and not Path(png).is_file():
+                result = {"error": f"screenshot wrote no file at {png}"}
+            if i > 0 or result.get("error"):
+                runs[lib].append((result, wall))
+    return {lib: merge_cold_runs(r) for lib, r in runs.items()}
+
+
+def merge_cold_runs(runs: list[tuple[dict, float]]) -> dict:
+    """One result per library: every run's wall time and phases as samples."""
+    errors = [r["error"] for r, _ in runs if r.get("error")]
+    if errors:
+        return {"error": errors[0]}
+    metrics: dict[str, list[float]] = {"wall": [wall for _, wall in runs]}
+    for result, _ in runs:
+        for name, samples in result["metrics"].items():
+            metrics.setdefault(name, []).extend(samples)
+    return {"metrics": metrics}
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    lib_names = libs.LIBS
+    results: dict[str, dict[str, dict]] = {}
+    libraries: dict[str, dict] = {}
+    started = datetime.now()
+    with tempfile.TemporaryDirectory(prefix="sciscope-bench-") as cwd:
+        for name in args.scenarios:
+            print(f"[bench] {name} ...", file=sys.stderr, flush=True)
+            if name == scenarios.COLD_START:
+                by_lib = run_cold_start(lib_names, args, cwd)
+            else:
+                by_lib = {lib: run_scenario(name, lib, args, cwd) for lib in lib_names}
+            for lib, result in by_lib.items():
+                if result.get("error"):
+                    print(f"[bench]   {lib}: {result['error']}", file=sys.stderr)
+                if "adapter" in result:
+                    libraries.setdefault(lib, {"adapter": result.pop("adapter"),
+                                               "versions": result.pop("versions", {})})
+                result.pop("versions", None)
+                result.pop("adapter", None)
+            results[name] = {lib: report.summarize(r) for lib, r in by_lib.items()}
+
+    table = report.format_table(report.table_rows(results, lib_names), lib_names)
+    print(f"\nwindow {args.size}, median of {args.repeats} frames after "
+          f"{scenarios.WARMUP_FRAMES} warm-up frames; ratio > 1: sciscope faster")
+    for lib, info in libraries.items():
+        adapter = info["adapter"]
+        print(f"{lib} {info['versions'].get(lib)}: {adapter['device']} ({adapter['backend_type']})")
+    print(table)
+
+    payload = {
+        "created": started.isoformat(timespec="seconds"),
+        "config": {"size": args.size, "repeats": args.repeats, "cold_repeats": args.cold_repeats,
+                   "budget_s": args.budget, "warmup_frames": scenarios.WARMUP_FRAMES,
+                   "seed": scenarios.SEED, "scenarios": args.scenarios},
+        "machine": report.machine_info(),
+        "libraries": libraries,
+        "results": results,
+    }
+    label = args.machine or report.machine_label(libraries)
+    path = args.results_dir / f"{label}-{started:%Y%m%d-%H%M%S}.json"
+    print(f"\nraw timings: {report.write_results(path, payload)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,73 @@
+"""Every entry shader composes and compiles in every variant it is used with."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+import sciscope as ps
+from sciscope.core.materials import BUILTIN_MATERIALS
+from sciscope.render.engine import get_engine
+from sciscope.render.shader import compose
+
+pytestmark = pytest.mark.render
+
+ENTRIES = ["point_cloud.wgsl", "surface_mesh.wgsl", "ground.wgsl", "composite.wgsl"]
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_entry_composes_without_directives_left(entry):
+    code = compose(entry)
+    assert "#include" not in code and "#struct" not in code
+    # Each shared struct is declared once.
+    assert code.count("struct CameraUniforms") <= 1
+    get_engine().device.create_shader_module(code=code)
+
+
+def test_point_cloud_variants_render(offscreen_128):
+    ps.set_ground_plane_mode("none")
+    pc = ps.register_point_cloud("p", np.random.default_rng(0).normal(size=(50, 3)))
+    pc.add_scalar_quantity("s", np.arange(50.0))
+    pc.add_color_quantity("c", np.random.default_rng(1).random((50, 3)))
+    pc.add_scalar_quantity("r", np.linspace(0.5, 1, 50))
+    for mode, quantity, radii, material in itertools.product(
+        ("sphere", "quad"), (None, "s", "c"), (False, True), ("clay", "flat")
+    ):
+        pc.set_point_render_mode(mode)
+        pc.set_material(material)
+        for q in pc.quantities.values():
+            q.set_enabled(False)
+        if quantity:
+            pc.get_quantity(quantity).set_enabled(True)
+        if radii:
+            pc.set_point_radius_quantity("r")
+        else:
+            pc.clear_point_radius_quantity()
+        assert ps.screenshot_to_buffer()[..., 3].any()
+
+
+@pytest.mark.parametrize("material", BUILTIN_MATERIALS)
+def test_every_material_renders(offscreen_128, material):
+    ps.set_ground_plane_mode("none")
+    pc = ps.register_point_cloud("p", np.zeros((1, 3)), material=material)
+    pc.set_radius(0.5, relative=False)
+    ps.look_at((0, 0, 3), (0, 0, 0))
+    img = ps.screenshot_to_buffer()
+    assert img[64, 64, 3] == 255
+
+
+def test_mesh_location_variants_render(offscreen_128):
+    ps.set_ground_plane_mode("none")
+    V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
+    mesh = ps.register_surface_mesh("m", V, [[0, 1, 2, 3]])
+    counts = mesh.element_counts()
+    for loc, n in counts.items():
+        mesh.add_scalar_quantity(f"s_{loc}", np.arange(n, dtype=float), defined_on=loc,
+                                 enabled=True)
+        assert ps.screenshot_to_buffer()[..., 3].any()
+    for loc in ("vertices", "faces"):
+        mesh.add_color_quantity(f"c_{loc}", np.ones((counts[loc], 4)) * 0.5, defined_on=loc,
+                                enabled=True)
+        assert ps.screenshot_to_buffer()[..., 3].any()
