@@ -485,3 +485,10 @@ def test_bad_view_json_not_json_is_value_error():
 
 def test_set_view_as_json_alias():
     assert ps.set_view_as_json is ps.set_view_from_json
+
+
+def test_set_front_dir_parallel_to_up_moves_up():
+    ps.set_front_dir("y_front")
+    assert ps.get_front_dir() == "y_front"
+    up = axis_vector(ps.get_up_dir())
+    assert abs(np.dot(up, axis_vector("y_front"))) < 0.5

@@ -37,12 +37,14 @@ fn hash2(p: vec2f) -> f32 {
 fn fs_main(in: VertexOut) -> @location(0) vec4f {
     // Each tile gets a slightly different gray, like poured concrete slabs.
     let cell = floor(in.coord);
-    let shade = 0.84 + 0.05 * hash2(cell);
+    let shade = 0.6 + 0.04 * hash2(cell);
     var rgb = vec3f(shade);
-    // Thin dark joints between tiles, a constant fraction of a tile wide.
+    // Thin dark joints between tiles, anti-aliased over one pixel; they fade where a pixel
+    // spans a large part of a tile (far away), instead of flickering.
     let f = abs(in.coord - round(in.coord));
-    let line = 1.0 - smoothstep(0.008, 0.016, min(f.x, f.y));
-    rgb = mix(rgb, rgb * 0.55, line);
+    let aa = max(fwidth(in.coord).x, fwidth(in.coord).y);
+    let joint = 1.0 - smoothstep(0.006, 0.006 + aa, min(f.x, f.y));
+    rgb = mix(rgb, rgb * 0.35, joint * clamp(1.0 - 6.0 * aa, 0.0, 1.0));
     // Fade out far from the scene center, and when seen from below.
     let radius = length(in.coord);
     var alpha = 1.0 - smoothstep(8.0, 8.5, radius);

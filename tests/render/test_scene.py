@@ -1,0 +1,108 @@
+"""Scene-level rendering: ground plane, transparency, enabling, SSAA, screenshots."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import sciscope as ps
+
+from .pixels import alpha_mask
+
+pytestmark = pytest.mark.render
+
+QUAD = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], float) * 0.5
+
+
+def test_ground_plane_tile_below_the_scene(offscreen_128):
+    ps.register_point_cloud("p", np.array([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
+    with_ground = ps.screenshot_to_buffer(transparent_bg=True)
+    # The ground covers the lower part of the image (seen from slightly above).
+    assert with_ground[120, :, 3].min() == 255
+    assert with_ground[5, :, 3].max() == 0
+    ps.set_ground_plane_mode("none")
+    without = ps.screenshot_to_buffer(transparent_bg=True)
+    assert without[120, :, 3].max() == 0
+    assert ps.get_ground_plane_mode() == "none"
+
+
+def test_ground_height_rules():
+    ps.register_point_cloud("p", np.array([[0.0, -2.0, 0.0], [0.0, 1.0, 0.0]]))
+    ls = ps.get_length_scale()
+    assert ps.get_ground_plane_height() == pytest.approx(-2.0 - 1e-4 * ls)
+    ps.set_ground_plane_height_factor(0.1)
+    assert ps.get_ground_plane_height() == pytest.approx(-2.0 - 0.1 * ls - 1e-4 * ls)
+    ps.set_ground_plane_height(-5.0)
+    assert ps.get_ground_plane_height() == -5.0
+    ps.set_up_dir("z_up")
+    ps.set_ground_plane_height_mode("automatic")
+    ps.set_ground_plane_height_factor(0.0)
+    assert ps.get_ground_plane_height() == pytest.approx(-1e-4 * ls)
+    with pytest.raises(ValueError, match="mode"):
+        ps.set_ground_plane_mode("lava")
+
+
+def test_transparency_blends_with_what_is_behind(offscreen_128):
+    ps.set_ground_plane_mode("none")
+    back = ps.register_surface_mesh("back", QUAD * 2 + [0, 0, -1], [[0, 1, 2, 3]],
+                                    material="flat", color=(1.0, 0.0, 0.0))
+    front = ps.register_surface_mesh("front", QUAD, [[0, 1, 2, 3]], material="flat",
+                                     color=(0.0, 0.0, 1.0))
+    ps.look_at((0, 0, 4), (0, 0, 0))
+    opaque = ps.screenshot_to_buffer().astype(int)
+    assert opaque[64, 64, 2] > 250 and opaque[64, 64, 0] < 5
+    front.set_transparency(0.5)
+    mixed = ps.screenshot_to_buffer().astype(int)
+    assert mixed[64, 64, 0] > 100 and mixed[64, 64, 2] > 100
+    assert back.get_transparency() == 1.0
+
+
+def test_disabled_structures_are_not_drawn(offscreen_128):
+    ps.set_ground_plane_mode("none")
+    pc = ps.register_point_cloud("p", np.zeros((1, 3)), radius=0.2)
+    pc.set_radius(0.3, relative=False)
+    ps.look_at((0, 0, 3), (0, 0, 0))
+    assert alpha_mask(ps.screenshot_to_buffer()).any()
+    pc.set_enabled(False)
+    assert not alpha_mask(ps.screenshot_to_buffer()).any()
+    pc.set_enabled(True)
+    ps.remove_point_cloud("p")
+    assert not alpha_mask(ps.screenshot_to_buffer()).any()
+
+
+def test_ssaa_smooths_silhouettes(offscreen_128):
+    ps.set_ground_plane_mode("none")
+    pc = ps.register_point_cloud("p", np.zeros((1, 3)))
+    pc.set_radius(0.5, relative=False)
+    ps.look_at((0, 0, 3), (0, 0, 0))
+    hard = ps.screenshot_to_buffer()[..., 3]
+    ps.set_SSAA_factor(2)
+    soft = ps.screenshot_to_buffer()[..., 3]
+    partial = lambda a: ((a > 0) & (a < 255)).sum()  # noqa: E731
+    assert partial(hard) == 0 and partial(soft) > 20
+    assert soft.shape == hard.shape
+
+
+def test_screenshot_files(offscreen_128, tmp_path):
+    ps.register_point_cloud("p", np.random.default_rng(0).normal(size=(100, 3)))
+    png = ps.screenshot(str(tmp_path / "shot.png"))
+    jpg = ps.screenshot(str(tmp_path / "shot.jpg"), transparent_bg=False)
+    with Image.open(png) as im:
+        assert im.size == (128, 128) and im.mode == "RGBA"
+    with Image.open(jpg) as im:
+        assert im.size == (128, 128) and im.mode == "RGB"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".sciscope-")]
+    with pytest.raises(ValueError, match="filename"):
+        ps.screenshot(str(tmp_path / "shot.xyz"))
+    with pytest.raises(FileNotFoundError):
+        ps.screenshot(str(tmp_path / "missing" / "shot.png"))
+
+
+def test_window_size_sets_buffer_shape():
+    ps.set_window_size(96, 64)
+    ps.register_point_cloud("p", np.zeros((2, 3)))
+    assert ps.screenshot_to_buffer().shape == (64, 96, 4)
+    assert ps.get_window_size() == (96, 64)
+    with pytest.raises(ValueError, match="width"):
+        ps.set_window_size(0, 10)

@@ -1,0 +1,298 @@
+"""Registry and the public register/get/has/remove functions; scene extents."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import sciscope as ps
+from sciscope.core.scene import scene
+
+TWO_POINTS = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]])
+TRI_V = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+TRI_F = [[0, 1, 2]]
+
+
+# --- register / get / has / remove ------------------------------------------------------
+
+
+def test_register_and_get():
+    pc = ps.register_point_cloud("pc", TWO_POINTS)
+    assert isinstance(pc, ps.PointCloud)
+    assert ps.has_point_cloud("pc")
+    assert ps.get_point_cloud("pc") is pc
+    mesh = ps.register_surface_mesh("mesh", TRI_V, TRI_F)
+    assert isinstance(mesh, ps.SurfaceMesh)
+    assert ps.has_surface_mesh("mesh")
+    assert ps.get_surface_mesh("mesh") is mesh
+    assert set(ps.get_all_structures()) == {pc, mesh}
+
+
+def test_has_is_false_for_unknown_names_and_other_types():
+    ps.register_point_cloud("pc", TWO_POINTS)
+    assert not ps.has_point_cloud("nope")
+    assert not ps.has_surface_mesh("pc")
+
+
+def test_get_unknown_raises_value_error():
+    with pytest.raises(ValueError, match="'nope'"):
+        ps.get_point_cloud("nope")
+    with pytest.raises(ValueError):
+        ps.get_surface_mesh("nope")
+
+
+def test_bad_names_raise_type_error():
+    with pytest.raises(TypeError, match="'name'"):
+        ps.register_point_cloud("", TWO_POINTS)
+    with pytest.raises(TypeError, match="'name'"):
+        ps.register_point_cloud(3, TWO_POINTS)
+    with pytest.raises(TypeError, match="'name'"):
+        ps.has_point_cloud(None)
+    assert len(ps.get_all_structures()) == 0
+
+
+def test_registering_the_same_name_replaces():
+    old = ps.register_point_cloud("pc", TWO_POINTS)
+    new = ps.register_point_cloud("pc", np.zeros((5, 3)))
+    assert ps.get_point_cloud("pc") is new
+    assert ps.get_point_cloud("pc").n_points() == 5
+    assert ps.get_all_structures() == [new]
+    assert old._registry is None
+    # the replaced object is no longer in the scene: removing it touches nothing
+    old.remove()
+    assert ps.has_point_cloud("pc")
+
+
+def test_same_name_in_two_types_coexists():
+    pc = ps.register_point_cloud("x", TWO_POINTS)
+    mesh = ps.register_surface_mesh("x", TRI_V, TRI_F)
+    assert ps.get_point_cloud("x") is pc
+    assert ps.get_surface_mesh("x") is mesh
+    assert len(ps.get_all_structures()) == 2
+    ps.remove_point_cloud("x")
+    assert not ps.has_point_cloud("x")
+    assert ps.get_surface_mesh("x") is mesh
+
+
+def test_remove_functions():
+    ps.register_point_cloud("a", TWO_POINTS)
+    ps.register_point_cloud("b", TWO_POINTS)
+    ps.remove_point_cloud("a")
+    assert not ps.has_point_cloud("a") and ps.has_point_cloud("b")
+    with pytest.raises(ValueError, match="'a'"):
+        ps.remove_point_cloud("a")
+    ps.remove_point_cloud("a", error_if_absent=False)
+    ps.register_surface_mesh("m", TRI_V, TRI_F)
+    ps.remove_surface_mesh("m")
+    assert not ps.has_surface_mesh("m")
+
+
+def test_structure_remove_method():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    pc.remove()
+    assert not ps.has_point_cloud("a")
+    assert ps.get_all_structures() == []
+
+
+def test_remove_all_structures():
+    ps.register_point_cloud("a", TWO_POINTS)
+    ps.register_surface_mesh("m", TRI_V, TRI_F)
+    ps.remove_all_structures()
+    assert ps.get_all_structures() == []
+    assert not ps.has_point_cloud("a") and not ps.has_surface_mesh("m")
+    assert ps.get_length_scale() == pytest.approx(2.0 * math.sqrt(3.0))
+
+
+def test_registry_version_changes():
+    v0 = scene.registry.version
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    v1 = scene.registry.version
+    assert v1 > v0
+    pc.translate((1.0, 0.0, 0.0))
+    assert scene.registry.version > v1
+
+
+def test_bad_register_leaves_scene_unchanged():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    version = scene.registry.version
+    with pytest.raises(ValueError, match="'points'"):
+        ps.register_point_cloud("a", np.zeros((3, 4)))
+    with pytest.raises(TypeError, match="bogus"):
+        ps.register_point_cloud("a", TWO_POINTS, bogus=1)
+    with pytest.raises(ValueError, match="'mode'"):
+        ps.register_point_cloud("a", TWO_POINTS, point_render_mode="disk")
+    with pytest.raises(ValueError, match="'color'"):
+        ps.register_point_cloud("a", TWO_POINTS, color=(2.0, 0.0, 0.0))
+    with pytest.raises(ValueError):
+        ps.register_point_cloud("a", TWO_POINTS, material="chrome")
+    with pytest.raises(TypeError, match="transform"):
+        ps.register_point_cloud("a", TWO_POINTS, transform=np.eye(4))
+    assert ps.get_point_cloud("a") is pc
+    assert scene.registry.version == version
+    assert ps.get_all_structures() == [pc]
+
+
+def test_register_options_are_applied():
+    pc = ps.register_point_cloud(
+        "a", TWO_POINTS, enabled=False, radius=0.01, point_render_mode="quad",
+        color=(1.0, 0.0, 0.0), material="wax", transparency=0.5,
+    )  # fmt: skip
+    assert not pc.is_enabled()
+    assert pc.options.radius.value == 0.01 and pc.options.radius.relative
+    assert pc.get_point_render_mode() == "quad"
+    assert pc.get_color() == (1.0, 0.0, 0.0)
+    assert pc.get_material() == "wax"
+    assert pc.get_transparency() == 0.5
+    mesh = ps.register_surface_mesh(
+        "m", TRI_V, TRI_F, edge_color=(0.0, 1.0, 0.0), smooth_shade=True, edge_width=2.0,
+        back_face_policy="cull", back_face_color=(0.0, 0.0, 1.0),
+    )  # fmt: skip
+    assert mesh.get_edge_color() == (0.0, 1.0, 0.0)
+    assert mesh.get_smooth_shade() is True
+    assert mesh.get_edge_width() == 2.0
+    assert mesh.get_back_face_policy() == "cull"
+    assert mesh.get_back_face_color() == (0.0, 0.0, 1.0)
+
+
+def test_none_options_keep_defaults():
+    pc = ps.register_point_cloud("a", TWO_POINTS, radius=None, enabled=None, color=None)
+    assert pc.is_enabled()
+    assert pc.options.radius.value == 0.005
+
+
+# --- extents ------------------------------------------------------------------------------
+
+
+def test_bbox_and_length_scale_of_two_points():
+    ps.register_point_cloud("a", TWO_POINTS)
+    low, high = ps.get_bounding_box()
+    np.testing.assert_array_equal(low, [0, 0, 0])
+    np.testing.assert_array_equal(high, [1, 2, 3])
+    assert ps.get_length_scale() == pytest.approx(math.sqrt(14.0))
+
+
+def test_length_scale_is_twice_the_radius_from_bbox_center_not_the_diagonal():
+    # bbox [0,2]^2 x {0}: diagonal 2*sqrt(2); farthest point from center (1,1,0) is at sqrt(2)
+    pts = np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [1.0, 1.0, 0.0]])
+    pc = ps.register_point_cloud("a", pts)
+    assert pc.length_scale() == pytest.approx(2.0 * math.sqrt(2.0))
+    # a point cloud clustered near one corner: radius from the bbox center, not the mean
+    pts2 = np.array([[0.0, 0.0, 0.0]] * 10 + [[4.0, 0.0, 0.0]])
+    assert ps.register_point_cloud("b", pts2).length_scale() == pytest.approx(4.0)
+
+
+def test_scene_length_scale_is_max_of_structures_bbox_is_union():
+    ps.register_point_cloud("a", TWO_POINTS)
+    ps.register_point_cloud("far", np.array([[10.0, 0.0, 0.0]]))
+    assert ps.get_length_scale() == pytest.approx(3.741657, abs=1e-6)
+    low, high = ps.get_bounding_box()
+    np.testing.assert_array_equal(low, [0, 0, 0])
+    np.testing.assert_array_equal(high, [10, 2, 3])
+
+
+def test_extents_follow_point_updates():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    pc.update_point_positions(TWO_POINTS * 2.0)
+    assert ps.get_length_scale() == pytest.approx(2.0 * math.sqrt(14.0))
+    np.testing.assert_array_equal(ps.get_bounding_box()[1], [2, 4, 6])
+
+
+def test_extents_after_removal():
+    ps.register_point_cloud("a", TWO_POINTS)
+    big = ps.register_point_cloud("b", TWO_POINTS * 10.0)
+    assert ps.get_length_scale() == pytest.approx(10.0 * math.sqrt(14.0))
+    big.remove()
+    assert ps.get_length_scale() == pytest.approx(math.sqrt(14.0))
+
+
+def test_translate_shifts_bbox_not_length_scale():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    pc.translate((10.0, 0.0, 0.0))
+    low, high = ps.get_bounding_box()
+    np.testing.assert_allclose(low, [10, 0, 0])
+    np.testing.assert_allclose(high, [11, 2, 3])
+    assert ps.get_length_scale() == pytest.approx(3.741657, abs=1e-6)
+    np.testing.assert_allclose(pc.get_position(), [10, 0, 0])
+
+
+def test_uniform_scale_two_doubles_bbox_and_length_scale():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    t = np.diag([2.0, 2.0, 2.0, 1.0])
+    pc.set_transform(t)
+    low, high = ps.get_bounding_box()
+    np.testing.assert_allclose(low, [0, 0, 0])
+    np.testing.assert_allclose(high, [2, 4, 6])
+    assert ps.get_length_scale() == pytest.approx(7.483, abs=1e-3)
+    np.testing.assert_array_equal(pc.get_transform(), t)
+
+
+def test_center_bounding_box_matches_polyscope():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    pc.center_bounding_box()
+    np.testing.assert_allclose(pc.get_transform()[:3, 3], [-0.5, -1.0, -1.5])
+    np.testing.assert_allclose(pc.get_transform()[:3, :3], np.eye(3))
+    low, high = ps.get_bounding_box()
+    np.testing.assert_allclose(low, [-0.5, -1.0, -1.5])
+    np.testing.assert_allclose(high, [0.5, 1.0, 1.5])
+
+
+def test_rescale_to_unit_matches_polyscope():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    pc.rescale_to_unit()
+    np.testing.assert_allclose(pc.get_transform()[:3, :3], 0.267261 * np.eye(3), atol=1e-6)
+    np.testing.assert_allclose(pc.get_transform()[:3, 3], 0.0)
+    assert pc.length_scale() == pytest.approx(1.0)
+    assert ps.get_length_scale() == pytest.approx(1.0)
+
+
+def test_reset_transform_and_set_position():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    pc.set_position((1.0, 2.0, 3.0))
+    np.testing.assert_allclose(pc.get_position(), [1, 2, 3])
+    np.testing.assert_allclose(ps.get_bounding_box()[0], [1, 2, 3])
+    pc.reset_transform()
+    np.testing.assert_array_equal(pc.get_transform(), np.eye(4))
+    np.testing.assert_array_equal(ps.get_bounding_box()[0], [0, 0, 0])
+
+
+def test_bad_transforms_raise_and_leave_transform():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    pc.translate((1.0, 0.0, 0.0))
+    before = pc.get_transform()
+    with pytest.raises(ValueError, match="'transform'"):
+        pc.set_transform(np.eye(3))
+    with pytest.raises(ValueError, match="'transform'"):
+        pc.set_transform(np.zeros((4, 4)))
+    with pytest.raises(ValueError, match="'transform'"):
+        pc.set_transform(np.full((4, 4), np.nan))
+    with pytest.raises(ValueError, match="'vec'"):
+        pc.translate((1.0, 2.0))
+    with pytest.raises(ValueError, match="'position'"):
+        pc.set_position((1.0, np.inf, 0.0))
+    np.testing.assert_array_equal(pc.get_transform(), before)
+
+
+def test_get_transform_returns_a_copy():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    t = pc.get_transform()
+    t[0, 3] = 99.0
+    assert pc.get_transform()[0, 3] == 0.0
+
+
+def test_user_length_scale_and_bbox():
+    ps.register_point_cloud("a", TWO_POINTS)
+    ps.set_automatically_compute_scene_extents(False)
+    ps.set_length_scale(5.0)
+    ps.set_bounding_box((-1.0, -1.0, -1.0), (2.0, 2.0, 2.0))
+    assert ps.get_length_scale() == 5.0
+    np.testing.assert_array_equal(ps.get_bounding_box()[0], [-1, -1, -1])
+    np.testing.assert_array_equal(ps.get_bounding_box()[1], [2, 2, 2])
+    with pytest.raises(ValueError, match="'length_scale'"):
+        ps.set_length_scale(0.0)
+    with pytest.raises(ValueError, match="'low'"):
+        ps.set_bounding_box((3.0, 0.0, 0.0), (2.0, 2.0, 2.0))
+    assert ps.get_length_scale() == 5.0
+    ps.set_automatically_compute_scene_extents(True)
+    assert ps.get_length_scale() == pytest.approx(math.sqrt(14.0))
