@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+
 import numpy as np
 
 from .core.scene import scene

@@ -26,7 +26,8 @@ def test_layout_size_and_offsets_match_wgsl(layout: UniformLayout):
     device = get_device().device
     n_fields = len(layout.fields)
     body = "\n".join(
-        f"    b_out[{i + 1}] = {_first_scalar_expr(f, t)};" for i, (f, t) in enumerate(layout.fields)
+        f"    b_out[{i + 1}] = {_first_scalar_expr(f, t)};"
+        for i, (f, t) in enumerate(layout.fields)
     )
     code = f"""
 {layout.wgsl()}

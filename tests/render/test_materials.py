@@ -50,7 +50,8 @@ def test_load_static_material_from_image(offscreen_128, tmp_path):
 
 
 def test_load_blendable_material_from_four_images(offscreen_128, tmp_path):
-    for channel, rgb in zip("rgbk", [(255, 0, 0), (0, 255, 0), (0, 0, 255), (0, 0, 0)]):
+    colors = [(255, 0, 0), (0, 255, 0), (0, 0, 255), (0, 0, 0)]
+    for channel, rgb in zip("rgbk", colors, strict=True):
         Image.fromarray(np.full((16, 16, 3), rgb, np.uint8)).save(tmp_path / f"m_{channel}.png")
     ps.load_blendable_material("unlit", filename_base=str(tmp_path / "m"), filename_ext=".png")
     img = _sphere_image("unlit", (0.0, 1.0, 0.0))

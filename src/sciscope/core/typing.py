@@ -8,8 +8,8 @@ from typing import Literal, Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-Vec3 = Union[Sequence[float], NDArray[np.floating]]
-Color3 = Union[Sequence[float], NDArray[np.floating]]
+Vec3 = Union[Sequence[float], NDArray[np.floating]]  # noqa: UP007 (runtime alias, py3.10)
+Color3 = Union[Sequence[float], NDArray[np.floating]]  # noqa: UP007
 
 ScalarDataType = Literal["standard", "symmetric", "magnitude", "categorical"]
 PointRenderMode = Literal["sphere", "quad"]

@@ -61,7 +61,9 @@ def as_array(
                 f"'{name}' must have {choices} entries along axis {axis}, got {_describe(arr)}"
             )
     if count is not None and arr.shape[0] != count:
-        raise ValueError(f"'{name}' must have {count} entries (one per element), got {arr.shape[0]}")
+        raise ValueError(
+            f"'{name}' must have {count} entries (one per element), got {arr.shape[0]}"
+        )
     target = np.dtype(dtype)
     if target.kind in "iu":
         if arr.dtype.kind == "b":

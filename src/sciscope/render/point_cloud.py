@@ -6,6 +6,7 @@ import numpy as np
 import wgpu
 
 from ..structures.point_cloud import PointCloud
+from .layout import STRUCTURE
 from .renderer import StructureRenderer, build_pipeline, register_renderer
 from .resources import (
     create_storage,
@@ -15,7 +16,6 @@ from .resources import (
     uniform_entry,
     write_storage,
 )
-from .layout import STRUCTURE
 
 
 @register_renderer(PointCloud)

@@ -46,7 +46,9 @@ def read_faces(faces: Any, n_vertices: int) -> Polygons:
         corner_vertex = arr[valid]
     else:
         if not hasattr(faces, "__len__"):
-            raise TypeError(f"'faces' must be an array or a list of lists, got {type(faces).__name__}")
+            raise TypeError(
+                f"'faces' must be an array or a list of lists, got {type(faces).__name__}"
+            )
         rows = []
         for i, row in enumerate(faces):
             r = as_array(f"faces[{i}]", row, (None,), np.int64)
