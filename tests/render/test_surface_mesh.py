@@ -193,3 +193,22 @@ def test_smooth_shading_is_continuous_across_faces(offscreen_128):
         return np.abs(np.diff(patch, axis=1))[inside[:, 1:]].max()
 
     assert jumps(smooth) < jumps(flat)
+
+
+@pytest.mark.parametrize("style", ["stripe", "contour"])
+def test_isolines_darken_at_their_period(offscreen_128, style):
+    """x runs over [-1, 1] across 77 pixels; a period of 0.25 gives 8 bands / 9 lines."""
+    mesh = ps.register_surface_mesh("sq", SQUARES_V, SQUARES_F, material="flat")
+    q = mesh.add_scalar_quantity("x", SQUARES_V[:, 0], enabled=True, cmap="greys")
+    _front_view()
+    plain = ps.screenshot_to_buffer()[64, 28:100, :3].astype(int).sum(1)
+    q.set_isoline_style(style)
+    q.set_isoline_period(0.25)
+    assert q.options.isolines_enabled
+    lined = ps.screenshot_to_buffer()[64, 28:100, :3].astype(int).sum(1)
+    darker = lined < plain - 6
+    runs = np.count_nonzero(np.diff(darker.astype(int)) == 1) + int(darker[0])
+    if style == "stripe":
+        assert 30 <= darker.sum() <= 42 and runs == 4
+    else:
+        assert 7 <= runs <= 9 and darker.sum() <= 30

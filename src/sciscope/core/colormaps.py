@@ -23,6 +23,8 @@ POLYSCOPE_NAMES = {
     "rainbow": "gnuplot:rainbow",
     "spectral": "colorbrewer:spectral",
     "piyg": "colorbrewer:piyg",
+    "pink-green": "colorbrewer:piyg",
+    "gray": "matlab:gray",
     "pink": "matlab:pink",
     "phase": "cmocean:phase",
     "hsv": "matlab:hsv",
@@ -34,7 +36,7 @@ DEFAULT_CMAP = {
     "standard": "viridis",
     "symmetric": "coolwarm",
     "magnitude": "blues",
-    "categorical": "glasbey",
+    "categorical": "hsv",
 }
 
 

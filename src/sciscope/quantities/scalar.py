@@ -19,9 +19,12 @@ class ScalarOptions(Options):
     enabled: bool = option(False, doc="drawn on the structure")
     cmap: str = option("viridis", tier="pipeline", doc="colormap name (polyscope or cmap)")
     vminmax: tuple[float, float] = option((0.0, 1.0), doc="values mapped to the colormap ends")
-    isolines_enabled: bool = option(False, doc="dark stripes at regular value intervals")
-    isoline_width: float = option(0.0, doc="value period of the stripes; 0 picks 2% of range")
-    isoline_darkness: float = option(0.7, doc="how dark the stripes are, in [0, 1]")
+    isolines_enabled: bool = option(False, doc="isolines at regular value intervals")
+    isoline_style: str = option("stripe", doc="'stripe' (alternating bands) or 'contour'")
+    isoline_period: float | None = option(None, doc="value spacing; None: 2% of the range")
+    isoline_period_relative: bool = option(False, doc="period is a fraction of the range")
+    isoline_darkness: float = option(0.7, doc="brightness factor of stripes and contours, in [0, 1]")
+    isoline_contour_thickness: float = option(0.3, doc="contour width, in pixels / 3")
     missing_color: tuple[float, float, float] = option(
         (0.6, 0.6, 0.6), doc="color of NaN values (they are left out of the range)"
     )
@@ -35,10 +38,22 @@ class ScalarQuantity(Quantity):
         "vminmax",
         "cmap",
         "isolines_enabled",
+        "isoline_style",
+        "isoline_period",
         "isoline_width",
         "isoline_darkness",
+        "isoline_contour_thickness",
         "missing_color",
     )
+
+    def _configure(self, kwargs: dict[str, Any], where: str) -> bool | None:
+        # Polyscope applies 'isoline_period_relative' together with the period.
+        old_name = kwargs.pop("isoline_width_relative", None)
+        relative = kwargs.pop("isoline_period_relative", old_name)
+        if relative is not None:
+            self.options.set("isoline_period_relative",
+                             check_bool("isoline_period_relative", relative))
+        return super()._configure(kwargs, where)
 
     def __init__(self, structure, name: str, values: Any, defined_on: str, count: int,
                  datatype: str = "standard"):
@@ -87,12 +102,32 @@ class ScalarQuantity(Quantity):
     def set_isolines_enabled(self, enabled: bool) -> None:
         self.options.set("isolines_enabled", check_bool("isolines_enabled", enabled))
 
+    def set_isoline_style(self, style: str) -> None:
+        if style not in ("stripe", "contour"):
+            raise ValueError(f"'isoline_style' must be 'stripe' or 'contour', got {style!r}")
+        self.options.set("isoline_style", style)
+
+    def set_isoline_period(self, period: float, relative: bool | None = None) -> None:
+        """Value spacing of the isolines (enables them, as polyscope does)."""
+        value = check_number("isoline_period", period, low=0.0, low_open=True)
+        if relative is not None:
+            self.options.set("isoline_period_relative", check_bool("relative", relative))
+        self.options.set("isoline_period", value)
+        self.options.set("isolines_enabled", True)
+
     def set_isoline_width(self, width: float) -> None:
-        self.options.set("isoline_width", check_number("isoline_width", width, low=0.0))
+        """Older polyscope name of :meth:`set_isoline_period`."""
+        self.set_isoline_period(check_number("isoline_width", width, low=0.0, low_open=True))
 
     def set_isoline_darkness(self, darkness: float) -> None:
         v = check_number("isoline_darkness", darkness, low=0.0, high=1.0)
         self.options.set("isoline_darkness", v)
+        self.options.set("isolines_enabled", True)
+
+    def set_isoline_contour_thickness(self, thickness: float) -> None:
+        v = check_number("isoline_contour_thickness", thickness, low=0.0, low_open=True)
+        self.options.set("isoline_contour_thickness", v)
+        self.options.set("isolines_enabled", True)
 
     def set_missing_color(self, color) -> None:
         from ..core.validation import check_color
@@ -108,5 +143,10 @@ class ScalarQuantity(Quantity):
         self.data_version += 1
 
     def effective_isoline_period(self) -> float:
-        lo, hi = self.options.vminmax
-        return self.options.isoline_width or max(abs(hi - lo), 1e-12) * 0.02
+        """The isoline spacing in value units."""
+        lo, hi = self.data_range()
+        span = max(abs(hi - lo), 1e-12)
+        period = self.options.isoline_period
+        if period is None:
+            return 0.02 * span
+        return period * span if self.options.isoline_period_relative else period

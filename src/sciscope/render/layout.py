@@ -99,6 +99,8 @@ QUANTITY = UniformLayout(
         ("isoline_darkness", "f32"),
         ("isolines_enabled", "u32"),
         ("categorical", "u32"),
+        ("isoline_style", "u32"),  # 0 stripes, 1 contours
+        ("contour_thickness", "f32"),
     ],
 )
 

@@ -76,4 +76,6 @@ class QuantityBinding:
             u["isolines_enabled"] = int(q.options.isolines_enabled and q.datatype != "categorical")
             u["categorical"] = int(q.datatype == "categorical")
             u["missing_color"] = (*q.options.missing_color, 1.0)
+            u["isoline_style"] = int(q.options.isoline_style == "contour")
+            u["contour_thickness"] = q.options.isoline_contour_thickness
         self.device.queue.write_buffer(self.uniform, 0, u.tobytes())

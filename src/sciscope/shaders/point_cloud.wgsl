@@ -74,7 +74,7 @@ struct FragmentOut {
 
 fn point_color(index: u32) -> vec4f {
     if (QUANTITY_KIND == 1u) {
-        return scalar_color(scalar_value(index));
+        return scalar_color(scalar_value(index), 0.0);
     }
     if (QUANTITY_KIND == 2u) {
         return element_rgba(index);

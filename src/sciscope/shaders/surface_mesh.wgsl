@@ -93,7 +93,7 @@ fn nearest_side(tri: u32, bary: vec3f, ids_are_halfedges: bool) -> u32 {
     return best;
 }
 
-fn base_color(in: VertexOut) -> vec4f {
+fn base_color(in: VertexOut, value_width: f32) -> vec4f {
     if (QUANTITY_KIND == 0u) {
         return vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
     }
@@ -105,9 +105,9 @@ fn base_color(in: VertexOut) -> vec4f {
     }
     if (QUANTITY_KIND == 1u) {
         if (QUANTITY_LOCATION == 0u || QUANTITY_LOCATION == 2u) {
-            return scalar_color(in.value);
+            return scalar_color(in.value, value_width);
         }
-        return scalar_color(scalar_value(element));
+        return scalar_color(scalar_value(element), 0.0);
     }
     if (QUANTITY_LOCATION == 0u || QUANTITY_LOCATION == 2u) {
         return in.rgba;
@@ -130,6 +130,7 @@ fn wire_distance(tri: u32, bary: vec3f) -> f32 {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
+    let value_width = fwidth(in.value);
     var n = normalize(in.normal);
     if (u_structure.smooth_shade == 0u) {
         n = normalize(cross(dpdx(in.view_pos), dpdy(in.view_pos)));
@@ -140,7 +141,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     } else if (!front) {
         n = -n;
     }
-    var color = base_color(in);
+    var color = base_color(in, value_width);
     if (!front) {
         if (u_structure.back_policy == 1u) {
             color = vec4f(color.rgb * 0.4, color.a);

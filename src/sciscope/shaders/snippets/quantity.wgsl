@@ -20,7 +20,8 @@ fn is_nan(v: f32) -> bool {
 }
 
 // Linear RGBA for a scalar value: colormap lookup, missing color for NaN, isoline stripes.
-fn scalar_color(v: f32) -> vec4f {
+// v_width: fwidth of the value, taken by the caller in uniform control flow (0 if unknown).
+fn scalar_color(v: f32, v_width: f32) -> vec4f {
     if (is_nan(v)) {
         return vec4f(srgb_to_linear(u_quantity.missing_color.rgb), 1.0);
     }
@@ -39,14 +40,28 @@ fn scalar_color(v: f32) -> vec4f {
         t = clamp((v - u_quantity.vmin) / span, 0.0, 1.0);
     }
     rgb = textureSampleLevel(t_cmap, smp_cmap, vec2f(t, 0.5), 0.0).rgb;
-    if (u_quantity.isolines_enabled != 0u) {
-        let period = u_quantity.isoline_period;
-        let m = v - 2.0 * period * floor(v / (2.0 * period));
-        if (m > period) {
-            rgb = rgb * (1.0 - u_quantity.isoline_darkness);
-        }
+    return vec4f(apply_isolines(rgb, v, v_width), 1.0);
+}
+
+// Stripes darken every other band of one period; contours draw thin lines at multiples of
+// the period, about 3 * thickness pixels wide whatever the zoom.
+fn apply_isolines(rgb: vec3f, v: f32, v_width: f32) -> vec3f {
+    let period = u_quantity.isoline_period;
+    let phase = v / period;
+    let width = v_width / period;
+    if (u_quantity.isolines_enabled == 0u || period <= 0.0) {
+        return rgb;
     }
-    return vec4f(rgb, 1.0);
+    if (u_quantity.isoline_style == 0u) {
+        let m = phase - 2.0 * floor(phase / 2.0);
+        if (m > 1.0) {
+            return rgb * u_quantity.isoline_darkness;
+        }
+        return rgb;
+    }
+    let dist = abs(phase - round(phase)) / max(width, 1e-8);
+    let line = 1.0 - smoothstep(0.0, 3.0 * u_quantity.contour_thickness + 1.0, dist);
+    return mix(rgb, rgb * u_quantity.isoline_darkness, line);
 }
 
 fn element_rgba(index: u32) -> vec4f {

@@ -1,0 +1,566 @@
+"""The interactive window: ``show``, ``frame_tick``, ``unshow`` and the per-frame user callback.
+
+Windowing goes through rendercanvas (glfw when a display exists, the notebook widget in
+Jupyter). Every frame is drawn by the one frame graph into the canvas' current texture.
+Mouse input drives :mod:`sciscope.core.navigation`: left-drag orbits, right-drag (or
+shift + left-drag, or middle-drag) pans, the wheel zooms, ctrl + shift + left-drag zooms.
+
+Two ways to drive the window, as in polyscope:
+
+* ``show()`` blocks in rendercanvas' event loop until the window closes (or ``unshow()``).
+  Frames are drawn lazily: only after input, a resize or a change to the scene, and every
+  frame while a user callback is set.
+* ``frame_tick()`` and ``show(forFrames=n)`` pump the window by hand: each tick processes
+  pending input and draws exactly one frame, running the user callback once.
+
+A UI layer (``sciscope.ui``) plugs in through :func:`set_ui_layer`; this module knows nothing
+about imgui.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import sys
+import time
+from collections.abc import Callable
+from typing import Any, Protocol
+
+import numpy as np
+
+from ..core import navigation
+from ..core.options import TIERS
+from ..core.scene import scene
+
+log = logging.getLogger("sciscope")
+
+NO_DISPLAY_HELP = (
+    "sciscope.show() needs a display to open a window, but none was found ({why}). "
+    "To render without a window, use sciscope.screenshot('image.png') or "
+    "sciscope.screenshot_to_buffer(). For a virtual display, run the script under "
+    "`xvfb-run`, or start `Xvfb :99` and set DISPLAY=:99."
+)
+
+WINDOW_TITLE = "sciscope"
+MAX_FPS = 60.0
+WATCH_INTERVAL_S = 0.1  # how often the blocking loop checks the scene for changes
+
+
+class UILayer(Protocol):
+    """What :func:`set_ui_layer` expects; every method is optional.
+
+    ``attach(canvas)`` is called once per new window (register input handlers there);
+    ``begin_frame(width, height)`` before the user callback; ``end_frame(target_view,
+    target_format, width, height)`` after the scene is drawn, to draw the UI on top;
+    ``wants_pointer()`` returning True keeps the camera still (the UI owns the mouse).
+    """
+
+
+# --- state ------------------------------------------------------------------------------
+
+class _Window:
+    """One open canvas with its context and the input/draw state of the session."""
+
+    def __init__(self, canvas: Any, loop: Any):
+        self.canvas = canvas
+        self.loop = loop
+        self.context: Any = None
+        self.format: str | None = None
+        self.can_copy = False
+        self.frames = 0
+        self.closed = False
+        self.closing_by_us = False
+        self.drawing = False
+        self.blocking = False
+        self.drag_last: tuple[float, float] | None = None
+        self.capture_next = False
+        self.last_capture: np.ndarray | None = None
+        self.signature: tuple | None = None
+
+
+class _State:
+    window: _Window | None = None
+    user_callback: Callable[[], Any] | None = None
+    ui_layer: Any = None
+    unshow_requested = False
+    close_requested = False  # the user closed the last window
+    last_error: str | None = None
+
+
+_state = _State()
+
+
+# --- public functions ------------------------------------------------------------------
+
+def show(forFrames: int | None = None) -> None:  # noqa: N803  (polyscope's keyword)
+    """Open the window and run it.
+
+    Without arguments, blocks until the user closes the window (or a callback calls
+    :func:`unshow`). With ``forFrames=n``, processes input and draws ``n`` frames, then
+    returns and leaves the window open.
+
+    Raises
+    ------
+    RuntimeError
+        When there is no display (use :func:`sciscope.screenshot` instead) or no window
+        could be opened.
+    ValueError, TypeError
+        For a negative or non-integer ``forFrames``.
+    """
+    if forFrames is not None:
+        if isinstance(forFrames, bool) or not isinstance(forFrames, (int, np.integer)):
+            raise TypeError(f"'forFrames' must be an int or None, got {type(forFrames).__name__}")
+        if forFrames < 0:
+            raise ValueError(f"'forFrames' must be >= 0, got {forFrames}")
+    win = _ensure_window()
+    _state.unshow_requested = False
+    if _is_notebook_canvas(win.canvas):
+        _show_in_notebook(win, forFrames)
+        return
+    if forFrames is not None:
+        _pump(win, int(forFrames))
+        return
+    _run_blocking(win)
+
+
+def frame_tick() -> None:
+    """Process pending input and draw one frame (opens the window on first use).
+
+    For scripts that run their own loop::
+
+        while not sciscope.window_requests_close():
+            update_my_data()
+            sciscope.frame_tick()
+    """
+    win = _ensure_window()
+    if win.drawing:
+        raise RuntimeError("frame_tick() cannot be called from inside a user callback")
+    _pump(win, 1)
+
+
+def unshow() -> None:
+    """Make a running :func:`show` return (its window closes); stops ``show(forFrames=n)``
+    early. Safe to call from a user callback."""
+    _state.unshow_requested = True
+    win = _state.window
+    if win is not None and win.blocking and not win.closed:
+        win.loop.call_soon(_close_window, win)
+
+
+def window_requests_close() -> bool:
+    """True once the user has closed the window (until a new one opens)."""
+    win = _state.window
+    if win is not None and not win.closed and _canvas_closed(win.canvas):
+        _mark_closed(win)
+    return _state.close_requested
+
+
+def set_user_callback(func: Callable[[], Any] | None) -> None:
+    """Call ``func()`` once per frame, before the frame is drawn. Exceptions inside it are
+    logged to the 'sciscope' logger and the window keeps running. ``None`` clears it."""
+    if func is not None and not callable(func):
+        raise TypeError(f"'func' must be callable or None, got {type(func).__name__}")
+    _state.user_callback = func
+    _state.last_error = None
+    win = _state.window
+    if win is not None and not win.closed:
+        win.canvas.request_draw()
+
+
+def clear_user_callback() -> None:
+    """Remove the per-frame user callback."""
+    _state.user_callback = None
+    _state.last_error = None
+
+
+def get_user_callback() -> Callable[[], Any] | None:
+    return _state.user_callback
+
+
+def set_ui_layer(layer: Any) -> None:
+    """Install the UI drawn over the scene (see :class:`UILayer`); ``None`` removes it."""
+    _state.ui_layer = layer
+    win = _state.window
+    if layer is not None and win is not None and not win.closed:
+        _call_ui("attach", win.canvas)
+
+
+def is_window_open() -> bool:
+    win = _state.window
+    return win is not None and not win.closed and not _canvas_closed(win.canvas)
+
+
+def get_canvas() -> Any:
+    """The rendercanvas canvas of the open window, or None."""
+    return _state.window.canvas if is_window_open() else None
+
+
+def read_window_pixels() -> np.ndarray | None:
+    """Draw one frame and return what the window shows: (H, W, 4) uint8 RGBA, top row
+    first. None when the window's surface cannot be read back."""
+    win = _ensure_window()
+    if not win.can_copy:
+        return None
+    win.capture_next = True
+    win.last_capture = None
+    try:
+        _pump(win, 1)
+    finally:
+        win.capture_next = False
+    return win.last_capture
+
+
+def has_display() -> bool:
+    """Whether a window can be opened here (False on Linux without DISPLAY/WAYLAND_DISPLAY)."""
+    return _display_problem() is None
+
+
+# --- display and canvas ------------------------------------------------------------------
+
+def _backend_forced() -> bool:
+    names = ("RENDERCANVAS_BACKEND", "WGPU_GUI_BACKEND", "RENDERCANVAS_FORCE_OFFSCREEN",
+             "WGPU_FORCE_OFFSCREEN")
+    return any(os.environ.get(n, "").strip().lower() not in ("", "auto", "0", "false", "no")
+               for n in names)
+
+
+def _in_notebook() -> bool:
+    shell = sys.modules.get("IPython")
+    if shell is None:
+        return False
+    try:
+        ip = shell.get_ipython()
+    except Exception:
+        return False
+    return ip is not None and ip.has_trait("kernel")
+
+
+def _display_problem() -> str | None:
+    """Why no window can be opened, or None when one can (or the backend was chosen)."""
+    if _backend_forced() or _in_notebook():
+        return None
+    if sys.platform.startswith(("win", "darwin", "emscripten")):
+        return None
+    if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
+        return None
+    return "neither DISPLAY nor WAYLAND_DISPLAY is set"
+
+
+def _canvas_closed(canvas: Any) -> bool:
+    try:
+        return bool(canvas.get_closed())
+    except Exception:
+        return True
+
+
+def _ensure_window() -> _Window:
+    win = _state.window
+    if win is not None and not win.closed and not _canvas_closed(win.canvas):
+        return win
+    if win is not None and not win.closed:
+        _mark_closed(win)
+    problem = _display_problem()
+    if problem is not None:
+        raise RuntimeError(NO_DISPLAY_HELP.format(why=problem))
+    win = _open_window()
+    _state.window = win
+    _state.close_requested = False
+    return win
+
+
+def _open_window() -> _Window:
+    from ..render.engine import get_engine
+
+    engine = get_engine()  # raises a clear RuntimeError without a GPU adapter
+    # Over SSH with X forwarding rendercanvas would pick its terminal backend; a viewer
+    # wants a real window there.
+    if (os.environ.get("SSH_CLIENT") or os.environ.get("SSH_TTY")) and not _backend_forced() \
+            and (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        os.environ["RENDERCANVAS_BACKEND"] = "glfw"
+    try:
+        from rendercanvas.auto import RenderCanvas, loop
+    except ImportError as exc:
+        raise RuntimeError(
+            f"sciscope could not load a window backend ({exc}). Install one with "
+            "`pip install glfw`, or render without a window with sciscope.screenshot()."
+        ) from None
+    cam = scene.camera
+    try:
+        canvas = RenderCanvas(size=(cam.width, cam.height), title=WINDOW_TITLE,
+                              update_mode="ondemand", max_fps=MAX_FPS)
+    except Exception as exc:
+        raise RuntimeError(
+            f"sciscope could not open a window: {exc}. To render without a window use "
+            "sciscope.screenshot('image.png')."
+        ) from exc
+    win = _Window(canvas, loop)
+    _configure_context(win, engine)
+    _attach_handlers(win)
+    canvas.request_draw(lambda: _draw(win))
+    if _state.ui_layer is not None:
+        _call_ui("attach", canvas)
+    return win
+
+
+def _configure_context(win: _Window, engine: Any) -> None:
+    context = win.canvas.get_context("wgpu")
+    fmt = context.get_preferred_format(engine.info.adapter)
+    try:
+        context.configure(device=engine.device, format=fmt, usage="RENDER_ATTACHMENT|COPY_SRC")
+        win.can_copy = True
+    except Exception:
+        context.configure(device=engine.device, format=fmt, usage="RENDER_ATTACHMENT")
+        win.can_copy = False
+    win.context, win.format = context, fmt
+
+
+def _mark_closed(win: _Window) -> None:
+    already = win.closed
+    win.closed = True
+    win.drag_last = None
+    if not already and not win.closing_by_us and _state.window is win:
+        _state.close_requested = True  # the user closed it
+
+
+def _close_window(win: _Window) -> None:
+    """Close the window on sciscope's initiative (unshow): not a user close request."""
+    win.closing_by_us = True
+    if not _canvas_closed(win.canvas):
+        win.canvas.close()
+    _mark_closed(win)
+
+
+def _is_notebook_canvas(canvas: Any) -> bool:
+    module = type(canvas).__module__
+    return module.endswith((".jupyter", ".anywidget"))
+
+
+def _show_in_notebook(win: _Window, frames: int | None) -> None:
+    """In Jupyter the canvas is a widget: draws follow the notebook's own event loop."""
+    if frames:
+        _pump(win, frames)
+    win.canvas.request_draw()
+    try:
+        from IPython.display import display
+    except ImportError:
+        return
+    display(win.canvas)
+
+
+# --- driving frames ---------------------------------------------------------------------
+
+def _process_events(canvas: Any) -> None:
+    """Let the backend deliver pending input, then dispatch it to the handlers."""
+    process = getattr(canvas, "_process_events", None)  # rendercanvas 2.x
+    if process is not None:
+        process()
+
+
+def _pump(win: _Window, n: int) -> None:
+    """Process input and draw ``n`` frames by hand (no event loop)."""
+    target = win.frames + n
+    misses = 0
+    while win.frames < target and misses < max(n, 1):
+        if _state.unshow_requested:
+            _state.unshow_requested = False
+            break
+        before = win.frames
+        _process_events(win.canvas)  # a resize may already draw a frame in here
+        if _canvas_closed(win.canvas):
+            _mark_closed(win)
+            break
+        if win.frames == before:
+            win.canvas.force_draw()
+        if win.frames == before:  # minimized or zero-sized: nothing was drawn
+            misses += 1
+            time.sleep(0.01)
+
+
+def _run_blocking(win: _Window) -> None:
+    """Run rendercanvas' loop until the window closes."""
+    win.blocking = True
+    win.signature = None
+    win.canvas.request_draw()
+    win.loop.call_later(WATCH_INTERVAL_S, _watch_scene, win)
+    try:
+        win.loop.run()
+    finally:
+        win.blocking = False
+        _state.unshow_requested = False
+        if _canvas_closed(win.canvas):
+            _mark_closed(win)
+
+
+def _watch_scene(win: _Window) -> None:
+    """Redraw when the scene changed behind the window's back (e.g. from another thread)."""
+    if win.closed or not win.blocking or _canvas_closed(win.canvas):
+        return
+    if _scene_signature() != win.signature:
+        win.canvas.request_draw()
+    win.loop.call_later(WATCH_INTERVAL_S, _watch_scene, win)
+
+
+def _options_versions(options: Any) -> tuple:
+    try:
+        return tuple(options.version(t) for t in TIERS)
+    except Exception:
+        return ()
+
+
+def _scene_signature() -> tuple:
+    cam = scene.camera
+    parts: list[Any] = [
+        scene.registry.version, cam.version, cam.projection_mode, cam.fov_deg,
+        tuple(np.asarray(cam.view_center, float).tolist()), _options_versions(scene.options),
+    ]
+    for structure in scene.registry:
+        parts.append((getattr(structure, "data_version", 0),
+                      getattr(structure, "quantity_version", 0),
+                      _options_versions(getattr(structure, "options", None))))
+        quantities = getattr(structure, "quantities", {})
+        for q in quantities.values() if hasattr(quantities, "values") else ():
+            parts.append((getattr(q, "data_version", 0),
+                          _options_versions(getattr(q, "options", None))))
+    return tuple(parts)
+
+
+# --- drawing ----------------------------------------------------------------------------
+
+def _run_user_callback() -> None:
+    func = _state.user_callback
+    if func is None:
+        return
+    try:
+        func()
+    except Exception as exc:
+        text = f"{type(exc).__name__}: {exc}"
+        if text != _state.last_error:  # don't flood the log with the same error every frame
+            log.exception("sciscope user callback raised %s (the window keeps running)", text)
+            _state.last_error = text
+    else:
+        _state.last_error = None
+
+
+def _call_ui(method: str, *args: Any) -> Any:
+    layer = _state.ui_layer
+    fn = getattr(layer, method, None) if layer is not None else None
+    if fn is None:
+        return None
+    try:
+        return fn(*args)
+    except Exception:
+        log.exception("sciscope UI layer failed in %s()", method)
+        return None
+
+
+def _draw(win: _Window) -> None:
+    """The canvas' draw function: user callback, scene, UI, optional readback."""
+    from ..render.engine import get_engine
+
+    win.drawing = True
+    try:
+        texture = win.context.get_current_texture()
+        width, height = int(texture.size[0]), int(texture.size[1])
+        cam = scene.camera
+        if (cam.width, cam.height) != (width, height):
+            cam.set_window_size(width, height)
+        _call_ui("begin_frame", width, height)
+        _run_user_callback()
+        view = texture.create_view()
+        get_engine().frame_graph.render(scene, view, win.format, width, height)
+        _call_ui("end_frame", view, win.format, width, height)
+        if win.capture_next:
+            win.last_capture = _read_texture(texture, win.format)
+            win.capture_next = False
+        win.signature = _scene_signature()
+        win.frames += 1
+    finally:
+        win.drawing = False
+    if win.blocking and (_state.user_callback is not None or _state.ui_layer is not None):
+        win.canvas.request_draw()  # animate: keep drawing while someone draws per frame
+
+
+def _read_texture(texture: Any, fmt: str) -> np.ndarray | None:
+    if not fmt.startswith(("rgba8", "bgra8")):
+        return None
+    from ..render.engine import get_engine
+
+    w, h = int(texture.size[0]), int(texture.size[1])
+    data = get_engine().device.queue.read_texture(
+        {"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
+        {"offset": 0, "bytes_per_row": w * 4, "rows_per_image": h},
+        (w, h, 1),
+    )
+    img = np.frombuffer(data, np.uint8).reshape(h, w, 4)
+    if fmt.startswith("bgra8"):
+        img = img[..., [2, 1, 0, 3]]
+    return np.ascontiguousarray(img)
+
+
+# --- input ------------------------------------------------------------------------------
+
+def _logical_size(canvas: Any) -> tuple[float, float]:
+    w, h = canvas.get_logical_size()
+    return max(float(w), 1.0), max(float(h), 1.0)
+
+
+def _attach_handlers(win: _Window) -> None:
+    canvas = win.canvas
+
+    def ui_has_pointer() -> bool:
+        return bool(_call_ui("wants_pointer"))
+
+    def on_pointer_down(event: dict) -> None:
+        if ui_has_pointer():
+            return
+        win.drag_last = (float(event["x"]), float(event["y"]))
+
+    def on_pointer_move(event: dict) -> None:
+        buttons = event.get("buttons") or ()
+        if win.drag_last is None or not buttons:
+            win.drag_last = None
+            return
+        x, y = float(event["x"]), float(event["y"])
+        lx, ly = win.drag_last
+        win.drag_last = (x, y)
+        w, h = _logical_size(canvas)
+        dx, dy = (x - lx) / w, (y - ly) / h
+        if dx == 0 and dy == 0:
+            return
+        mods = set(event.get("modifiers") or ())
+        shift, ctrl = "Shift" in mods, "Control" in mods
+        cam, ls = scene.camera, scene.length_scale
+        if 1 in buttons and shift and ctrl:
+            navigation.zoom(cam, -5.0 * dy, ls)
+        elif (1 in buttons and shift) or 2 in buttons or 3 in buttons:
+            navigation.pan(cam, dx, dy, ls)
+        elif 1 in buttons and not ctrl:
+            navigation.orbit(cam, dx, dy)
+        else:
+            return
+        canvas.request_draw()
+
+    def on_pointer_up(event: dict) -> None:
+        if not event.get("buttons"):
+            win.drag_last = None
+
+    def on_wheel(event: dict) -> None:
+        if ui_has_pointer():
+            return
+        amount = -float(event.get("dy", 0.0)) / 100.0  # one notch is 100 in rendercanvas
+        if amount:
+            navigation.zoom(scene.camera, amount, scene.length_scale)
+            canvas.request_draw()
+
+    def on_resize(event: dict) -> None:
+        canvas.request_draw()
+
+    def on_close(event: dict) -> None:
+        _mark_closed(win)
+
+    canvas.add_event_handler(on_pointer_down, "pointer_down")
+    canvas.add_event_handler(on_pointer_move, "pointer_move")
+    canvas.add_event_handler(on_pointer_up, "pointer_up")
+    canvas.add_event_handler(on_wheel, "wheel")
+    canvas.add_event_handler(on_resize, "resize")
+    canvas.add_event_handler(on_close, "close")
