@@ -23,7 +23,7 @@ class ScalarOptions(Options):
     isoline_style: str = option("stripe", doc="'stripe' (alternating bands) or 'contour'")
     isoline_period: float | None = option(None, doc="value spacing; None: 2% of the range")
     isoline_period_relative: bool = option(False, doc="period is a fraction of the range")
-    isoline_darkness: float = option(0.7, doc="brightness factor of stripes and contours, in [0, 1]")
+    isoline_darkness: float = option(0.7, doc="brightness factor of the isolines, in [0, 1]")
     isoline_contour_thickness: float = option(0.3, doc="contour width, in pixels / 3")
     missing_color: tuple[float, float, float] = option(
         (0.6, 0.6, 0.6), doc="color of NaN values (they are left out of the range)"
