@@ -126,7 +126,7 @@ def test_nan_scalar_uses_missing_color(offscreen_128):
     q = mesh.add_scalar_quantity("f", np.array([np.nan, 1.0]), defined_on="faces",
                                  enabled=True)
     q.set_missing_color((1.0, 0.0, 1.0))
-    assert q.get_vminmax() == (1.0, 1.0)
+    assert q.get_vminmax() == pytest.approx((1.0, 1.0), abs=1e-4)
     _front_view()
     img = ps.screenshot_to_buffer()
     np.testing.assert_allclose(img[64, 40, :3], [255, 0, 255], atol=1)

@@ -53,9 +53,7 @@ def test_home_view_two_points_matches_polyscope():
 def test_home_view_public_getters_agree():
     _two_points()
     np.testing.assert_allclose(ps.get_camera_view_matrix(), PS_VIEW_TWO_POINTS, atol=ATOL)
-    np.testing.assert_allclose(
-        ps.get_view_camera_position(), [0.5, 1.374166, 7.112486], atol=ATOL
-    )
+    np.testing.assert_allclose(ps.get_view_camera_position(), [0.5, 1.374166, 7.112486], atol=ATOL)
     np.testing.assert_allclose(ps.get_view_center(), [0.5, 1.0, 1.5], atol=ATOL)
 
 
@@ -143,8 +141,12 @@ def test_set_up_dir_z_switches_front_to_x():
 
 @pytest.mark.parametrize(
     "up,front",
-    [("x_up", "y_front"), ("neg_x_up", "neg_y_front"), ("neg_y_up", "neg_z_front"),
-     ("neg_z_up", "neg_x_front")],
+    [
+        ("x_up", "y_front"),
+        ("neg_x_up", "neg_y_front"),
+        ("neg_y_up", "neg_z_front"),
+        ("neg_z_up", "neg_x_front"),
+    ],
 )
 def test_set_up_dir_parallel_front_uses_polyscope_pairs(up, front):
     scene.camera.front_dir = up.replace("_up", "_front")  # front parallel to the new up
@@ -442,8 +444,7 @@ def test_view_json_reads_polyscope_text():
     )  # fmt: skip
     ps.set_view_from_json(text)
     np.testing.assert_allclose(ps.get_camera_view_matrix(), PS_VIEW_TWO_POINTS)
-    np.testing.assert_allclose(ps.get_view_camera_position(), [0.5, 1.374166, 7.112486],
-                               atol=ATOL)
+    np.testing.assert_allclose(ps.get_view_camera_position(), [0.5, 1.374166, 7.112486], atol=ATOL)
 
 
 def test_view_json_missing_keys_are_kept():

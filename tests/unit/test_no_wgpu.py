@@ -26,8 +26,7 @@ def test_data_layers_do_not_import_wgpu():
         print("LOADED:" + ",".join(bad))
         """
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=120)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert "LOADED:" in out.stdout
     loaded = out.stdout.split("LOADED:")[1].strip()
@@ -47,7 +46,6 @@ def test_registering_structures_does_not_import_wgpu():
         print("WGPU:" + str("wgpu" in sys.modules))
         """
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=120)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert "WGPU:False" in out.stdout

@@ -174,18 +174,42 @@ def test_categorical_requires_whole_numbers(pc):
         pc.add_scalar_quantity("c2", [0, 1.5, 2, 1, 0], datatype="categorical")
 
 
-def test_isoline_options(pc):
-    q = pc.add_scalar_quantity("s", np.arange(5.0), isolines_enabled=True,
-                               isoline_darkness=0.5)
-    assert q.options.isolines_enabled is True
-    assert q.options.isoline_darkness == 0.5
+def test_isoline_defaults_match_polyscope(pc):
+    q = pc.add_scalar_quantity("s", np.arange(5.0))
+    assert q.options.isolines_enabled is False
+    assert q.options.isoline_style == "stripe"
+    assert q.options.isoline_darkness == pytest.approx(0.7)
+    assert q.options.isoline_period_relative is False
     assert q.effective_isoline_period() == pytest.approx(0.02 * 4.0)
-    q.set_isoline_width(0.5)
-    assert q.effective_isoline_period() == 0.5
+
+
+def test_isoline_kwargs_enable_isolines(pc):
+    q = pc.add_scalar_quantity("s", np.arange(5.0), isoline_period=0.5)
+    assert q.options.isolines_enabled is True
+    assert q.effective_isoline_period() == pytest.approx(0.5)
+    r = pc.add_scalar_quantity(
+        "r", np.arange(5.0), isoline_period=0.1, isoline_period_relative=True
+    )
+    assert r.effective_isoline_period() == pytest.approx(0.1 * 4.0)
+    d = pc.add_scalar_quantity("d", np.arange(5.0), isoline_darkness=0.5)
+    assert d.options.isolines_enabled is True and d.options.isoline_darkness == 0.5
+    c = pc.add_scalar_quantity("c", np.arange(5.0), isoline_style="contour")
+    assert c.options.isoline_style == "contour"
+
+
+def test_isoline_setters_validate(pc):
+    q = pc.add_scalar_quantity("s", np.arange(5.0), isolines_enabled=False)
     with pytest.raises(ValueError, match="'isoline_darkness'"):
         q.set_isoline_darkness(1.5)
+    with pytest.raises(ValueError, match="'isoline_period'"):
+        q.set_isoline_period(-1.0)
+    with pytest.raises(ValueError, match="'isoline_style'"):
+        q.set_isoline_style("dots")
     with pytest.raises(TypeError, match="'isolines_enabled'"):
         q.set_isolines_enabled("yes")
+    assert q.options.isolines_enabled is False
+    assert q.options.isoline_style == "stripe"
+    assert q.options.isoline_darkness == pytest.approx(0.7)
 
 
 def test_update_values(pc):

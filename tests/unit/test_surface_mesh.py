@@ -186,11 +186,6 @@ def test_default_surface_mesh_options_match_polyscope():
     assert m.get_transparency() == 1.0
 
 
-@pytest.mark.xfail(
-    reason="polyscope's default back_face_color is 1 - surface color (measured 2.6.1); "
-    "SurfaceMeshOptions hard-codes (1.0, 0.5, 0.5)",
-    strict=True,
-)
 def test_default_back_face_color_is_one_minus_surface_color():
     m = ps.register_surface_mesh("m", SQ_V, TRIS)
     np.testing.assert_allclose(m.get_back_face_color(), 1.0 - np.array(m.get_color()))
@@ -257,11 +252,6 @@ def test_non_numeric_faces_raise_type_error_naming_faces(faces):
     assert not ps.has_surface_mesh("bad")
 
 
-@pytest.mark.xfail(
-    reason="polygons.read_faces treats every negative index as padding, so -2 at the end "
-    "of a row is silently dropped instead of rejected",
-    strict=True,
-)
 def test_negative_index_other_than_minus_one_is_rejected():
     with pytest.raises(ValueError, match="faces"):
         ps.register_surface_mesh("bad", SQ_V, np.array([[0, 1, 2, -2]]))

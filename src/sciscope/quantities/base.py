@@ -52,6 +52,7 @@ class Quantity:
         """
         from ..core.validation import check_no_extra_kwargs
 
+        kwargs = {k: v for k, v in kwargs.items() if v is not None}  # None: not given
         enabled = kwargs.pop("enabled", None)
         if enabled is not None:
             enabled = check_bool("enabled", enabled)

@@ -73,11 +73,24 @@ class ScalarQuantity(Quantity):
 
     # --- range ------------------------------------------------------------------------
     def data_range(self) -> tuple[float, float]:
-        """The default color range: finite min/max, symmetric about 0 or from 0."""
+        """The default color range, following polyscope's rules.
+
+        Min/max of the finite values (no finite value: (-1, 1)); a range that is tiny
+        relative to the magnitude is widened to mid +- 1e-5 * magnitude; symmetric data
+        maps [-m, m] with m the largest magnitude, magnitude data maps [0, max].
+        """
         finite = self.values[np.isfinite(self.values)]
         if finite.size == 0:
-            return (0.0, 1.0)
-        lo, hi = float(finite.min()), float(finite.max())
+            lo, hi = -1.0, 1.0
+        else:
+            lo, hi = float(finite.min()), float(finite.max())
+        eps = 1e-5
+        mag = max(abs(lo), abs(hi))
+        if mag < eps:
+            lo, hi = -eps, eps
+        elif (hi - lo) / mag < eps:
+            mid = 0.5 * (lo + hi)
+            lo, hi = mid - mag * eps, mid + mag * eps
         if self.datatype == "symmetric":
             m = max(abs(lo), abs(hi))
             return (-m, m)

@@ -50,8 +50,9 @@ class PointCloud(Structure):
         self.points = as_positions("points", points)
         self.points.setflags(write=False)
         super().__init__(name, PointCloudOptions())
-        self.options.set("color", next_unique_color(), user=False)
         self._apply_kwargs(options, "register_point_cloud")
+        # Taken only once the options are valid, so a rejected call leaves the sequence.
+        self.options.set_passive("color", next_unique_color())
 
     def element_counts(self) -> dict[str, int]:
         return {"points": self.points.shape[0]}
@@ -83,7 +84,16 @@ class PointCloud(Structure):
         self.options.set("radius", Scaled(r, check_bool("relative", relative)))
 
     def get_radius(self) -> float:
-        return self.options.radius.value
+        """The radius in world units (as polyscope returns it)."""
+        from ..core.scene import scene
+
+        return self.options.radius.resolve(scene.length_scale)
+
+    def add_scalar_quantity(self, name: str, values: Any, datatype: str = "standard",
+                            **options: Any):
+        """Add (or replace) a scalar per point; polyscope's third argument is ``datatype``."""
+        defined_on = options.pop("defined_on", "points")
+        return super().add_scalar_quantity(name, values, defined_on, datatype, **options)
 
     def set_point_render_mode(self, mode: str) -> None:
         self.options.set("point_render_mode", check_enum("mode", mode, PointRenderMode))

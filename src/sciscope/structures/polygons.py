@@ -37,6 +37,8 @@ def read_faces(faces: Any, n_vertices: int) -> Polygons:
         arr = as_array("faces", faces, (None, None), np.int64)
         if arr.shape[0] and arr.shape[1] < 3:
             raise ValueError(f"'faces' rows must have at least 3 vertices, got {arr.shape[1]}")
+        if arr.size and np.any(arr < -1):
+            raise ValueError("'faces' indices must be >= 0 (-1 pads rows of smaller polygons)")
         valid = arr >= 0
         if arr.size and not np.all(valid[:, :3]):
             raise ValueError("'faces' rows must start with 3 valid indices (-1 pads the end)")

@@ -51,8 +51,10 @@ class SurfaceMesh(Structure):
         self.vertices = verts
         self.polygons = poly
         super().__init__(name, SurfaceMeshOptions())
-        self.options.set("color", next_unique_color(), user=False)
         self._apply_kwargs(options, "register_surface_mesh")
+        # Taken only once the options are valid, so a rejected call leaves the sequence.
+        self.options.set_passive("color", next_unique_color())
+        self.options.set_passive("back_face_color", _complement(self.options.color))
 
     # --- topology (cached; topology never changes after registration) ----------------------
     @functools.cached_property
@@ -123,6 +125,7 @@ class SurfaceMesh(Structure):
     # --- options ------------------------------------------------------------------------
     def set_color(self, color) -> None:
         self.options.set("color", self._check_color("color", color))
+        self.options.set_passive("back_face_color", _complement(self.options.color))
 
     def get_color(self):
         return self.options.color
@@ -157,6 +160,10 @@ class SurfaceMesh(Structure):
 
     def get_back_face_color(self):
         return self.options.back_face_color
+
+
+def _complement(color) -> tuple[float, float, float]:
+    return tuple(1.0 - c for c in color)
 
 
 __all__ = ["SurfaceMesh", "SurfaceMeshOptions", "Polygons"]

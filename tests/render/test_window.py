@@ -1,0 +1,217 @@
+"""The interactive window on a virtual X display (Xvfb), driven in a subprocess."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+WINDOW_SCRIPT = textwrap.dedent(
+    """
+    import json
+    import numpy as np
+    import sciscope as ps
+    from sciscope import app
+    from sciscope.core.scene import scene
+
+    out = {}
+    ps.set_window_size(320, 240)
+    rng = np.random.default_rng(1)
+    ps.register_point_cloud("pc", rng.normal(size=(400, 3)), color=(0.9, 0.1, 0.1))
+
+    count = {"n": 0}
+
+    def counter():
+        count["n"] += 1
+
+    app.set_user_callback(counter)
+    app.show(forFrames=3)
+    out["callback_calls"] = count["n"]
+    out["requests_close"] = app.window_requests_close()
+
+    # What the window shows, read back from its surface texture.
+    img = app.read_window_pixels()
+    out["readback"] = img is not None
+    if img is not None:
+        out["shape"] = list(img.shape)
+        flat = img.reshape(-1, 4).astype(int)
+        out["red_pixels"] = int(np.sum((flat[:, 0] > 150) & (flat[:, 1] < 100)))
+        ref = ps.screenshot_to_buffer(transparent_bg=False)
+        out["max_diff_to_screenshot"] = int(np.abs(ref.astype(int) - img.astype(int)).max())
+
+    # Synthetic mouse input: a left drag orbits, a wheel notch zooms in.
+    canvas = app.window.get_canvas()
+    eye = scene.camera.position.copy()
+    center = np.array(scene.camera.view_center, float)
+    dist = float(np.linalg.norm(eye - center))
+    base = {"modifiers": (), "ntouches": 0, "touches": {}}
+    canvas.submit_event({**base, "event_type": "pointer_down", "x": 100.0, "y": 100.0,
+                         "button": 1, "buttons": (1,)})
+    canvas.submit_event({**base, "event_type": "pointer_move", "x": 140.0, "y": 100.0,
+                         "button": 0, "buttons": (1,)})
+    canvas.submit_event({**base, "event_type": "pointer_up", "x": 140.0, "y": 100.0,
+                         "button": 1, "buttons": ()})
+    app.frame_tick()
+    eye2 = scene.camera.position.copy()
+    out["orbit_moved"] = float(np.linalg.norm(eye2 - eye))
+    out["orbit_dist_change"] = abs(float(np.linalg.norm(eye2 - center)) - dist)
+    canvas.submit_event({"event_type": "wheel", "dx": 0.0, "dy": -100.0, "x": 10.0,
+                         "y": 10.0, "buttons": (), "modifiers": ()})
+    app.frame_tick()
+    out["zoom_dist_change"] = float(np.linalg.norm(scene.camera.position - center)) - dist
+    out["callback_calls_after_ticks"] = count["n"]
+
+    # A failing callback is logged, not fatal.
+    def broken():
+        raise ValueError("broken callback")
+
+    app.set_user_callback(broken)
+    app.show(forFrames=2)
+
+    # The blocking show() returns when a callback calls unshow().
+    frames = {"n": 0}
+
+    def stop_after_five():
+        frames["n"] += 1
+        if frames["n"] == 5:
+            app.unshow()
+
+    app.set_user_callback(stop_after_five)
+    app.show()
+    out["blocking_frames"] = frames["n"]
+    app.clear_user_callback()
+    print("RESULT " + json.dumps(out))
+    """
+)
+
+
+def _xvfb_available() -> str | None:
+    return shutil.which("Xvfb")
+
+
+@pytest.fixture(scope="module")
+def xvfb_display():
+    """Start Xvfb on a free display number (it picks one itself via -displayfd)."""
+    exe = _xvfb_available()
+    if exe is None:
+        pytest.skip("Xvfb is not installed")
+    read_fd, write_fd = os.pipe()
+    proc = subprocess.Popen(
+        [exe, "-displayfd", str(write_fd), "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+        pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )
+    os.close(write_fd)
+    number = b""
+    deadline = time.monotonic() + 20
+    try:
+        os.set_blocking(read_fd, False)
+        while time.monotonic() < deadline and not number.endswith(b"\n"):
+            if proc.poll() is not None:
+                break
+            try:
+                chunk = os.read(read_fd, 16)
+            except BlockingIOError:
+                time.sleep(0.05)
+                continue
+            if not chunk:
+                break
+            number += chunk
+    finally:
+        os.close(read_fd)
+    if not number.strip().isdigit():
+        proc.terminate()
+        proc.wait(10)
+        pytest.skip("Xvfb did not start")
+    try:
+        yield f":{number.decode().strip()}"
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(10)
+
+
+def _env_with_display(display: str, tmp_path) -> dict:
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("WAYLAND_DISPLAY", "RENDERCANVAS_BACKEND", "WGPU_GUI_BACKEND",
+                        "RENDERCANVAS_FORCE_OFFSCREEN", "WGPU_FORCE_OFFSCREEN",
+                        "SSH_CLIENT", "SSH_TTY")}
+    env["DISPLAY"] = display
+    env["XDG_RUNTIME_DIR"] = str(tmp_path)
+    return env
+
+
+@pytest.mark.render
+def test_show_for_frames_runs_callback_and_draws(xvfb_display, tmp_path):
+    script = tmp_path / "window_script.py"
+    script.write_text(WINDOW_SCRIPT)
+    proc = subprocess.run(
+        [sys.executable, str(script)], env=_env_with_display(xvfb_display, tmp_path),
+        cwd=tmp_path, capture_output=True, text=True, timeout=180,
+    )
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT ")]
+    assert lines, proc.stdout[-2000:] + proc.stderr[-2000:]
+    out = json.loads(lines[-1][len("RESULT "):])
+
+    assert out["callback_calls"] == 3
+    assert out["requests_close"] is False
+    # Every frame_tick draws exactly one frame and runs the callback once.
+    assert out["callback_calls_after_ticks"] == 3 + 1 + 2
+    if out["readback"]:
+        assert out["shape"] == [240, 320, 4]
+        assert out["red_pixels"] > 50  # the red points are on screen
+        assert out["max_diff_to_screenshot"] <= 2  # same frame graph as screenshot()
+    assert out["orbit_moved"] > 1e-3
+    assert out["orbit_dist_change"] < 1e-4
+    assert out["zoom_dist_change"] < -1e-3
+    assert out["blocking_frames"] == 5
+    assert "broken callback" in proc.stderr  # logged, and the process went on
+
+
+def test_show_without_display_raises_clear_error(monkeypatch):
+    from sciscope import app
+    from sciscope.app import window
+
+    for name in ("DISPLAY", "WAYLAND_DISPLAY", "RENDERCANVAS_BACKEND", "WGPU_GUI_BACKEND",
+                 "RENDERCANVAS_FORCE_OFFSCREEN", "WGPU_FORCE_OFFSCREEN"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(window.sys, "platform", "linux")
+    assert not app.has_display()
+    with pytest.raises(RuntimeError, match="screenshot"):
+        app.show()
+    with pytest.raises(RuntimeError, match="DISPLAY"):
+        app.show(forFrames=1)
+    with pytest.raises(RuntimeError, match="screenshot"):
+        app.frame_tick()
+    assert app.window_requests_close() is False
+
+
+def test_show_checks_for_frames_argument():
+    from sciscope import app
+
+    with pytest.raises(ValueError, match="forFrames"):
+        app.show(forFrames=-1)
+    with pytest.raises(TypeError, match="forFrames"):
+        app.show(forFrames=1.5)
+
+
+def test_user_callback_must_be_callable():
+    from sciscope import app
+
+    with pytest.raises(TypeError, match="callable"):
+        app.set_user_callback(42)
+    app.set_user_callback(lambda: None)
+    assert app.get_user_callback() is not None
+    app.clear_user_callback()
+    assert app.get_user_callback() is None
+    app.set_user_callback(None)
+    assert app.get_user_callback() is None
