@@ -62,6 +62,14 @@ from ._view import (
     set_view_projection_mode,
     set_window_size,
 )
+from .app.window import (
+    clear_user_callback,
+    frame_tick,
+    set_user_callback,
+    show,
+    unshow,
+    window_requests_close,
+)
 from .core.colormaps import known_colormaps
 from .core.materials import load_blendable_material, load_static_material
 from .structures import PointCloud, SurfaceMesh

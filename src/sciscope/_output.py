@@ -99,6 +99,9 @@ def save_image(img: np.ndarray, path: str, fmt: str = "PNG") -> None:
     try:
         with os.fdopen(fd, "wb") as fh:
             pil.save(fh, format=fmt)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual file mode
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -144,11 +144,14 @@ def _present(output: str | None, headless: bool, default_output: str) -> int:
 
     from .app import window
 
-    if output is None and not headless and window.has_display():
-        window.show()
-        return EXIT_OK
     if output is None and not headless:
-        print("sciscope: no display found; writing an image instead", file=sys.stderr)
+        if window.has_display():
+            try:
+                window.show()
+                return EXIT_OK
+            except RuntimeError as exc:  # a display is set but no window opens there
+                print(f"sciscope: {exc}", file=sys.stderr)
+        print("sciscope: no window; writing an image instead", file=sys.stderr)
     path = os.path.abspath(output or default_output)
     ps.screenshot(path, transparent_bg=False)
     print(path)

@@ -8,6 +8,7 @@ poles) with its wireframe drawn, floating in the torus' hole.
 from __future__ import annotations
 
 import os
+import sys
 
 import numpy as np
 
@@ -114,8 +115,11 @@ def run_demo(output: str | os.PathLike = "sciscope-demo.png", headless: bool | N
     if headless is None:
         headless = not window.has_display()
     if not headless:
-        window.show()
-        return None
+        try:
+            window.show()
+            return None
+        except RuntimeError as exc:  # a display is set but no window opens there
+            print(f"sciscope: {exc}\nsciscope: writing an image instead", file=sys.stderr)
     path = os.path.abspath(os.fspath(output))
     ps.screenshot(path, transparent_bg=False)
     print(path)

@@ -113,6 +113,8 @@ def show(forFrames: int | None = None) -> None:  # noqa: N803  (polyscope's keyw
         if forFrames < 0:
             raise ValueError(f"'forFrames' must be >= 0, got {forFrames}")
     win = _ensure_window()
+    if win.drawing:
+        raise RuntimeError("show() cannot be called from inside a user callback")
     _state.unshow_requested = False
     if _is_notebook_canvas(win.canvas):
         _show_in_notebook(win, forFrames)
@@ -284,6 +286,8 @@ def _open_window() -> _Window:
             f"sciscope could not load a window backend ({exc}). Install one with "
             "`pip install glfw`, or render without a window with sciscope.screenshot()."
         ) from None
+    if RenderCanvas.__module__.endswith(".glfw"):
+        _check_glfw()
     cam = scene.camera
     try:
         canvas = RenderCanvas(size=(cam.width, cam.height), title=WINDOW_TITLE,
@@ -300,6 +304,25 @@ def _open_window() -> _Window:
     if _state.ui_layer is not None:
         _call_ui("attach", canvas)
     return win
+
+
+def _check_glfw() -> None:
+    """Initialize glfw before rendercanvas does: a failed init (no X server behind DISPLAY)
+    would otherwise abort the process inside glfw's C code."""
+    import warnings
+
+    import glfw
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ok = glfw.init()
+    if not ok:
+        details = "; ".join(str(w.message) for w in caught) or "glfw.init() failed"
+        where = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or "none"
+        raise RuntimeError(
+            f"sciscope could not open a window on display {where!r} ({details}). "
+            "To render without a window, use sciscope.screenshot('image.png')."
+        )
 
 
 def _configure_context(win: _Window, engine: Any) -> None:
@@ -389,6 +412,9 @@ def _run_blocking(win: _Window) -> None:
         _state.unshow_requested = False
         if _canvas_closed(win.canvas):
             _mark_closed(win)
+        # show() returning consumes the close request: a later frame_tick() loop opens a
+        # new window instead of ending at once.
+        _state.close_requested = False
 
 
 def _watch_scene(win: _Window) -> None:
@@ -459,13 +485,18 @@ def _draw(win: _Window) -> None:
 
     win.drawing = True
     try:
-        texture = win.context.get_current_texture()
-        width, height = int(texture.size[0]), int(texture.size[1])
+        width, height = (int(v) for v in win.canvas.get_physical_size())
         cam = scene.camera
-        if (cam.width, cam.height) != (width, height):
+        if width > 0 and height > 0 and (cam.width, cam.height) != (width, height):
             cam.set_window_size(width, height)
         _call_ui("begin_frame", width, height)
         _run_user_callback()
+        if _canvas_closed(win.canvas):  # the callback closed the window
+            return
+        texture = win.context.get_current_texture()
+        width, height = int(texture.size[0]), int(texture.size[1])
+        if (cam.width, cam.height) != (width, height):
+            cam.set_window_size(width, height)
         view = texture.create_view()
         get_engine().frame_graph.render(scene, view, win.format, width, height)
         _call_ui("end_frame", view, win.format, width, height)
@@ -473,9 +504,9 @@ def _draw(win: _Window) -> None:
             win.last_capture = _read_texture(texture, win.format)
             win.capture_next = False
         win.signature = _scene_signature()
-        win.frames += 1
     finally:
         win.drawing = False
+        win.frames += 1  # one frame: the user callback ran once
     if win.blocking and (_state.user_callback is not None or _state.ui_layer is not None):
         win.canvas.request_draw()  # animate: keep drawing while someone draws per frame
 
