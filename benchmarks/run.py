@@ -137,6 +137,10 @@ def main(argv: list[str] | None = None) -> int:
         adapter = info["adapter"]
         print(f"{lib} {info['versions'].get(lib)}: {adapter['device']} ({adapter['backend_type']})")
     print(table)
+    for name, by_lib in results.items():
+        for lib, result in by_lib.items():
+            if result.get("error"):
+                print(f"error: {name} / {lib}: {result['error']}")
 
     payload = {
         "created": started.isoformat(timespec="seconds"),
