@@ -106,10 +106,10 @@ def test_fan_triangulation_of_a_quad_marks_the_diagonal():
     assert tri.corners.tolist() == [[0, 1, 2], [0, 2, 3]]
     np.testing.assert_array_equal(m.triangle_vertices, [[0, 1, 2], [0, 2, 3]])
     # sides (0,1),(1,2),(2,0): the diagonal (2,0) / (0,2) is interior
-    assert tri.edge[0, 2] == NO_EDGE and tri.edge[1, 0] == NO_EDGE
+    assert m.triangle_edges[0, 2] == NO_EDGE and m.triangle_edges[1, 0] == NO_EDGE
     assert tri.halfedge[0, 2] == NO_EDGE and tri.halfedge[1, 0] == NO_EDGE
-    assert tri.edge.dtype == np.uint32 and int(NO_EDGE) == 0xFFFFFFFF
-    real = tri.edge[tri.edge != NO_EDGE]
+    assert m.triangle_edges.dtype == np.uint32 and int(NO_EDGE) == 0xFFFFFFFF
+    real = m.triangle_edges[m.triangle_edges != NO_EDGE]
     assert sorted(real.tolist()) == [0, 1, 2, 3]
     assert tri.halfedge[0, 0] == 0 and tri.halfedge[0, 1] == 1
     assert tri.halfedge[1, 1] == 2 and tri.halfedge[1, 2] == 3
@@ -120,18 +120,18 @@ def test_fan_triangulation_of_a_pentagon():
     m = ps.register_surface_mesh("p", v, [[0, 1, 2, 3, 4]])
     tri = m.triangulation
     assert tri.corners.tolist() == [[0, 1, 2], [0, 2, 3], [0, 3, 4]]
-    interior = tri.edge == NO_EDGE
+    interior = m.triangle_edges == NO_EDGE
     assert interior.tolist() == [
         [False, False, True], [True, False, True], [True, False, False]
     ]  # fmt: skip
     # every polygon side appears exactly once among the triangle sides
-    assert sorted(tri.edge[~interior].tolist()) == [0, 1, 2, 3, 4]
+    assert sorted(m.triangle_edges[~interior].tolist()) == [0, 1, 2, 3, 4]
     assert sorted(tri.halfedge[~interior].tolist()) == [0, 1, 2, 3, 4]
 
 
 def test_triangles_have_no_interior_sides():
     m = ps.register_surface_mesh("m", SQ_V, TRIS)
-    assert not np.any(m.triangulation.edge == NO_EDGE)
+    assert not np.any(m.triangle_edges == NO_EDGE)
     np.testing.assert_array_equal(
         m.triangulation.halfedge, np.arange(6, dtype=np.uint32).reshape(2, 3)
     )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
@@ -17,7 +18,7 @@ from .resources import (
 
 LOCATION_CODES = {"vertices": 0, "faces": 1, "corners": 2, "edges": 3, "halfedges": 4}
 BACK_POLICY_CODES = {"identical": 0, "different": 1, "custom": 2, "cull": 0}
-TOPOLOGY_BUFFERS = ("tri_corners", "corner_vertex", "tri_face", "tri_edges", "tri_halfedges")
+TOPOLOGY_BUFFERS = ("tri_vertices", "tri_corners", "tri_face", "tri_edges", "tri_halfedges")
 
 
 @register_renderer(SurfaceMesh)
@@ -41,14 +42,16 @@ class SurfaceMeshRenderer(StructureRenderer):
         mesh: SurfaceMesh = self.structure
         tri = mesh.triangulation
         arrays = {
+            "tri_vertices": mesh.triangle_vertices,
             "tri_corners": tri.corners,
-            "corner_vertex": mesh.polygons.corner_vertex,
             "tri_face": tri.face,
-            "tri_edges": tri.edge,
             "tri_halfedges": tri.halfedge,
+            # Edge ids are built only once an edge quantity is shown (see sync).
+            "tri_edges": np.zeros(4, np.uint32),
         }
         for key, arr in arrays.items():
             self.buffers[key] = write_storage(self.device, None, arr, f"{mesh.name} {key}")
+        self._has_edge_ids = False
 
     def sync(self, frame) -> None:
         mesh: SurfaceMesh = self.structure
@@ -58,7 +61,12 @@ class SurfaceMeshRenderer(StructureRenderer):
                                                   f"{mesh.name} {key}")
             self._data_version = mesh.data_version
             self.stats["data_uploads"] += 1
-        self.quantity.sync(self.shown_quantity())
+        q = self.shown_quantity()
+        if q is not None and q.defined_on == "edges" and not self._has_edge_ids:
+            self.buffers["tri_edges"] = write_storage(self.device, None, mesh.triangle_edges,
+                                                      f"{mesh.name} tri_edges")
+            self._has_edge_ids = True
+        self.quantity.sync(q)
         o = mesh.options
         self.write_structure_uniform(
             frame,

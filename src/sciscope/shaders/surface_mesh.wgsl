@@ -2,7 +2,8 @@
 // location (vertices, faces, corners, edges, halfedges), with a wireframe from barycentrics.
 // Snippets: camera, color, matcap, quantity.
 // Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_normals,
-//              b_tri_corners, b_corner_vertex, b_tri_face, b_tri_edges, b_tri_halfedges);
+//              b_tri_vertices, b_tri_corners, b_tri_face, b_tri_edges, b_tri_halfedges);
+// Interior diagonals of triangulated polygons have NO_EDGE in b_tri_halfedges.
 //              2 quantity.
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
@@ -12,8 +13,8 @@
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
 @group(1) @binding(4) var<storage, read> b_normals: array<f32>;
-@group(1) @binding(5) var<storage, read> b_tri_corners: array<u32>;
-@group(1) @binding(6) var<storage, read> b_corner_vertex: array<u32>;
+@group(1) @binding(5) var<storage, read> b_tri_vertices: array<u32>;
+@group(1) @binding(6) var<storage, read> b_tri_corners: array<u32>;
 @group(1) @binding(7) var<storage, read> b_tri_face: array<u32>;
 @group(1) @binding(8) var<storage, read> b_tri_edges: array<u32>;
 @group(1) @binding(9) var<storage, read> b_tri_halfedges: array<u32>;
@@ -45,8 +46,7 @@ fn read_vec3(buf_index: u32, which: u32) -> vec3f {
 fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     let tri = vi / 3u;
     let k = vi % 3u;
-    let corner = b_tri_corners[3u * tri + k];
-    let vertex = b_corner_vertex[corner];
+    let vertex = b_tri_vertices[3u * tri + k];
     let world = u_structure.model * vec4f(read_vec3(vertex, 0u), 1.0);
     let view_pos = (u_camera.view * world).xyz;
     let n_world = (u_structure.normal_model * vec4f(read_vec3(vertex, 1u), 0.0)).xyz;
@@ -63,7 +63,7 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     if (QUANTITY_LOCATION == 0u || QUANTITY_LOCATION == 2u) {
         var element = vertex;
         if (QUANTITY_LOCATION == 2u) {
-            element = corner;
+            element = b_tri_corners[3u * tri + k];
         }
         if (QUANTITY_KIND == 1u) {
             out.value = scalar_value(element);
@@ -121,7 +121,7 @@ fn wire_distance(tri: u32, bary: vec3f) -> f32 {
     let dist = array<f32, 3>(px.z, px.x, px.y);
     var best = 1e30;
     for (var s = 0u; s < 3u; s++) {
-        if (b_tri_edges[3u * tri + s] != NO_EDGE) {
+        if (b_tri_halfedges[3u * tri + s] != NO_EDGE) {
             best = min(best, dist[s]);
         }
     }
@@ -151,9 +151,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     }
     var rgb = light_surface(color.rgb, n);
     let width = u_structure.edge_width;
-    let d = wire_distance(in.tri, in.bary);
-    let wire = wire_distance_coverage(d, width);
-    if (wire > 0.0) {
+    // fwidth needs uniform control flow: the branch depends on a uniform only.
+    if (width > 0.0) {
+        let wire = wire_distance_coverage(wire_distance(in.tri, in.bary), width);
         let edge = light_surface(srgb_to_linear(u_structure.edge_color.rgb), n);
         rgb = mix(rgb, edge, wire);
     }

@@ -54,8 +54,10 @@ class PointCloud(Structure):
         # Taken only once the options are valid, so a rejected call leaves the sequence.
         self.options.set_passive("color", next_unique_color())
 
-    def element_counts(self) -> dict[str, int]:
-        return {"points": self.points.shape[0]}
+    locations = ("points",)
+
+    def element_count(self, location: str) -> int:
+        return int(self.points.shape[0])
 
     def object_positions(self) -> np.ndarray:
         return self.points

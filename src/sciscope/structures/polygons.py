@@ -83,11 +83,10 @@ class Triangulation:
 
     corners: np.ndarray  # (T, 3) uint32 corner ids
     face: np.ndarray  # (T,) uint32 polygon id
-    edge: np.ndarray  # (T, 3) uint32 edge id of sides (0,1),(1,2),(2,0); NO_EDGE if interior
-    halfedge: np.ndarray  # (T, 3) uint32 halfedge id of the same sides; NO_EDGE if interior
+    halfedge: np.ndarray  # (T, 3) uint32 halfedge of sides (0,1),(1,2),(2,0); NO_EDGE if interior
 
 
-def triangulate(poly: Polygons, edge_of_halfedge: np.ndarray) -> Triangulation:
+def triangulate(poly: Polygons) -> Triangulation:
     """Fan-triangulate every polygon: (c0, ci, ci+1) for i = 1 .. d-2."""
     deg = poly.degrees()
     n_tri_per_face = deg - 2
@@ -108,10 +107,15 @@ def triangulate(poly: Polygons, edge_of_halfedge: np.ndarray) -> Triangulation:
     he[:, 1] = c1
     last_side = local + 1 == d - 1
     he[last_side, 2] = c2[last_side]
-    edge = np.full((n_tri, 3), NO_EDGE, np.uint32)
-    real = he != NO_EDGE
-    edge[real] = edge_of_halfedge[he[real]]
-    return Triangulation(corners.astype(np.uint32), face.astype(np.uint32), edge, he)
+    return Triangulation(corners.astype(np.uint32), face.astype(np.uint32), he)
+
+
+def triangle_side_edges(tri: Triangulation, edge_of_halfedge: np.ndarray) -> np.ndarray:
+    """(T, 3) uint32 edge id of each triangle side; NO_EDGE for interior diagonals."""
+    edge = np.full(tri.halfedge.shape, NO_EDGE, np.uint32)
+    real = tri.halfedge != NO_EDGE
+    edge[real] = edge_of_halfedge[tri.halfedge[real]]
+    return edge
 
 
 def halfedges(poly: Polygons) -> tuple[np.ndarray, np.ndarray]:

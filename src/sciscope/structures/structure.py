@@ -44,21 +44,28 @@ class Structure:
         self._registry = None
 
     # --- locations and data -----------------------------------------------------------
+    #: names of the locations quantities can be defined on
+    locations: ClassVar[tuple[str, ...]] = ()
+
+    def element_count(self, location: str) -> int:
+        """Number of elements at one of ``locations``."""
+        raise NotImplementedError
+
     def element_counts(self) -> dict[str, int]:
         """Element count per location name (``{'vertices': V, 'faces': F, ...}``)."""
-        raise NotImplementedError
+        return {loc: self.element_count(loc) for loc in self.locations}
 
     def object_positions(self) -> np.ndarray:
         """(n, 3) float32 positions that define the bounding box, in object space."""
         raise NotImplementedError
 
     def _location_count(self, defined_on: str, where: str) -> int:
-        counts = self.element_counts()
-        if not isinstance(defined_on, str) or defined_on not in counts:
+        if not isinstance(defined_on, str) or defined_on not in self.locations:
             raise ValueError(
-                f"{where}: 'defined_on' must be one of {list(counts)}, got {defined_on!r}"
+                f"{where}: 'defined_on' must be one of {list(self.locations)}, "
+                f"got {defined_on!r}"
             )
-        return counts[defined_on]
+        return self.element_count(defined_on)
 
     # --- quantities -------------------------------------------------------------------
     @property

@@ -19,6 +19,7 @@ from .polygons import (
     edges_from_halfedges,
     halfedges,
     read_faces,
+    triangle_side_edges,
     triangulate,
     vertex_normals,
 )
@@ -72,7 +73,12 @@ class SurfaceMesh(Structure):
 
     @functools.cached_property
     def triangulation(self) -> Triangulation:
-        return triangulate(self.polygons, self._edges[1])
+        return triangulate(self.polygons)
+
+    @functools.cached_property
+    def triangle_edges(self) -> np.ndarray:
+        """(T, 3) uint32 edge id of each drawing-triangle side (NO_EDGE on diagonals)."""
+        return triangle_side_edges(self.triangulation, self._edges[1])
 
     @functools.cached_property
     def triangle_vertices(self) -> np.ndarray:
@@ -87,14 +93,18 @@ class SurfaceMesh(Structure):
             self._normals_cache = cache
         return cache[1]
 
-    def element_counts(self) -> dict[str, int]:
+    locations = ("vertices", "faces", "edges", "halfedges", "corners")
+
+    def element_count(self, location: str) -> int:
+        # Edges are only counted (and built) when a quantity asks for them.
+        if location == "edges":
+            return int(self.edges.shape[0])
         return {
             "vertices": self.vertices.shape[0],
             "faces": self.polygons.n_faces,
-            "edges": self.edges.shape[0],
             "halfedges": self.polygons.n_corners,
             "corners": self.polygons.n_corners,
-        }
+        }[location]
 
     def object_positions(self) -> np.ndarray:
         return self.vertices
