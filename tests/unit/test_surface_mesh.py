@@ -140,7 +140,7 @@ def test_triangles_have_no_interior_sides():
 def test_mixed_triangulation_face_map():
     m = ps.register_surface_mesh("mix", MIX_V, MIX_F)
     assert m.triangulation.face.tolist() == [0, 0, 1, 1, 2]
-    assert int((m.triangulation.edge != NO_EDGE).sum()) == 11  # one per halfedge
+    assert int((m.triangle_edges != NO_EDGE).sum()) == 11  # one per halfedge
 
 
 def test_2d_vertices_get_z_zero():
