@@ -20,6 +20,8 @@ class Quantity:
 
     kind: str = "quantity"
     dominant: bool = True
+    #: True for quantities with geometry of their own (arrows...), drawn by a render drawer
+    draws_itself: bool = False
 
     def __init__(self, structure: Structure, name: str, defined_on: str, options: Options):
         self.structure = structure

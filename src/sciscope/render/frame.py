@@ -14,6 +14,7 @@ import wgpu
 from ..core.camera import axis_vector
 from ..core.scene import Scene
 from .composite import CompositePass
+from .drawer import sync_drawers
 from .ground import GroundRenderer
 from .layout import CAMERA
 from .renderer import StructureRenderer, renderer_class_for
@@ -83,6 +84,7 @@ class FrameGraph:
         shown = [r for r in live.values() if r.structure.options.enabled]
         for r in shown:
             r.sync(frame)
+            sync_drawers(r, frame)
         return shown
 
     def _write_camera(self, scene: Scene, width: int, height: int, ls: float) -> None:
@@ -132,10 +134,14 @@ class FrameGraph:
         )
         for r in opaque:
             r.draw("opaque", rpass, frame)
+            for d in r.drawers.values():
+                d.draw("opaque", rpass, frame)
         if scene.options.ground_plane_mode != "none" and len(scene.registry):
             self.ground.draw(rpass, frame)
         for r in transparent:
             r.draw("transparent", rpass, frame)
+            for d in r.drawers.values():
+                d.draw("transparent", rpass, frame)
         rpass.end()
         self.composite.encode(
             encoder, color, target, target_format, scene, ssaa, transparent_bg

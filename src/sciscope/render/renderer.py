@@ -63,6 +63,7 @@ class StructureRenderer:
         self.uniform = create_uniform(self.device, STRUCTURE, f"{structure.name} uniform")
         self.quantity = QuantityBinding(self.device, self.shared, structure.name)
         self.stats = {"data_uploads": 0, "pipeline_builds": 0, "uniform_writes": 0}
+        self.drawers: dict = {}  # self-drawing quantities (see drawer.py)
 
     # --- protocol -----------------------------------------------------------------------
     def sync(self, frame: FrameContext) -> None:
@@ -104,6 +105,9 @@ class StructureRenderer:
 
     def release(self) -> None:
         """Drop GPU objects now rather than at garbage collection."""
+        for d in self.drawers.values():
+            d.release()
+        self.drawers = {}
         for value in list(vars(self).values()):
             if isinstance(value, wgpu.GPUBuffer):
                 value.destroy()

@@ -62,6 +62,9 @@ class PointCloud(Structure):
     def object_positions(self) -> np.ndarray:
         return self.points
 
+    def element_positions(self, location: str) -> np.ndarray:
+        return self.points
+
     def n_points(self) -> int:
         return int(self.points.shape[0])
 

@@ -51,6 +51,10 @@ class Structure:
         """Number of elements at one of ``locations``."""
         raise NotImplementedError
 
+    def element_positions(self, location: str) -> np.ndarray:
+        """(n, 3) float32 object-space anchor of each element (where vectors start)."""
+        raise ValueError(f"{self.type_name} has no element positions on {location!r}")
+
     def element_counts(self) -> dict[str, int]:
         """Element count per location name (``{'vertices': V, 'faces': F, ...}``)."""
         return {loc: self.element_count(loc) for loc in self.locations}

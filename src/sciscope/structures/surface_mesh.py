@@ -109,6 +109,21 @@ class SurfaceMesh(Structure):
     def object_positions(self) -> np.ndarray:
         return self.vertices
 
+    def element_positions(self, location: str) -> np.ndarray:
+        """Vertices, face centroids (mean of the corners) or edge midpoints."""
+        if location == "vertices":
+            return self.vertices
+        if location == "faces":
+            poly = self.polygons
+            corners = self.vertices[poly.corner_vertex].astype(np.float64)
+            sums = np.add.reduceat(corners, poly.face_start[:-1], axis=0) if poly.n_faces \
+                else np.zeros((0, 3))
+            return (sums / poly.degrees()[:, None]).astype(np.float32)
+        if location == "edges":
+            e = self.edges
+            return (0.5 * (self.vertices[e[:, 0]] + self.vertices[e[:, 1]])).astype(np.float32)
+        return super().element_positions(location)
+
     def n_vertices(self) -> int:
         return int(self.vertices.shape[0])
 

@@ -1,0 +1,75 @@
+"""Quantities that draw their own geometry (vector arrows, ...), beside their structure.
+
+A quantity class marked ``draws_itself = True`` gets a drawer, registered per quantity class
+like structure renderers are. The structure's renderer keeps one drawer per enabled such
+quantity, syncs it after itself, and draws it in the same passes.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import wgpu
+
+if TYPE_CHECKING:
+    from ..quantities.base import Quantity
+    from .frame import FrameContext
+    from .renderer import StructureRenderer
+
+_DRAWERS: dict[type, type] = {}
+
+
+def register_drawer(quantity_cls: type):
+    """Class decorator: use this drawer for ``quantity_cls`` and its subclasses."""
+
+    def wrap(drawer_cls: type) -> type:
+        _DRAWERS[quantity_cls] = drawer_cls
+        return drawer_cls
+
+    return wrap
+
+
+def drawer_class_for(quantity: Quantity) -> type:
+    for cls in type(quantity).__mro__:
+        if cls in _DRAWERS:
+            return _DRAWERS[cls]
+    raise TypeError(f"no drawer is registered for {type(quantity).__name__}")
+
+
+class QuantityDrawer:
+    """Owns the GPU resources of one self-drawing quantity."""
+
+    def __init__(self, frame: FrameContext, owner: StructureRenderer, quantity: Quantity):
+        self.device: wgpu.GPUDevice = frame.device
+        self.shared = frame.shared
+        self.owner = owner
+        self.quantity = quantity
+
+    def sync(self, frame: FrameContext) -> None:
+        raise NotImplementedError
+
+    def draw(self, pass_kind: str, rpass: wgpu.GPURenderPassEncoder, frame: FrameContext):
+        raise NotImplementedError
+
+    def release(self) -> None:
+        for value in list(vars(self).values()):
+            if isinstance(value, wgpu.GPUBuffer):
+                value.destroy()
+
+
+def sync_drawers(owner: StructureRenderer, frame: FrameContext) -> None:
+    """Create, keep or drop the drawers of ``owner``'s enabled self-drawing quantities."""
+    live: dict[int, QuantityDrawer] = {}
+    for q in owner.structure.quantities.values():
+        if not getattr(q, "draws_itself", False) or not q.is_enabled():
+            continue
+        d = owner.drawers.get(id(q))
+        if d is None or d.quantity is not q:
+            d = drawer_class_for(q)(frame, owner, q)
+        live[id(q)] = d
+    for key, d in owner.drawers.items():
+        if live.get(key) is not d:
+            d.release()
+    owner.drawers = live
+    for d in live.values():
+        d.sync(frame)
