@@ -28,6 +28,13 @@ def random_points(n: int, seed: int = SEED) -> np.ndarray:
     return np.random.default_rng(seed).normal(size=(n, 3))
 
 
+def random_walk(n_edges: int, seed: int = SEED) -> tuple[np.ndarray, np.ndarray]:
+    """A polyline of ``n_edges`` standard-normal steps: nodes (float64), edges (int64)."""
+    steps = np.random.default_rng(seed).normal(size=(n_edges + 1, 3))
+    ids = np.arange(n_edges, dtype=np.int64)
+    return np.cumsum(steps, axis=0), np.stack([ids, ids + 1], axis=1)
+
+
 def icosphere(subdivisions: int = ICOSPHERE_SUBDIVISIONS) -> tuple[np.ndarray, np.ndarray]:
     """Vertices (float64) and faces (int64) of a trimesh icosphere."""
     import trimesh
@@ -82,6 +89,45 @@ def run_points(ps, n: int, settings: Settings) -> dict[str, list[float]]:
     return metrics
 
 
+def run_curves(ps, n_edges: int, settings: Settings) -> dict[str, list[float]]:
+    """Register a random-walk curve network as tubes; time frames and node updates + a frame."""
+    nodes, edges = random_walk(n_edges)
+    moved = nodes + 0.1 * random_points(nodes.shape[0], seed=SEED + 1)
+    t0 = time.perf_counter()
+    curve = ps.register_curve_network("curves", nodes, edges)
+    metrics = {"register": [time.perf_counter() - t0]}
+    metrics.update(frame_metrics(ps, settings))
+    targets = [nodes, moved]
+
+    def update_and_frame():
+        targets.reverse()
+        curve.update_node_positions(targets[0])
+        ps.screenshot_to_buffer(transparent_bg=False)
+
+    metrics["update_frame"] = sample(update_and_frame, settings)
+    return metrics
+
+
+def run_vectors(ps, n: int, settings: Settings) -> dict[str, list[float]]:
+    """``n`` points with an enabled standard vector each; time frames, then replacing the
+    vectors (add_vector_quantity again under the same name) plus a frame."""
+    pts = random_points(n)
+    vecs = [random_points(n, seed=SEED + 2), random_points(n, seed=SEED + 3)]
+    t0 = time.perf_counter()
+    cloud = ps.register_point_cloud("points", pts)
+    cloud.add_vector_quantity("v", vecs[0], enabled=True)
+    metrics = {"register": [time.perf_counter() - t0]}
+    metrics.update(frame_metrics(ps, settings))
+
+    def update_and_frame():
+        vecs.reverse()
+        cloud.add_vector_quantity("v", vecs[0], enabled=True)
+        ps.screenshot_to_buffer(transparent_bg=False)
+
+    metrics["update_frame"] = sample(update_and_frame, settings)
+    return metrics
+
+
 def run_mesh(ps, settings: Settings) -> dict[str, list[float]]:
     """Register the icosphere with its z coordinate as an enabled vertex scalar; time frames."""
     verts, faces = icosphere()
@@ -99,6 +145,11 @@ SCENARIOS: dict[str, Callable[..., dict[str, list[float]]]] = {
     "points_1e5": lambda ps, s: run_points(ps, 100_000, s),
     "points_1e6": lambda ps, s: run_points(ps, 1_000_000, s),
     "mesh_327k": run_mesh,
+    "curves_1e4": lambda ps, s: run_curves(ps, 10_000, s),
+    "curves_1e5": lambda ps, s: run_curves(ps, 100_000, s),
+    "curves_1e6": lambda ps, s: run_curves(ps, 1_000_000, s),
+    "vectors_1e5": lambda ps, s: run_vectors(ps, 100_000, s),
+    "vectors_1e6": lambda ps, s: run_vectors(ps, 1_000_000, s),
 }
 COLD_START = "cold_start"
 ALL_SCENARIOS = (*SCENARIOS, COLD_START)

@@ -23,13 +23,17 @@ from ._appearance import (
 from ._output import init, is_initialized, screenshot, screenshot_to_buffer
 from ._registration import (
     get_all_structures,
+    get_curve_network,
     get_point_cloud,
     get_surface_mesh,
+    has_curve_network,
     has_point_cloud,
     has_surface_mesh,
+    register_curve_network,
     register_point_cloud,
     register_surface_mesh,
     remove_all_structures,
+    remove_curve_network,
     remove_point_cloud,
     remove_surface_mesh,
 )
@@ -72,6 +76,29 @@ from .app.window import (
 )
 from .core.colormaps import known_colormaps
 from .core.materials import load_blendable_material, load_static_material
-from .structures import PointCloud, SurfaceMesh
+from .structures import CurveNetwork, PointCloud, SurfaceMesh
+from .ui import (
+    build_polyscope_gui,
+    build_structure_gui,
+    get_build_gui,
+    get_ui_scale,
+    set_build_default_gui_panels,
+    set_build_gui,
+    set_open_imgui_window_for_user_callback,
+    set_ui_scale,
+)
 
 __version__ = "0.1.0"
+
+_LAZY_MODULES = {"imgui": "imgui_bundle", "implot": "imgui_bundle"}
+
+
+def __getattr__(name: str):
+    """``sciscope.imgui`` / ``sciscope.implot``: imgui-bundle's modules, imported on first use."""
+    if name in _LAZY_MODULES:
+        import importlib
+
+        module = getattr(importlib.import_module(_LAZY_MODULES[name]), name)
+        globals()[name] = module
+        return module
+    raise AttributeError(f"module 'sciscope' has no attribute {name!r}")

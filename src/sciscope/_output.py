@@ -58,8 +58,22 @@ def screenshot_to_buffer(transparent_bg: bool = True, vertical_flip: bool = True
     check_bool("include_UI", include_UI)
     from .render.engine import get_engine
 
-    img = get_engine().render_to_array(scene, transparent_bg=transparent_bg)
+    ui = _ui_layer() if include_UI else None
+    img = get_engine().render_to_array(scene, transparent_bg=transparent_bg, ui=ui)
     return img if vertical_flip else img[::-1].copy()
+
+
+def _ui_layer():
+    """The UI drawn into screenshots with ``include_UI=True`` (None without imgui-bundle)."""
+    try:
+        from .ui import current_layer
+
+        return current_layer()
+    except ImportError as exc:
+        import logging
+
+        logging.getLogger("sciscope").warning("screenshot without the UI: %s", exc)
+        return None
 
 
 def screenshot(filename: str | os.PathLike | None = None, transparent_bg: bool = True,

@@ -6,7 +6,7 @@ from typing import Any
 
 from .core.scene import scene
 from .core.validation import check_name
-from .structures import PointCloud, SurfaceMesh
+from .structures import CurveNetwork, PointCloud, SurfaceMesh
 from .structures.structure import Structure
 
 
@@ -38,6 +38,23 @@ def register_surface_mesh(name: str, vertices: Any, faces: Any, **options: Any) 
     return _register(SurfaceMesh(name, vertices, faces, **options))
 
 
+def register_curve_network(name: str, nodes: Any, edges: Any, **options: Any) -> CurveNetwork:
+    """Register nodes joined by edges; replaces a curve network of the same name.
+
+    ``nodes`` is (N, 3) or (N, 2) (z = 0); ``edges`` is an (E, 2) integer array of node
+    indices or one of 'line' (consecutive nodes), 'loop' (closed) and 'segments' (pairs
+    (0, 1), (2, 3), ...). Options (polyscope's keywords): ``enabled``, ``radius`` (relative
+    to the length scale), ``color``, ``material``, ``transparency``; sciscope also takes
+    ``render_mode`` ('tube', the default, or 'line' for thin unlit lines).
+
+    Raises
+    ------
+    ValueError, TypeError
+        For malformed nodes, edges or options; nothing is registered then.
+    """
+    return _register(CurveNetwork(name, nodes, edges, **options))
+
+
 def _getter(cls):
     def get(name: str):
         return scene.registry.get(cls.type_name, check_name("name", name))
@@ -53,6 +70,7 @@ def _getter(cls):
 
 get_point_cloud, has_point_cloud, remove_point_cloud = _getter(PointCloud)
 get_surface_mesh, has_surface_mesh, remove_surface_mesh = _getter(SurfaceMesh)
+get_curve_network, has_curve_network, remove_curve_network = _getter(CurveNetwork)
 
 
 def remove_all_structures() -> None:

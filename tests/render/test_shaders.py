@@ -14,7 +14,8 @@ from sciscope.render.shader import compose
 
 pytestmark = pytest.mark.render
 
-ENTRIES = ["point_cloud.wgsl", "surface_mesh.wgsl", "ground.wgsl", "composite.wgsl"]
+ENTRIES = ["point_cloud.wgsl", "surface_mesh.wgsl", "curve_network.wgsl", "ground.wgsl",
+           "composite.wgsl"]
 
 
 @pytest.mark.parametrize("entry", ENTRIES)

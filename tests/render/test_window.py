@@ -22,6 +22,7 @@ WINDOW_SCRIPT = textwrap.dedent(
 
     out = {}
     ps.set_window_size(320, 240)
+    ps.set_build_gui(False)  # no panels over the small canvas: the mouse is the camera's
     rng = np.random.default_rng(1)
     ps.register_point_cloud("pc", rng.normal(size=(400, 3)), color=(0.9, 0.1, 0.1))
 
@@ -42,7 +43,7 @@ WINDOW_SCRIPT = textwrap.dedent(
         out["shape"] = list(img.shape)
         flat = img.reshape(-1, 4).astype(int)
         out["red_pixels"] = int(np.sum((flat[:, 0] > 150) & (flat[:, 1] < 100)))
-        ref = ps.screenshot_to_buffer(transparent_bg=False)
+        ref = ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)  # as shown
         out["max_diff_to_screenshot"] = int(np.abs(ref.astype(int) - img.astype(int)).max())
 
     # Synthetic mouse input: a left drag orbits, a wheel notch zooms in.

@@ -53,6 +53,8 @@ class UILayer(Protocol):
     ``begin_frame(width, height)`` before the user callback; ``end_frame(target_view,
     target_format, width, height)`` after the scene is drawn, to draw the UI on top;
     ``wants_pointer()`` returning True keeps the camera still (the UI owns the mouse).
+    A layer with ``prepare(width, height)`` and ``encode(encoder, target, target_format,
+    width, height)`` (sciscope.ui's) is drawn by the frame graph as its last pass instead.
     """
 
 
@@ -82,6 +84,8 @@ class _State:
     window: _Window | None = None
     user_callback: Callable[[], Any] | None = None
     ui_layer: Any = None
+    ui_layer_chosen = False  # set_ui_layer was called: no default UI at window open
+    in_callback = False
     unshow_requested = False
     close_requested = False  # the user closed the last window
     last_error: str | None = None
@@ -182,9 +186,20 @@ def get_user_callback() -> Callable[[], Any] | None:
 def set_ui_layer(layer: Any) -> None:
     """Install the UI drawn over the scene (see :class:`UILayer`); ``None`` removes it."""
     _state.ui_layer = layer
+    _state.ui_layer_chosen = True
     win = _state.window
     if layer is not None and win is not None and not win.closed:
         _call_ui("attach", win.canvas)
+
+
+def get_ui_layer() -> Any:
+    """The installed UI layer, or None."""
+    return _state.ui_layer
+
+
+def in_user_callback() -> bool:
+    """True while the user callback runs."""
+    return _state.in_callback
 
 
 def is_window_open() -> bool:
@@ -301,9 +316,22 @@ def _open_window() -> _Window:
     _configure_context(win, engine)
     _attach_handlers(win)
     canvas.request_draw(lambda: _draw(win))
+    if _state.ui_layer is None and not _state.ui_layer_chosen:
+        _state.ui_layer = _default_ui_layer()
     if _state.ui_layer is not None:
         _call_ui("attach", canvas)
     return win
+
+
+def _default_ui_layer() -> Any:
+    """sciscope's imgui UI, or None without imgui-bundle (the window works without UI)."""
+    try:
+        from ..ui import get_layer
+
+        return get_layer()
+    except ImportError as exc:
+        log.info("sciscope: no UI in the window (%s)", exc)
+        return None
 
 
 def _check_glfw() -> None:
@@ -327,13 +355,21 @@ def _check_glfw() -> None:
 
 def _configure_context(win: _Window, engine: Any) -> None:
     context = win.canvas.get_context("wgpu")
-    fmt = context.get_preferred_format(engine.info.adapter)
-    try:
-        context.configure(device=engine.device, format=fmt, usage="RENDER_ATTACHMENT|COPY_SRC")
-        win.can_copy = True
-    except Exception:
-        context.configure(device=engine.device, format=fmt, usage="RENDER_ATTACHMENT")
-        win.can_copy = False
+    preferred = context.get_preferred_format(engine.info.adapter)
+    # Like screenshots, prefer a plain unorm surface: the composite pass encodes sRGB and
+    # the UI then blends imgui's sRGB colors in sRGB space, as imgui expects.
+    formats = dict.fromkeys([preferred.removesuffix("-srgb"), preferred])
+    usages = ("RENDER_ATTACHMENT|COPY_SRC", "RENDER_ATTACHMENT")
+    attempts = [(f, u) for f in formats for u in usages]
+    for i, (fmt, usage) in enumerate(attempts):
+        try:
+            context.configure(device=engine.device, format=fmt, usage=usage)
+        except Exception:
+            if i == len(attempts) - 1:
+                raise
+            continue
+        win.can_copy = "COPY_SRC" in usage
+        break
     win.context, win.format = context, fmt
 
 
@@ -452,10 +488,12 @@ def _scene_signature() -> tuple:
 
 # --- drawing ----------------------------------------------------------------------------
 
-def _run_user_callback() -> None:
+def run_user_callback() -> None:
+    """Run the user callback once, as a frame does: its exceptions are logged."""
     func = _state.user_callback
-    if func is None:
+    if func is None or _state.in_callback:
         return
+    _state.in_callback = True
     try:
         func()
     except Exception as exc:
@@ -465,6 +503,8 @@ def _run_user_callback() -> None:
             _state.last_error = text
     else:
         _state.last_error = None
+    finally:
+        _state.in_callback = False
 
 
 def _call_ui(method: str, *args: Any) -> Any:
@@ -490,7 +530,7 @@ def _draw(win: _Window) -> None:
         if width > 0 and height > 0 and (cam.width, cam.height) != (width, height):
             cam.set_window_size(width, height)
         _call_ui("begin_frame", width, height)
-        _run_user_callback()
+        run_user_callback()
         if _canvas_closed(win.canvas):  # the callback closed the window
             return
         texture = win.context.get_current_texture()
@@ -498,7 +538,8 @@ def _draw(win: _Window) -> None:
         if (cam.width, cam.height) != (width, height):
             cam.set_window_size(width, height)
         view = texture.create_view()
-        get_engine().frame_graph.render(scene, view, win.format, width, height)
+        ui = _state.ui_layer if hasattr(_state.ui_layer, "encode") else None
+        get_engine().frame_graph.render(scene, view, win.format, width, height, ui=ui)
         _call_ui("end_frame", view, win.format, width, height)
         if win.capture_next:
             win.last_capture = _read_texture(texture, win.format)

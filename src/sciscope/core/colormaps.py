@@ -29,7 +29,7 @@ POLYSCOPE_NAMES = {
     "phase": "cmocean:phase",
     "hsv": "matlab:hsv",
     "greys": "colorbrewer:greys",
-    "glasbey": "glasbey:glasbey_dark",
+    "glasbey": "glasbey",
 }
 
 DEFAULT_CMAP = {

@@ -17,11 +17,21 @@ import numpy as np
 TIERS = ("uniform", "pipeline", "data")
 
 
-def option(default: Any, *, tier: str = "uniform", doc: str = "") -> Any:
-    """Declare an option field with its rebuild tier and a one-line description."""
+def option(default: Any, *, tier: str = "uniform", doc: str = "",
+           range: tuple[float, float] | None = None,
+           choices: tuple[str, ...] | None = None) -> Any:
+    """Declare an option field with its rebuild tier and a one-line description.
+
+    ``range`` (low, high) and ``choices`` (allowed strings) are hints for the UI, which
+    draws a slider or a combo; the public setters still do the validation.
+    """
     if tier not in TIERS:
         raise ValueError(f"tier must be one of {TIERS}")
-    meta = {"tier": tier, "doc": doc}
+    meta: dict[str, Any] = {"tier": tier, "doc": doc}
+    if range is not None:
+        meta["range"] = tuple(range)
+    if choices is not None:
+        meta["choices"] = tuple(choices)
     if isinstance(default, (list, dict, set)):
         return field(default_factory=lambda: type(default)(default), metadata=meta)
     return field(default=default, metadata=meta)

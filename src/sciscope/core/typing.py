@@ -12,7 +12,9 @@ Vec3 = Union[Sequence[float], NDArray[np.floating]]  # noqa: UP007 (runtime alia
 Color3 = Union[Sequence[float], NDArray[np.floating]]  # noqa: UP007
 
 ScalarDataType = Literal["standard", "symmetric", "magnitude", "categorical"]
+IsolineStyle = Literal["stripe", "contour"]
 PointRenderMode = Literal["sphere", "quad"]
+CurveRenderMode = Literal["tube", "line"]
 BackFacePolicy = Literal["identical", "different", "custom", "cull"]
 ProjectionMode = Literal["perspective", "orthographic"]
 UpDir = Literal["x_up", "neg_x_up", "y_up", "neg_y_up", "z_up", "neg_z_up"]
@@ -20,6 +22,11 @@ FrontDir = Literal["x_front", "neg_x_front", "y_front", "neg_y_front", "z_front"
 GroundPlaneMode = Literal["none", "tile", "tile_reflection", "shadow_only"]
 GroundPlaneHeightMode = Literal["automatic", "manual"]
 TransparencyMode = Literal["none", "simple", "pretty"]
+VectorType = Literal["standard", "ambient"]
+ParamVizStyle = Literal["checker", "checker_islands", "grid", "local_check", "local_rad"]
+ParamCoordsType = Literal["unit", "world"]
+ImageOrigin = Literal["upper_left", "lower_left"]
+FilterMode = Literal["linear", "nearest"]
 
 __all__ = [
     "ArrayLike",
@@ -27,7 +34,9 @@ __all__ = [
     "Vec3",
     "Color3",
     "ScalarDataType",
+    "IsolineStyle",
     "PointRenderMode",
+    "CurveRenderMode",
     "BackFacePolicy",
     "ProjectionMode",
     "UpDir",
@@ -35,4 +44,9 @@ __all__ = [
     "GroundPlaneMode",
     "GroundPlaneHeightMode",
     "TransparencyMode",
+    "ParamVizStyle",
+    "ParamCoordsType",
+    "ImageOrigin",
+    "FilterMode",
+    "VectorType",
 ]

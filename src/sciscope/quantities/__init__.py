@@ -2,6 +2,11 @@
 
 from .base import Quantity
 from .color import ColorQuantity
+from .parameterization import ParameterizationQuantity
 from .scalar import ScalarQuantity
+from .texture import TextureColorQuantity, TextureScalarQuantity
+from .vector import OneFormQuantity, TangentVectorQuantity, VectorQuantity
 
-__all__ = ["Quantity", "ScalarQuantity", "ColorQuantity"]
+__all__ = ["Quantity", "ScalarQuantity", "ColorQuantity", "VectorQuantity",
+           "TangentVectorQuantity", "OneFormQuantity", "ParameterizationQuantity",
+           "TextureScalarQuantity", "TextureColorQuantity"]

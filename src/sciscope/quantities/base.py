@@ -30,6 +30,11 @@ class Quantity:
         self.options = options
         self.data_version = 0
 
+    @property
+    def sample_location(self) -> str:
+        """The location whose values the renderer interpolates (texture maps: their UVs')."""
+        return self.defined_on
+
     # --- enabling ---------------------------------------------------------------------
     def set_enabled(self, enabled: bool = True) -> None:
         """Show or hide this quantity; enabling a color quantity hides the previous one."""

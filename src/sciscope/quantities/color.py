@@ -37,9 +37,10 @@ class ColorQuantity(Quantity):
     """A color per element (RGB, or RGBA whose alpha sets per-element opacity)."""
 
     kind = "color"
+    options_class: type[ColorOptions] = ColorOptions
 
     def __init__(self, structure, name: str, values: Any, defined_on: str, count: int):
-        super().__init__(structure, name, defined_on, ColorOptions())
+        super().__init__(structure, name, defined_on, self.options_class())
         self.values = normalize_colors(values, count)
         self.values.setflags(write=False)
         self.has_alpha = np.asarray(values).shape[-1] == 4

@@ -23,7 +23,8 @@ class ScalarOptions(Options):
     isoline_style: str = option("stripe", doc="'stripe' (alternating bands) or 'contour'")
     isoline_period: float | None = option(None, doc="value spacing; None: 2% of the range")
     isoline_period_relative: bool = option(False, doc="period is a fraction of the range")
-    isoline_darkness: float = option(0.7, doc="brightness factor of the isolines, in [0, 1]")
+    isoline_darkness: float = option(0.7, doc="brightness factor of the isolines, in [0, 1]",
+                                     range=(0.0, 1.0))
     isoline_contour_thickness: float = option(0.3, doc="contour width, in pixels / 3")
     missing_color: tuple[float, float, float] = option(
         (0.6, 0.6, 0.6), doc="color of NaN values (they are left out of the range)"
@@ -34,6 +35,7 @@ class ScalarQuantity(Quantity):
     """A scalar per element; NaN marks a missing value."""
 
     kind = "scalar"
+    options_class: type[ScalarOptions] = ScalarOptions
     _KWARG_SETTERS = (
         "vminmax",
         "cmap",
@@ -65,7 +67,7 @@ class ScalarQuantity(Quantity):
             finite = arr[np.isfinite(arr)]
             if finite.size and not np.all(finite == np.round(finite)):
                 raise ValueError("'values' of a categorical quantity must be whole numbers")
-        super().__init__(structure, name, defined_on, ScalarOptions())
+        super().__init__(structure, name, defined_on, self.options_class())
         self.values = arr
         self.values.setflags(write=False)
         self.options.set("cmap", DEFAULT_CMAP[self.datatype], user=False)

@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import wgpu
 
 from ..core.scene import Scene
-from . import point_cloud, surface_mesh  # noqa: F401  (registers the renderers)
+from . import curve_network, point_cloud, surface_mesh, vectors  # noqa: F401  (registers)
 from .device import DeviceInfo, get_device
 from .frame import FrameGraph
 from .resources import TU, SharedResources
 
-OFFSCREEN_FORMAT = "rgba8unorm-srgb"
+# A plain unorm target: the composite pass encodes sRGB itself, and the UI pass then blends
+# imgui's sRGB colors in sRGB space, as imgui's look assumes (an -srgb target would blend
+# them in linear space: translucent panels come out washed out).
+OFFSCREEN_FORMAT = "rgba8unorm"
 
 
 class Engine:
@@ -31,12 +36,16 @@ class Engine:
             self._offscreen = (width, height, tex)
         return self._offscreen[2]
 
-    def render_to_array(self, scene: Scene, transparent_bg: bool = True) -> np.ndarray:
-        """Render one frame at the window size and read it back: (H, W, 4) uint8 RGBA."""
+    def render_to_array(self, scene: Scene, transparent_bg: bool = True,
+                        ui: Any = None) -> np.ndarray:
+        """Render one frame at the window size and read it back: (H, W, 4) uint8 RGBA.
+
+        ``ui``: the UI layer drawn as the frame graph's last pass (None: no UI).
+        """
         w, h = scene.camera.width, scene.camera.height
         tex = self._offscreen_target(w, h)
         self.frame_graph.render(scene, tex.create_view(), OFFSCREEN_FORMAT, w, h,
-                                transparent_bg)
+                                transparent_bg, ui=ui)
         data = self.device.queue.read_texture(
             {"texture": tex, "origin": (0, 0, 0), "mip_level": 0},
             {"offset": 0, "bytes_per_row": w * 4, "rows_per_image": h},

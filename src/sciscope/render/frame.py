@@ -7,6 +7,7 @@ The window, the notebook widget, ``screenshot()`` and headless runs all call
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import wgpu
@@ -104,8 +105,16 @@ class FrameGraph:
 
     # --- the frame ----------------------------------------------------------------------
     def render(self, scene: Scene, target: wgpu.GPUTextureView, target_format: str,
-               width: int, height: int, transparent_bg: bool = False) -> None:
-        """Draw the scene into ``target`` (``width`` x ``height`` pixels)."""
+               width: int, height: int, transparent_bg: bool = False,
+               ui: Any = None) -> None:
+        """Draw the scene into ``target`` (``width`` x ``height`` pixels).
+
+        ``ui`` (sciscope.ui's layer, or None) builds its frame before the scene is read,
+        with ``ui.prepare(width, height)``, and is drawn as the last pass with
+        ``ui.encode(encoder, target, target_format, width, height)``.
+        """
+        if ui is not None:
+            ui.prepare(width, height)
         scene.prepare_camera()
         ssaa = int(scene.options.ssaa_factor)
         sw, sh = width * ssaa, height * ssaa
@@ -146,5 +155,7 @@ class FrameGraph:
         self.composite.encode(
             encoder, color, target, target_format, scene, ssaa, transparent_bg
         )
+        if ui is not None:
+            ui.encode(encoder, target, target_format, width, height)
         self.device.queue.submit([encoder.finish()])
         self.frames_rendered += 1

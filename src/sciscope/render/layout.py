@@ -93,6 +93,8 @@ QUANTITY = UniformLayout(
     "QuantityUniforms",
     [
         ("missing_color", "vec4f"),
+        ("param_color_a", "vec4f"),  # checker color 1, or grid line color (sRGB)
+        ("param_color_b", "vec4f"),  # checker color 2, or grid background color (sRGB)
         ("vmin", "f32"),
         ("vmax", "f32"),
         ("isoline_period", "f32"),
@@ -101,6 +103,14 @@ QUANTITY = UniformLayout(
         ("categorical", "u32"),
         ("isoline_style", "u32"),  # 0 stripes, 1 contours
         ("contour_thickness", "f32"),
+        ("param_style", "u32"),  # PARAM_STYLES in render/quantity.py
+        ("checker_size", "f32"),  # in UV units
+        ("alt_darkness", "f32"),
+        ("angle_shift", "f32"),
+        ("grid_line_width", "f32"),  # fraction of a cell
+        ("label_offset", "u32"),  # first island label (i32 bits) in the values buffer
+        ("image_flip_v", "u32"),  # 1: image row 0 is at v = 1 (upper-left origin)
+        ("filter_nearest", "u32"),
     ],
 )
 
@@ -126,4 +136,17 @@ COMPOSITE = UniformLayout(
     ],
 )
 
-ALL_LAYOUTS = (CAMERA, STRUCTURE, QUANTITY, GROUND, COMPOSITE)
+# One arrow drawer for every vector quantity (render/vectors.py).
+VECTOR = UniformLayout(
+    "VectorUniforms",
+    [
+        ("model_view", "mat4x4f"),  # object space -> view space
+        ("color", "vec4f"),  # sRGB
+        ("length_mult", "f32"),  # stored vector -> drawn arrow
+        ("radius", "f32"),  # head radius, world units
+        ("alpha", "f32"),  # the structure's transparency
+        ("copies", "u32"),  # arrows per anchor (tangent-field symmetry)
+    ],
+)
+
+ALL_LAYOUTS = (CAMERA, STRUCTURE, QUANTITY, GROUND, COMPOSITE, VECTOR)

@@ -35,6 +35,7 @@ class PointCloudRenderer(StructureRenderer):
         self._radii_key = None
         self._bind_key = None
         self.bind_group = None
+        self._matcap_baked = False
 
     def sync(self, frame) -> None:
         pc: PointCloud = self.structure
@@ -59,8 +60,12 @@ class PointCloudRenderer(StructureRenderer):
             radius=pc.options.radius.resolve(frame.length_scale),
             element_count=pc.n_points(),
         )
-        matcap = self.shared.matcap_view(pc.options.material)
-        bind_key = (id(self.positions), id(self.radii), id(matcap))
+        # Without a quantity, one color lights every point: blend its matcap once.
+        color = pc.options.color if self.shown_quantity() is None else None
+        matcap, self._matcap_baked = self.shared.surface_matcap(pc.options.material, color,
+                                                                   pc.n_points())
+        # The view itself, not its id: baked views are evicted and ids come back.
+        bind_key = (id(self.positions), id(self.radii), matcap)
         if bind_key != self._bind_key:
             self.bind_group = self.device.create_bind_group(
                 layout=self.group_layout,
@@ -81,6 +86,7 @@ class PointCloudRenderer(StructureRenderer):
         constants = self.base_constants()
         constants["HAS_RADII"] = pc.options.radius_quantity is not None
         constants["QUAD_MODE"] = pc.options.point_render_mode == "quad"
+        constants["MATCAP_BAKED"] = self._matcap_baked
         pipeline = build_pipeline(
             frame, self.shader,
             [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],

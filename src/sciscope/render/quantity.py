@@ -1,8 +1,9 @@
 """The GPU side of quantities: one bind group (group 2) per drawn quantity.
 
-Every renderer uses this for whatever quantity colors its structure, so the scalar and
-color paths exist once. The painter names the shader kind (``QUANTITY_KIND`` override) and
-writes the uniforms; the fragment shader evaluates the colormap from the raw values.
+Every renderer uses this for whatever quantity colors its structure, so each kind's path
+exists once. A painter per quantity class names the shader kind (``QUANTITY_KIND``
+override), the values buffer, the image (texture-mapped kinds) and the uniforms; the
+fragment shader evaluates colormaps and patterns from the raw values.
 """
 
 from __future__ import annotations
@@ -10,19 +11,170 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from ..quantities import ColorQuantity, Quantity, ScalarQuantity
+from ..quantities import (
+    ColorQuantity,
+    ParameterizationQuantity,
+    Quantity,
+    ScalarQuantity,
+    TextureColorQuantity,
+    TextureScalarQuantity,
+)
 from .layout import QUANTITY
-from .resources import SharedResources, create_uniform, write_storage
+from .resources import SharedResources, create_data_texture, create_uniform, write_storage
 
-KIND_NONE, KIND_SCALAR, KIND_COLOR = 0, 1, 2
+KIND_NONE, KIND_SCALAR, KIND_COLOR, KIND_PARAM, KIND_TEXTURE_SCALAR, KIND_TEXTURE_COLOR = range(6)
+#: ``param_style`` codes of snippets/parameterization.wgsl
+PARAM_STYLES = {"checker": 0, "grid": 1, "local_check": 2, "local_rad": 3, "checker_islands": 4}
+_NO_VALUES = np.zeros(4, np.float32)
+_UNSET = object()
+
+
+class Painter:
+    """How one quantity kind reaches the shader; the base paints nothing."""
+
+    kind = KIND_NONE
+
+    def shader_kind(self, q: Quantity) -> int:
+        """The ``QUANTITY_KIND`` that draws ``q``."""
+        return self.kind
+
+    def values_key(self, q: Quantity) -> tuple:
+        """Changes whenever :meth:`values` would return other data.
+
+        Keys hold the quantity itself, not its id: ids of dropped objects get reused.
+        """
+        return (q, q.data_version)
+
+    def values(self, q: Quantity) -> np.ndarray:
+        """The contents of the values storage buffer."""
+        return _NO_VALUES
+
+    def image(self, q: Quantity) -> np.ndarray | None:
+        """(H, W) float32 or (H, W, 4) float16 texels, or None."""
+        return None
+
+    def cmap(self, q: Quantity) -> str:
+        """The colormap bound as ``t_cmap``."""
+        return "viridis"
+
+    def write(self, q: Quantity, u: np.ndarray, length_scale: float) -> None:
+        """Fill this kind's fields of the QUANTITY uniform."""
+
+
+class ScalarPainter(Painter):
+    kind = KIND_SCALAR
+
+    def values(self, q: ScalarQuantity) -> np.ndarray:
+        return q.values
+
+    def cmap(self, q: ScalarQuantity) -> str:
+        return q.options.cmap
+
+    def write(self, q: ScalarQuantity, u: np.ndarray, length_scale: float) -> None:
+        o = q.options
+        u["vmin"], u["vmax"] = o.vminmax
+        u["isoline_period"] = q.effective_isoline_period()
+        u["isoline_darkness"] = o.isoline_darkness
+        u["isolines_enabled"] = int(o.isolines_enabled and q.datatype != "categorical")
+        u["categorical"] = int(q.datatype == "categorical")
+        u["missing_color"] = (*o.missing_color, 1.0)
+        u["isoline_style"] = int(o.isoline_style == "contour")
+        u["contour_thickness"] = o.isoline_contour_thickness
+
+
+class ColorPainter(Painter):
+    kind = KIND_COLOR
+
+    def values(self, q: ColorQuantity) -> np.ndarray:
+        return q.values
+
+
+class ParameterizationPainter(Painter):
+    """Two floats (u, v) per element, then the island labels as i32 bits."""
+
+    kind = KIND_PARAM
+
+    def values(self, q: ParameterizationQuantity) -> np.ndarray:
+        uv = q.values.reshape(-1)
+        if q.island_labels is None:
+            return uv
+        return np.concatenate([uv, q.island_labels.view(np.float32)])
+
+    def cmap(self, q: ParameterizationQuantity) -> str:
+        return q.options.cmap
+
+    def write(self, q: ParameterizationQuantity, u: np.ndarray, length_scale: float) -> None:
+        o = q.options
+        style = o.viz_style
+        if style == "checker_islands" and q.island_labels is None:
+            style = "checker"
+        colors = q.get_grid_colors() if style == "grid" else q.get_checker_colors()
+        u["param_style"] = PARAM_STYLES[style]
+        u["param_color_a"] = (*colors[0], 1.0)
+        u["param_color_b"] = (*colors[1], 1.0)
+        u["checker_size"] = q.effective_checker_size(length_scale)
+        u["alt_darkness"] = o.alt_darkness
+        u["angle_shift"] = o.angle_shift
+        u["grid_line_width"] = o.grid_line_width
+        u["label_offset"] = q.values.size
+
+
+class _TexturePainter(Painter):
+    """Texture-mapped kinds: the values buffer holds the parameterization's UVs."""
+
+    def shader_kind(self, q) -> int:
+        return self.kind if q.param is not None else KIND_NONE
+
+    def values_key(self, q) -> tuple:
+        p = q.param
+        return (q, p, p.data_version if p is not None else -1)
+
+    def values(self, q) -> np.ndarray:
+        p = q.param
+        return p.values if p is not None else _NO_VALUES
+
+    def write(self, q, u: np.ndarray, length_scale: float) -> None:
+        super().write(q, u, length_scale)
+        u["image_flip_v"] = int(q.image_origin == "upper_left")
+        u["filter_nearest"] = int(q.options.filter_mode == "nearest")
+
+
+class TextureScalarPainter(_TexturePainter, ScalarPainter):
+    kind = KIND_TEXTURE_SCALAR
+
+    def image(self, q: TextureScalarQuantity) -> np.ndarray:
+        return q.image
+
+
+class TextureColorPainter(_TexturePainter, ColorPainter):
+    kind = KIND_TEXTURE_COLOR
+
+    def image(self, q: TextureColorQuantity) -> np.ndarray:
+        return q.image.astype(np.float16)
+
+
+_NONE = Painter()
+_PAINTERS: dict[type, Painter] = {
+    ScalarQuantity: ScalarPainter(),
+    ColorQuantity: ColorPainter(),
+    ParameterizationQuantity: ParameterizationPainter(),
+    TextureScalarQuantity: TextureScalarPainter(),
+    TextureColorQuantity: TextureColorPainter(),
+}
+
+
+def painter_for(q: Quantity | None) -> Painter:
+    """The painter of the most specific registered class of ``q``."""
+    if q is not None:
+        for cls in type(q).__mro__:
+            if cls in _PAINTERS:
+                return _PAINTERS[cls]
+    return _NONE
 
 
 def quantity_kind(q: Quantity | None) -> int:
-    if isinstance(q, ScalarQuantity):
-        return KIND_SCALAR
-    if isinstance(q, ColorQuantity):
-        return KIND_COLOR
-    return KIND_NONE
+    """The ``QUANTITY_KIND`` shader constant that draws ``q``."""
+    return painter_for(q).shader_kind(q) if q is not None else KIND_NONE
 
 
 class QuantityBinding:
@@ -34,20 +186,42 @@ class QuantityBinding:
         self.label = label
         self.uniform = create_uniform(device, QUANTITY, f"{label} quantity uniform")
         self.values_buf: wgpu.GPUBuffer | None = None
+        self.image_view: wgpu.GPUTextureView = shared.empty_data_texture
         self.bind_group: wgpu.GPUBindGroup | None = None
-        self._seen: tuple | None = None
+        self._seen: object = _UNSET
+        self._image_seen: object = _UNSET
         self._bind_key: tuple | None = None
+        # Bumped when a buffer or texture is replaced (ids of dropped objects get reused).
+        self._resource_gen = 0
 
-    def sync(self, q: Quantity | None) -> None:
-        data_key = (id(q), q.data_version if q else -1)
-        if data_key != self._seen:
-            values = self._values(q)
-            self.values_buf = write_storage(self.device, self.values_buf, values,
-                                            f"{self.label} quantity values")
-            self._seen = data_key
-        self._write_uniform(q)
-        cmap = q.options.cmap if isinstance(q, ScalarQuantity) else "viridis"
-        bind_key = (id(self.values_buf), cmap)
+    def sync(self, q: Quantity | None, length_scale: float = 1.0) -> None:
+        """Upload what changed for ``q`` (None: no quantity) and rebuild the bind group."""
+        painter = painter_for(q)
+        values_key = painter.values_key(q) if q is not None else None
+        if values_key != self._seen:
+            values = painter.values(q) if q is not None else _NO_VALUES
+            buf = write_storage(self.device, self.values_buf, values,
+                                f"{self.label} quantity values")
+            if buf is not self.values_buf:
+                self.values_buf = buf
+                self._resource_gen += 1
+            self._seen = values_key
+        image_key = (q, q.data_version if q is not None else -1)
+        if image_key != self._image_seen:
+            image = painter.image(q) if q is not None else None
+            # The old texture is dropped, not destroyed: submitted frames may still read it.
+            view = self.shared.empty_data_texture if image is None else \
+                create_data_texture(self.device, image, f"{self.label} image").create_view()
+            if view is not self.image_view:
+                self.image_view = view
+                self._resource_gen += 1
+            self._image_seen = image_key
+        u = QUANTITY.new()
+        if q is not None:
+            painter.write(q, u, length_scale)
+        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
+        cmap = painter.cmap(q) if q is not None else "viridis"
+        bind_key = (self._resource_gen, cmap)
         if bind_key != self._bind_key:
             self.bind_group = self.device.create_bind_group(
                 layout=self.shared.quantity_layout,
@@ -56,26 +230,7 @@ class QuantityBinding:
                     {"binding": 1, "resource": {"buffer": self.values_buf}},
                     {"binding": 2, "resource": self.shared.colormap_view(cmap)},
                     {"binding": 3, "resource": self.shared.sampler},
+                    {"binding": 4, "resource": self.image_view},
                 ],
             )
             self._bind_key = bind_key
-
-    @staticmethod
-    def _values(q: Quantity | None) -> np.ndarray:
-        if isinstance(q, (ScalarQuantity, ColorQuantity)):
-            return q.values
-        return np.zeros(4, np.float32)
-
-    def _write_uniform(self, q: Quantity | None) -> None:
-        u = QUANTITY.new()
-        if isinstance(q, ScalarQuantity):
-            lo, hi = q.options.vminmax
-            u["vmin"], u["vmax"] = lo, hi
-            u["isoline_period"] = q.effective_isoline_period()
-            u["isoline_darkness"] = q.options.isoline_darkness
-            u["isolines_enabled"] = int(q.options.isolines_enabled and q.datatype != "categorical")
-            u["categorical"] = int(q.datatype == "categorical")
-            u["missing_color"] = (*q.options.missing_color, 1.0)
-            u["isoline_style"] = int(q.options.isoline_style == "contour")
-            u["contour_thickness"] = q.options.isoline_contour_thickness
-        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())

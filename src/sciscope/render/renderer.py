@@ -64,6 +64,7 @@ class StructureRenderer:
         self.quantity = QuantityBinding(self.device, self.shared, structure.name)
         self.stats = {"data_uploads": 0, "pipeline_builds": 0, "uniform_writes": 0}
         self.drawers: dict = {}  # self-drawing quantities (see drawer.py)
+        self._uniform_bytes = b""
 
     # --- protocol -----------------------------------------------------------------------
     def sync(self, frame: FrameContext) -> None:
@@ -100,8 +101,12 @@ class StructureRenderer:
         u["alpha"] = self.structure.options.transparency
         for key, value in fields.items():
             u[key] = value
-        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
-        self.stats["uniform_writes"] += 1
+        data = u.tobytes()
+        # Queue writes cost per call (staging and a copy at submit): skip unchanged ones.
+        if data != self._uniform_bytes:
+            self.device.queue.write_buffer(self.uniform, 0, data)
+            self._uniform_bytes = data
+            self.stats["uniform_writes"] += 1
 
     def release(self) -> None:
         """Drop GPU objects now rather than at garbage collection."""
@@ -111,6 +116,10 @@ class StructureRenderer:
         for value in list(vars(self).values()):
             if isinstance(value, wgpu.GPUBuffer):
                 value.destroy()
+
+
+#: overrides only fragment shaders read (the vertex stage must not be given them)
+FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED")
 
 
 def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constants: dict,
@@ -126,7 +135,7 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
         device = frame.device
         module = shader_module(device, entry)
         layout = device.create_pipeline_layout(bind_group_layouts=group_layouts)
-        vertex_constants = {k: v for k, v in constants.items() if k != "MATERIAL_FLAT"}
+        vertex_constants = {k: v for k, v in constants.items() if k not in FRAGMENT_CONSTANTS}
         return device.create_render_pipeline(
             label=entry, layout=layout,
             vertex={"module": module, "entry_point": "vs_main", "constants": vertex_constants},

@@ -6,7 +6,7 @@ import numpy as np
 import wgpu
 
 from ..core.colormaps import colormap_table
-from ..core.materials import material_images, material_version
+from ..core.materials import is_flat, material_images, material_version
 from .layout import CAMERA, QUANTITY, UniformLayout
 
 BU = wgpu.BufferUsage
@@ -66,10 +66,44 @@ def sampler_entry(binding: int):
             "sampler": {"type": "filtering"}}
 
 
+def create_data_texture(device: wgpu.GPUDevice, image: np.ndarray,
+                        label: str) -> wgpu.GPUTexture:
+    """A 2D texture of an (H, W) float32 or (H, W, 4) float16 image, row 0 first.
+
+    Shaders read it with ``textureLoad`` (filtering is done in WGSL), so float32 needs no
+    'float32-filterable' feature.
+    """
+    img = np.ascontiguousarray(image)
+    h, w = img.shape[:2]
+    fmt = {(2, "float32"): "r32float", (3, "float16"): "rgba16float"}[(img.ndim, img.dtype.name)]
+    tex = device.create_texture(label=label, size=(w, h, 1), format=fmt,
+                                usage=TU.TEXTURE_BINDING | TU.COPY_DST)
+    device.queue.write_texture(
+        {"texture": tex, "origin": (0, 0, 0), "mip_level": 0}, img,
+        {"offset": 0, "bytes_per_row": img.strides[0], "rows_per_image": h}, (w, h, 1),
+    )
+    return tex
+
+
 def _linear_to_srgb_u8(c: np.ndarray) -> np.ndarray:
     c = np.clip(c, 0.0, 1.0)
     s = np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1 / 2.4) - 0.055)
     return np.round(s * 255.0).astype(np.uint8)
+
+
+def _srgb_u8_to_linear(c: np.ndarray) -> np.ndarray:
+    return _srgb_to_linear(c.astype(np.float64) / 255.0)
+
+
+def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+#: how many (material, color) blends stay on the GPU
+BAKED_MATCAP_CACHE = 64
+#: draws with fewer elements keep the 4-sample path: baking pays off only for big draws,
+#: and many small structures with their own colors would thrash the cache
+BAKE_MIN_ELEMENTS = 20_000
 
 
 class SharedResources:
@@ -87,9 +121,14 @@ class SharedResources:
         self.quantity_layout = device.create_bind_group_layout(
             label="quantity",
             entries=[uniform_entry(0, QUANTITY), storage_entry(1), texture_entry(2),
-                     sampler_entry(3)],
+                     sampler_entry(3), texture_entry(4, sample_type="unfilterable-float")],
         )
+        # Bound as the data texture of quantities that have no image.
+        self.empty_data_texture = create_data_texture(device, np.zeros((1, 1), np.float32),
+                                                      "no data texture").create_view()
         self._matcaps: dict[str, tuple[int, wgpu.GPUTextureView]] = {}
+        self._baked: dict[tuple, wgpu.GPUTextureView] = {}
+        self._quad_index: tuple[wgpu.GPUBuffer | None, int] = (None, 0)
         self._colormaps: dict[str, wgpu.GPUTextureView] = {}
         self._empty_quantity = None
         self._pipelines: dict[tuple, wgpu.GPURenderPipeline] = {}
@@ -118,6 +157,52 @@ class SharedResources:
         self._matcaps[name] = (version, view)
         return view
 
+    def surface_matcap(self, material: str, color=None,
+                       count: int | None = None) -> tuple[wgpu.GPUTextureView, bool]:
+        """The matcap for ``light_surface``, and whether it is baked (``MATCAP_BAKED``).
+
+        Pass ``color`` (sRGB) when that one color lights the whole draw: the four layers
+        are then blended once here, not per pixel (about a third of a point cloud's
+        frame on lavapipe).
+        """
+        small = count is not None and count < BAKE_MIN_ELEMENTS
+        if color is None or is_flat(material) or small:
+            return self.matcap_view(material), False
+        return self.baked_matcap_view(material, color), True
+
+    def baked_matcap_view(self, name: str, color) -> wgpu.GPUTextureView:
+        """1-layer float texture array: the material's matcap blended for one sRGB color.
+
+        ``light_surface`` with ``MATCAP_BAKED`` then samples once instead of four times;
+        the blend is the shader's, of the same 8-bit layers, so the result is the same
+        up to half-float rounding (filtering is linear, so blending first is exact).
+        """
+        version = material_version()
+        key = (name, version, tuple(round(float(c), 6) for c in color))
+        view = self._baked.get(key)
+        if view is not None:
+            return view
+        layers = _srgb_u8_to_linear(_linear_to_srgb_u8(material_images(name)))
+        c = np.clip(_srgb_to_linear(np.asarray(color, np.float64)), 0.0, 1.0)
+        weights = np.array([c[0], c[1], c[2], 1.0 - c.sum()])
+        blend = np.tensordot(weights, layers, axes=1)
+        h, w, _ = blend.shape
+        rgba = np.ones((h, w, 4), np.float16)
+        rgba[..., :3] = blend
+        tex = self.device.create_texture(
+            label=f"matcap {name} baked", size=(w, h, 1), format="rgba16float",
+            usage=TU.TEXTURE_BINDING | TU.COPY_DST,
+        )
+        self.device.queue.write_texture(
+            {"texture": tex, "origin": (0, 0, 0), "mip_level": 0}, rgba,
+            {"offset": 0, "bytes_per_row": w * 8, "rows_per_image": h}, (w, h, 1),
+        )
+        view = tex.create_view(dimension="2d-array")
+        if len(self._baked) >= BAKED_MATCAP_CACHE:
+            self._baked.pop(next(iter(self._baked)))
+        self._baked[key] = view
+        return view
+
     def colormap_view(self, name: str) -> wgpu.GPUTextureView:
         view = self._colormaps.get(name)
         if view is None:
@@ -135,6 +220,19 @@ class SharedResources:
             view = tex.create_view()
             self._colormaps[name] = view
         return view
+
+    def quad_indices(self, n_quads: int) -> wgpu.GPUBuffer:
+        """uint32 index buffer of at least ``n_quads`` quads: vertices 4q..4q+3 as two
+        triangles (0, 1, 3), (0, 3, 2); grown by doubling and shared by every draw."""
+        buf, have = self._quad_index
+        if buf is None or have < n_quads:
+            have = max(1024, 1 << (max(n_quads, 1) - 1).bit_length())
+            base = np.arange(have, dtype=np.uint32)[:, None] * np.uint32(4)
+            idx = (base + np.array([0, 1, 3, 0, 3, 2], np.uint32)).ravel()
+            buf = self.device.create_buffer_with_data(label="quad indices", data=idx,
+                                                      usage=BU.INDEX)
+            self._quad_index = (buf, have)
+        return buf
 
     def bind_layout(self, name: str, entries: list) -> wgpu.GPUBindGroupLayout:
         """A bind group layout shared by every renderer of one kind."""

@@ -66,7 +66,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             self.buffers["tri_edges"] = write_storage(self.device, None, mesh.triangle_edges,
                                                       f"{mesh.name} tri_edges")
             self._has_edge_ids = True
-        self.quantity.sync(q)
+        self.quantity.sync(q, frame.length_scale)
         o = mesh.options
         self.write_structure_uniform(
             frame,
@@ -100,7 +100,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             return
         constants = self.base_constants()
         q = self.shown_quantity()
-        constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
+        constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.sample_location, 0) if q else 0
         cull = "back" if mesh.options.back_face_policy == "cull" else "none"
         pipeline = build_pipeline(
             frame, self.shader,

@@ -1,14 +1,17 @@
 // surface_mesh: triangles pulled by index from storage buffers, attributes at their own
 // location (vertices, faces, corners, edges, halfedges), with a wireframe from barycentrics.
-// Snippets: camera, color, matcap, quantity.
+// Snippets: camera, color, matcap, quantity, parameterization.
 // Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_normals,
 //              b_tri_vertices, b_tri_corners, b_tri_face, b_tri_edges, b_tri_halfedges);
-// Interior diagonals of triangulated polygons have NO_EDGE in b_tri_halfedges.
 //              2 quantity.
+// Interior diagonals of triangulated polygons have NO_EDGE in b_tri_halfedges.
+// UVs (parameterizations and texture-mapped quantities) interpolate like vertex or corner
+// values; patterns and image lookups happen per fragment.
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
 #include "snippets/quantity.wgsl"
+#include "snippets/parameterization.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -31,6 +34,7 @@ struct VertexOut {
     @location(3) value: f32,
     @location(4) rgba: vec4f,
     @location(5) @interpolate(flat) tri: u32,
+    @location(6) uv: vec2f,
 };
 
 fn read_vec3(buf_index: u32, which: u32) -> vec3f {
@@ -58,6 +62,7 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     out.tri = tri;
     out.value = 0.0;
     out.rgba = vec4f(0.0);
+    out.uv = vec2f(0.0);
     // Vertex and corner values interpolate across the triangle; corner values stay sharp
     // across seams because each triangle reads its own corners.
     if (QUANTITY_LOCATION == 0u || QUANTITY_LOCATION == 2u) {
@@ -69,6 +74,8 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
             out.value = scalar_value(element);
         } else if (QUANTITY_KIND == 2u) {
             out.rgba = element_rgba(element);
+        } else if (QUANTITY_KIND >= 3u) {
+            out.uv = element_uv(element);
         }
     }
     return out;
@@ -93,9 +100,50 @@ fn nearest_side(tri: u32, bary: vec3f, ids_are_halfedges: bool) -> u32 {
     return best;
 }
 
-fn base_color(in: VertexOut, value_width: f32) -> vec4f {
+// Per-fragment values and their screen-space widths, taken in uniform control flow.
+struct FragValues {
+    value: f32,  // interpolated scalar, or the scalar image at the UV
+    value_width: f32,
+    missing: bool,  // the scalar image has no value here
+    uv_width: vec2f,
+    radius_width: f32,
+};
+
+fn frag_values(in: VertexOut) -> FragValues {
+    var f: FragValues;
+    f.value = in.value;
+    f.missing = false;
+    if (QUANTITY_KIND == 4u) {
+        let s = image_scalar(in.uv);
+        f.value = s.x;
+        f.missing = s.y == 0.0;
+    }
+    f.value_width = fwidth(f.value);
+    f.uv_width = vec2f(0.0);
+    f.radius_width = 0.0;
+    if (QUANTITY_KIND == 3u) {  // uniform: an override constant
+        f.uv_width = fwidth(in.uv);
+        f.radius_width = fwidth(length(in.uv));
+    }
+    return f;
+}
+
+fn base_color(in: VertexOut, f: FragValues) -> vec4f {
+    let value_width = f.value_width;
     if (QUANTITY_KIND == 0u) {
         return vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
+    }
+    if (QUANTITY_KIND == 3u) {
+        return param_color(in.uv, f.uv_width, f.radius_width, b_tri_face[in.tri]);
+    }
+    if (QUANTITY_KIND == 4u) {
+        if (f.missing) {
+            return vec4f(srgb_to_linear(u_quantity.missing_color.rgb), 1.0);
+        }
+        return scalar_color(f.value, value_width);
+    }
+    if (QUANTITY_KIND == 5u) {
+        return image_rgba(in.uv);
     }
     var element = 0u;
     if (QUANTITY_LOCATION == 1u) {
@@ -130,7 +178,7 @@ fn wire_distance(tri: u32, bary: vec3f) -> f32 {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
-    let value_width = fwidth(in.value);
+    let f = frag_values(in);
     var n = normalize(in.normal);
     if (u_structure.smooth_shade == 0u) {
         n = normalize(cross(dpdx(in.view_pos), dpdy(in.view_pos)));
@@ -141,7 +189,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     } else if (!front) {
         n = -n;
     }
-    var color = base_color(in, value_width);
+    var color = base_color(in, f);
     if (!front) {
         if (u_structure.back_policy == 1u) {
             color = vec4f(color.rgb * 0.4, color.a);

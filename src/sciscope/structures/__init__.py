@@ -1,7 +1,9 @@
 """Structures: validated numpy data plus options. Nothing here touches the GPU."""
 
+from .curve_network import CurveNetwork
+from .mesh_vectors import tangent_basis
 from .point_cloud import PointCloud
 from .structure import Structure
 from .surface_mesh import SurfaceMesh
 
-__all__ = ["Structure", "PointCloud", "SurfaceMesh"]
+__all__ = ["Structure", "PointCloud", "SurfaceMesh", "CurveNetwork", "tangent_basis"]

@@ -100,6 +100,15 @@ class PointCloud(Structure):
         defined_on = options.pop("defined_on", "points")
         return super().add_scalar_quantity(name, values, defined_on, datatype, **options)
 
+    def add_vector_quantity(self, name: str, values: Any, vectortype: str = "standard",
+                            **options: Any):
+        """Add (or replace) a vector per point; polyscope's third argument is ``vectortype``.
+
+        See :meth:`Structure.add_vector_quantity` for the values and options.
+        """
+        defined_on = options.pop("defined_on", "points")
+        return super().add_vector_quantity(name, values, defined_on, vectortype, **options)
+
     def set_point_render_mode(self, mode: str) -> None:
         self.options.set("point_render_mode", check_enum("mode", mode, PointRenderMode))
 

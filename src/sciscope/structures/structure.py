@@ -11,14 +11,16 @@ import numpy as np
 
 from ..core.materials import check_material
 from ..core.options import Options, option
+from ..core.palette import next_unique_color
 from ..core.validation import as_array, check_bool, check_color, check_name, check_number
-from ..quantities import ColorQuantity, Quantity, ScalarQuantity
+from ..quantities import ColorQuantity, Quantity, ScalarQuantity, VectorQuantity
 
 
 @dataclass
 class StructureOptions(Options):
     enabled: bool = option(True, doc="drawn in the scene")
-    transparency: float = option(1.0, tier="pipeline", doc="opacity in [0, 1]; 1 is opaque")
+    transparency: float = option(1.0, tier="pipeline", doc="opacity in [0, 1]; 1 is opaque",
+                                 range=(0.0, 1.0))
     material: str = option("clay", tier="pipeline", doc="matcap material name")
     transform: np.ndarray = field(
         default_factory=lambda: np.eye(4), metadata={"tier": "uniform", "doc": "object to world"}
@@ -109,6 +111,61 @@ class Structure:
         count = self._location_count(loc, "add_color_quantity")
         q = ColorQuantity(self, name, values, loc, count)
         enabled = q._configure(dict(options), "add_color_quantity")
+        return self._attach(q, enabled)
+
+    #: where vector quantities may live; None: every location with element positions
+    vector_locations: ClassVar[tuple[str, ...] | None] = None
+
+    def _vector_location_count(self, defined_on: Any, where: str) -> int:
+        allowed = self.locations if self.vector_locations is None else self.vector_locations
+        if not isinstance(defined_on, str) or defined_on not in allowed:
+            raise ValueError(f"{where}: 'defined_on' must be one of {list(allowed)}, "
+                             f"got {defined_on!r}")
+        if self.vector_locations is None:
+            try:
+                self.element_positions(defined_on)
+            except ValueError:
+                raise ValueError(f"{where}: 'defined_on' {defined_on!r} has no positions "
+                                 "to draw arrows from") from None
+        return self.element_count(defined_on)
+
+    def add_vector_quantity(self, name: str, values: Any, defined_on: str | None = None,
+                            vectortype: str = "standard", **options: Any) -> VectorQuantity:
+        """Add (or replace) a vector quantity: one arrow per element.
+
+        Parameters
+        ----------
+        name : str
+            Quantity name; an existing quantity of that name is replaced.
+        values : (n, 3) or (n, 2) float
+            Object-space vectors (2D ones get z = 0), n = the element count of
+            ``defined_on``.
+        defined_on : str, optional
+            Where the vectors live (the structure's default location if None).
+        vectortype : {'standard', 'ambient'}
+            'standard' scales the longest arrow to ``length``; 'ambient' keeps the
+            true lengths.
+        **options
+            ``enabled``, ``length`` and ``radius`` (relative to the length scale),
+            ``color``, ``material``.
+
+        Raises
+        ------
+        ValueError, TypeError
+            Wrong shape or count, non-finite values, an unknown ``vectortype``,
+            ``defined_on`` or option; the structure is left unchanged.
+        """
+        check_name("name", name)
+        loc = self.default_location if defined_on is None else defined_on
+        count = self._vector_location_count(loc, "add_vector_quantity")
+        q = VectorQuantity(self, name, values, loc, count, vectortype)
+        return self._add_vector(q, options, "add_vector_quantity")
+
+    def _add_vector(self, q: VectorQuantity, options: dict, where: str) -> VectorQuantity:
+        enabled = q._configure(dict(options), where)
+        # Like polyscope, every vector quantity takes the next default color, but only
+        # once its options are valid, so a rejected call leaves the sequence.
+        q.options.set_passive("color", next_unique_color())
         return self._attach(q, enabled)
 
     def get_quantity(self, name: str) -> Quantity:

@@ -12,6 +12,8 @@ from ..core.options import option
 from ..core.palette import next_unique_color
 from ..core.typing import BackFacePolicy
 from ..core.validation import check_bool, check_enum, check_name, check_number
+from .mesh_uv import MeshParameterizationMethods
+from .mesh_vectors import MeshVectorMethods
 from .point_cloud import as_positions
 from .polygons import (
     Polygons,
@@ -38,7 +40,7 @@ class SurfaceMeshOptions(StructureOptions):
                                                          doc="color of back faces ('custom')")
 
 
-class SurfaceMesh(Structure):
+class SurfaceMesh(MeshParameterizationMethods, MeshVectorMethods, Structure):
     """A polygon mesh. Faces may mix degrees; they are fan-triangulated for drawing only."""
 
     type_name = "Surface Mesh"

@@ -2,17 +2,23 @@
 // Bindings: @group(1) @binding(1) t_matcap (texture_2d_array, 4 layers),
 //           @group(1) @binding(2) smp_matcap.
 // Overrides: MATERIAL_FLAT skips lighting so the base color shows as given.
+//            MATCAP_BAKED: layer 0 already holds the blend for the one base color of the
+//            whole draw (SharedResources.baked_matcap_view): one sample instead of four.
 @group(1) @binding(1) var t_matcap: texture_2d_array<f32>;
 @group(1) @binding(2) var smp_matcap: sampler;
 override MATERIAL_FLAT: bool = false;
+override MATCAP_BAKED: bool = false;
 
 // base: linear color in [0, 1]; n_view: unit normal in view space. Returns linear HDR.
 fn light_surface(base: vec3f, n_view: vec3f) -> vec3f {
     if (MATERIAL_FLAT) {
         return inverse_tonemap(base);
     }
-    let c = clamp(base, vec3f(0.0), vec3f(1.0));
     let uv = vec2f(n_view.x, -n_view.y) * 0.49 + vec2f(0.5);
+    if (MATCAP_BAKED) {
+        return textureSampleLevel(t_matcap, smp_matcap, uv, 0, 0.0).rgb;
+    }
+    let c = clamp(base, vec3f(0.0), vec3f(1.0));
     let r = textureSampleLevel(t_matcap, smp_matcap, uv, 0, 0.0).rgb;
     let g = textureSampleLevel(t_matcap, smp_matcap, uv, 1, 0.0).rgb;
     let b = textureSampleLevel(t_matcap, smp_matcap, uv, 2, 0.0).rgb;

@@ -1,0 +1,149 @@
+"""Curve network renderer: tube and sphere impostors (or thin lines) pulled from the edge list.
+
+The GPU holds the node positions and the (E, 2) edge list; every quad is built in the vertex
+shader, so nothing is expanded per edge on the CPU and a frame costs no CPU work beyond the
+uniforms. Radii and edge-quantity node means are uploaded only when their inputs change.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from ..structures.curve_network import CurveNetwork, incident_mean
+from .layout import STRUCTURE
+from .renderer import StructureRenderer, build_pipeline, register_renderer
+from .resources import (
+    create_storage,
+    sampler_entry,
+    storage_entry,
+    texture_entry,
+    uniform_entry,
+    write_storage,
+)
+
+LOCATION_CODES = {"nodes": 0, "edges": 1}
+#: width of 'line' mode lines, in pixels of the final image
+LINE_WIDTH_PX = 1.5
+BUFFERS = ("positions", "edges", "node_radii", "edge_radii", "node_values")
+
+
+@register_renderer(CurveNetwork)
+class CurveNetworkRenderer(StructureRenderer):
+    shader = "curve_network.wgsl"
+
+    def __init__(self, frame, structure: CurveNetwork):
+        super().__init__(frame, structure)
+        self.group_layout = self.shared.bind_layout(
+            "curve network",
+            [uniform_entry(0, STRUCTURE), texture_entry(1, "2d-array"), sampler_entry(2)]
+            + [storage_entry(b) for b in range(3, 3 + len(BUFFERS))],
+        )
+        empty = np.zeros(4, np.float32)
+        self.buffers: dict[str, wgpu.GPUBuffer] = {
+            key: create_storage(self.device, empty, f"{structure.name} no {key}")
+            for key in BUFFERS
+        }
+        self.buffers["edges"] = write_storage(self.device, None, structure.edges,
+                                              f"{structure.name} edges")
+        self._data_version = -1
+        self._radii_key = None
+        self._has_radii = (False, False)
+        self._node_values_key = None
+        self._bind_key = None
+        self.bind_group = None
+
+    def _write(self, key: str, data: np.ndarray) -> None:
+        self.buffers[key] = write_storage(self.device, self.buffers[key], data,
+                                          f"{self.structure.name} {key}")
+
+    def _sync_radii(self, frame) -> None:
+        cn: CurveNetwork = self.structure
+        o = cn.options
+        versions = tuple(
+            cn.quantities[n].data_version if n in cn.quantities else -1
+            for n in (o.node_radius_quantity, o.edge_radius_quantity)
+        )
+        key = (o.node_radius_quantity, o.edge_radius_quantity, versions, o.radius,
+               o.node_radius_autoscale, o.edge_radius_autoscale, frame.length_scale,
+               cn.quantity_version)
+        if key == self._radii_key:
+            return
+        node, edge = cn.node_radii(frame.length_scale), cn.edge_radii(frame.length_scale)
+        for name, radii in (("node_radii", node), ("edge_radii", edge)):
+            if radii is not None:
+                self._write(name, radii)
+        self._has_radii = (node is not None, edge is not None)
+        self._radii_key = key
+
+    def _sync_node_values(self, q) -> None:
+        """Node spheres show an edge quantity as the mean over their incident edges."""
+        if q is None or q.defined_on != "edges":
+            return
+        cn: CurveNetwork = self.structure
+        key = (q, q.data_version, cn.options.color)
+        if key != self._node_values_key:
+            values = incident_mean(cn.edges, cn.n_nodes(), q.values)
+            if values.ndim == 2:
+                # A node without edges has no color to average: it shows the base color.
+                values[np.isnan(values).any(axis=1)] = (*cn.options.color, 1.0)
+            self._write("node_values", values)
+            self._node_values_key = key
+
+    def sync(self, frame) -> None:
+        cn: CurveNetwork = self.structure
+        if cn.data_version != self._data_version:
+            self._write("positions", cn.nodes)
+            self._data_version = cn.data_version
+            self.stats["data_uploads"] += 1
+        self._sync_radii(frame)
+        q = self.shown_quantity()
+        self._sync_node_values(q)
+        self.quantity.sync(q, frame.length_scale)
+        self.write_structure_uniform(
+            frame,
+            color=(*cn.options.color, 1.0),
+            radius=cn.options.radius.resolve(frame.length_scale),
+            edge_width=LINE_WIDTH_PX * max(1, frame.scene.options.ssaa_factor),
+            element_count=cn.n_edges(),
+        )
+        matcap = self.shared.matcap_view(cn.options.material)
+        bind_key = (id(matcap),) + tuple(id(self.buffers[k]) for k in BUFFERS)
+        if bind_key != self._bind_key:
+            entries = [
+                {"binding": 0, "resource": {"buffer": self.uniform}},
+                {"binding": 1, "resource": matcap},
+                {"binding": 2, "resource": self.shared.sampler},
+            ]
+            entries += [{"binding": 3 + i, "resource": {"buffer": self.buffers[k]}}
+                        for i, k in enumerate(BUFFERS)]
+            self.bind_group = self.device.create_bind_group(layout=self.group_layout,
+                                                            entries=entries)
+            self._bind_key = bind_key
+
+    def draw(self, pass_kind: str, rpass, frame) -> None:
+        cn: CurveNetwork = self.structure
+        line = cn.options.render_mode == "line"
+        instances = cn.n_edges() if line else cn.n_edges() + cn.n_nodes()
+        if instances == 0:
+            return
+        q = self.shown_quantity()
+        constants = self.base_constants()
+        constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
+        constants["NODE_RADII"], constants["EDGE_RADII"] = self._has_radii
+        constants["LINE_MODE"] = line
+        pipeline = build_pipeline(
+            frame, self.shader,
+            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
+            constants, transparent=pass_kind == "transparent",
+        )
+        rpass.set_pipeline(pipeline)
+        rpass.set_bind_group(0, frame.camera_bind_group)
+        rpass.set_bind_group(1, self.bind_group)
+        rpass.set_bind_group(2, self.quantity.bind_group)
+        rpass.draw(6, instances)
+
+    def release(self) -> None:
+        for buf in self.buffers.values():
+            buf.destroy()
+        super().release()

@@ -1,0 +1,148 @@
+"""The one arrow drawer of every vector-like quantity, on any structure.
+
+Anchors come from ``structure.element_positions(quantity.defined_on)`` and arrows from
+``quantity.arrows``, so vector, tangent-vector and one-form quantities on point clouds,
+meshes and curve networks all draw here. Both arrays live in storage buffers; the vertex
+shader builds each arrow's bounding quad and the fragment shader ray-casts the arrow.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from ..core.materials import is_flat
+from ..quantities import VectorQuantity
+from .device import get_device
+from .drawer import QuantityDrawer, register_drawer
+from .layout import VECTOR
+from .renderer import build_pipeline
+from .resources import (
+    create_uniform,
+    sampler_entry,
+    storage_entry,
+    texture_entry,
+    uniform_entry,
+    write_storage,
+)
+
+#: storage-binding offsets must be multiples of 256 bytes; 64 anchors of 12 bytes are 768
+ANCHOR_ALIGN = 64
+
+
+def binding_limit() -> int:
+    """Largest storage binding of the device, in bytes (128 MiB on lavapipe)."""
+    return get_device().max_storage_binding
+
+
+def anchor_chunks(n_anchors: int, copies: int, limit: int) -> list[tuple[int, int]]:
+    """(first, count) anchor ranges whose arrows fit one storage binding each."""
+    per = max(ANCHOR_ALIGN, (limit // (12 * copies)) // ANCHOR_ALIGN * ANCHOR_ALIGN)
+    return [(a, min(per, n_anchors - a)) for a in range(0, n_anchors, per)]
+
+
+@register_drawer(VectorQuantity)
+class VectorDrawer(QuantityDrawer):
+    """Arrows for one vector quantity: shaft and head, lit by the quantity's material."""
+
+    shader = "vectors.wgsl"
+
+    def __init__(self, frame, owner, quantity: VectorQuantity):
+        super().__init__(frame, owner, quantity)
+        self.group_layout = self.shared.bind_layout(
+            "vectors",
+            [uniform_entry(0, VECTOR), texture_entry(1, "2d-array"), sampler_entry(2),
+             storage_entry(3, wgpu.ShaderStage.VERTEX),
+             storage_entry(4, wgpu.ShaderStage.VERTEX)],
+        )
+        self.uniform = create_uniform(self.device, VECTOR, f"{quantity.name} vectors")
+        self.anchors: wgpu.GPUBuffer | None = None
+        self.arrows: wgpu.GPUBuffer | None = None
+        self.chunks: list[tuple[int, int]] = []
+        self.bind_groups: list[wgpu.GPUBindGroup] = []
+        self._anchors_version = -1
+        self._arrows_version = -1
+        self._bind_key = None
+        self._baked = False
+        self.stats = {"data_uploads": 0, "bind_group_builds": 0}
+
+    def sync(self, frame) -> None:
+        q: VectorQuantity = self.quantity
+        structure = q.structure
+        label = f"{structure.name}/{q.name}"
+        if structure.data_version != self._anchors_version:
+            anchors = np.ascontiguousarray(structure.element_positions(q.defined_on),
+                                           dtype=np.float32)
+            self.anchors = write_storage(self.device, self.anchors, anchors, f"{label} anchors")
+            self._anchors_version = structure.data_version
+            self.stats["data_uploads"] += 1
+        if q.data_version != self._arrows_version:
+            # GPU order (anchor, copy, xyz): one anchor's arrows stay together, so a chunk
+            # of anchors is one contiguous range of both buffers.
+            arrows = np.ascontiguousarray(np.swapaxes(q.arrows, 0, 1))
+            self.arrows = write_storage(self.device, self.arrows, arrows, f"{label} arrows")
+            self.chunks = anchor_chunks(arrows.shape[0], q.n_copies, binding_limit())
+            self._arrows_version = q.data_version
+            self.stats["data_uploads"] += 1
+        self._write_uniform(frame)
+        matcap = self._matcap()
+        # The objects themselves, not ids: a dropped view's id can come back.
+        bind_key = (self.anchors, self.arrows, matcap, tuple(self.chunks))
+        if bind_key != self._bind_key:
+            self.bind_groups = [self._bind_group(matcap, first, count)
+                                for first, count in self.chunks]
+            self._bind_key = bind_key
+            self.stats["bind_group_builds"] += 1
+
+    def _matcap(self):
+        o = self.quantity.options
+        # One color per draw: the four matcap layers can be blended once, on the CPU.
+        count = self.quantity.arrows.shape[0] * self.quantity.arrows.shape[1]
+        view, self._baked = self.shared.surface_matcap(o.material, o.color, count)
+        return view
+
+    def _bind_group(self, matcap, first: int, count: int) -> wgpu.GPUBindGroup:
+        k = self.quantity.n_copies
+        return self.device.create_bind_group(
+            layout=self.group_layout,
+            entries=[
+                {"binding": 0, "resource": {"buffer": self.uniform}},
+                {"binding": 1, "resource": matcap},
+                {"binding": 2, "resource": self.shared.sampler},
+                {"binding": 3, "resource": {"buffer": self.anchors, "offset": 12 * first,
+                                            "size": 12 * count}},
+                {"binding": 4, "resource": {"buffer": self.arrows, "offset": 12 * k * first,
+                                            "size": 12 * k * count}},
+            ],
+        )
+
+    def _write_uniform(self, frame) -> None:
+        q: VectorQuantity = self.quantity
+        o = q.options
+        u = VECTOR.new()
+        # Matrices go to WGSL column-major: numpy row-major data of the transpose.
+        u["model_view"] = (frame.scene.camera.view @ q.structure.options.transform).T
+        u["color"] = (*o.color, 1.0)
+        u["length_mult"] = q.length_factor(frame.length_scale)
+        u["radius"] = o.radius.resolve(frame.length_scale)
+        u["alpha"] = q.structure.options.transparency
+        u["copies"] = q.n_copies
+        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
+
+    def draw(self, pass_kind: str, rpass, frame) -> None:
+        if pass_kind not in ("opaque", "transparent") or not self.bind_groups:
+            return
+        q: VectorQuantity = self.quantity
+        pipeline = build_pipeline(
+            frame, self.shader, [self.shared.camera_layout, self.group_layout],
+            {"MATERIAL_FLAT": is_flat(q.options.material), "MATCAP_BAKED": self._baked},
+            transparent=pass_kind == "transparent",
+        )
+        rpass.set_pipeline(pipeline)
+        rpass.set_bind_group(0, frame.camera_bind_group)
+        k = q.n_copies
+        rpass.set_index_buffer(self.shared.quad_indices(k * max(c for _, c in self.chunks)),
+                               "uint32")
+        for group, (_, count) in zip(self.bind_groups, self.chunks, strict=True):
+            rpass.set_bind_group(1, group)
+            rpass.draw_indexed(6 * k * count)

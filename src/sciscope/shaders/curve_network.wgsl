@@ -1,0 +1,313 @@
+// curve_network: edges as ray-cast tubes (capped cone frusta, so radii may taper) with a
+// ray-cast sphere at every node; or, in line mode, edges as thin unlit screen-space lines.
+// Snippets: camera, color, matcap, quantity.
+// Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_edges,
+//              b_node_radii, b_edge_radii, b_node_values); 2 quantity (per node or per edge).
+// Tube mode draws E + N instances of one quad each: instances below
+// u_structure.element_count (= E) are edges, the rest nodes. Each quad is built in the vertex
+// shader, in a view-space plane, around the projection of its tube or sphere; the fragment
+// shader casts the pixel's ray and writes the hit's depth.
+#include "snippets/camera.wgsl"
+#include "snippets/color.wgsl"
+#include "snippets/matcap.wgsl"
+#include "snippets/quantity.wgsl"
+#struct StructureUniforms
+@group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
+@group(1) @binding(3) var<storage, read> b_positions: array<f32>;
+@group(1) @binding(4) var<storage, read> b_edges: array<u32>;
+@group(1) @binding(5) var<storage, read> b_node_radii: array<f32>;
+@group(1) @binding(6) var<storage, read> b_edge_radii: array<f32>;
+// An edge quantity seen on the node spheres: its mean over incident edges (1 or 4 per node).
+@group(1) @binding(7) var<storage, read> b_node_values: array<f32>;
+
+// Where the quantity lives: 0 nodes (interpolated along edges), 1 edges (flat).
+override QUANTITY_LOCATION: u32 = 0u;
+override NODE_RADII: bool = false;
+override EDGE_RADII: bool = false;
+override LINE_MODE: bool = false;
+
+const MISS: f32 = 3.0e38;
+// Image radius used once a sphere reaches sideways past the eye: cover the whole view.
+const HUGE_IMAGE: f32 = 1.0e4;
+
+struct VertexOut {
+    @builtin(position) clip: vec4f,
+    @location(0) view_pos: vec3f,
+    @location(1) @interpolate(flat) a: vec3f,
+    @location(2) @interpolate(flat) b: vec3f,
+    @location(3) @interpolate(flat) radii: vec2f,
+    // element (edge or node), first node, second node, 1 for a node sphere
+    @location(4) @interpolate(flat) ids: vec4u,
+    @location(5) line_t: f32,
+};
+
+// x: which end (0 the first node, 1 the second), y: which side of the axis.
+const QUAD = array<vec2f, 6>(
+    vec2f(0.0, -1.0), vec2f(1.0, -1.0), vec2f(1.0, 1.0),
+    vec2f(0.0, -1.0), vec2f(1.0, 1.0), vec2f(0.0, 1.0),
+);
+
+fn node_view(i: u32) -> vec3f {
+    let p = vec3f(b_positions[3u * i], b_positions[3u * i + 1u], b_positions[3u * i + 2u]);
+    return (u_camera.view * (u_structure.model * vec4f(p, 1.0))).xyz;
+}
+
+fn node_radius(i: u32) -> f32 {
+    if (NODE_RADII) {
+        return b_node_radii[i];
+    }
+    return u_structure.radius;
+}
+
+fn edge_radii(e: u32, ia: u32, ib: u32) -> vec2f {
+    if (EDGE_RADII) {
+        return vec2f(b_edge_radii[e]);
+    }
+    return vec2f(node_radius(ia), node_radius(ib));
+}
+
+// Both projections map view depth -near to 0: near = proj[3][2] / proj[2][2].
+fn near_distance() -> f32 {
+    return u_camera.proj[3][2] / u_camera.proj[2][2];
+}
+
+// How far (in tangent units) a sphere's perspective image reaches from the image of its
+// center: the far end of the ellipse's major axis, tan(a + b) - tan(a), with a the angle
+// of the center off the view axis and b the sphere's angular radius.
+fn image_radius(c: vec3f, r: f32) -> f32 {
+    let d = max(length(c), 1e-30);
+    let sin_b = r / d;
+    if (sin_b >= 0.999) {
+        return HUGE_IMAGE;
+    }
+    let cos_b = sqrt(1.0 - sin_b * sin_b);
+    let cos_a = -c.z / d;
+    let sin_a = sqrt(max(0.0, 1.0 - cos_a * cos_a));
+    let cos_ab = cos_a * cos_b - sin_a * sin_b;
+    if (cos_ab <= 1e-3) {
+        return HUGE_IMAGE;
+    }
+    return sin_b / (cos_a * cos_ab);
+}
+
+fn culled() -> VertexOut {
+    var out: VertexOut;
+    out.clip = vec4f(2.0, 2.0, 2.0, 1.0);  // outside the clip volume
+    return out;
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) inst: u32) -> VertexOut {
+    let n_edges = u_structure.element_count;
+    var ids: vec4u;
+    var radii: vec2f;
+    if (inst < n_edges) {
+        ids = vec4u(inst, b_edges[2u * inst], b_edges[2u * inst + 1u], 0u);
+        radii = edge_radii(inst, ids.y, ids.z);
+    } else {
+        let node = inst - n_edges;
+        ids = vec4u(node, node, node, 1u);
+        radii = vec2f(node_radius(node));
+    }
+    let a = node_view(ids.y);
+    let b = node_view(ids.z);
+    // Cut the segment at the near plane, so nothing behind the eye is projected.
+    let zc = -near_distance();
+    if ((a.z > zc && b.z > zc) || max(radii.x, radii.y) <= 0.0) {
+        return culled();
+    }
+    var ta = 0.0;
+    var tb = 1.0;
+    if (a.z > zc) {
+        ta = (zc - a.z) / (b.z - a.z);
+    }
+    if (b.z > zc) {
+        tb = (zc - a.z) / (b.z - a.z);
+    }
+    let pa = mix(a, b, ta);
+    let pb = mix(a, b, tb);
+    let q = QUAD[vi];
+    var out: VertexOut;
+    out.a = a;
+    out.b = b;
+    out.radii = radii;
+    out.ids = ids;
+    out.line_t = mix(ta, tb, q.x);
+    if (LINE_MODE) {
+        let ca = view_to_clip(pa);
+        let cb = view_to_clip(pb);
+        let px = 0.5 * u_camera.viewport.xy;
+        var e = (cb.xy / cb.w - ca.xy / ca.w) * px;
+        let len = length(e);
+        e = select(vec2f(1.0, 0.0), e / len, len > 1e-6);
+        // Half a width sideways and past each end, so consecutive edges leave no gap.
+        let off = (q.y * vec2f(-e.y, e.x) + (2.0 * q.x - 1.0) * e) * 0.5 * u_structure.edge_width;
+        let c = select(ca, cb, q.x > 0.5);
+        out.clip = vec4f(c.xy + off / px * c.w, c.zw);
+        out.view_pos = select(pa, pb, q.x > 0.5);
+        return out;
+    }
+    // The quad lies in the view plane z = zq. In perspective, both end spheres are projected
+    // onto that plane from the eye; the quad bounds the hull of their images.
+    let ra = mix(radii.x, radii.y, ta);
+    let rb = mix(radii.x, radii.y, tb);
+    let zq = 0.5 * (pa.z + pb.z);
+    var ia = pa.xy;
+    var ib = pb.xy;
+    var ea = ra;
+    var eb = rb;
+    if (u_camera.is_ortho == 0u) {
+        ia = pa.xy * (zq / pa.z);
+        ib = pb.xy * (zq / pb.z);
+        ea = -zq * image_radius(pa, ra);
+        eb = -zq * image_radius(pb, rb);
+    }
+    var e = ib - ia;
+    let len = length(e);
+    e = select(vec2f(1.0, 0.0), e / len, len > 1e-6 * max(ea, eb));
+    let side = q.y * max(ea, eb) * vec2f(-e.y, e.x);
+    let corner = select(ia - ea * e, ib + eb * e, q.x > 0.5) + side;
+    out.view_pos = vec3f(corner, zq);
+    out.clip = view_to_clip(out.view_pos);
+    // Any depth inside the clip volume: the fragment shader writes the real one.
+    out.clip.z = 0.5 * out.clip.w;
+    return out;
+}
+
+struct Hit {
+    t: f32,
+    axial: f32,  // 0 at the first node, 1 at the second
+    normal: vec3f,
+};
+
+fn hit_sphere(o: vec3f, d: vec3f, c: vec3f, r: f32) -> Hit {
+    var hit = Hit(MISS, 0.0, vec3f(0.0, 0.0, 1.0));
+    let oc = o - c;
+    let b = dot(oc, d);
+    let h = b * b - (dot(oc, oc) - r * r);
+    if (h >= 0.0) {
+        hit.t = -b - sqrt(h);
+        hit.normal = (oc + hit.t * d) / r;
+    }
+    return hit;
+}
+
+// Cone frustum from a (radius ra) to b (radius rb) with flat caps; |d| = 1.
+fn hit_frustum(o: vec3f, d: vec3f, a: vec3f, b: vec3f, ra: f32, rb: f32) -> Hit {
+    var hit = Hit(MISS, 0.0, vec3f(0.0, 0.0, 1.0));
+    let len = length(b - a);
+    if (len <= 0.0) {
+        return hit;  // a zero-length edge: its node sphere shows it
+    }
+    let u = (b - a) / len;
+    let slope = (rb - ra) / len;
+    let oa = o - a;
+    let k0 = dot(oa, u);
+    let k1 = dot(d, u);
+    // Work with the parts across the axis: |op + t dp| = ra + slope * (k0 + k1 t) on the
+    // side, which avoids cancelling the (large) squared distances along the axis.
+    let op = oa - k0 * u;
+    let dp = d - k1 * u;
+    let w0 = ra + slope * k0;
+    let w1 = slope * k1;
+    let qa = dot(dp, dp) - w1 * w1;
+    let qb = dot(op, dp) - w0 * w1;
+    let qc = dot(op, op) - w0 * w0;
+    let disc = qb * qb - qa * qc;
+    if (disc >= 0.0 && abs(qa) > 1e-12) {
+        let sq = sqrt(disc);
+        for (var i = 0; i < 2; i++) {
+            let t = (-qb + f32(2 * i - 1) * sq) / qa;
+            let h = k0 + k1 * t;
+            if (t < hit.t && h >= 0.0 && h <= len) {
+                let across = op + t * dp;
+                let r = max(w0 + w1 * t, 1e-30);
+                hit = Hit(t, h / len, normalize(across / r - slope * u));
+            }
+        }
+    }
+    if (abs(k1) > 1e-12) {
+        let t0 = -k0 / k1;
+        let p0 = op + t0 * dp;
+        if (t0 < hit.t && dot(p0, p0) <= ra * ra) {
+            hit = Hit(t0, 0.0, -u);
+        }
+        let t1 = (len - k0) / k1;
+        let p1 = op + t1 * dp;
+        if (t1 < hit.t && dot(p1, p1) <= rb * rb) {
+            hit = Hit(t1, 1.0, u);
+        }
+    }
+    return hit;
+}
+
+// The scalar at a point of an element; node values interpolate along the edge.
+fn scalar_at(ids: vec4u, axial: f32) -> f32 {
+    if (QUANTITY_LOCATION == 0u) {
+        return mix(scalar_value(ids.y), scalar_value(ids.z), axial);
+    }
+    if (ids.w == 1u) {
+        return b_node_values[ids.x];
+    }
+    return scalar_value(ids.x);
+}
+
+fn rgba_at(ids: vec4u, axial: f32) -> vec4f {
+    if (QUANTITY_LOCATION == 0u) {
+        return mix(element_rgba(ids.y), element_rgba(ids.z), axial);
+    }
+    if (ids.w == 1u) {
+        let o = 4u * ids.x;
+        let c = vec4f(b_node_values[o], b_node_values[o + 1u], b_node_values[o + 2u],
+                      b_node_values[o + 3u]);
+        return vec4f(srgb_to_linear(c.rgb), c.a);
+    }
+    return element_rgba(ids.x);
+}
+
+struct FragmentOut {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+};
+
+@fragment
+fn fs_main(in: VertexOut) -> FragmentOut {
+    var axial = in.line_t;
+    var normal = vec3f(0.0, 0.0, 1.0);
+    var depth = in.clip.z;
+    if (!LINE_MODE) {
+        let origin = view_ray_origin(in.view_pos);
+        let dir = view_ray_dir(in.view_pos);
+        // Start the ray abreast of the element, so the quadratics stay well scaled.
+        let t_start = dot(0.5 * (in.a + in.b) - origin, dir);
+        let o = origin + t_start * dir;
+        var hit: Hit;
+        if (in.ids.w == 1u) {
+            hit = hit_sphere(o, dir, in.a, in.radii.x);
+        } else {
+            hit = hit_frustum(o, dir, in.a, in.b, in.radii.x, in.radii.y);
+        }
+        if (hit.t == MISS || hit.t + t_start < 0.0) {
+            discard;
+        }
+        axial = hit.axial;
+        normal = hit.normal;
+        depth = depth_of_view_point(o + hit.t * dir);
+    }
+    let value = scalar_at(in.ids, axial);
+    let value_width = fwidth(value);
+    var base = vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
+    if (QUANTITY_KIND == 1u) {
+        base = scalar_color(value, value_width);
+    } else if (QUANTITY_KIND == 2u) {
+        base = rgba_at(in.ids, axial);
+    }
+    var rgb = light_surface(base.rgb, normal);
+    if (LINE_MODE) {
+        rgb = inverse_tonemap(base.rgb);  // lines are unlit: they show their color exactly
+    }
+    var out: FragmentOut;
+    out.color = vec4f(rgb, base.a * u_structure.alpha);
+    out.depth = depth;
+    return out;
+}

@@ -1,0 +1,298 @@
+"""The imgui layer: one imgui context, its frames, its input and its pass in the frame graph.
+
+One UI frame is: ``new_frame`` -> the user callback (inside a 'Command UI' window on the
+right) -> sciscope's panels -> ``imgui.render``. The frame graph calls :meth:`prepare`
+before it reads the scene (so a click applies to the frame it happens in) and
+:meth:`encode` as its last pass, into whatever target it draws: the window's surface or a
+screenshot. In the window, :meth:`begin_frame` opens the frame before the user callback.
+A screenshot taken while the window is open draws the window's last UI frame again (as
+polyscope does; the user callback does not run for it); without a window, :meth:`prepare`
+runs a whole UI frame itself, user callback included.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from pathlib import Path
+from typing import Any
+
+from imgui_bundle import imgui
+
+from ..app import window
+from .base import MARGIN, left_width
+from .input import InputBridge
+from .renderer import ImguiRenderPass
+from .settings import ui_options
+from .structure_panel import StructurePanel
+from .view_panel import ViewPanel
+
+log = logging.getLogger("sciscope")
+
+FONT_SIZE = 15.0
+DEFAULT_WINDOW_POS = 60.0  # where imgui puts a new window that was given no position
+PLACING_FRAMES = 3  # frames a new user window is kept at the right edge while it sizes itself
+FONT_FILE = Path("fonts") / "Roboto" / "Roboto-Regular.ttf"
+#: UI frames a screenshot without a window may run until the window sizes settle
+MAX_LAYOUT_FRAMES = 4
+
+
+def _style_snapshot(style: Any) -> dict[str, Any]:
+    """The size fields of an imgui style, copied (ImVec2 fields are references)."""
+    values = {}
+    for name in dir(style):
+        if name.startswith("_") or name.startswith("font_"):
+            continue
+        value = getattr(style, name)
+        if isinstance(value, imgui.ImVec2):
+            values[name] = (value.x, value.y)
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            values[name] = value
+    return values
+
+
+class ImguiLayer:
+    """sciscope's UI: panels, user windows, input and the UI pass of the frame graph."""
+
+    def __init__(self, device: Any):
+        self.context = imgui.create_context()
+        imgui.set_current_context(self.context)
+        self.implot_context = self._create_implot_context()
+        io = imgui.get_io()
+        io.config_error_recovery_enable_assert = False  # a broken callback must not stop us
+        io.config_error_recovery_enable_tooltip = False
+        self._setup_style()
+        self.pass_ = ImguiRenderPass(device)
+        io.set_ini_filename("")  # no imgui.ini in the user's working directory
+        io.backend_flags |= (imgui.BackendFlags_.renderer_has_textures
+                             | imgui.BackendFlags_.renderer_has_vtx_offset)
+        self.input = InputBridge(self.context)
+        self.view_panel = ViewPanel()
+        self.structure_panel = StructurePanel()
+        self.canvas: Any = None
+        self.frame_open = False
+        self.window_frame = False  # between the window's begin_frame and end_frame
+        self.draw_data: Any = None  # valid until the next new_frame
+        self._from_window = False
+        self._reopen = False
+        self._recovery = imgui.internal.ErrorRecoveryState()
+        self._user_window_open = False
+        self._user_window_empty = False
+        self._user_window_top = 0.0
+        self._user_window_bottom = 0.0
+        #: windows already seen (ours, and the user's once placed)
+        self._known_windows = {"Debug##Default", "Command UI", ViewPanel.title,
+                               StructurePanel.title}
+        self._placing: dict[str, int] = {}
+        self._last_time: float | None = None
+        self._scale: float | None = None
+        self._last_layout: dict[str, tuple] = {}
+
+    # --- setup ------------------------------------------------------------------------------
+    @staticmethod
+    def _create_implot_context() -> Any:
+        try:
+            from imgui_bundle import implot
+        except ImportError:
+            return None
+        ctx = implot.create_context()
+        implot.set_current_context(ctx)
+        return ctx
+
+    def _setup_style(self) -> None:
+        import imgui_bundle
+
+        imgui.style_colors_dark()
+        style = imgui.get_style()
+        style.window_rounding, style.frame_rounding, style.grab_rounding = 5.0, 3.0, 3.0
+        style.window_border_size = 0.0
+        bg = style.color_(imgui.Col_.window_bg)
+        style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(bg.x, bg.y, bg.z, 0.92))
+        self._base_style = _style_snapshot(style)
+        font = Path(imgui_bundle.__file__).parent / "assets" / FONT_FILE
+        if font.is_file():
+            imgui.get_io().fonts.add_font_from_file_ttf(str(font), FONT_SIZE)
+        style.font_size_base = FONT_SIZE
+
+    def _apply_scale(self) -> None:
+        scale = float(ui_options.ui_scale)
+        if scale == self._scale:
+            return
+        style = imgui.get_style()
+        for name, value in self._base_style.items():
+            setattr(style, name, imgui.ImVec2(*value) if isinstance(value, tuple) else value)
+        style.scale_all_sizes(scale)
+        style.font_scale_main = scale
+        self._scale = scale
+
+    def attach(self, canvas: Any) -> None:
+        """Take input from a new window's canvas (the window's UILayer hook)."""
+        self.canvas = canvas
+        self.input.attach(canvas)
+
+    def _pixel_ratio(self) -> float:
+        if self.canvas is not None:
+            try:
+                return max(float(self.canvas.get_pixel_ratio()), 0.1)
+            except Exception:
+                return 1.0
+        return 1.0
+
+    # --- frames ------------------------------------------------------------------------------
+    def _start_frame(self, width: int, height: int) -> None:
+        """Open a UI frame for a target of ``width`` x ``height`` physical pixels."""
+        imgui.set_current_context(self.context)
+        if self.implot_context is not None:
+            from imgui_bundle import implot
+
+            implot.set_current_context(self.implot_context)
+        if self.frame_open:  # a frame that never got drawn (e.g. the window closed)
+            self._close_user_window()
+            imgui.end_frame()
+        self._apply_scale()
+        io = imgui.get_io()
+        ratio = self._pixel_ratio()
+        io.display_size = imgui.ImVec2(max(width / ratio, 1.0), max(height / ratio, 1.0))
+        io.display_framebuffer_scale = imgui.ImVec2(ratio, ratio)
+        now = time.perf_counter()
+        io.delta_time = min(max(now - self._last_time, 1e-4), 1.0) if self._last_time else 1 / 60
+        self._last_time = now
+        imgui.new_frame()
+        self.frame_open = True
+        self._open_user_window()
+
+    def _open_user_window(self) -> None:
+        """Open the window the user callback's bare imgui calls land in (top right)."""
+        self._user_window_open = False
+        if window.get_user_callback() is None or not ui_options.open_imgui_window_for_user_callback:
+            imgui.internal.error_recovery_store_state(self._recovery)
+            return
+        size = imgui.get_io().display_size
+        imgui.set_next_window_pos(imgui.ImVec2(size.x - MARGIN, MARGIN), imgui.Cond_.always,
+                                  imgui.ImVec2(1.0, 0.0))
+        # Fixed width (as polyscope), height fitted to the contents (0 means auto-fit).
+        imgui.set_next_window_size(imgui.ImVec2(min(left_width(), size.x * 0.45), 0.0),
+                                   imgui.Cond_.always)
+        flags = imgui.WindowFlags_.no_saved_settings
+        if self._user_window_empty:  # nothing was drawn in it last frame: keep it invisible
+            flags |= (imgui.WindowFlags_.no_title_bar | imgui.WindowFlags_.no_background
+                      | imgui.WindowFlags_.no_inputs)
+        imgui.begin("Command UI", None, flags)
+        self._user_window_top = imgui.get_cursor_pos_y()
+        self._user_window_open = True
+        imgui.internal.error_recovery_store_state(self._recovery)
+
+    def _close_user_window(self) -> None:
+        # Unwind whatever the callback left open (a Begin without End after an exception).
+        imgui.internal.error_recovery_try_to_recover_state(self._recovery)
+        if self._user_window_open:
+            self._user_window_empty = imgui.get_cursor_pos_y() <= self._user_window_top
+            self._user_window_bottom = 0.0 if self._user_window_empty else \
+                imgui.get_window_pos().y + imgui.get_window_size().y
+            imgui.end()
+            self._user_window_open = False
+
+    def _finish_frame(self) -> None:
+        """Close the user window, add sciscope's panels and end the frame (draw data ready)."""
+        self._close_user_window()
+        if ui_options.build_gui and ui_options.build_default_gui_panels:
+            imgui.internal.error_recovery_store_state(self._recovery)
+            try:
+                self.build_default_panels()
+            except Exception:
+                log.exception("sciscope UI panel failed")
+                imgui.internal.error_recovery_try_to_recover_state(self._recovery)
+        self._place_new_user_windows()
+        imgui.render()
+        self.frame_open = False
+        self.draw_data = imgui.get_draw_data()
+        self._from_window = self.window_frame
+
+    def _place_new_user_windows(self) -> None:
+        """Move the user's new windows that imgui put at its default spot (over the left
+        panels) to the right side, stacked under the 'Command UI' window. A new window gets
+        its size a frame or two late, so it is re-aligned for its first frames."""
+        try:
+            windows = [w for w in imgui.get_current_context().windows if w.active]
+        except Exception:
+            return
+        skip = (imgui.WindowFlags_.child_window | imgui.WindowFlags_.tooltip
+                | imgui.WindowFlags_.popup)
+        for w in windows:
+            if w.name in self._known_windows or w.flags & skip or w.name.startswith("##"):
+                continue
+            self._known_windows.add(w.name)
+            if abs(w.pos.x - DEFAULT_WINDOW_POS) < 0.5 and abs(w.pos.y - DEFAULT_WINDOW_POS) < 0.5:
+                self._placing[w.name] = PLACING_FRAMES
+        right = imgui.get_io().display_size.x - MARGIN
+        y = self._user_window_bottom + MARGIN
+        for w in windows:
+            if self._placing.get(w.name, 0) > 0:
+                self._placing[w.name] -= 1
+                imgui.set_window_pos(w.name, imgui.ImVec2(max(right - w.size.x, MARGIN), y))
+                y += w.size.y + MARGIN
+
+    def build_default_panels(self) -> None:
+        """The view panel and the structure tree, stacked in the left column."""
+        height = imgui.get_io().display_size.y
+        width = left_width()
+        bottom = self.view_panel.draw_window(MARGIN, MARGIN, width, height * 0.5)
+        top = bottom + MARGIN
+        self.structure_panel.draw_window(MARGIN, top, width, height - top - MARGIN)
+
+    def _layout_settled(self) -> bool:
+        """Whether the windows kept their size this frame (auto-sized windows follow their
+        contents one frame late, and a new one stays hidden in its first frame)."""
+        try:
+            windows = [w for w in imgui.get_current_context().windows if w.active]
+        except Exception:
+            return True
+        hidden = any(w.hidden_frames_cannot_skip_items > 0 for w in windows)
+        sizes = {w.name: (w.pos.x, w.pos.y, w.size.x, w.size.y) for w in windows}
+        settled = not hidden and sizes == self._last_layout
+        self._last_layout = sizes
+        return settled
+
+    # --- the window's UILayer hooks --------------------------------------------------------
+    def begin_frame(self, width: int, height: int) -> None:
+        """Open the window's UI frame before the user callback runs."""
+        self.window_frame = True
+        self._start_frame(width, height)
+
+    def end_frame(self, target_view: Any, target_format: str, width: int, height: int) -> None:
+        """The window's frame is drawn (the UI was its last pass): nothing left to draw."""
+        self.window_frame = False
+
+    def wants_pointer(self) -> bool:
+        """True while imgui uses the mouse (over a panel, dragging a slider)."""
+        imgui.set_current_context(self.context)
+        return bool(imgui.get_io().want_capture_mouse)
+
+    # --- the frame graph's UI pass ----------------------------------------------------------
+    def prepare(self, width: int, height: int) -> None:
+        """Build the UI of this frame before the scene is drawn."""
+        self._reopen = False
+        imgui.set_current_context(self.context)
+        if self.frame_open:
+            # In the window; or a screenshot taken by the user callback, which goes on
+            # drawing widgets after it returns: reopen a frame for those (see encode).
+            self._reopen = window.in_user_callback()
+            self._finish_frame()
+        elif self.draw_data is not None and self._from_window and window.is_window_open():
+            pass  # a screenshot of what the window shows: its last UI frame, drawn again
+        else:
+            for _ in range(MAX_LAYOUT_FRAMES):  # no window frame: run one frame here
+                self._start_frame(width, height)
+                window.run_user_callback()
+                self._finish_frame()
+                if self._layout_settled():
+                    break
+
+    def encode(self, encoder: Any, target: Any, target_format: str, width: int,
+               height: int) -> None:
+        """Record the UI's draws over ``target`` (the frame graph's last pass)."""
+        imgui.set_current_context(self.context)
+        self.pass_.encode(encoder, target, target_format, self.draw_data)
+        if self._reopen:
+            self._reopen = False
+            self._start_frame(width, height)

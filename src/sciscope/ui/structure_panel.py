@@ -1,0 +1,127 @@
+"""The structure tree: structures by type, each with its enable checkbox, options and quantities.
+
+Every structure and quantity draws the same way, from its options dataclass
+(:func:`sciscope.ui.widgets.draw_options`): a new structure type or quantity kind needs
+no code here.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from imgui_bundle import imgui
+
+from ..core.scene import scene
+from .base import Panel
+from .widgets import apply, draw_options
+
+SUBTLE = imgui.ImVec4(0.65, 0.65, 0.7, 1.0)
+
+
+def structures_by_type() -> dict[str, list[Any]]:
+    """Registered structures grouped by type name, in registration order."""
+    groups: dict[str, list[Any]] = {}
+    for structure in scene.registry:
+        groups.setdefault(structure.type_name, []).append(structure)
+    return groups
+
+
+class StructurePanel(Panel):
+    """Polyscope's 'Structures' window: one collapsing section per structure type."""
+
+    title = "Structures"
+
+    def __init__(self) -> None:
+        #: screen rectangle (x0, y0, x1, y1) of each enable checkbox drawn in the last frame,
+        #: by "type/name" (lets tests and tools click a structure's checkbox)
+        self.checkbox_rects: dict[str, tuple[float, float, float, float]] = {}
+        self._to_open: set[int] = set()
+
+    def expand(self, item: Any) -> None:
+        """Open the tree node of a structure or quantity (and its structure) next frame."""
+        self._to_open.add(id(item))
+        owner = getattr(item, "structure", None)
+        if owner is not None:
+            self._to_open.add(id(owner))
+
+    def _open_if_asked(self, item: Any) -> None:
+        if id(item) in self._to_open:
+            self._to_open.discard(id(item))
+            imgui.set_next_item_open(True, imgui.Cond_.always)
+
+    # --- handlers (what the widgets call; public setters only) ------------------------
+    def on_structure_enabled(self, structure: Any, enabled: bool) -> None:
+        """Show or hide a structure (its enable checkbox)."""
+        apply(f"{id(structure)}/enabled", structure.set_enabled, bool(enabled))
+
+    def on_quantity_enabled(self, quantity: Any, enabled: bool) -> None:
+        """Show or hide a quantity (its enable checkbox)."""
+        apply(f"{id(quantity)}/enabled", quantity.set_enabled, bool(enabled))
+
+    def on_all_enabled(self, structures: list[Any], enabled: bool) -> None:
+        """Show or hide every structure of one type."""
+        for structure in structures:
+            self.on_structure_enabled(structure, enabled)
+
+    # --- drawing ---------------------------------------------------------------------------
+    def update(self) -> None:
+        """Draw every structure type of the scene."""
+        self.checkbox_rects = {}
+        groups = structures_by_type()
+        if not groups:
+            imgui.text_disabled("no structures registered")
+            return
+        for type_name, structures in groups.items():
+            header = f"{type_name} ({len(structures)})###{type_name}"
+            if not imgui.collapsing_header(header, imgui.TreeNodeFlags_.default_open):
+                continue
+            imgui.push_id(type_name)
+            if len(structures) > 1:
+                if imgui.small_button("enable all"):
+                    self.on_all_enabled(structures, True)
+                imgui.same_line()
+                if imgui.small_button("disable all"):
+                    self.on_all_enabled(structures, False)
+            for structure in structures:
+                self.draw_structure(structure)
+            imgui.pop_id()
+
+    def draw_structure(self, structure: Any) -> None:
+        """One structure: enable checkbox and tree node with options and quantities."""
+        imgui.push_id(structure.name)
+        changed, enabled = imgui.checkbox("##enabled", structure.is_enabled())
+        lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        self.checkbox_rects[f"{structure.type_name}/{structure.name}"] = (lo.x, lo.y, hi.x, hi.y)
+        if changed:
+            self.on_structure_enabled(structure, enabled)
+        imgui.same_line()
+        self._open_if_asked(structure)
+        if imgui.tree_node(structure.name):
+            draw_options(structure)
+            quantities = list(structure.quantities.values())
+            if quantities:
+                imgui.separator_text("quantities")
+            for quantity in quantities:
+                self.draw_quantity(quantity)
+            imgui.tree_pop()
+        imgui.pop_id()
+
+    def draw_quantity(self, quantity: Any) -> None:
+        """One quantity: enable checkbox and tree node with its options."""
+        imgui.push_id(quantity.name)
+        changed, enabled = imgui.checkbox("##enabled", quantity.is_enabled())
+        if changed:
+            self.on_quantity_enabled(quantity, enabled)
+        imgui.same_line()
+        self._open_if_asked(quantity)
+        opened = imgui.tree_node(quantity.name)
+        imgui.same_line()
+        imgui.text_colored(SUBTLE, f"{quantity.kind} on {quantity.defined_on}")
+        if opened:
+            draw_options(quantity)
+            data_range = getattr(quantity, "data_range", None)
+            set_vminmax = getattr(quantity, "set_vminmax", None)
+            if callable(data_range) and callable(set_vminmax) and imgui.small_button("reset range"):
+                apply(f"{id(quantity)}/vminmax", set_vminmax, data_range())
+            imgui.tree_pop()
+        imgui.pop_id()
