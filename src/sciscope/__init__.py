@@ -21,21 +21,26 @@ from ._appearance import (
     set_white_level,
 )
 from ._output import init, is_initialized, screenshot, screenshot_to_buffer
+from ._picking import pick, screen_coords_to_world_position
 from ._registration import (
     get_all_structures,
     get_curve_network,
     get_point_cloud,
     get_surface_mesh,
+    get_volume_mesh,
     has_curve_network,
     has_point_cloud,
     has_surface_mesh,
+    has_volume_mesh,
     register_curve_network,
     register_point_cloud,
     register_surface_mesh,
+    register_volume_mesh,
     remove_all_structures,
     remove_curve_network,
     remove_point_cloud,
     remove_surface_mesh,
+    remove_volume_mesh,
 )
 from ._view import (
     get_bounding_box,
@@ -66,6 +71,7 @@ from ._view import (
     set_view_projection_mode,
     set_window_size,
 )
+from .adapters import register, to_pyvista, to_trimesh
 from .app.window import (
     clear_user_callback,
     frame_tick,
@@ -76,7 +82,8 @@ from .app.window import (
 )
 from .core.colormaps import known_colormaps
 from .core.materials import load_blendable_material, load_static_material
-from .structures import CurveNetwork, PointCloud, SurfaceMesh
+from .core.pick import PickResult
+from .structures import CurveNetwork, PointCloud, SurfaceMesh, VolumeMesh
 from .ui import (
     build_polyscope_gui,
     build_structure_gui,

@@ -6,7 +6,7 @@ from typing import Any
 
 from .core.scene import scene
 from .core.validation import check_name
-from .structures import CurveNetwork, PointCloud, SurfaceMesh
+from .structures import CurveNetwork, PointCloud, SurfaceMesh, VolumeMesh
 from .structures.structure import Structure
 
 
@@ -55,6 +55,23 @@ def register_curve_network(name: str, nodes: Any, edges: Any, **options: Any) ->
     return _register(CurveNetwork(name, nodes, edges, **options))
 
 
+def register_volume_mesh(name: str, vertices: Any, tets: Any = None, hexes: Any = None,
+                         mixed_cells: Any = None, **options: Any) -> VolumeMesh:
+    """Register a volume mesh from (V, 3) vertices and cells, as polyscope takes them.
+
+    ``tets`` is (T, 4), ``hexes`` (H, 8) (both may be given: tets come first), or
+    ``mixed_cells`` (C, 8) padded with negative values: 4 valid indices make a tet, 5 a
+    pyramid, 6 a prism, 8 a hex. Options: ``enabled``, ``color``, ``interior_color``,
+    ``edge_color``, ``edge_width``, ``material``, ``transparency``.
+
+    Raises
+    ------
+    ValueError, TypeError
+        For malformed vertices, cells or options; nothing is registered then.
+    """
+    return _register(VolumeMesh(name, vertices, tets, hexes, mixed_cells, **options))
+
+
 def _getter(cls):
     def get(name: str):
         return scene.registry.get(cls.type_name, check_name("name", name))
@@ -71,6 +88,7 @@ def _getter(cls):
 get_point_cloud, has_point_cloud, remove_point_cloud = _getter(PointCloud)
 get_surface_mesh, has_surface_mesh, remove_surface_mesh = _getter(SurfaceMesh)
 get_curve_network, has_curve_network, remove_curve_network = _getter(CurveNetwork)
+get_volume_mesh, has_volume_mesh, remove_volume_mesh = _getter(VolumeMesh)
 
 
 def remove_all_structures() -> None:

@@ -2,11 +2,14 @@
 
 from .base import Quantity
 from .color import ColorQuantity
+from .distance import DistanceQuantity
 from .parameterization import ParameterizationQuantity
 from .scalar import ScalarQuantity
 from .texture import TextureColorQuantity, TextureScalarQuantity
+from .transparency import TransparencyQuantity
 from .vector import OneFormQuantity, TangentVectorQuantity, VectorQuantity
 
 __all__ = ["Quantity", "ScalarQuantity", "ColorQuantity", "VectorQuantity",
            "TangentVectorQuantity", "OneFormQuantity", "ParameterizationQuantity",
-           "TextureScalarQuantity", "TextureColorQuantity"]
+           "TextureScalarQuantity", "TextureColorQuantity", "DistanceQuantity",
+           "TransparencyQuantity"]

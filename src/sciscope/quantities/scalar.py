@@ -157,8 +157,9 @@ class ScalarQuantity(Quantity):
         self.values.setflags(write=False)
         self.data_version += 1
 
-    def effective_isoline_period(self) -> float:
-        """The isoline spacing in value units."""
+    def effective_isoline_period(self, length_scale: float = 1.0) -> float:
+        """The isoline spacing in value units (``length_scale`` is for length-based
+        spacings, as distance stripes have)."""
         lo, hi = self.data_range()
         span = max(abs(hi - lo), 1e-12)
         period = self.options.isoline_period

@@ -12,6 +12,7 @@ import wgpu
 
 from ..structures.curve_network import CurveNetwork, incident_mean
 from .layout import STRUCTURE
+from .pick import curve_pick
 from .renderer import StructureRenderer, build_pipeline, register_renderer
 from .resources import (
     create_storage,
@@ -31,6 +32,7 @@ BUFFERS = ("positions", "edges", "node_radii", "edge_radii", "node_values")
 @register_renderer(CurveNetwork)
 class CurveNetworkRenderer(StructureRenderer):
     shader = "curve_network.wgsl"
+    passes = ("opaque", "transparent", "pick")
 
     def __init__(self, frame, structure: CurveNetwork):
         super().__init__(frame, structure)
@@ -121,6 +123,9 @@ class CurveNetworkRenderer(StructureRenderer):
                                                             entries=entries)
             self._bind_key = bind_key
 
+    def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
+        return curve_pick(self.structure, element, sub)
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         cn: CurveNetwork = self.structure
         line = cn.options.render_mode == "line"
@@ -136,6 +141,7 @@ class CurveNetworkRenderer(StructureRenderer):
             frame, self.shader,
             [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
             constants, transparent=pass_kind == "transparent",
+            pick=pass_kind == "pick",
         )
         rpass.set_pipeline(pipeline)
         rpass.set_bind_group(0, frame.camera_bind_group)

@@ -18,6 +18,7 @@ from .composite import CompositePass
 from .drawer import sync_drawers
 from .ground import GroundRenderer
 from .layout import CAMERA
+from .pick import PickPass, PickSample
 from .renderer import StructureRenderer, renderer_class_for
 from .resources import TU, SharedResources, create_uniform
 
@@ -52,6 +53,9 @@ class FrameGraph:
         self.renderers: dict[int, StructureRenderer] = {}
         self.ground = GroundRenderer(device, shared)
         self.composite = CompositePass(device)
+        self.pick_pass = PickPass(device)
+        #: pick id -> renderer, rebuilt every frame (0 is the background)
+        self.pick_table: dict[int, StructureRenderer] = {}
         self._targets: tuple[int, int, wgpu.GPUTexture, wgpu.GPUTexture] | None = None
         self.frames_rendered = 0
 
@@ -83,6 +87,12 @@ class FrameGraph:
                 r.release()
         self.renderers = live
         shown = [r for r in live.values() if r.structure.options.enabled]
+        self.pick_table = {}
+        for r in shown:
+            r.pick_id = 0
+            if "pick" in r.passes:
+                r.pick_id = len(self.pick_table) + 1
+                self.pick_table[r.pick_id] = r
         for r in shown:
             r.sync(frame)
             sync_drawers(r, frame)
@@ -102,6 +112,20 @@ class FrameGraph:
         u["exposure"] = scene.options.exposure
         u["white_level"] = scene.options.white_level
         self.device.queue.write_buffer(self.camera_uniform, 0, u.tobytes())
+
+    # --- picking ------------------------------------------------------------------------
+    def pick(self, scene: Scene, x: int, y: int, width: int, height: int) -> PickSample | None:
+        """Render the pick pass at pixel (x, y) of a ``width`` x ``height`` view; read it.
+
+        Only called on demand: a frame without a pick request records no pick pass.
+        """
+        scene.prepare_camera()
+        ls = scene.length_scale
+        self._write_camera(scene, width, height, ls)
+        frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls,
+                             width, height)
+        self._sync_renderers(frame)
+        return self.pick_pass.run(frame, list(self.pick_table.values()), x, y)
 
     # --- the frame ----------------------------------------------------------------------
     def render(self, scene: Scene, target: wgpu.GPUTextureView, target_format: str,

@@ -86,6 +86,7 @@ STRUCTURE = UniformLayout(
         ("smooth_shade", "u32"),
         ("back_policy", "u32"),
         ("element_count", "u32"),
+        ("pick_id", "u32"),  # this frame's structure id in the pick pass (frame.py)
     ],
 )
 

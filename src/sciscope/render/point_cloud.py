@@ -21,6 +21,8 @@ from .resources import (
 @register_renderer(PointCloud)
 class PointCloudRenderer(StructureRenderer):
     shader = "point_cloud.wgsl"
+    alpha_location_codes = {"points": 0}
+    passes = ("opaque", "transparent", "pick")
 
     def __init__(self, frame, structure: PointCloud):
         super().__init__(frame, structure)
@@ -53,7 +55,8 @@ class PointCloudRenderer(StructureRenderer):
         elif radii_key != self._radii_key:
             self.radii = write_storage(self.device, self.radii, radii, f"{pc.name} radii")
             self._radii_key = radii_key
-        self.quantity.sync(self.shown_quantity())
+        self.quantity.sync(self.shown_quantity(), frame.length_scale,
+                           alpha=self.alpha_quantity())
         self.write_structure_uniform(
             frame,
             color=(*pc.options.color, 1.0),
@@ -79,6 +82,9 @@ class PointCloudRenderer(StructureRenderer):
             )
             self._bind_key = bind_key
 
+    def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
+        return element, {"index": element}
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         pc: PointCloud = self.structure
         if pc.n_points() == 0:
@@ -91,6 +97,7 @@ class PointCloudRenderer(StructureRenderer):
             frame, self.shader,
             [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
             constants, transparent=pass_kind == "transparent",
+            pick=pass_kind == "pick",
         )
         rpass.set_pipeline(pipeline)
         rpass.set_bind_group(0, frame.camera_bind_group)

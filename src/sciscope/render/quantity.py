@@ -18,6 +18,7 @@ from ..quantities import (
     ScalarQuantity,
     TextureColorQuantity,
     TextureScalarQuantity,
+    TransparencyQuantity,
 )
 from .layout import QUANTITY
 from .resources import SharedResources, create_data_texture, create_uniform, write_storage
@@ -73,7 +74,7 @@ class ScalarPainter(Painter):
     def write(self, q: ScalarQuantity, u: np.ndarray, length_scale: float) -> None:
         o = q.options
         u["vmin"], u["vmax"] = o.vminmax
-        u["isoline_period"] = q.effective_isoline_period()
+        u["isoline_period"] = q.effective_isoline_period(length_scale)
         u["isoline_darkness"] = o.isoline_darkness
         u["isolines_enabled"] = int(o.isolines_enabled and q.datatype != "categorical")
         u["categorical"] = int(q.datatype == "categorical")
@@ -186,6 +187,8 @@ class QuantityBinding:
         self.label = label
         self.uniform = create_uniform(device, QUANTITY, f"{label} quantity uniform")
         self.values_buf: wgpu.GPUBuffer | None = None
+        self.alpha_buf: wgpu.GPUBuffer | None = None
+        self._alpha_seen: object = _UNSET
         self.image_view: wgpu.GPUTextureView = shared.empty_data_texture
         self.bind_group: wgpu.GPUBindGroup | None = None
         self._seen: object = _UNSET
@@ -194,8 +197,18 @@ class QuantityBinding:
         # Bumped when a buffer or texture is replaced (ids of dropped objects get reused).
         self._resource_gen = 0
 
-    def sync(self, q: Quantity | None, length_scale: float = 1.0) -> None:
-        """Upload what changed for ``q`` (None: no quantity) and rebuild the bind group."""
+    def sync(self, q: Quantity | None, length_scale: float = 1.0,
+             alpha: TransparencyQuantity | None = None) -> None:
+        """Upload what changed for ``q`` (None: no quantity) and the transparency
+        quantity ``alpha`` (None: none), and rebuild the bind group."""
+        alpha_key = (alpha, alpha.data_version) if alpha is not None else None
+        if alpha_key != self._alpha_seen:
+            data = alpha.values if alpha is not None else _NO_VALUES
+            buf = write_storage(self.device, self.alpha_buf, data, f"{self.label} alpha")
+            if buf is not self.alpha_buf:
+                self.alpha_buf = buf
+                self._resource_gen += 1
+            self._alpha_seen = alpha_key
         painter = painter_for(q)
         values_key = painter.values_key(q) if q is not None else None
         if values_key != self._seen:
@@ -219,7 +232,10 @@ class QuantityBinding:
         u = QUANTITY.new()
         if q is not None:
             painter.write(q, u, length_scale)
-        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
+        data = u.tobytes()
+        if data != getattr(self, "_uniform_bytes", None):  # queue writes cost per call
+            self.device.queue.write_buffer(self.uniform, 0, data)
+            self._uniform_bytes = data
         cmap = painter.cmap(q) if q is not None else "viridis"
         bind_key = (self._resource_gen, cmap)
         if bind_key != self._bind_key:
@@ -231,6 +247,7 @@ class QuantityBinding:
                     {"binding": 2, "resource": self.shared.colormap_view(cmap)},
                     {"binding": 3, "resource": self.shared.sampler},
                     {"binding": 4, "resource": self.image_view},
+                    {"binding": 5, "resource": {"buffer": self.alpha_buf}},
                 ],
             )
             self._bind_key = bind_key

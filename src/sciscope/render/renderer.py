@@ -55,6 +55,9 @@ class StructureRenderer:
 
     shader: str = ""
     passes: tuple[str, ...] = ("opaque", "transparent")
+    #: location -> code of the elements a transparency quantity may live on; the shader's
+    #: ALPHA_LOCATION override is that code + 1 (0: no transparency quantity drawn)
+    alpha_location_codes: dict[str, int] = {}
 
     def __init__(self, frame: FrameContext, structure: Structure):
         self.device: wgpu.GPUDevice = frame.device
@@ -64,6 +67,7 @@ class StructureRenderer:
         self.quantity = QuantityBinding(self.device, self.shared, structure.name)
         self.stats = {"data_uploads": 0, "pipeline_builds": 0, "uniform_writes": 0}
         self.drawers: dict = {}  # self-drawing quantities (see drawer.py)
+        self.pick_id = 0  # this frame's id in the pick pass, set by the frame graph
         self._uniform_bytes = b""
 
     # --- protocol -----------------------------------------------------------------------
@@ -73,8 +77,23 @@ class StructureRenderer:
     def draw(self, pass_kind: str, rpass: wgpu.GPURenderPassEncoder, frame: FrameContext):
         raise NotImplementedError
 
+    def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
+        """Decode a pick texel of this structure: (local_index, structure_data)."""
+        raise NotImplementedError
+
     def is_transparent(self) -> bool:
-        return self.structure.options.transparency < 1.0 or self._quantity_has_alpha()
+        return (self.structure.options.transparency < 1.0 or self._quantity_has_alpha()
+                or self.alpha_location() > 0)
+
+    def alpha_quantity(self):
+        """The enabled transparency quantity this renderer draws, or None."""
+        q = self.structure.transparency_quantity()
+        return q if q is not None and q.defined_on in self.alpha_location_codes else None
+
+    def alpha_location(self) -> int:
+        """The ALPHA_LOCATION override constant (0: none)."""
+        q = self.alpha_quantity()
+        return 0 if q is None else self.alpha_location_codes[q.defined_on] + 1
 
     def _quantity_has_alpha(self) -> bool:
         q = self.structure.dominant_quantity()
@@ -88,6 +107,7 @@ class StructureRenderer:
         q = self.shown_quantity()
         return {
             "QUANTITY_KIND": quantity_kind(q),
+            "ALPHA_LOCATION": self.alpha_location(),
             "MATERIAL_FLAT": is_flat(self.structure.options.material),
         }
 
@@ -99,6 +119,7 @@ class StructureRenderer:
         # Normals transform by inverse(model)^T; its transpose is inverse(model).
         u["normal_model"] = np.linalg.inv(model)
         u["alpha"] = self.structure.options.transparency
+        u["pick_id"] = self.pick_id
         for key, value in fields.items():
             u[key] = value
         data = u.tobytes()
@@ -123,27 +144,38 @@ FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED")
 
 
 def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constants: dict,
-                   transparent: bool, cull_mode: str = "none") -> wgpu.GPURenderPipeline:
-    """A scene-pass pipeline of an entry shader, shared through the per-device cache."""
+                   transparent: bool, cull_mode: str = "none",
+                   pick: bool = False) -> wgpu.GPURenderPipeline:
+    """A scene-pass pipeline of an entry shader, shared through the per-device cache.
+
+    ``pick``: the pick-pass variant, the same vertex stage with the entry's ``fs_pick``
+    writing ids into the pick target (see snippets/pick.wgsl).
+    """
     from .frame import DEPTH_FORMAT, HDR_FORMAT
+    from .pick import PICK_FORMAT
     from .shader import shader_module
 
     key = (entry, tuple(id(g) for g in group_layouts), tuple(sorted(constants.items())),
-           transparent, cull_mode)
+           transparent, cull_mode, pick)
 
     def build():
         device = frame.device
         module = shader_module(device, entry)
         layout = device.create_pipeline_layout(bind_group_layouts=group_layouts)
         vertex_constants = {k: v for k, v in constants.items() if k not in FRAGMENT_CONSTANTS}
-        return device.create_render_pipeline(
-            label=entry, layout=layout,
-            vertex={"module": module, "entry_point": "vs_main", "constants": vertex_constants},
-            fragment={
+        if pick:
+            fragment = {"module": module, "entry_point": "fs_pick",
+                        "constants": vertex_constants, "targets": [{"format": PICK_FORMAT}]}
+        else:
+            fragment = {
                 "module": module, "entry_point": "fs_main", "constants": constants,
                 "targets": [{"format": HDR_FORMAT,
                              "blend": ALPHA_BLEND if transparent else OPAQUE_BLEND}],
-            },
+            }
+        return device.create_render_pipeline(
+            label=entry, layout=layout,
+            vertex={"module": module, "entry_point": "vs_main", "constants": vertex_constants},
+            fragment=fragment,
             primitive={"topology": "triangle-list", "cull_mode": cull_mode},
             depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": True,
                            "depth_compare": "less"},

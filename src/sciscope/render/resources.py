@@ -121,7 +121,8 @@ class SharedResources:
         self.quantity_layout = device.create_bind_group_layout(
             label="quantity",
             entries=[uniform_entry(0, QUANTITY), storage_entry(1), texture_entry(2),
-                     sampler_entry(3), texture_entry(4, sample_type="unfilterable-float")],
+                     sampler_entry(3), texture_entry(4, sample_type="unfilterable-float"),
+                     storage_entry(5)],
         )
         # Bound as the data texture of quantities that have no image.
         self.empty_data_texture = create_data_texture(device, np.zeros((1, 1), np.float32),

@@ -7,6 +7,7 @@ import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
 from .layout import STRUCTURE
+from .pick import mesh_pick
 from .renderer import StructureRenderer, build_pipeline, register_renderer
 from .resources import (
     sampler_entry,
@@ -24,6 +25,8 @@ TOPOLOGY_BUFFERS = ("tri_vertices", "tri_corners", "tri_face", "tri_edges", "tri
 @register_renderer(SurfaceMesh)
 class SurfaceMeshRenderer(StructureRenderer):
     shader = "surface_mesh.wgsl"
+    alpha_location_codes = {k: LOCATION_CODES[k] for k in ("vertices", "faces", "corners")}
+    passes = ("opaque", "transparent", "pick")
 
     def __init__(self, frame, structure: SurfaceMesh):
         super().__init__(frame, structure)
@@ -66,7 +69,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             self.buffers["tri_edges"] = write_storage(self.device, None, mesh.triangle_edges,
                                                       f"{mesh.name} tri_edges")
             self._has_edge_ids = True
-        self.quantity.sync(q, frame.length_scale)
+        self.quantity.sync(q, frame.length_scale, alpha=self.alpha_quantity())
         o = mesh.options
         self.write_structure_uniform(
             frame,
@@ -93,6 +96,9 @@ class SurfaceMeshRenderer(StructureRenderer):
                                                             entries=entries)
             self._bind_key = bind_key
 
+    def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
+        return mesh_pick(self.structure, element, sub)
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         mesh: SurfaceMesh = self.structure
         n_tri = mesh.triangulation.corners.shape[0]
@@ -105,7 +111,8 @@ class SurfaceMeshRenderer(StructureRenderer):
         pipeline = build_pipeline(
             frame, self.shader,
             [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
-            constants, transparent=pass_kind == "transparent", cull_mode=cull,
+            constants, transparent=pass_kind == "transparent",
+            pick=pass_kind == "pick", cull_mode=cull,
         )
         rpass.set_pipeline(pipeline)
         rpass.set_bind_group(0, frame.camera_bind_group)

@@ -11,6 +11,7 @@
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
 #include "snippets/quantity.wgsl"
+#include "snippets/pick.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -270,11 +271,17 @@ struct FragmentOut {
     @builtin(frag_depth) depth: f32,
 };
 
-@fragment
-fn fs_main(in: VertexOut) -> FragmentOut {
-    var axial = in.line_t;
-    var normal = vec3f(0.0, 0.0, 1.0);
-    var depth = in.clip.z;
+// Where the fragment's ray meets its tube or sphere (a line-mode fragment always hits).
+struct ElementHit {
+    hit: bool,
+    axial: f32,  // 0 at the first node, 1 at the second
+    normal: vec3f,
+    depth: f32,
+    view_pos: vec3f,  // the point hit
+};
+
+fn element_hit(in: VertexOut) -> ElementHit {
+    var out = ElementHit(true, in.line_t, vec3f(0.0, 0.0, 1.0), in.clip.z, in.view_pos);
     if (!LINE_MODE) {
         let origin = view_ray_origin(in.view_pos);
         let dir = view_ray_dir(in.view_pos);
@@ -288,12 +295,41 @@ fn fs_main(in: VertexOut) -> FragmentOut {
             hit = hit_frustum(o, dir, in.a, in.b, in.radii.x, in.radii.y);
         }
         if (hit.t == MISS || hit.t + t_start < 0.0) {
-            discard;
+            out.hit = false;
+            return out;
         }
-        axial = hit.axial;
-        normal = hit.normal;
-        depth = depth_of_view_point(o + hit.t * dir);
+        out.axial = hit.axial;
+        out.normal = hit.normal;
+        out.view_pos = o + hit.t * dir;
+        out.depth = depth_of_view_point(out.view_pos);
     }
+    return out;
+}
+
+// Pick variant: element id E + node for a node sphere, the edge otherwise; sub-element
+// bits are the f32 position t along the edge (0 at its first node).
+@fragment
+fn fs_pick(in: VertexOut) -> PickOut {
+    let eh = element_hit(in);
+    if (!eh.hit) {
+        discard;
+    }
+    var element = in.ids.x;
+    if (in.ids.w == 1u) {
+        element = u_structure.element_count + in.ids.x;
+    }
+    return pick_out(element, bitcast<u32>(eh.axial), eh.view_pos);
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> FragmentOut {
+    let eh = element_hit(in);
+    if (!eh.hit) {
+        discard;
+    }
+    let axial = eh.axial;
+    let normal = eh.normal;
+    let depth = eh.depth;
     let value = scalar_at(in.ids, axial);
     let value_width = fwidth(value);
     var base = vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);

@@ -7,6 +7,7 @@
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
 #include "snippets/quantity.wgsl"
+#include "snippets/pick.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -82,26 +83,47 @@ fn point_color(index: u32) -> vec4f {
     return vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
 }
 
+// The view-space point of the fragment's ray on the sphere (w: 0 on a miss).
+fn sphere_hit(in: VertexOut) -> vec4f {
+    if (QUAD_MODE) {
+        return vec4f(in.view_pos, 1.0);
+    }
+    let origin = view_ray_origin(in.view_pos);
+    let dir = view_ray_dir(in.view_pos);
+    let oc = origin - in.center;
+    let b = dot(oc, dir);
+    let c = dot(oc, oc) - in.radius * in.radius;
+    let h = b * b - c;
+    if (h < 0.0) {
+        return vec4f(0.0);
+    }
+    return vec4f(origin + (-b - sqrt(h)) * dir, 1.0);
+}
+
+// Pick variant: the point's index, at the depth of its sphere.
+@fragment
+fn fs_pick(in: VertexOut) -> PickOut {
+    let hit = sphere_hit(in);
+    if (hit.w == 0.0) {
+        discard;
+    }
+    return pick_out(in.index, 0u, hit.xyz);
+}
+
 @fragment
 fn fs_main(in: VertexOut) -> FragmentOut {
-    var hit = in.view_pos;
+    let sphere = sphere_hit(in);
+    if (sphere.w == 0.0) {
+        discard;
+    }
+    let hit = sphere.xyz;
     var normal = vec3f(0.0, 0.0, 1.0);
     if (!QUAD_MODE) {
-        let origin = view_ray_origin(in.view_pos);
-        let dir = view_ray_dir(in.view_pos);
-        let oc = origin - in.center;
-        let b = dot(oc, dir);
-        let c = dot(oc, oc) - in.radius * in.radius;
-        let h = b * b - c;
-        if (h < 0.0) {
-            discard;
-        }
-        hit = origin + (-b - sqrt(h)) * dir;
         normal = (hit - in.center) / in.radius;
     }
     let base = point_color(in.index);
     var out: FragmentOut;
-    out.color = vec4f(light_surface(base.rgb, normal), base.a * u_structure.alpha);
+    out.color = vec4f(light_surface(base.rgb, normal), base.a * u_structure.alpha * element_alpha(in.index));
     out.depth = depth_of_view_point(hit);
     return out;
 }

@@ -12,6 +12,7 @@
 #include "snippets/matcap.wgsl"
 #include "snippets/quantity.wgsl"
 #include "snippets/parameterization.wgsl"
+#include "snippets/pick.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -35,6 +36,7 @@ struct VertexOut {
     @location(4) rgba: vec4f,
     @location(5) @interpolate(flat) tri: u32,
     @location(6) uv: vec2f,
+    @location(7) alpha: f32,  // a vertex or corner transparency quantity's opacity
 };
 
 fn read_vec3(buf_index: u32, which: u32) -> vec3f {
@@ -63,6 +65,13 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     out.value = 0.0;
     out.rgba = vec4f(0.0);
     out.uv = vec2f(0.0);
+    // ALPHA_LOCATION: 1 vertices, 2 faces (read per fragment), 3 corners.
+    out.alpha = 1.0;
+    if (ALPHA_LOCATION == 1u) {
+        out.alpha = element_alpha(vertex);
+    } else if (ALPHA_LOCATION == 3u) {
+        out.alpha = element_alpha(b_tri_corners[3u * tri + k]);
+    }
     // Vertex and corner values interpolate across the triangle; corner values stay sharp
     // across seams because each triangle reads its own corners.
     if (QUANTITY_LOCATION == 0u || QUANTITY_LOCATION == 2u) {
@@ -205,7 +214,18 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
         let edge = light_surface(srgb_to_linear(u_structure.edge_color.rgb), n);
         rgb = mix(rgb, edge, wire);
     }
-    return vec4f(rgb, color.a * u_structure.alpha);
+    var alpha = in.alpha;
+    if (ALPHA_LOCATION == 2u) {
+        alpha = element_alpha(b_tri_face[in.tri]);
+    }
+    return vec4f(rgb, color.a * u_structure.alpha * alpha);
+}
+
+// Pick variant: the triangle and the fragment's barycentrics on it (y, z as unorm16x2;
+// x = 1 - y - z); the CPU maps the triangle to its polygon and nearest vertex/edge/corner.
+@fragment
+fn fs_pick(in: VertexOut) -> PickOut {
+    return pick_out(in.tri, pack2x16unorm(in.bary.yz), in.view_pos);
 }
 
 fn wire_distance_coverage(d: f32, width: f32) -> f32 {

@@ -197,7 +197,8 @@ class MeshVectorMethods:
             Wrong lengths, non-finite values, non-boolean orientations, unknown options.
         """
         check_name("name", name)
-        q = OneFormQuantity(self, name, values, orientations)
+        q = OneFormQuantity(self, name, self._user_order("edges", values),
+                            self._user_order("edges", orientations))
         return self._add_vector(q, options, "add_one_form_vector_quantity")
 
     def add_one_form_quantity(self, name: str, values: Any, orientations: Any,

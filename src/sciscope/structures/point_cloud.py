@@ -44,6 +44,7 @@ class PointCloud(Structure):
 
     type_name = "Point Cloud"
     default_location = "points"
+    transparency_locations = ("points",)
 
     def __init__(self, name: str, points: Any, **options: Any):
         check_name("name", name)

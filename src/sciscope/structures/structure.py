@@ -14,6 +14,7 @@ from ..core.options import Options, option
 from ..core.palette import next_unique_color
 from ..core.validation import as_array, check_bool, check_color, check_name, check_number
 from ..quantities import ColorQuantity, Quantity, ScalarQuantity, VectorQuantity
+from .quantity_methods import StyledQuantityMethods
 
 
 @dataclass
@@ -30,7 +31,7 @@ class StructureOptions(Options):
 _NOT_OPTIONS = ("transform", "position")
 
 
-class Structure:
+class Structure(StyledQuantityMethods):
     """Data and options of one registered object. Subclasses define ``LOCATIONS``."""
 
     type_name: ClassVar[str] = "Structure"
@@ -99,7 +100,7 @@ class Structure:
         check_name("name", name)
         loc = defined_on or self.default_location
         count = self._location_count(loc, "add_scalar_quantity")
-        q = ScalarQuantity(self, name, values, loc, count, datatype)
+        q = ScalarQuantity(self, name, self._user_order(loc, values), loc, count, datatype)
         enabled = q._configure(dict(options), "add_scalar_quantity")
         return self._attach(q, enabled)
 
@@ -109,7 +110,7 @@ class Structure:
         check_name("name", name)
         loc = defined_on or self.default_location
         count = self._location_count(loc, "add_color_quantity")
-        q = ColorQuantity(self, name, values, loc, count)
+        q = ColorQuantity(self, name, self._user_order(loc, values), loc, count)
         enabled = q._configure(dict(options), "add_color_quantity")
         return self._attach(q, enabled)
 
@@ -158,7 +159,7 @@ class Structure:
         check_name("name", name)
         loc = self.default_location if defined_on is None else defined_on
         count = self._vector_location_count(loc, "add_vector_quantity")
-        q = VectorQuantity(self, name, values, loc, count, vectortype)
+        q = VectorQuantity(self, name, self._user_order(loc, values), loc, count, vectortype)
         return self._add_vector(q, options, "add_vector_quantity")
 
     def _add_vector(self, q: VectorQuantity, options: dict, where: str) -> VectorQuantity:

@@ -12,6 +12,8 @@ from ..core.options import option
 from ..core.palette import next_unique_color
 from ..core.typing import BackFacePolicy
 from ..core.validation import check_bool, check_enum, check_name, check_number
+from ..geometry.mesh_methods import MeshGeometryMethods
+from .mesh_permutation import MeshPermutationMethods
 from .mesh_uv import MeshParameterizationMethods
 from .mesh_vectors import MeshVectorMethods
 from .point_cloud import as_positions
@@ -40,11 +42,14 @@ class SurfaceMeshOptions(StructureOptions):
                                                          doc="color of back faces ('custom')")
 
 
-class SurfaceMesh(MeshParameterizationMethods, MeshVectorMethods, Structure):
+class SurfaceMesh(MeshPermutationMethods, MeshParameterizationMethods, MeshVectorMethods,
+                  MeshGeometryMethods, Structure):
     """A polygon mesh. Faces may mix degrees; they are fan-triangulated for drawing only."""
 
     type_name = "Surface Mesh"
     default_location = "vertices"
+    distance_locations = ("vertices",)  # as polyscope
+    transparency_locations = ("vertices", "faces", "corners")
 
     def __init__(self, name: str, vertices: Any, faces: Any, **options: Any):
         check_name("name", name)
@@ -70,7 +75,8 @@ class SurfaceMesh(MeshParameterizationMethods, MeshVectorMethods, Structure):
 
     @property
     def edges(self) -> np.ndarray:
-        """(E, 2) uint32 unique undirected edges, in order of first appearance in the faces."""
+        """(E, 2) uint32 unique undirected edges (lower vertex first), in order of first
+        appearance walking the faces in order; ``set_edge_permutation`` maps a user order."""
         return self._edges[0]
 
     @functools.cached_property

@@ -4,16 +4,29 @@
 //           @group(2) @binding(1) b_qvalues (scalars, 4 floats per element for colors, or
 //                                 2 per element for UVs),
 //           @group(2) @binding(2) t_cmap, @group(2) @binding(3) smp_cmap,
-//           @group(2) @binding(4) t_qdata (image of texture-mapped kinds; 1x1 otherwise).
+//           @group(2) @binding(4) t_qdata (image of texture-mapped kinds; 1x1 otherwise),
+//           @group(2) @binding(5) b_qalpha (opacity per element of a transparency quantity).
 // Overrides: QUANTITY_KIND 0 = none, 1 = scalar, 2 = color, 3 = parameterization,
-//            4 = texture scalar, 5 = texture color (render/quantity.py).
+//            4 = texture scalar, 5 = texture color (render/quantity.py);
+//            ALPHA_LOCATION 0 = no transparency quantity, else the entry shader's
+//            location code + 1 of the elements b_qalpha holds.
 #struct QuantityUniforms
 @group(2) @binding(0) var<uniform> u_quantity: QuantityUniforms;
 @group(2) @binding(1) var<storage, read> b_qvalues: array<f32>;
 @group(2) @binding(2) var t_cmap: texture_2d<f32>;
 @group(2) @binding(3) var smp_cmap: sampler;
 @group(2) @binding(4) var t_qdata: texture_2d<f32>;
+@group(2) @binding(5) var<storage, read> b_qalpha: array<f32>;
 override QUANTITY_KIND: u32 = 0u;
+override ALPHA_LOCATION: u32 = 0u;
+
+// Opacity of one element from the transparency quantity (1 without one).
+fn element_alpha(index: u32) -> f32 {
+    if (ALPHA_LOCATION == 0u) {
+        return 1.0;
+    }
+    return clamp(b_qalpha[index], 0.0, 1.0);
+}
 
 fn scalar_value(index: u32) -> f32 {
     return b_qvalues[index];

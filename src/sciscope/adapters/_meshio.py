@@ -1,0 +1,59 @@
+"""meshio Mesh -> SurfaceMesh, CurveNetwork or PointCloud by its cell types."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .. import _registration as reg
+from ._quantities import add_arrays
+
+_FACE_TYPES = ("triangle", "quad", "polygon")
+_VOLUME_TYPES = ("tetra", "hexahedron", "wedge", "pyramid", "tetra10", "hexahedron20")
+
+
+def _blocks(mesh: Any, accept) -> list[int]:
+    return [i for i, block in enumerate(mesh.cells) if accept(block.type)]
+
+
+def _faces(mesh: Any, blocks: list[int]) -> Any:
+    arrays = [np.asarray(mesh.cells[i].data, np.int64) for i in blocks]
+    if len({a.shape[1] for a in arrays}) == 1:
+        return np.concatenate(arrays)
+    return [row.tolist() for a in arrays for row in a]
+
+
+def _cell_data(mesh: Any, blocks: list[int]) -> dict:
+    out = {}
+    for key, per_block in (mesh.cell_data or {}).items():
+        parts = [np.asarray(per_block[i]) for i in blocks]
+        if parts and all(p.ndim == parts[0].ndim for p in parts):
+            out[key] = np.concatenate(parts)
+    return out
+
+
+def convert_meshio(mesh: Any, name: str, options: dict):
+    """Faces (triangle, quad, polygon*) -> SurfaceMesh; else lines -> CurveNetwork;
+    else (vertex cells or none) -> PointCloud. point_data and the matching cell_data
+    become quantities by shape. Volume-only meshes raise (VolumeMesh is not there yet)."""
+    points = np.asarray(mesh.points, np.float64)
+    faces = _blocks(mesh, lambda t: t in _FACE_TYPES or t.startswith("polygon"))
+    lines = _blocks(mesh, lambda t: t == "line")
+    if faces:
+        struct = reg.register_surface_mesh(name, points, _faces(mesh, faces), **options)
+        cell_loc, blocks = "faces", faces
+    elif lines:
+        edges = np.concatenate([np.asarray(mesh.cells[i].data, np.int64) for i in lines])
+        struct = reg.register_curve_network(name, points, edges, **options)
+        cell_loc, blocks = "edges", lines
+    elif _blocks(mesh, lambda t: t in _VOLUME_TYPES):
+        raise TypeError("sciscope.register: meshio meshes of volume cells need VolumeMesh, "
+                        "which sciscope does not have yet")
+    else:
+        struct = reg.register_point_cloud(name, points, **options)
+        cell_loc, blocks = None, []
+    add_arrays(struct, mesh.point_data or {}, struct.default_location)
+    if cell_loc is not None:
+        add_arrays(struct, _cell_data(mesh, blocks), cell_loc)
+    return struct

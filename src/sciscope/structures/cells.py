@@ -1,0 +1,147 @@
+"""Volume mesh cells: reading tets/hexes/mixed cells and finding the exterior faces.
+
+Cells are stored as polyscope does, an (C, 8) int64 array padded with -1. The number of
+valid (leading) indices gives the type: 4 tet, 5 pyramid, 6 prism (wedge), 8 hex. Vertex
+orders follow polyscope, which for hexes is VTK's: a ring 0-1-2-3, then the ring 4-5-6-7
+above it (4 over 0). Pyramids (base ring 0-3, apex 4) and prisms (triangle 0-1-2, then
+3-4-5 over it) follow VTK too, as meshio and pyvista hand them over.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..core.validation import as_array
+from .polygons import Polygons
+
+PAD = -1
+#: local faces of each cell type (by valid-index count), listed outward for a
+#: positively oriented cell; -1 pads triangles to 4 entries.
+STENCILS: dict[int, np.ndarray] = {
+    4: np.array([[0, 2, 1, PAD], [0, 1, 3, PAD], [0, 3, 2, PAD], [1, 2, 3, PAD]]),
+    5: np.array([[3, 2, 1, 0], [0, 1, 4, PAD], [1, 2, 4, PAD], [2, 3, 4, PAD],
+                 [3, 0, 4, PAD]]),
+    6: np.array([[0, 1, 2, PAD], [3, 5, 4, PAD], [0, 3, 4, 1], [1, 4, 5, 2], [2, 5, 3, 0]]),
+    8: np.array([[3, 2, 1, 0], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7],
+                 [4, 5, 6, 7]]),
+}
+CELL_TYPES = {4: "tet", 5: "pyramid", 6: "prism", 8: "hex"}
+
+
+def read_cells(tets: Any, hexes: Any, mixed_cells: Any, n_vertices: int) -> np.ndarray:
+    """Validate polyscope's cell arguments -> (C, 8) int64 cells padded with -1."""
+    if mixed_cells is not None and (tets is not None or hexes is not None):
+        raise ValueError("pass either 'mixed_cells' or 'tets'/'hexes', not both")
+    if tets is None and hexes is None and mixed_cells is None:
+        raise ValueError("a volume mesh needs cells: pass 'tets', 'hexes' or 'mixed_cells'")
+    if mixed_cells is not None:
+        cells = _read_mixed(mixed_cells)
+        _check_range("mixed_cells", cells[cells >= 0], n_vertices)
+        return cells
+    parts = []
+    for arg, value, width in (("tets", tets, 4), ("hexes", hexes, 8)):
+        if value is None:
+            continue
+        arr = as_array(arg, value, (None, width), np.int64)
+        _check_range(arg, arr, n_vertices)
+        parts.append(np.pad(arr, ((0, 0), (0, 8 - width)), constant_values=PAD))
+    return np.ascontiguousarray(np.concatenate(parts))
+
+
+def _read_mixed(values: Any) -> np.ndarray:
+    arr = as_array("mixed_cells", values, (None, (4, 5, 6, 7, 8)), np.int64)
+    arr = np.pad(arr, ((0, 0), (0, 8 - arr.shape[1])), constant_values=PAD)
+    valid = arr >= 0
+    if arr.size and np.any(valid[:, 1:] & ~valid[:, :-1]):
+        raise ValueError("'mixed_cells' padding (negative values) must only appear at the "
+                         "end of a row")
+    arr[~valid] = PAD
+    counts = valid.sum(axis=1)
+    bad = ~np.isin(counts, list(STENCILS))
+    if np.any(bad):
+        row = int(np.nonzero(bad)[0][0])
+        raise ValueError(f"'mixed_cells' rows need 4 (tet), 5 (pyramid), 6 (prism) or 8 (hex) "
+                         f"valid indices; row {row} has {counts[row]}")
+    return np.ascontiguousarray(arr)
+
+
+def _check_range(name: str, indices: np.ndarray, n_vertices: int) -> None:
+    if indices.size and (indices.min() < 0 or indices.max() >= n_vertices):
+        raise ValueError(f"'{name}' holds vertex indices outside [0, {n_vertices}): "
+                         f"min {indices.min()}, max {indices.max()}")
+
+
+def cell_sizes(cells: np.ndarray) -> np.ndarray:
+    """(C,) number of valid vertices of each cell."""
+    return (cells >= 0).sum(axis=1)
+
+
+def cell_centroids(vertices: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """(C, 3) float32 mean of each cell's vertices."""
+    valid = cells >= 0
+    pts = vertices[np.where(valid, cells, 0)].astype(np.float64) * valid[:, :, None]
+    return (pts.sum(axis=1) / np.maximum(valid.sum(axis=1), 1)[:, None]).astype(np.float32)
+
+
+def all_faces(cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Every face of every cell: (N, 4) vertex ids (-1 pads triangles) and its cell id."""
+    sizes = cell_sizes(cells)
+    faces, owners = [], []
+    for size, stencil in STENCILS.items():
+        ids = np.nonzero(sizes == size)[0]
+        if ids.size == 0:
+            continue
+        local = cells[ids][:, np.where(stencil >= 0, stencil, 0)]  # (n, k, 4)
+        local[:, stencil < 0] = PAD
+        faces.append(local.reshape(-1, 4))
+        owners.append(np.repeat(ids, stencil.shape[0]))
+    if not faces:
+        return np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
+    face, owner = np.concatenate(faces), np.concatenate(owners)
+    order = np.argsort(owner, kind="stable")  # faces grouped by cell, in stencil order
+    return face[order], owner[order]
+
+
+def exterior_faces(vertices: np.ndarray, cells: np.ndarray) -> tuple[Polygons, np.ndarray]:
+    """The faces used by exactly one cell, oriented away from their cell's centroid.
+
+    Returns the faces as polygons (triangles and quads) and the (F,) uint32 cell of each.
+    Orientation is checked geometrically, so inverted input cells still face outward.
+    """
+    face, owner = all_faces(cells)
+    if face.shape[0]:
+        key = np.sort(face, axis=1)
+        _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+        once = counts[inverse.reshape(-1)] == 1
+        face, owner = face[once], owner[once]
+    face = _orient_outward(vertices, cells, face, owner)
+    valid = face >= 0
+    degrees = valid.sum(axis=1)
+    face_start = np.zeros(face.shape[0] + 1, np.int64)
+    np.cumsum(degrees, out=face_start[1:])
+    poly = Polygons(face[valid].astype(np.uint32), face_start)
+    return poly, owner.astype(np.uint32)
+
+
+def _orient_outward(vertices: np.ndarray, cells: np.ndarray, face: np.ndarray,
+                    owner: np.ndarray) -> np.ndarray:
+    if face.shape[0] == 0:
+        return face
+    p = vertices.astype(np.float64)
+    quad = face[:, 3] >= 0
+    a, b, c = p[face[:, 0]], p[face[:, 1]], p[face[:, 2]]
+    d = p[np.where(quad, face[:, 3], face[:, 0])]
+    # Triangles: (b - a) x (c - a); quads: the cross product of the diagonals.
+    normal = np.where(quad[:, None], np.cross(c - a, d - b), np.cross(b - a, c - a))
+    n_corner = np.where(quad, 4, 3)[:, None]
+    center = (a + b + c + np.where(quad[:, None], d, 0.0)) / n_corner
+    out = center - cell_centroids(vertices, cells)[owner].astype(np.float64)
+    flip = (normal * out).sum(axis=1) < 0
+    face = face.copy()
+    tri_rows = flip & ~quad
+    quad_rows = flip & quad
+    face[tri_rows, :3] = face[tri_rows][:, [0, 2, 1]]
+    face[quad_rows] = face[quad_rows][:, [0, 3, 2, 1]]
+    return face
