@@ -6,6 +6,7 @@ runs polyscope scripts.
 
 from __future__ import annotations
 
+from . import quantities as _quantities
 from ._appearance import (
     get_background_color,
     get_ground_plane_height,
@@ -20,6 +21,29 @@ from ._appearance import (
     set_SSAA_factor,
     set_white_level,
 )
+from ._camera_views import (
+    add_color_alpha_image_quantity,
+    add_color_image_quantity,
+    add_color_render_image_quantity,
+    add_depth_render_image_quantity,
+    add_raw_color_alpha_render_image_quantity,
+    add_raw_color_render_image_quantity,
+    add_scalar_image_quantity,
+    add_scalar_render_image_quantity,
+    get_camera_view,
+    get_floating_quantity,
+    get_view_camera_parameters,
+    has_camera_view,
+    has_floating_quantity,
+    register_camera_view,
+    remove_all_floating_quantities,
+    remove_camera_view,
+    remove_floating_quantity,
+    set_view_camera_parameters,
+)
+from ._errors import get_errors_throw_exceptions, set_errors_throw_exceptions
+from ._errors import wrap_public as _wrap_public
+from ._groups import create_group, get_group, has_group, remove_all_groups, remove_group
 from ._output import init, is_initialized, screenshot, screenshot_to_buffer
 from ._picking import pick, screen_coords_to_world_position
 from ._registration import (
@@ -27,20 +51,33 @@ from ._registration import (
     get_curve_network,
     get_point_cloud,
     get_surface_mesh,
+    get_volume_grid,
     get_volume_mesh,
     has_curve_network,
     has_point_cloud,
     has_surface_mesh,
+    has_volume_grid,
     has_volume_mesh,
     register_curve_network,
     register_point_cloud,
     register_surface_mesh,
+    register_volume_grid,
     register_volume_mesh,
     remove_all_structures,
     remove_curve_network,
     remove_point_cloud,
     remove_surface_mesh,
+    remove_volume_grid,
     remove_volume_mesh,
+)
+from ._slice_planes import (
+    add_scene_slice_plane,
+    add_slice_plane,
+    get_all_slice_planes,
+    get_slice_plane,
+    remove_all_slice_planes,
+    remove_last_scene_slice_plane,
+    remove_slice_plane,
 )
 from ._view import (
     get_bounding_box,
@@ -80,10 +117,20 @@ from .app.window import (
     unshow,
     window_requests_close,
 )
+from .core.camera_parameters import CameraExtrinsics, CameraIntrinsics, CameraParameters
 from .core.colormaps import known_colormaps
+from .core.groups import Group
 from .core.materials import load_blendable_material, load_static_material
 from .core.pick import PickResult
-from .structures import CurveNetwork, PointCloud, SurfaceMesh, VolumeMesh
+from .core.slice_plane import SlicePlane
+from .structures import (
+    CameraView,
+    CurveNetwork,
+    PointCloud,
+    SurfaceMesh,
+    VolumeGrid,
+    VolumeMesh,
+)
 from .ui import (
     build_polyscope_gui,
     build_structure_gui,
@@ -96,6 +143,10 @@ from .ui import (
 )
 
 __version__ = "0.1.0"
+
+# set_errors_throw_exceptions(False) applies to every public entry: wrapped here, once.
+_wrap_public(globals(), (PointCloud, SurfaceMesh, CurveNetwork, VolumeMesh, CameraView,
+                         VolumeGrid, *(getattr(_quantities, n) for n in _quantities.__all__)))
 
 _LAZY_MODULES = {"imgui": "imgui_bundle", "implot": "imgui_bundle"}
 

@@ -6,7 +6,7 @@ from typing import Any
 
 from .core.scene import scene
 from .core.validation import check_name
-from .structures import CurveNetwork, PointCloud, SurfaceMesh, VolumeMesh
+from .structures import CurveNetwork, PointCloud, SurfaceMesh, VolumeGrid, VolumeMesh
 from .structures.structure import Structure
 
 
@@ -72,6 +72,25 @@ def register_volume_mesh(name: str, vertices: Any, tets: Any = None, hexes: Any 
     return _register(VolumeMesh(name, vertices, tets, hexes, mixed_cells, **options))
 
 
+def register_volume_grid(name: str, node_dims: Any, bound_low: Any, bound_high: Any,
+                         enabled: bool | None = None, color: Any = None, edge_color: Any = None,
+                         edge_width: float | None = None, cube_size_factor: float | None = None,
+                         material: str | None = None,
+                         transparency: float | None = None) -> VolumeGrid:
+    """Register a regular grid of ``node_dims`` (3 ints >= 2) nodes spanning the box from
+    ``bound_low`` to ``bound_high``; quantities live on 'nodes' or 'cells'.
+
+    Raises
+    ------
+    ValueError, TypeError
+        For malformed dims, bounds or options; nothing is registered then.
+    """
+    return _register(VolumeGrid(name, node_dims, bound_low, bound_high, enabled=enabled,
+                                color=color, edge_color=edge_color, edge_width=edge_width,
+                                cube_size_factor=cube_size_factor, material=material,
+                                transparency=transparency))
+
+
 def _getter(cls):
     def get(name: str):
         return scene.registry.get(cls.type_name, check_name("name", name))
@@ -89,6 +108,7 @@ get_point_cloud, has_point_cloud, remove_point_cloud = _getter(PointCloud)
 get_surface_mesh, has_surface_mesh, remove_surface_mesh = _getter(SurfaceMesh)
 get_curve_network, has_curve_network, remove_curve_network = _getter(CurveNetwork)
 get_volume_mesh, has_volume_mesh, remove_volume_mesh = _getter(VolumeMesh)
+get_volume_grid, has_volume_grid, remove_volume_grid = _getter(VolumeGrid)
 
 
 def remove_all_structures() -> None:

@@ -15,7 +15,7 @@ from sciscope.render.shader import compose
 pytestmark = pytest.mark.render
 
 ENTRIES = ["point_cloud.wgsl", "surface_mesh.wgsl", "curve_network.wgsl", "ground.wgsl",
-           "composite.wgsl"]
+           "composite.wgsl", "volume_grid.wgsl", "render_image.wgsl"]
 
 
 @pytest.mark.parametrize("entry", ENTRIES)

@@ -143,8 +143,10 @@ class Camera:
         self.version += 1
 
     def set_window_size(self, width: int, height: int) -> None:
-        self.width = check_int("width", width, low=1, high=16384)
+        # Check both before assigning either, so a bad height leaves the width alone.
+        w = check_int("width", width, low=1, high=16384)
         self.height = check_int("height", height, low=1, high=16384)
+        self.width = w
         self.version += 1
 
     def set_up_dir(self, up_dir: str) -> None:

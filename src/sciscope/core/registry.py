@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -68,14 +68,19 @@ class Registry:
         return list(self._by_type.get(type_name, {}).values())
 
     # --- extents ----------------------------------------------------------------------
-    def extents(self) -> tuple[np.ndarray, np.ndarray, float]:
-        """World bounding box (low, high) and length scale of the enabled structures.
+    def extents(self, visible: Callable[[Structure], bool] | None = None
+                ) -> tuple[np.ndarray, np.ndarray, float]:
+        """World bounding box (low, high) and length scale of the shown structures.
+
+        ``visible`` decides which structures count (default: the enabled ones); the scene
+        passes its group-aware rule.
 
         As in polyscope: the box is the union of the structure boxes, the length scale the
         largest structure length scale; an empty scene gives [-1, 1]^3 and 2*sqrt(3); a
         degenerate box is padded by 5e-4 on each side.
         """
-        structures = [s for s in self if s.options.enabled]
+        shown = visible or (lambda s: bool(s.options.enabled))
+        structures = [s for s in self if shown(s)]
         boxes = [s.bounding_box() for s in structures]
         boxes = [b for b in boxes if np.all(np.isfinite(b[0])) and np.all(np.isfinite(b[1]))]
         if not boxes:

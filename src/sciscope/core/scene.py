@@ -7,8 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .camera import Camera
+from .groups import GroupRegistry, structure_visible
 from .options import Options, option
 from .registry import Registry
+from .slice_plane import SlicePlaneSet
 
 
 @dataclass
@@ -35,6 +37,7 @@ class Scene:
 
     def __init__(self) -> None:
         self.registry = Registry()
+        self.groups = GroupRegistry(self.registry)
         self.camera = Camera()
         self.options = SceneOptions()
         self.automatically_compute_scene_extents = True
@@ -43,12 +46,17 @@ class Scene:
         self._home_pending = True
         self._user_length_scale: float | None = None
         self._user_bbox: tuple[np.ndarray, np.ndarray] | None = None
+        self.slice_planes = SlicePlaneSet()
+
+    def is_visible(self, structure) -> bool:
+        """Drawn, picked and framed: enabled, and every group above it enabled."""
+        return structure_visible(structure, self.groups)
 
     def extents(self) -> tuple[np.ndarray, np.ndarray, float]:
         """(bbox_low, bbox_high, length_scale), recomputed when structures changed."""
         if self.automatically_compute_scene_extents and \
                 self._extents_version != self.registry.version:
-            self._extents = self.registry.extents()
+            self._extents = self.registry.extents(self.is_visible)
             self._extents_version = self.registry.version
         low, high, ls = self._extents
         if self._user_bbox is not None:
@@ -69,6 +77,7 @@ class Scene:
             self._home_pending = False
 
     def reset_camera_to_home_view(self) -> None:
+        self._extents_version = -1  # positions may have moved since the extents were taken
         low, high, ls = self.extents()
         self.camera.reset_to_home(low, high, ls)
         self._home_pending = False

@@ -7,11 +7,35 @@ changes, so a rejected call leaves the scene as it was.
 from __future__ import annotations
 
 import math
+import os
 import typing
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+
+
+def _physical_memory() -> int | None:
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, ValueError, OSError):
+        return None
+
+
+#: The largest array (in bytes, after conversion) a public entry accepts: the machine's
+#: memory. Without it, a 10-billion-element request would be allocated (overcommitted)
+#: and the process killed by the OS instead of getting an exception.
+MAX_ARRAY_BYTES: int | None = _physical_memory()
+
+
+def check_array_bytes(name: str, size: int, itemsize: int) -> None:
+    """Raise MemoryError, naming the argument and the limit, for arrays that cannot fit."""
+    nbytes = int(size) * int(itemsize)
+    if MAX_ARRAY_BYTES is not None and nbytes > MAX_ARRAY_BYTES:
+        raise MemoryError(
+            f"'{name}' needs {nbytes:,} bytes, more than this machine's memory "
+            f"({MAX_ARRAY_BYTES:,} bytes)"
+        )
 
 
 def _describe(values: Any) -> str:
@@ -65,6 +89,7 @@ def as_array(
             f"'{name}' must have {count} entries (one per element), got {arr.shape[0]}"
         )
     target = np.dtype(dtype)
+    check_array_bytes(name, arr.size, max(target.itemsize, arr.dtype.itemsize))
     if target.kind in "iu":
         if arr.dtype.kind == "b":
             raise TypeError(f"'{name}' must hold integer indices, got booleans")
@@ -107,6 +132,9 @@ def check_enum(name: str, value: Any, alias: Any) -> str:
     return value
 
 
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
 def check_number(
     name: str,
     value: Any,
@@ -121,6 +149,8 @@ def check_number(
     v = float(value)
     if not math.isfinite(v):
         raise ValueError(f"'{name}' must be finite, got {v}")
+    if abs(v) > _FLOAT32_MAX:  # every number ends up in a float32 uniform
+        raise ValueError(f"'{name}' is too large for float32 ({v})")
     if low is not None and (v < low or (low_open and v == low)):
         bound = ">" if low_open else ">="
         raise ValueError(f"'{name}' must be {bound} {low}, got {v}")

@@ -8,7 +8,15 @@ import numpy as np
 import wgpu
 
 from ..core.scene import Scene
-from . import curve_network, point_cloud, surface_mesh, vectors, volume_mesh  # noqa: F401
+from . import (  # noqa: F401
+    curve_network,
+    point_cloud,
+    surface_mesh,
+    vectors,
+    volume_grid,
+    volume_mesh,
+)
+from .camera_view import CameraViewRenderer  # noqa: F401
 from .device import DeviceInfo, get_device
 from .frame import FrameGraph
 from .resources import TU, SharedResources

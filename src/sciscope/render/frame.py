@@ -19,8 +19,10 @@ from .drawer import sync_drawers
 from .ground import GroundRenderer
 from .layout import CAMERA
 from .pick import PickPass, PickSample
+from .render_image import RenderImagePass
 from .renderer import StructureRenderer, renderer_class_for
 from .resources import TU, SharedResources, create_uniform
+from .slice_plane import SlicePlaneArray, SlicePlaneRenderer
 
 HDR_FORMAT = "rgba16float"
 DEPTH_FORMAT = "depth32float"
@@ -46,12 +48,16 @@ class FrameGraph:
         self.device = device
         self.shared = shared
         self.camera_uniform = create_uniform(device, CAMERA, "camera")
+        self.slice_plane_array = SlicePlaneArray(device)
+        self.slice_plane_renderer = SlicePlaneRenderer(device, shared)
         self.camera_bind_group = device.create_bind_group(
             layout=shared.camera_layout,
-            entries=[{"binding": 0, "resource": {"buffer": self.camera_uniform}}],
+            entries=[{"binding": 0, "resource": {"buffer": self.camera_uniform}},
+                     {"binding": 1, "resource": {"buffer": self.slice_plane_array.buffer}}],
         )
         self.renderers: dict[int, StructureRenderer] = {}
         self.ground = GroundRenderer(device, shared)
+        self.render_images = RenderImagePass(device, shared)
         self.composite = CompositePass(device)
         self.pick_pass = PickPass(device)
         #: pick id -> renderer, rebuilt every frame (0 is the background)
@@ -86,7 +92,7 @@ class FrameGraph:
             if key not in live or live[key] is not r:
                 r.release()
         self.renderers = live
-        shown = [r for r in live.values() if r.structure.options.enabled]
+        shown = [r for r in live.values() if frame.scene.is_visible(r.structure)]
         self.pick_table = {}
         for r in shown:
             r.pick_id = 0
@@ -111,6 +117,7 @@ class FrameGraph:
         u["ground_height"] = scene.ground_height()
         u["exposure"] = scene.options.exposure
         u["white_level"] = scene.options.white_level
+        u["slice_plane_count"] = self.slice_plane_array.write(scene)
         self.device.queue.write_buffer(self.camera_uniform, 0, u.tobytes())
 
     # --- picking ------------------------------------------------------------------------
@@ -169,8 +176,10 @@ class FrameGraph:
             r.draw("opaque", rpass, frame)
             for d in r.drawers.values():
                 d.draw("opaque", rpass, frame)
+        self.render_images.draw(rpass, frame)
         if scene.options.ground_plane_mode != "none" and len(scene.registry):
             self.ground.draw(rpass, frame)
+        self.slice_plane_renderer.draw(rpass, frame)
         for r in transparent:
             r.draw("transparent", rpass, frame)
             for d in r.drawers.values():

@@ -69,8 +69,13 @@ CAMERA = UniformLayout(
         ("ground_height", "f32"),
         ("exposure", "f32"),
         ("white_level", "f32"),
+        ("slice_plane_count", "u32"),  # active planes in b_slice_planes (slice_planes.wgsl)
     ],
 )
+
+# One slice plane in world space, an element of the camera group's b_slice_planes storage
+# array (render/slice_plane.py); a point p is cut when dot(normal, p) < offset.
+SLICE_PLANE = UniformLayout("SlicePlane", [("normal", "vec3f"), ("offset", "f32")])
 
 STRUCTURE = UniformLayout(
     "StructureUniforms",
@@ -87,6 +92,7 @@ STRUCTURE = UniformLayout(
         ("back_policy", "u32"),
         ("element_count", "u32"),
         ("pick_id", "u32"),  # this frame's structure id in the pick pass (frame.py)
+        ("slice_ignore_mask", "u32"),  # bit i: slice plane i does not cut this structure
     ],
 )
 
@@ -147,7 +153,34 @@ VECTOR = UniformLayout(
         ("radius", "f32"),  # head radius, world units
         ("alpha", "f32"),  # the structure's transparency
         ("copies", "u32"),  # arrows per anchor (tangent-field symmetry)
+        ("slice_ignore_mask", "u32"),  # the structure's (slice_planes.wgsl)
     ],
 )
 
-ALL_LAYOUTS = (CAMERA, STRUCTURE, QUANTITY, GROUND, COMPOSITE, VECTOR)
+# A drawn slice plane (render/slice_plane.py): a translucent gridded square in the plane.
+SLICE_PLANE_DRAW = UniformLayout(
+    "SlicePlaneDrawUniforms",
+    [
+        ("center", "vec4f"),
+        ("axis_u", "vec4f"),
+        ("axis_v", "vec4f"),
+        ("color", "vec4f"),  # sRGB fill, a = opacity
+        ("grid_color", "vec4f"),  # sRGB grid lines
+        ("extent", "f32"),  # half side of the square, world units
+        ("cell_size", "f32"),  # grid spacing, world units
+    ],
+)
+
+# A depth (+ normal, color) image composited into the scene (render/render_image.py).
+RENDER_IMAGE = UniformLayout(
+    "RenderImageUniforms",
+    [
+        ("image_size", "vec2f"),  # width, height in pixels
+        ("alpha", "f32"),
+        ("has_normals", "u32"),
+        ("lit", "u32"),  # 0: raw colors, shown as given
+    ],
+)
+
+ALL_LAYOUTS = (CAMERA, SLICE_PLANE, SLICE_PLANE_DRAW, STRUCTURE, QUANTITY, GROUND, COMPOSITE,
+               VECTOR, RENDER_IMAGE)

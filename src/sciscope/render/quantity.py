@@ -198,9 +198,12 @@ class QuantityBinding:
         self._resource_gen = 0
 
     def sync(self, q: Quantity | None, length_scale: float = 1.0,
-             alpha: TransparencyQuantity | None = None) -> None:
+             alpha: TransparencyQuantity | None = None, extend=None) -> None:
         """Upload what changed for ``q`` (None: no quantity) and the transparency
-        quantity ``alpha`` (None: none), and rebuild the bind group."""
+        quantity ``alpha`` (None: none), and rebuild the bind group.
+
+        ``extend``: None, or (key, fn(q, values) -> values) applied to the values before
+        upload (volume mesh slices append values at their cut points)."""
         alpha_key = (alpha, alpha.data_version) if alpha is not None else None
         if alpha_key != self._alpha_seen:
             data = alpha.values if alpha is not None else _NO_VALUES
@@ -211,8 +214,12 @@ class QuantityBinding:
             self._alpha_seen = alpha_key
         painter = painter_for(q)
         values_key = painter.values_key(q) if q is not None else None
+        if extend is not None:
+            values_key = (values_key, extend[0])
         if values_key != self._seen:
             values = painter.values(q) if q is not None else _NO_VALUES
+            if extend is not None and q is not None:
+                values = extend[1](q, values)
             buf = write_storage(self.device, self.values_buf, values,
                                 f"{self.label} quantity values")
             if buf is not self.values_buf:

@@ -111,6 +111,12 @@ class StructureRenderer:
             "MATERIAL_FLAT": is_flat(self.structure.options.material),
         }
 
+    def slice_ignore_mask(self, frame: FrameContext) -> int:
+        """Bit i: active slice plane i leaves this structure whole (its ignore list)."""
+        from .slice_plane import ignore_mask_of
+
+        return ignore_mask_of(frame.scene, self.structure)
+
     def write_structure_uniform(self, frame: FrameContext, **fields) -> None:
         u = STRUCTURE.new()
         model = self.structure.options.transform.astype(np.float64)
@@ -120,6 +126,7 @@ class StructureRenderer:
         u["normal_model"] = np.linalg.inv(model)
         u["alpha"] = self.structure.options.transparency
         u["pick_id"] = self.pick_id
+        u["slice_ignore_mask"] = self.slice_ignore_mask(frame)
         for key, value in fields.items():
             u[key] = value
         data = u.tobytes()

@@ -17,13 +17,28 @@ MIN_BUFFER = 16
 
 
 def create_storage(device: wgpu.GPUDevice, data: np.ndarray, label: str) -> wgpu.GPUBuffer:
-    """A storage buffer holding ``data`` (padded to 16 bytes; empty arrays are allowed)."""
+    """A storage buffer holding ``data`` (padded to 16 bytes; empty arrays are allowed).
+
+    Raises MemoryError, naming the device limit, for data bigger than the device's max
+    buffer size (checked before anything is allocated or asked of wgpu).
+    """
+    check_buffer_size(device, np.asarray(data).nbytes, label)
     raw = np.ascontiguousarray(data)
     size = max(MIN_BUFFER, (raw.nbytes + 3) // 4 * 4)
     buf = device.create_buffer(label=label, size=size, usage=BU.STORAGE | BU.COPY_DST)
     if raw.nbytes:
         device.queue.write_buffer(buf, 0, raw)
     return buf
+
+
+def check_buffer_size(device: wgpu.GPUDevice, nbytes: int, label: str) -> None:
+    """MemoryError for a buffer the device cannot create (its 'max-buffer-size')."""
+    limit = int(device.limits["max-buffer-size"])
+    if nbytes > limit:
+        raise MemoryError(
+            f"{label}: {nbytes:,} bytes exceed the GPU's max buffer size "
+            f"(max-buffer-size = {limit:,} bytes)"
+        )
 
 
 def write_storage(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer | None, data: np.ndarray,
@@ -116,7 +131,7 @@ class SharedResources:
             address_mode_v="clamp-to-edge",
         )
         self.camera_layout = device.create_bind_group_layout(
-            label="camera", entries=[uniform_entry(0, CAMERA)]
+            label="camera", entries=[uniform_entry(0, CAMERA), storage_entry(1)]  # 1: slice planes
         )
         self.quantity_layout = device.create_bind_group_layout(
             label="quantity",

@@ -59,7 +59,7 @@ class SurfaceMeshRenderer(StructureRenderer):
     def sync(self, frame) -> None:
         mesh: SurfaceMesh = self.structure
         if mesh.data_version != self._data_version:
-            for key, arr in (("positions", mesh.vertices), ("normals", mesh.vertex_normals())):
+            for key, arr in zip(("positions", "normals"), self.vertex_arrays(), strict=True):
                 self.buffers[key] = write_storage(self.device, self.buffers.get(key), arr,
                                                   f"{mesh.name} {key}")
             self._data_version = mesh.data_version
@@ -69,7 +69,8 @@ class SurfaceMeshRenderer(StructureRenderer):
             self.buffers["tri_edges"] = write_storage(self.device, None, mesh.triangle_edges,
                                                       f"{mesh.name} tri_edges")
             self._has_edge_ids = True
-        self.quantity.sync(q, frame.length_scale, alpha=self.alpha_quantity())
+        self.quantity.sync(q, frame.length_scale, alpha=self.alpha_quantity(),
+                           extend=self.values_extension(q))
         o = mesh.options
         self.write_structure_uniform(
             frame,
@@ -99,9 +100,21 @@ class SurfaceMeshRenderer(StructureRenderer):
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return mesh_pick(self.structure, element, sub)
 
+    def vertex_arrays(self) -> tuple:
+        """(positions, normals) uploaded per vertex (volume slices append their points)."""
+        return self.structure.vertices, self.structure.vertex_normals()
+
+    def values_extension(self, q):
+        """None, or (key, fn(q, values) -> values) extending vertex values (volume slices)."""
+        return None
+
+    def n_triangles(self) -> int:
+        """Triangles drawn (volume meshes draw fewer when slice planes cull cells)."""
+        return self.structure.triangulation.corners.shape[0]
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         mesh: SurfaceMesh = self.structure
-        n_tri = mesh.triangulation.corners.shape[0]
+        n_tri = self.n_triangles()
         if n_tri == 0:
             return
         constants = self.base_constants()

@@ -127,6 +127,9 @@ class VectorDrawer(QuantityDrawer):
         u["radius"] = o.radius.resolve(frame.length_scale)
         u["alpha"] = q.structure.options.transparency
         u["copies"] = q.n_copies
+        from .slice_plane import ignore_mask_of
+
+        u["slice_ignore_mask"] = ignore_mask_of(frame.scene, q.structure)
         self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
 
     def draw(self, pass_kind: str, rpass, frame) -> None:

@@ -12,6 +12,7 @@
 #include "snippets/matcap.wgsl"
 #include "snippets/quantity.wgsl"
 #include "snippets/pick.wgsl"
+#include "snippets/slice_planes.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -115,6 +116,10 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) inst: u32) -
     // Cut the segment at the near plane, so nothing behind the eye is projected.
     let zc = -near_distance();
     if ((a.z > zc && b.z > zc) || max(radii.x, radii.y) <= 0.0) {
+        return culled();
+    }
+    // Slice planes cull whole edges by their midpoint and nodes by their center (polyscope).
+    if (slice_discard_view(0.5 * (a + b), u_structure.slice_ignore_mask)) {
         return culled();
     }
     var ta = 0.0;

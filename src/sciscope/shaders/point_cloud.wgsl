@@ -8,6 +8,7 @@
 #include "snippets/matcap.wgsl"
 #include "snippets/quantity.wgsl"
 #include "snippets/pick.wgsl"
+#include "snippets/slice_planes.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -62,7 +63,8 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) 
     out.center = center;
     out.radius = radius;
     out.index = point;
-    if (radius <= 0.0) {
+    // Slice planes cull whole points by their center, as polyscope does.
+    if (radius <= 0.0 || slice_discard(world.xyz, u_structure.slice_ignore_mask)) {
         out.clip = vec4f(2.0, 2.0, 2.0, 1.0);  // culled: outside the clip volume
     }
     return out;

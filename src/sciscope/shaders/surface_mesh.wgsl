@@ -13,6 +13,7 @@
 #include "snippets/quantity.wgsl"
 #include "snippets/parameterization.wgsl"
 #include "snippets/pick.wgsl"
+#include "snippets/slice_planes.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -187,6 +188,9 @@ fn wire_distance(tri: u32, bary: vec3f) -> f32 {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
+    if (slice_discard_view(in.view_pos, u_structure.slice_ignore_mask)) {
+        discard;
+    }
     let f = frag_values(in);
     var n = normalize(in.normal);
     if (u_structure.smooth_shade == 0u) {
@@ -225,6 +229,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
 // x = 1 - y - z); the CPU maps the triangle to its polygon and nearest vertex/edge/corner.
 @fragment
 fn fs_pick(in: VertexOut) -> PickOut {
+    if (slice_discard_view(in.view_pos, u_structure.slice_ignore_mask)) {
+        discard;
+    }
     return pick_out(in.tri, pack2x16unorm(in.bary.yz), in.view_pos);
 }
 

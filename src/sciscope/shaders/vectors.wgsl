@@ -11,6 +11,7 @@
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
 #include "snippets/raycast.wgsl"
+#include "snippets/slice_planes.wgsl"
 #struct VectorUniforms
 @group(1) @binding(0) var<uniform> u_vector: VectorUniforms;
 @group(1) @binding(3) var<storage, read> b_anchors: array<f32>;
@@ -54,6 +55,10 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     // Cut the axis at the near plane, so nothing behind the eye is projected.
     let zc = -near_distance();
     if (!(r > 0.0) || (tail.z > zc && tip.z > zc)) {
+        return culled();
+    }
+    // Slice planes cull whole arrows by their base point, as polyscope does.
+    if (slice_discard_view(tail, u_vector.slice_ignore_mask)) {
         return culled();
     }
     var ta = 0.0;

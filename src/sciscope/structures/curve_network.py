@@ -126,7 +126,6 @@ class CurveNetwork(Structure):
         pts.setflags(write=False)
         self.nodes = pts
         self.data_version += 1
-        self._changed()
 
     # --- options ----------------------------------------------------------------------
     def set_color(self, color) -> None:

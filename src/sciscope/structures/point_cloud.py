@@ -75,7 +75,6 @@ class PointCloud(Structure):
         pts.setflags(write=False)
         self.points = pts
         self.data_version += 1
-        self._changed()
 
     # --- options ----------------------------------------------------------------------
     def set_color(self, color) -> None:

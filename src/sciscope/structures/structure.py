@@ -15,6 +15,7 @@ from ..core.palette import next_unique_color
 from ..core.validation import as_array, check_bool, check_color, check_name, check_number
 from ..quantities import ColorQuantity, Quantity, ScalarQuantity, VectorQuantity
 from .quantity_methods import StyledQuantityMethods
+from .slice_plane_methods import SlicePlaneMethods
 
 
 @dataclass
@@ -31,7 +32,7 @@ class StructureOptions(Options):
 _NOT_OPTIONS = ("transform", "position")
 
 
-class Structure(StyledQuantityMethods):
+class Structure(StyledQuantityMethods, SlicePlaneMethods):
     """Data and options of one registered object. Subclasses define ``LOCATIONS``."""
 
     type_name: ClassVar[str] = "Structure"
@@ -179,6 +180,8 @@ class Structure(StyledQuantityMethods):
         return name in self._quantities
 
     def remove_quantity(self, name: str, error_if_absent: bool = False) -> None:
+        check_name("name", name)
+        check_bool("error_if_absent", error_if_absent)
         if name not in self._quantities:
             if error_if_absent:
                 raise ValueError(f"'{self.name}' has no quantity named {name!r}")
@@ -314,6 +317,9 @@ class Structure(StyledQuantityMethods):
         check_no_extra_kwargs(where, unknown)
 
     # --- registry ---------------------------------------------------------------------------
+    # Position updates bump ``data_version`` only: like polyscope, the scene extents (and
+    # so the view, the ground and radii relative to the length scale) stay where they were
+    # during an animation; ``reset_camera_to_home_view`` re-frames on demand.
     def _changed(self) -> None:
         if self._registry is not None:
             self._registry.version += 1

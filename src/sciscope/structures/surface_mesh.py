@@ -153,7 +153,6 @@ class SurfaceMesh(MeshPermutationMethods, MeshParameterizationMethods, MeshVecto
         verts.setflags(write=False)
         self.vertices = verts
         self.data_version += 1
-        self._changed()
 
     # --- options ------------------------------------------------------------------------
     def set_color(self, color) -> None:

@@ -46,6 +46,8 @@ class VolumeMesh(Structure):
     type_name = "Volume Mesh"
     default_location = "vertices"
     locations = ("vertices", "cells")
+    #: slice planes hide whole cells (structures/volume_slice.py), as in polyscope
+    default_cull_whole_elements = True
 
     def __init__(self, name: str, vertices: Any, tets: Any = None, hexes: Any = None,
                  mixed_cells: Any = None, **options: Any):
@@ -138,7 +140,6 @@ class VolumeMesh(Structure):
         verts.setflags(write=False)
         self.vertices = verts
         self.data_version += 1
-        self._changed()
 
     # --- options ------------------------------------------------------------------------
     def set_color(self, color) -> None:

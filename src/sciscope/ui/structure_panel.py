@@ -13,6 +13,7 @@ from imgui_bundle import imgui
 
 from ..core.scene import scene
 from .base import Panel
+from .group_tree import draw_group_tree
 from .widgets import apply, draw_options
 
 SUBTLE = imgui.ImVec4(0.65, 0.65, 0.7, 1.0)
@@ -71,7 +72,11 @@ class StructurePanel(Panel):
         if not groups:
             imgui.text_disabled("no structures registered")
             return
+        draw_group_tree(self)
         for type_name, structures in groups.items():
+            structures = [s for s in structures if not scene.groups.hidden_from_lists(s)]
+            if not structures:
+                continue
             header = f"{type_name} ({len(structures)})###{type_name}"
             if not imgui.collapsing_header(header, imgui.TreeNodeFlags_.default_open):
                 continue

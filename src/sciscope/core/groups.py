@@ -1,0 +1,295 @@
+"""Groups of structures (polyscope's ``create_group``): a tree that shows or hides its members.
+
+A group holds structures and child groups. Disabling a group hides everything below it
+without touching the members' own ``enabled`` flags: a structure is drawn (and picked, and
+counted in the scene extents) only when it is enabled and every group above it is enabled
+(:func:`structure_visible`). Re-enabling the group brings back exactly what was shown before.
+
+Plain Python, no numpy and no GPU: the frame graph and the UI read this module.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+from .validation import check_bool, check_name
+
+
+class Group:
+    """A named node of the group tree. Create one with ``sciscope.create_group(name)``."""
+
+    def __init__(self, name: str, owner: GroupRegistry):
+        self._name = name
+        self._owner: GroupRegistry | None = owner
+        self._enabled = True
+        self._show_child_details = True
+        self._hide_descendants = False
+        self._parent: Group | None = None
+        self._child_groups: list[Group] = []
+        self._child_structures: list[Any] = []
+
+    # --- identity ---------------------------------------------------------------------
+    def get_name(self) -> str:
+        return self._name
+
+    @property
+    def name(self) -> str:
+        return self._name
+
+    @property
+    def parent(self) -> Group | None:
+        """The group this one is a child of, or None for a root group."""
+        return self._parent
+
+    def _live_owner(self) -> GroupRegistry:
+        if self._owner is None:
+            raise ValueError(f"group {self._name!r} was removed")
+        return self._owner
+
+    # --- children ---------------------------------------------------------------------
+    def add_child_group(self, child_group: Group) -> None:
+        """Make ``child_group`` a child of this group (moving it from a previous parent).
+
+        Raises
+        ------
+        TypeError
+            When ``child_group`` is not a :class:`Group`.
+        ValueError
+            For a removed group, a group of another scene, this group itself or one of its
+            ancestors (a cycle).
+        """
+        owner = self._live_owner()
+        if not isinstance(child_group, Group):
+            raise TypeError(f"'child_group' must be a Group, got {type(child_group).__name__}")
+        if child_group._owner is not owner:
+            raise ValueError(f"'child_group' {child_group.name!r} is not a group of this scene")
+        node: Group | None = self
+        while node is not None:
+            if node is child_group:
+                raise ValueError(f"'child_group' {child_group.name!r} cannot be added to "
+                                 f"{self._name!r}: it is the group itself or an ancestor")
+            node = node._parent
+        if child_group._parent is self:
+            return
+        if child_group._parent is not None:
+            child_group._parent._child_groups.remove(child_group)
+        child_group._parent = self
+        self._child_groups.append(child_group)
+        owner.changed()
+
+    def add_child_structure(self, child_structure: Any) -> None:
+        """Add a registered structure to this group (a structure may sit in several groups).
+
+        Raises
+        ------
+        TypeError
+            When ``child_structure`` is not a structure.
+        ValueError
+            When it is not registered in this group's scene (removed, replaced or unknown).
+        """
+        owner = self._live_owner()
+        if not hasattr(child_structure, "type_name") or not hasattr(child_structure, "options"):
+            raise TypeError("'child_structure' must be a registered structure, got "
+                            f"{type(child_structure).__name__}")
+        if getattr(child_structure, "_registry", None) is not owner.registry:
+            raise ValueError(f"'child_structure' {child_structure.name!r} is not registered "
+                             "in this scene")
+        if any(s is child_structure for s in self._child_structures):
+            return
+        self._child_structures.append(child_structure)
+        owner.changed()
+
+    def remove_child_group(self, child_group: Group) -> None:
+        """Detach a child group (it becomes a root group).
+
+        Raises
+        ------
+        ValueError
+            When ``child_group`` is not a child of this group.
+        """
+        if not isinstance(child_group, Group):
+            raise TypeError(f"'child_group' must be a Group, got {type(child_group).__name__}")
+        if child_group._parent is not self:
+            raise ValueError(f"'child_group' {child_group.name!r} is not a child of "
+                             f"{self._name!r}")
+        self._child_groups.remove(child_group)
+        child_group._parent = None
+        self._live_owner().changed()
+
+    def remove_child_structure(self, child_structure: Any) -> None:
+        """Take a structure out of this group (the structure stays registered).
+
+        Raises
+        ------
+        ValueError
+            When ``child_structure`` is not in this group.
+        """
+        for i, s in enumerate(self._child_structures):
+            if s is child_structure:
+                del self._child_structures[i]
+                self._live_owner().changed()
+                return
+        name = getattr(child_structure, "name", repr(child_structure))
+        raise ValueError(f"'child_structure' {name!r} is not in group {self._name!r}")
+
+    def child_groups(self) -> list[Group]:
+        """The direct child groups, in the order they were added."""
+        return list(self._child_groups)
+
+    def child_structures(self) -> list[Any]:
+        """The direct member structures that are still registered, in the order added."""
+        reg = self._owner.registry if self._owner is not None else None
+        return [s for s in self._child_structures if getattr(s, "_registry", None) is reg]
+
+    def get_num_child_structures(self) -> int:
+        return len(self.child_structures())
+
+    def get_num_child_groups(self) -> int:
+        return len(self._child_groups)
+
+    def get_num_descendant_structures(self) -> int:
+        """Distinct structures in this group and all groups below it."""
+        seen: dict[int, Any] = {}
+        for group in self.descendants(include_self=True):
+            for s in group.child_structures():
+                seen[id(s)] = s
+        return len(seen)
+
+    def descendants(self, include_self: bool = False) -> Iterator[Group]:
+        """Every group below this one, depth first."""
+        if include_self:
+            yield self
+        for child in self._child_groups:
+            yield from child.descendants(include_self=True)
+
+    # --- options ----------------------------------------------------------------------
+    def set_enabled(self, new_val: bool = True) -> None:
+        """Show (True) or hide (False) everything in this group and below it."""
+        value = check_bool("new_val", new_val)
+        if value != self._enabled:
+            self._enabled = value
+            self._live_owner().changed()
+
+    def get_enabled(self) -> bool:
+        return self._enabled
+
+    def is_enabled(self) -> bool:
+        return self._enabled
+
+    def is_visible(self) -> bool:
+        """Enabled, and so is every ancestor group."""
+        node: Group | None = self
+        while node is not None:
+            if not node._enabled:
+                return False
+            node = node._parent
+        return True
+
+    def set_show_child_details(self, new_val: bool) -> None:
+        """Whether the structure panel lists the members' options under this group."""
+        self._show_child_details = check_bool("new_val", new_val)
+        self._live_owner().changed()
+
+    def get_show_child_details(self) -> bool:
+        return self._show_child_details
+
+    def set_hide_descendants_from_structure_lists(self, new_val: bool) -> None:
+        """Whether the members are left out of the per-type structure lists of the UI."""
+        self._hide_descendants = check_bool("new_val", new_val)
+        self._live_owner().changed()
+
+    def get_hide_descendants_from_structure_lists(self) -> bool:
+        return self._hide_descendants
+
+    def __repr__(self) -> str:
+        return f"<Group {self._name!r}>"
+
+
+class GroupRegistry:
+    """The groups of one scene by name, and the visibility rule the renderers follow."""
+
+    def __init__(self, registry: Any):
+        self.registry = registry
+        self._groups: dict[str, Group] = {}
+
+    def changed(self) -> None:
+        # Visibility feeds rendering, picking and extents, which all follow this version.
+        self.registry.version += 1
+
+    def create(self, name: str) -> Group:
+        name = check_name("name", name)
+        if name in self._groups:
+            raise ValueError(f"'name': a group named {name!r} already exists")
+        group = Group(name, self)
+        self._groups[name] = group
+        self.changed()
+        return group
+
+    def get(self, name: str) -> Group:
+        name = check_name("name", name)
+        try:
+            return self._groups[name]
+        except KeyError:
+            raise ValueError(f"'name': no group named {name!r}") from None
+
+    def has(self, name: str) -> bool:
+        return check_name("name", name) in self._groups
+
+    def remove(self, name: str, error_if_absent: bool = True) -> None:
+        """Remove a group: its child groups become roots, its structures stay registered."""
+        name = check_name("name", name)
+        group = self._groups.get(name)
+        if group is None:
+            if error_if_absent:
+                raise ValueError(f"'name': no group named {name!r}")
+            return
+        if group._parent is not None:
+            group._parent._child_groups.remove(group)
+        for child in group._child_groups:
+            child._parent = None
+        group._child_groups, group._child_structures = [], []
+        group._parent, group._owner = None, None
+        del self._groups[name]
+        self.changed()
+
+    def clear(self) -> None:
+        for name in list(self._groups):
+            self.remove(name)
+
+    def __iter__(self) -> Iterator[Group]:
+        return iter(list(self._groups.values()))
+
+    def __len__(self) -> int:
+        return len(self._groups)
+
+    def roots(self) -> list[Group]:
+        """Groups without a parent, in creation order."""
+        return [g for g in self._groups.values() if g._parent is None]
+
+    def groups_of(self, structure: Any) -> list[Group]:
+        """The groups that list ``structure`` directly."""
+        return [g for g in self._groups.values()
+                if any(s is structure for s in g._child_structures)]
+
+    def hidden_from_lists(self, structure: Any) -> bool:
+        """True when a group holding ``structure`` (or one above it) hides its descendants."""
+        for group in self.groups_of(structure):
+            node: Group | None = group
+            while node is not None:
+                if node._hide_descendants:
+                    return True
+                node = node._parent
+        return False
+
+
+def structure_visible(structure: Any, groups: GroupRegistry | None) -> bool:
+    """Whether ``structure`` is drawn: it is enabled and every group above it is enabled.
+
+    The one rule used by rendering, picking and the scene extents.
+    """
+    if not structure.options.enabled:
+        return False
+    if groups is None or not len(groups):
+        return True
+    return all(g.is_visible() for g in groups.groups_of(structure))

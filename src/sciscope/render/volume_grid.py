@@ -1,0 +1,175 @@
+"""Volume grid renderer: gridcubes generated on the GPU from the dims, and isosurfaces.
+
+The cubes need no per-cell data on the CPU: the shader derives every quad from a 12-float
+description of the grid (dims, bounds, shrink, layout mode). With cubes at full size only
+the grid's outer boundary can be seen, so only its quads are drawn
+(2 (cx cy + cy cz + cx cz) of them); shrunk cubes draw all six faces of every cell.
+
+An enabled node scalar with its isosurface shown adds a triangle mesh, drawn by an
+internal (unregistered) SurfaceMesh and its renderer, so the mesh path exists once.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core import palette
+from ..structures.surface_mesh import SurfaceMesh
+from ..structures.volume_grid import VolumeGrid, VolumeGridScalarQuantity
+from .layout import STRUCTURE
+from .renderer import StructureRenderer, build_pipeline, register_renderer
+from .resources import sampler_entry, storage_entry, texture_entry, uniform_entry, write_storage
+from .surface_mesh import SurfaceMeshRenderer
+
+LOCATION_CODES = {"nodes": 0, "cells": 1}
+
+
+def _isosurface_mesh(grid: VolumeGrid, q: VolumeGridScalarQuantity) -> SurfaceMesh | None:
+    V, F = q.isosurface()
+    if F.shape[0] == 0:
+        return None
+    # An internal drawer must not take a default color from the user's sequence.
+    saved = palette._counter["i"]
+    try:
+        mesh = SurfaceMesh(f"{grid.name} {q.name} isosurface", V, F)
+    finally:
+        palette._counter["i"] = saved
+    return mesh
+
+
+class _IsosurfaceRenderer(SurfaceMeshRenderer):
+    """The isosurface's mesh drawer: cut by the grid's slice planes unless the quantity's
+    ``slice_planes_affect_isosurface`` is off."""
+
+    def __init__(self, frame, mesh: SurfaceMesh, owner: VolumeGridRenderer):
+        super().__init__(frame, mesh)
+        self.owner = owner
+
+    def slice_ignore_mask(self, frame) -> int:
+        q = self.owner.shown_quantity()
+        if q is not None and not q.slice_planes_affect_isosurface:
+            return 0xFFFFFFFF
+        return self.owner.slice_ignore_mask(frame)
+
+
+@register_renderer(VolumeGrid)
+class VolumeGridRenderer(StructureRenderer):
+    shader = "volume_grid.wgsl"
+    passes = ("opaque", "transparent", "pick")
+
+    def __init__(self, frame, structure: VolumeGrid):
+        super().__init__(frame, structure)
+        self.group_layout = self.shared.bind_layout(
+            "volume grid",
+            [uniform_entry(0, STRUCTURE), texture_entry(1, "2d-array"), sampler_entry(2),
+             storage_entry(3)],
+        )
+        self.grid_buf = None
+        self._grid_bytes = b""
+        self._bind_key = None
+        self.bind_group = None
+        self._iso_key = None
+        self.iso_renderer: _IsosurfaceRenderer | None = None
+
+    def _gridcube_quantity(self):
+        q = self.shown_quantity()
+        if isinstance(q, VolumeGridScalarQuantity) and not q.gridcube_viz_enabled:
+            return None
+        return q
+
+    def _cubes_shown(self) -> bool:
+        q = self.shown_quantity()
+        return not (isinstance(q, VolumeGridScalarQuantity) and not q.gridcube_viz_enabled)
+
+    def n_quads(self) -> int:
+        grid: VolumeGrid = self.structure
+        cx, cy, cz = (int(c) for c in grid.cell_dims)
+        if grid.options.cube_size_factor > 0.0:
+            return 6 * cx * cy * cz
+        return 2 * (cy * cz + cz * cx + cx * cy)
+
+    def sync(self, frame) -> None:
+        grid: VolumeGrid = self.structure
+        o = grid.options
+        desc = np.array([*grid.node_dims, 1.0 if o.cube_size_factor > 0.0 else 0.0,
+                         *grid.bound_low, o.cube_size_factor, *grid.bound_high, 0.0],
+                        np.float32)
+        if desc.tobytes() != self._grid_bytes:
+            self.grid_buf = write_storage(self.device, self.grid_buf, desc, f"{grid.name} grid")
+            self._grid_bytes = desc.tobytes()
+            self.stats["data_uploads"] += 1
+        q = self.shown_quantity() if self._cubes_shown() else None
+        self.quantity.sync(q, frame.length_scale)
+        self.write_structure_uniform(
+            frame,
+            color=(*o.color, 1.0),
+            edge_color=(*o.edge_color, 1.0),
+            edge_width=o.edge_width * max(1, frame.scene.options.ssaa_factor),
+            element_count=grid.n_cells(),
+        )
+        matcap = self.shared.matcap_view(o.material)
+        bind_key = (id(matcap), id(self.grid_buf))
+        if bind_key != self._bind_key:
+            self.bind_group = self.device.create_bind_group(layout=self.group_layout, entries=[
+                {"binding": 0, "resource": {"buffer": self.uniform}},
+                {"binding": 1, "resource": matcap},
+                {"binding": 2, "resource": self.shared.sampler},
+                {"binding": 3, "resource": {"buffer": self.grid_buf}},
+            ])
+            self._bind_key = bind_key
+        self._sync_isosurface(frame)
+
+    def _sync_isosurface(self, frame) -> None:
+        grid: VolumeGrid = self.structure
+        q = self.shown_quantity()
+        shown = (isinstance(q, VolumeGridScalarQuantity) and q.defined_on == "nodes"
+                 and q.isosurface_viz_enabled)
+        key = (q, q.data_version, q.isosurface_level) if shown else None
+        if key != self._iso_key:
+            if self.iso_renderer is not None:
+                self.iso_renderer.release()
+                self.iso_renderer = None
+            mesh = _isosurface_mesh(grid, q) if shown else None
+            if mesh is not None:
+                self.iso_renderer = _IsosurfaceRenderer(frame, mesh, self)
+            self._iso_key = key
+        if self.iso_renderer is not None:
+            mesh = self.iso_renderer.structure
+            mesh.options.set("color", q.isosurface_color)
+            for field in ("transform", "material", "transparency"):
+                mesh.options.set(field, getattr(grid.options, field))
+            self.iso_renderer.sync(frame)
+
+    def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
+        grid: VolumeGrid = self.structure
+        cd = grid.cell_dims
+        ijk = (element % cd[0], (element // cd[0]) % cd[1], element // (cd[0] * cd[1]))
+        return element, {"element_type": "cell", "index": element,
+                         "cell_index": tuple(int(i) for i in ijk)}
+
+    def draw(self, pass_kind: str, rpass, frame) -> None:
+        if self._cubes_shown():
+            constants = self.base_constants()
+            q = self._gridcube_quantity()
+            if q is None or not isinstance(q, VolumeGridScalarQuantity):
+                constants["QUANTITY_KIND"] = 0
+            constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
+            pipeline = build_pipeline(
+                frame, self.shader,
+                [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
+                constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
+            )
+            rpass.set_pipeline(pipeline)
+            rpass.set_bind_group(0, frame.camera_bind_group)
+            rpass.set_bind_group(1, self.bind_group)
+            rpass.set_bind_group(2, self.quantity.bind_group)
+            rpass.draw(6 * self.n_quads())
+        # The isosurface is not pickable (its triangles are not grid elements).
+        if self.iso_renderer is not None and pass_kind != "pick":
+            self.iso_renderer.draw(pass_kind, rpass, frame)
+
+    def release(self) -> None:
+        if self.iso_renderer is not None:
+            self.iso_renderer.release()
+            self.iso_renderer = None
+        super().release()

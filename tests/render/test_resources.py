@@ -1,0 +1,128 @@
+"""GPU resources: nothing leaks across register/remove loops, quantity updates and a
+headless soak; oversized requests raise a clear exception and the process goes on.
+
+Full counts (the issue's 1,000 structures of 1e5 points and 10,000-frame soak) run with
+SCISCOPE_FULL_SOAK=1 (marked slow; once per release); ``make test`` runs the reduced ones."""
+
+from __future__ import annotations
+
+import gc
+import os
+
+import numpy as np
+import pytest
+import wgpu
+
+import sciscope as ps
+
+pytestmark = pytest.mark.render
+FULL = os.environ.get("SCISCOPE_FULL_SOAK") == "1"
+full_only = pytest.mark.skipif(not FULL, reason="full count: set SCISCOPE_FULL_SOAK=1")
+TRACKED = ("Buffer", "Texture", "TextureView", "BindGroup", "RenderPipeline", "ShaderModule",
+           "BindGroupLayout", "Sampler")
+
+
+def live_objects() -> dict[str, int]:
+    """wgpu-py's live object counts (wgpu.diagnostics), after collecting garbage."""
+    gc.collect()
+    counts = wgpu.diagnostics.object_counts.get_dict()
+    out = {k: counts[k]["count"] for k in TRACKED}
+    out["resource_mem"] = counts["total"]["resource_mem"]
+    return out
+
+
+@pytest.fixture
+def offscreen_64():
+    ps.set_window_size(64, 64)
+
+
+def _register_remove_loop(n_structures: int, n_points: int) -> None:
+    rng = np.random.default_rng(0)
+    for i in range(n_structures):
+        pts = rng.random((n_points, 3))
+        pc = ps.register_point_cloud(f"p{i}", pts)
+        pc.add_scalar_quantity("s", pts[:, 0], enabled=True)
+        ps.screenshot_to_buffer()
+        ps.remove_point_cloud(f"p{i}")
+
+
+@pytest.mark.parametrize("n_structures,n_points", [
+    (200, 10_000),
+    pytest.param(1000, 100_000, marks=[pytest.mark.slow, full_only]),
+])
+def test_register_remove_releases_gpu_objects(offscreen_64, n_structures, n_points):
+    _register_remove_loop(3, n_points)  # warm the shared caches (pipelines, colormaps)
+    ps.remove_all_structures()
+    ps.screenshot_to_buffer()
+    start = live_objects()
+    _register_remove_loop(n_structures, n_points)
+    ps.remove_all_structures()
+    ps.screenshot_to_buffer()
+    assert live_objects() == start
+
+
+@pytest.mark.parametrize("n_updates", [1000, pytest.param(10_000, marks=[pytest.mark.slow,
+                                                                          full_only])])
+def test_quantity_updates_allocate_no_buffers(offscreen_64, n_updates):
+    pts = np.random.default_rng(1).random((10_000, 3))
+    pc = ps.register_point_cloud("p", pts)
+    q = pc.add_scalar_quantity("s", pts[:, 0], enabled=True)
+    ps.screenshot_to_buffer()
+    start = live_objects()
+    first = ps.screenshot_to_buffer()
+    for i in range(n_updates):
+        q.update_values(pts[:, i % 3])
+        pc.update_point_positions(pts + 1e-3 * (i % 7))
+        if i % 10 == 0:
+            ps.screenshot_to_buffer()
+    assert live_objects() == start
+    q.update_values(pts[:, 0])
+    pc.update_point_positions(pts)
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), first)
+
+
+@pytest.mark.parametrize("n_frames", [500, pytest.param(10_000, marks=[pytest.mark.slow,
+                                                                       full_only])])
+def test_headless_soak(offscreen_64, n_frames):
+    rng = np.random.default_rng(2)
+    pts = rng.random((2000, 3))
+    pc = ps.register_point_cloud("p", pts)
+    q = pc.add_scalar_quantity("s", pts[:, 0], enabled=True)
+    m = ps.register_surface_mesh("m", pts[:4], [[0, 1, 2], [0, 2, 3]])
+    m.add_vector_quantity("v", rng.random((4, 3)), enabled=True)
+    counts = []
+    for i in range(n_frames):
+        t = 2 * np.pi * i / 100
+        ps.look_at((0.5 + 3 * np.cos(t), 0.5, 0.5 + 3 * np.sin(t)), (0.5, 0.5, 0.5))
+        pc.update_point_positions(pts + 0.01 * np.sin(t))
+        q.update_values(pts[:, i % 3])
+        img = ps.screenshot_to_buffer()
+        if i % 100 == 99:
+            counts.append(live_objects())
+    assert img[..., 3].any()
+    assert all(c == counts[0] for c in counts), counts
+
+
+def test_ten_billion_points_raise_memory_error(offscreen_64):
+    ps.register_point_cloud("ok", np.zeros((3, 3)))
+    before = ps.screenshot_to_buffer()
+    huge = np.broadcast_to(np.zeros(3, np.float32), (10_000_000_000 // 3, 3))  # no allocation
+    with pytest.raises(MemoryError, match="'points'.*bytes"):
+        ps.register_point_cloud("huge", huge)
+    assert [s.name for s in ps.get_all_structures()] == ["ok"]
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)
+
+
+def test_buffer_over_device_limit_raises_before_wgpu(offscreen_64):
+    from sciscope.render.device import get_device
+    from sciscope.render.resources import create_storage
+
+    device = get_device().device
+    limit = int(device.limits["max-buffer-size"])
+    too_big = np.broadcast_to(np.zeros(1, np.uint8), (limit + 1,))  # a view: no allocation
+    buffers = live_objects()["Buffer"]
+    with pytest.raises(MemoryError, match="max-buffer-size"):
+        create_storage(device, too_big, "test")
+    assert live_objects()["Buffer"] == buffers
+    ps.register_point_cloud("ok", np.zeros((3, 3)))
+    assert ps.screenshot_to_buffer().shape == (64, 64, 4)
