@@ -43,6 +43,7 @@ from ._camera_views import (
 )
 from ._errors import get_errors_throw_exceptions, set_errors_throw_exceptions
 from ._errors import wrap_public as _wrap_public
+from ._gpu import GPUError, GPUOutOfMemoryError, render_device_info
 from ._groups import create_group, get_group, has_group, remove_all_groups, remove_group
 from ._output import init, is_initialized, screenshot, screenshot_to_buffer
 from ._picking import pick, screen_coords_to_world_position
@@ -50,26 +51,31 @@ from ._registration import (
     get_all_structures,
     get_curve_network,
     get_point_cloud,
+    get_sparse_volume_grid,
     get_surface_mesh,
     get_volume_grid,
     get_volume_mesh,
     has_curve_network,
     has_point_cloud,
+    has_sparse_volume_grid,
     has_surface_mesh,
     has_volume_grid,
     has_volume_mesh,
     register_curve_network,
     register_point_cloud,
+    register_sparse_volume_grid,
     register_surface_mesh,
     register_volume_grid,
     register_volume_mesh,
     remove_all_structures,
     remove_curve_network,
     remove_point_cloud,
+    remove_sparse_volume_grid,
     remove_surface_mesh,
     remove_volume_grid,
     remove_volume_mesh,
 )
+from ._selection import get_selection, reset_selection
 from ._slice_planes import (
     add_scene_slice_plane,
     add_slice_plane,
@@ -104,6 +110,7 @@ from ._view import (
     set_up_dir,
     set_vertical_fov_degrees,
     set_view_as_json,
+    set_view_center,
     set_view_from_json,
     set_view_projection_mode,
     set_window_size,
@@ -121,6 +128,7 @@ from .core.camera_parameters import CameraExtrinsics, CameraIntrinsics, CameraPa
 from .core.colormaps import known_colormaps
 from .core.groups import Group
 from .core.materials import load_blendable_material, load_static_material
+from .core.navigation import get_navigation_style, set_navigation_style
 from .core.pick import PickResult
 from .core.slice_plane import SlicePlane
 from .structures import (
@@ -131,6 +139,7 @@ from .structures import (
     VolumeGrid,
     VolumeMesh,
 )
+from .structures.sparse_volume_grid import SparseVolumeGrid
 from .ui import (
     build_polyscope_gui,
     build_structure_gui,
@@ -146,7 +155,8 @@ __version__ = "0.1.0"
 
 # set_errors_throw_exceptions(False) applies to every public entry: wrapped here, once.
 _wrap_public(globals(), (PointCloud, SurfaceMesh, CurveNetwork, VolumeMesh, CameraView,
-                         VolumeGrid, *(getattr(_quantities, n) for n in _quantities.__all__)))
+                         VolumeGrid, SparseVolumeGrid,
+                         *(getattr(_quantities, n) for n in _quantities.__all__)))
 
 _LAZY_MODULES = {"imgui": "imgui_bundle", "implot": "imgui_bundle"}
 

@@ -56,10 +56,12 @@ def screenshot_to_buffer(transparent_bg: bool = True, vertical_flip: bool = True
     check_bool("transparent_bg", transparent_bg)
     check_bool("vertical_flip", vertical_flip)
     check_bool("include_UI", include_UI)
-    from .render.engine import get_engine
+    from .render.engine import run_on_engine
 
     ui = _ui_layer() if include_UI else None
-    img = get_engine().render_to_array(scene, transparent_bg=transparent_bg, ui=ui)
+
+    img = run_on_engine("screenshot_to_buffer", lambda engine: engine.render_to_array(
+        scene, transparent_bg=transparent_bg, ui=ui))
     return img if vertical_flip else img[::-1].copy()
 
 

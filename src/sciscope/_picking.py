@@ -61,9 +61,9 @@ def pick(screen_coords: Any = None, buffer_coords: Any = None) -> PickResult:
     px, py = int(np.floor(x)), int(np.floor(y))
     if not (0 <= px < w and 0 <= py < h):
         return PickResult()
-    from .render.engine import get_engine
+    from .render.engine import run_on_engine
 
-    sample = get_engine().frame_graph.pick(scene, px, py, w, h)
+    sample = run_on_engine("pick", lambda engine: engine.frame_graph.pick(scene, px, py, w, h))
     if sample is None:
         return PickResult()
     position = _world_of_depth(px, py, sample.view_depth)

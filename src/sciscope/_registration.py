@@ -7,6 +7,7 @@ from typing import Any
 from .core.scene import scene
 from .core.validation import check_name
 from .structures import CurveNetwork, PointCloud, SurfaceMesh, VolumeGrid, VolumeMesh
+from .structures.sparse_volume_grid import SparseVolumeGrid
 from .structures.structure import Structure
 
 
@@ -91,6 +92,18 @@ def register_volume_grid(name: str, node_dims: Any, bound_low: Any, bound_high: 
                                 transparency=transparency))
 
 
+def register_sparse_volume_grid(name: str, origin: Any, grid_cell_width: Any,
+                                occupied_cells: Any, **options: Any) -> SparseVolumeGrid:
+    """Register the occupied cells ``occupied_cells`` ((N, 3) integer grid coordinates) of
+    a regular grid with node (0, 0, 0) at ``origin`` and cells ``grid_cell_width`` wide.
+
+    Options (polyscope's): ``enabled``, ``color``, ``edge_color``, ``edge_width``,
+    ``cube_size_factor``, ``material``, ``transparency``.
+    """
+    return _register(SparseVolumeGrid(name, origin, grid_cell_width, occupied_cells,
+                                      **options))
+
+
 def _getter(cls):
     def get(name: str):
         return scene.registry.get(cls.type_name, check_name("name", name))
@@ -109,6 +122,8 @@ get_surface_mesh, has_surface_mesh, remove_surface_mesh = _getter(SurfaceMesh)
 get_curve_network, has_curve_network, remove_curve_network = _getter(CurveNetwork)
 get_volume_mesh, has_volume_mesh, remove_volume_mesh = _getter(VolumeMesh)
 get_volume_grid, has_volume_grid, remove_volume_grid = _getter(VolumeGrid)
+(get_sparse_volume_grid, has_sparse_volume_grid,
+ remove_sparse_volume_grid) = _getter(SparseVolumeGrid)
 
 
 def remove_all_structures() -> None:

@@ -14,18 +14,40 @@ def _user_view() -> None:
     scene._home_pending = False
 
 
+def _start_state(fly_to: bool) -> tuple[np.ndarray, np.ndarray] | None:
+    """The camera before a view change, for a fly-to (the home view applied first)."""
+    if not fly_to:
+        return None
+    scene.prepare_camera()
+    return scene.camera.view.copy(), np.asarray(scene.camera.view_center, float).copy()
+
+
+def _fly(fly_to: bool, start: tuple[np.ndarray, np.ndarray] | None) -> None:
+    """After the camera was set: fly there from ``start`` in the window (else: jumped)."""
+    from .app import flight
+
+    if fly_to and start is not None:
+        flight.fly_from(*start)
+    else:
+        flight.cancel()
+
+
 def look_at(camera_location: Any, target: Any, fly_to: bool = False) -> None:
     """Place the camera at ``camera_location`` looking at ``target`` (up: the up direction)."""
     check_bool("fly_to", fly_to)
+    start = _start_state(fly_to)
     scene.camera.look_at(camera_location, target)
     _user_view()
+    _fly(fly_to, start)
 
 
 def look_at_dir(camera_location: Any, target: Any, up_dir: Any, fly_to: bool = False) -> None:
     """Place the camera at ``camera_location`` looking along ``target`` with ``up_dir`` up."""
     check_bool("fly_to", fly_to)
+    start = _start_state(fly_to)
     scene.camera.look_at_dir(camera_location, target, up_dir)
     _user_view()
+    _fly(fly_to, start)
 
 
 def set_view_projection_mode(mode: str) -> None:
@@ -84,6 +106,21 @@ def get_view_camera_position() -> np.ndarray:
     return scene.camera.position
 
 
+def set_view_center(center: Any, fly_to: bool = False) -> None:
+    """Turn the camera (in place) to look at ``center``, which becomes the view center."""
+    check_bool("fly_to", fly_to)
+    c = as_array("center", center, (3,), np.float64)
+    if not np.all(np.isfinite(c)):
+        raise ValueError(f"'center' must be finite, got {c.tolist()}")
+    start = _start_state(fly_to)
+    eye = scene.camera.position
+    if np.linalg.norm(c - eye) < 1e-12:
+        raise ValueError("'center' must differ from the camera position")
+    scene.camera.look_at(eye, c)
+    _user_view()
+    _fly(fly_to, start)
+
+
 def get_view_center() -> np.ndarray:
     return scene.camera.view_center.copy()
 
@@ -95,8 +132,10 @@ def get_view_as_json() -> str:
 
 def set_view_from_json(json_str: str, fly_to: bool = False) -> None:
     check_bool("fly_to", fly_to)
+    start = _start_state(fly_to)
     scene.camera.from_json(json_str)
     _user_view()
+    _fly(fly_to, start)
 
 
 set_view_as_json = set_view_from_json

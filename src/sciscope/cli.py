@@ -52,8 +52,10 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH",
                       help="window / image size in pixels (default 1280x720)")
 
-    view = sub.add_parser("view", help="view mesh and point cloud files (anything trimesh reads)",
-                          description="Load each file with trimesh and show it.")
+    view = sub.add_parser("view", help="view mesh, point cloud and volume files",
+                          description="Load each file and show it: VTK files (.vtu, .vtk, "
+                          ".vti, ...) through pyvista, .mesh/.msh/... through meshio, "
+                          "the rest (.ply, .obj, .stl, .glb, ...) through trimesh.")
     view.add_argument("files", nargs="+", metavar="FILE", help="mesh or point cloud files")
     view.add_argument("--output", "-o", type=_png_path, metavar="PNG",
                       help="write the image to PNG instead of opening a window")
@@ -112,14 +114,46 @@ def _register_geometry(geom: Any, name: str) -> str | None:
     return f"{name}: {type(geom).__name__} is not a mesh or point cloud, skipped"
 
 
+#: extensions read by pyvista (meshio when pyvista is absent), and by meshio
+VTK_EXTENSIONS = (".vtk", ".vtu", ".vtp", ".vts", ".vtr", ".vti", ".vtm")
+MESHIO_EXTENSIONS = (".mesh", ".meshb", ".msh", ".inp", ".xdmf", ".xmf", ".med", ".exo",
+                     ".e", ".su2", ".bdf", ".nas", ".ele", ".node", ".ugrid")
+
+
+def _read_volume_format(path: str, name: str) -> bool:
+    """Read a VTK / meshio format through pyvista or meshio and ``sciscope.register`` it
+    (volumes become VolumeMesh / VolumeGrid, multi-block files a group); False for other
+    extensions."""
+    import importlib.util
+
+    import sciscope as ps
+
+    ext = os.path.splitext(path)[1].lower()
+    if ext in VTK_EXTENSIONS and importlib.util.find_spec("pyvista") is not None:
+        import pyvista
+
+        ps.register(pyvista.read(path), name)
+        return True
+    if ext in VTK_EXTENSIONS + MESHIO_EXTENSIONS:
+        from .adapters import require
+
+        ps.register(require("meshio").read(path), name)
+        return True
+    return False
+
+
 def load_files(paths: Sequence[str]) -> int:
-    """Register every mesh and point cloud found in ``paths``; returns how many."""
+    """Register every mesh, point cloud and volume found in ``paths``; returns how many."""
     import trimesh
 
     taken: set[str] = set()
     count = 0
     for path in paths:
         base = os.path.basename(path)
+        if os.path.splitext(path)[1].lower() in VTK_EXTENSIONS + MESHIO_EXTENSIONS:
+            _read_volume_format(path, _unique_name(base, taken))
+            count += 1
+            continue
         loaded = trimesh.load(path)
         if isinstance(loaded, trimesh.Scene):
             items = list(loaded.dump()) if loaded.geometry else []
@@ -183,7 +217,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
     ps.set_window_size(*args.size)
     try:
         count = load_files(args.files)
-    except (ValueError, TypeError, KeyError, OSError, NotImplementedError) as exc:
+    except (ValueError, TypeError, KeyError, OSError, NotImplementedError, ImportError) as exc:
         _error(f"could not read the input: {exc}")
         return EXIT_FAILURE
     if count == 0:

@@ -126,3 +126,111 @@ def test_buffer_over_device_limit_raises_before_wgpu(offscreen_64):
     assert live_objects()["Buffer"] == buffers
     ps.register_point_cloud("ok", np.zeros((3, 3)))
     assert ps.screenshot_to_buffer().shape == (64, 64, 4)
+
+
+# --- device loss and GPU errors ------------------------------------------------------------
+def _small_scene():
+    rng = np.random.default_rng(3)
+    pts = rng.random((500, 3))
+    pc = ps.register_point_cloud("p", pts)
+    pc.add_scalar_quantity("s", pts[:, 0], enabled=True)
+    ps.register_surface_mesh("m", pts[:4], [[0, 1, 2], [0, 2, 3]])
+
+
+def test_device_loss_recovers_transparently(offscreen_64):
+    from sciscope.render import engine
+
+    _small_scene()
+    before = ps.screenshot_to_buffer()
+    assert before[..., 3].any()
+    lost = engine.get_engine()
+    lost.device.destroy()  # a real loss: every later call on that device fails
+    after = ps.screenshot_to_buffer()
+    assert engine.get_engine() is not lost
+    np.testing.assert_array_equal(after, before)
+    y, x = np.unravel_index(np.argmax(before[..., 3]), before.shape[:2])
+    expected = ps.pick(buffer_coords=(int(x), int(y)))
+    assert expected.is_hit
+    engine.get_engine().device.destroy()  # picking renders too: it recovers the same way
+    hit = ps.pick(buffer_coords=(int(x), int(y)))
+    assert (hit.structure_name, hit.local_index) == (expected.structure_name,
+                                                     expected.local_index)
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)
+
+
+def test_gpu_error_in_a_frame_raises_gpu_error_then_next_frame_renders(offscreen_64,
+                                                                        monkeypatch):
+    from sciscope.render.frame import FrameGraph
+
+    _small_scene()
+    before = ps.screenshot_to_buffer()
+    original = FrameGraph.render
+    calls = []
+
+    def failing_render(self, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 1:  # a real validation error, raised by wgpu mid-frame
+            self.device.create_texture(size=(10**6, 1, 1), format="rgba8unorm",
+                                       usage=wgpu.TextureUsage.TEXTURE_BINDING)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(FrameGraph, "render", failing_render)
+    with pytest.raises(ps.GPUError, match="screenshot_to_buffer: GPUValidationError") as err:
+        ps.screenshot_to_buffer()
+    assert isinstance(err.value, RuntimeError) and "call again" in str(err.value)
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)
+
+
+def test_gpu_out_of_memory_raises_memory_error(offscreen_64, monkeypatch):
+    from sciscope.render.engine import Engine
+
+    _small_scene()
+    before = ps.screenshot_to_buffer()
+
+    def oom(self, *args, **kwargs):
+        raise wgpu.GPUOutOfMemoryError("Out of memory")
+
+    monkeypatch.setattr(Engine, "render_to_array", oom)
+    with pytest.raises(ps.GPUOutOfMemoryError, match="ran out of memory") as err:
+        ps.screenshot_to_buffer()
+    assert isinstance(err.value, MemoryError) and isinstance(err.value, ps.GPUError)
+    monkeypatch.undo()
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)
+
+
+def test_registration_checks_the_device_buffer_limit(offscreen_64, monkeypatch):
+    from sciscope.core import validation
+
+    ps.screenshot_to_buffer()  # a device exists: its limit is known
+    assert validation.GPU_MAX_BUFFER_BYTES == int(
+        ps.render_device_info()["limits"]["max-buffer-size"])
+    monkeypatch.setattr(validation, "GPU_MAX_BUFFER_BYTES", 100 * 12)
+    with pytest.raises(MemoryError, match="'points'.*max-buffer-size"):
+        ps.register_point_cloud("big", np.zeros((101, 3)))
+    with pytest.raises(MemoryError, match="'points'.*max-buffer-size"):
+        ps.register_point_cloud("big", np.zeros((101, 3)).tolist())
+    assert ps.get_all_structures() == []
+    pc = ps.register_point_cloud("ok", np.zeros((100, 3)))
+    with pytest.raises(MemoryError, match="'new_positions'"):
+        pc.update_point_positions(np.zeros((101, 3)))  # wrong count or too big: rejected
+    assert ps.screenshot_to_buffer()[..., 3].any()
+
+
+def test_oversized_buffer_at_draw_time_then_next_frame_renders(offscreen_64, monkeypatch):
+    from sciscope.render import resources
+
+    ps.register_point_cloud("ok", np.random.default_rng(4).random((10, 3)))
+    before = ps.screenshot_to_buffer()
+    ps.register_point_cloud("big", np.zeros((1000, 3)))  # registered while the limit allows
+    monkeypatch.setattr(resources, "max_buffer_size", lambda device: 4000)
+    with pytest.raises(MemoryError, match="big.*max-buffer-size"):
+        ps.screenshot_to_buffer()
+    ps.remove_point_cloud("big")
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)
+
+
+def test_render_device_info(offscreen_64):
+    info = ps.render_device_info()
+    assert info["adapter"] and info["backend"]
+    assert info["limits"]["max-buffer-size"] > 0
+    assert isinstance(info["features"], list)

@@ -38,6 +38,7 @@ def _cut_x(at: float = 0.0) -> ps.SlicePlane:
     p = ps.add_slice_plane()
     p.set_pose((at, 0, 0), (1, 0, 0))
     p.set_draw_plane(False)
+    p.set_draw_widget(False)
     return p
 
 
@@ -101,6 +102,8 @@ def test_eight_planes_at_once_leave_their_intersection(offscreen_128):
         p = ps.add_slice_plane()
         p.set_pose((0.2, 0.2, 0), n)
         p.set_draw_plane(False)
+        p.set_draw_widget(False)
+    p.set_draw_widget(False)
     assert len(scene.slice_planes.active_planes()) == 8
     mask = alpha_mask(_shot())
     ys, xs = np.nonzero(mask)
@@ -109,6 +112,7 @@ def test_eight_planes_at_once_leave_their_intersection(offscreen_128):
     # One more plane, ignored: nothing changes; then the 8th plane moves to cut all.
     p9 = ps.add_slice_plane()
     p9.set_pose((0, 0, 0), (-1, 0, 0))
+    p9.set_draw_widget(False)
     m = ps.get_surface_mesh("m")
     m.set_ignore_slice_plane(p9, True)
     assert np.array_equal(alpha_mask(_shot()), mask)
@@ -198,6 +202,7 @@ def test_drawn_plane_is_a_translucent_grid(offscreen_128):
     px = img[10, 10]
     assert px[0] > 200 and px[1] < 120
     p.set_draw_plane(False)
+    p.set_draw_widget(False)
     assert alpha_mask(_shot(), 10).sum() < 0.2 * a.size
 
 
@@ -214,6 +219,7 @@ def test_volume_mesh_inspect_colors_the_cut_by_the_quantity(offscreen_128, artif
     p = ps.add_slice_plane()
     p.set_pose((0.1, 0, 0), (-1, 0, 0))
     p.set_draw_plane(False)
+    p.set_draw_widget(False)
     cut = _shot()  # the slice polygons at x = 0.1: the same gradient, not a hollow shell
     inner = alpha_mask(outside)
     ys, xs = np.nonzero(inner)

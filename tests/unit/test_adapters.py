@@ -90,11 +90,12 @@ def test_trimesh_scene_places_nodes():
                        transform=trimesh.transformations.translation_matrix([-2, 0, 0]))
     scene.add_geometry(trimesh.creation.icosphere(), node_name="right",
                        transform=trimesh.transformations.translation_matrix([2, 0, 0]))
-    out = ps.register(scene, "sc")
-    assert set(out) == {"left", "right"}
-    assert out["left"].name == "sc/left"
-    np.testing.assert_allclose(out["left"].get_transform()[:3, 3], [-2, 0, 0])
-    np.testing.assert_allclose(out["right"].get_transform()[:3, 3], [2, 0, 0])
+    group = ps.register(scene, "sc")
+    assert isinstance(group, ps.Group) and group.name == "sc"
+    out = {s.name: s for s in group.child_structures()}
+    assert set(out) == {"sc/left", "sc/right"}
+    np.testing.assert_allclose(out["sc/left"].get_transform()[:3, 3], [-2, 0, 0])
+    np.testing.assert_allclose(out["sc/right"].get_transform()[:3, 3], [2, 0, 0])
 
 
 def test_real_data_spot_through_trimesh(data_dir):
@@ -151,9 +152,8 @@ def test_pyvista_lines_and_points():
     assert isinstance(pc, ps.PointCloud) and isinstance(pc.quantities["v"], VectorQuantity)
 
 
-def test_pyvista_volume_not_yet():
-    with pytest.raises(TypeError, match="VolumeMesh"):
-        ps.register(pv.ImageData(dimensions=(3, 3, 3)))
+def test_pyvista_image_is_a_volume_grid():
+    assert isinstance(ps.register(pv.ImageData(dimensions=(3, 3, 3))), ps.VolumeGrid)
 
 
 def test_unmapped_array_warns_and_is_skipped():
@@ -181,8 +181,7 @@ def test_meshio_surface_lines_points():
     cloud = meshio.Mesh(pts, [("vertex", np.arange(5)[:, None])])
     assert isinstance(ps.register(cloud, "mio pts"), ps.PointCloud)
     tets = meshio.Mesh(pts, [("tetra", np.array([[0, 1, 2, 4]]))])
-    with pytest.raises(TypeError, match="VolumeMesh"):
-        ps.register(tets, "mio tets")
+    assert isinstance(ps.register(tets, "mio tets"), ps.VolumeMesh)
 
 
 # --- numpy -------------------------------------------------------------------------------

@@ -5,9 +5,9 @@ its package is already imported (an object of it exists then), so nothing here i
 trimesh, pyvista or meshio until it is needed. Each converter maps the object's own data
 (colors, UVs, attribute arrays) to quantities; ``structure.quantities`` lists them.
 
-Not yet: pyvista UnstructuredGrid / ImageData / MultiBlock and meshio volume cells
-(VolumeMesh, VolumeGrid and groups do not exist yet); a trimesh Scene comes back as a
-dict of structures instead of a group.
+Volumes (pyvista UnstructuredGrid / ImageData / Rectilinear- / StructuredGrid, meshio
+volume cells) map to VolumeMesh / VolumeGrid (see ``_volume.py``); collections (pyvista
+MultiBlock, trimesh Scene) come back as a :class:`~sciscope.Group` of their structures.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import numpy as np
 
 from ..core.scene import scene
 from ..core.validation import check_name
-from . import _meshio, _numpy, _pyvista, _trimesh
+from . import _meshio, _numpy, _pyvista, _trimesh, _volume
 from ._export import to_pyvista, to_trimesh
 from ._lazy import require
 
@@ -52,14 +52,22 @@ class Converter:
         return isinstance(obj, cls)
 
 
-def _volume_not_yet(obj: Any, name: str, options: dict):
-    raise TypeError(f"sciscope.register: {type(obj).__name__} needs VolumeMesh/VolumeGrid, "
-                    "which sciscope does not have yet; extract a surface first "
-                    "(e.g. pyvista's .extract_surface())")
-
-
 def _scene(obj: Any, name: str | None, options: dict):
     return _trimesh.convert_scene(obj, name, options, lambda g, n, o: _register(g, n, o))
+
+
+def _pv(convert: Callable) -> Callable:
+    """A pyvista volume converter; 2D data falls back to the PolyData converter."""
+    return lambda obj, name, options: convert(obj, name, options, _pyvista.convert_polydata)
+
+
+def _multiblock(obj: Any, name: str | None, options: dict):
+    name = _volume.unique_group_name(_default_name(obj)) if name is None else name
+    return _volume.convert_multiblock(obj, name, options, lambda b, n, o: _register(b, n, o))
+
+
+#: converters that make a Group and so pick their own (group) name
+_GROUP_CONVERTERS = (_scene, _multiblock)
 
 
 def _is_points(obj: Any) -> bool:
@@ -74,7 +82,14 @@ CONVERTERS: list[Converter] = [
     Converter("trimesh.path.Path2D / Path3D", _trimesh.convert_path, "trimesh.path.path",
               "Path"),
     Converter("pyvista.PolyData", _pyvista.convert_polydata, "pyvista", "PolyData"),
-    Converter("pyvista.DataSet (volumes: not yet)", _volume_not_yet, "pyvista", "DataSet"),
+    Converter("pyvista.UnstructuredGrid", _pv(_volume.convert_unstructured), "pyvista",
+              "UnstructuredGrid"),
+    Converter("pyvista.ImageData", _pv(_volume.convert_image), "pyvista", "ImageData"),
+    Converter("pyvista.RectilinearGrid", _pv(_volume.convert_structured), "pyvista",
+              "RectilinearGrid"),
+    Converter("pyvista.StructuredGrid", _pv(_volume.convert_structured), "pyvista",
+              "StructuredGrid"),
+    Converter("pyvista.MultiBlock", _multiblock, "pyvista", "MultiBlock"),
     Converter("meshio.Mesh", _meshio.convert_meshio, "meshio", "Mesh"),
     Converter("(V, F) / (V, E) numpy tuple", _numpy.convert_tuple,
               accepts=_numpy.is_array_tuple),
@@ -106,8 +121,8 @@ def _converter_for(obj: Any) -> Converter:
 
 def _register(obj: Any, name: str | None, options: dict):
     conv = _converter_for(obj)
-    if conv.convert is _scene:
-        return _scene(obj, None if name is None else check_name("name", name), options)
+    if conv.convert in _GROUP_CONVERTERS:
+        return conv.convert(obj, None if name is None else check_name("name", name), options)
     name = _default_name(obj) if name is None else check_name("name", name)
     return conv.convert(obj, name, dict(options))
 
@@ -121,16 +136,24 @@ def register(obj: Any, name: str | None = None, **options: Any):
         ``trimesh.Trimesh`` -> SurfaceMesh (vertex/face colors -> color quantity 'colors',
         texture UVs -> parameterization 'uv', vertex/face attributes by shape);
         ``trimesh.PointCloud`` -> PointCloud; ``trimesh.path.Path2D/Path3D`` ->
-        CurveNetwork; ``trimesh.Scene`` -> ``{node: structure}`` with each node's world
-        transform (no groups yet); ``pyvista.PolyData`` -> SurfaceMesh (polygons),
-        CurveNetwork (lines only) or PointCloud (vertices only / no cells), its
-        point_data/cell_data as quantities, the active scalars enabled; ``meshio.Mesh``
-        by cell types; ``(V, F)`` (F width >= 3) -> SurfaceMesh, ``(V, E)`` (width 2) ->
-        CurveNetwork; an (N, 3) array -> PointCloud.
+        CurveNetwork; ``trimesh.Scene`` -> a Group of its node structures, each with its
+        node's world transform (``group.child_structures()``); ``pyvista.PolyData`` ->
+        SurfaceMesh (polygons), CurveNetwork (lines only) or PointCloud (vertices only /
+        no cells), its point_data/cell_data as quantities, the active scalars enabled;
+        ``pyvista.UnstructuredGrid`` / ``RectilinearGrid`` / ``StructuredGrid`` ->
+        VolumeMesh (tets, hexes, voxels, wedges, pyramids; quadratic cells by their
+        corners); ``pyvista.ImageData`` -> VolumeGrid (node/cell scalars, direction matrix
+        as the transform); ``pyvista.MultiBlock`` -> a Group of the converted blocks;
+        ``meshio.Mesh`` by cell types (volume cells first); ``(V, F)`` (F width >= 3) ->
+        SurfaceMesh, ``(V, E)`` (width 2) -> CurveNetwork, ``(V, T)`` with
+        ``kind='volume'`` -> VolumeMesh (width 4 tets, 8 hexes, else -1 padded mixed
+        cells; without ``kind`` width 4 means quads, as polyscope cannot tell them apart);
+        an (N, 3) array -> PointCloud.
     name : str, optional
         Structure name; by default trimesh's metadata name or '<type> <n>'.
     **options
-        Registration options of the structure (``enabled``, ``color``, ``material``...).
+        Registration options of the structure (``enabled``, ``color``, ``material``...);
+        for numpy tuples also ``kind``: 'surface', 'curve' or 'volume'.
 
     Data arrays map by shape: (n,) -> scalar, (n, 3|4) uint8 -> color, (n, 3) -> vector,
     (n, 2) named like texture coordinates -> parameterization; others are skipped with a

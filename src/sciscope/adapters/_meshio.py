@@ -8,9 +8,9 @@ import numpy as np
 
 from .. import _registration as reg
 from ._quantities import add_arrays
+from ._volume import convert_meshio_volume, meshio_volume_blocks
 
 _FACE_TYPES = ("triangle", "quad", "polygon")
-_VOLUME_TYPES = ("tetra", "hexahedron", "wedge", "pyramid", "tetra10", "hexahedron20")
 
 
 def _blocks(mesh: Any, accept) -> list[int]:
@@ -34,9 +34,13 @@ def _cell_data(mesh: Any, blocks: list[int]) -> dict:
 
 
 def convert_meshio(mesh: Any, name: str, options: dict):
-    """Faces (triangle, quad, polygon*) -> SurfaceMesh; else lines -> CurveNetwork;
-    else (vertex cells or none) -> PointCloud. point_data and the matching cell_data
-    become quantities by shape. Volume-only meshes raise (VolumeMesh is not there yet)."""
+    """Volume cells (tetra, hexahedron, wedge, pyramid and quadratic kinds) ->
+    VolumeMesh; else faces (triangle, quad, polygon*) -> SurfaceMesh; else lines ->
+    CurveNetwork; else (vertex cells or none) -> PointCloud. point_data and the matching
+    cell_data become quantities by shape."""
+    volume = meshio_volume_blocks(mesh)
+    if volume:
+        return convert_meshio_volume(mesh, name, options, volume)
     points = np.asarray(mesh.points, np.float64)
     faces = _blocks(mesh, lambda t: t in _FACE_TYPES or t.startswith("polygon"))
     lines = _blocks(mesh, lambda t: t == "line")
@@ -47,9 +51,6 @@ def convert_meshio(mesh: Any, name: str, options: dict):
         edges = np.concatenate([np.asarray(mesh.cells[i].data, np.int64) for i in lines])
         struct = reg.register_curve_network(name, points, edges, **options)
         cell_loc, blocks = "edges", lines
-    elif _blocks(mesh, lambda t: t in _VOLUME_TYPES):
-        raise TypeError("sciscope.register: meshio meshes of volume cells need VolumeMesh, "
-                        "which sciscope does not have yet")
     else:
         struct = reg.register_point_cloud(name, points, **options)
         cell_loc, blocks = None, []

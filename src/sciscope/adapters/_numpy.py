@@ -23,20 +23,35 @@ def _width(indices: Any) -> int | None:
     return None
 
 
+_KINDS = (None, "surface", "curve", "volume")
+
+
 def convert_tuple(obj: tuple, name: str, options: dict):
     """``(V, F)`` with F of width 3+ -> SurfaceMesh; ``(V, E)`` of width 2 -> CurveNetwork.
 
-    Width 4 means quads: tetrahedra need VolumeMesh, which sciscope does not have yet.
+    Width 4 means quads, as for polyscope, which cannot tell them from tets: pass
+    ``kind='volume'`` for a VolumeMesh (width 4 tets, 8 hexes, 5-8 with -1 padding mixed
+    cells). ``kind='surface'`` / ``'curve'`` force the other two.
     """
+    kind = options.pop("kind", None)
+    if kind not in _KINDS:
+        raise ValueError(f"'kind' must be one of 'surface', 'curve', 'volume', got {kind!r}")
     verts, cells = obj
     width = _width(cells)
-    if width == 2:
+    if kind == "volume":
+        if width == 4:
+            return reg.register_volume_mesh(name, verts, tets=cells, **options)
+        if width == 8:
+            return reg.register_volume_mesh(name, verts, hexes=cells, **options)
+        return reg.register_volume_mesh(name, verts, mixed_cells=cells, **options)
+    if width == 2 and kind in (None, "curve"):
         return reg.register_curve_network(name, verts, cells, **options)
-    if width is not None and width >= 3:
+    if width is not None and width >= 3 and kind in (None, "surface"):
         return reg.register_surface_mesh(name, verts, cells, **options)
     raise ValueError("sciscope.register: the second entry of a (V, F) tuple must be an "
                      "(F, k>=3) face array or an (E, 2) edge array, got "
-                     f"{getattr(cells, 'shape', type(cells).__name__)}")
+                     f"{getattr(cells, 'shape', type(cells).__name__)}"
+                     + (f" for kind={kind!r}" if kind else ""))
 
 
 def convert_points(obj: np.ndarray, name: str, options: dict):

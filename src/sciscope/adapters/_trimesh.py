@@ -86,19 +86,28 @@ def convert_path(path: Any, name: str, options: dict):
     return reg.register_curve_network(name, nodes, edges, **options)
 
 
-def convert_scene(scene: Any, name: str | None, options: dict, register_one) -> dict:
-    """trimesh.Scene -> {node name: structure}, each placed by its node's world transform.
+def convert_scene(scene: Any, name: str | None, options: dict, register_one):
+    """trimesh.Scene -> a Group of its node structures, each placed by its node's world
+    transform; ``group.child_structures()`` lists them.
 
-    sciscope has no groups yet, so the structures come back in a dict; their names are
-    ``'<name>/<node>'`` when ``name`` is given, else the node names.
+    The group is named ``name`` (default: the scene's metadata name or 'Scene n'); the
+    structures ``'<group>/<node>'``.
     """
-    out = {}
+    from ._volume import build_group, unique_group_name
+
+    if name is None:
+        name = unique_group_name(trimesh_name(scene) or "Scene 1")
+    items = []
     for node in scene.graph.nodes_geometry:
         transform, geom_name = scene.graph[node]
         geometry = scene.geometry.get(geom_name)
-        if geometry is None:
-            continue
-        struct = register_one(geometry, f"{name}/{node}" if name else str(node), options)
-        struct.set_transform(np.asarray(transform, np.float64))
-        out[str(node)] = struct
-    return out
+        if geometry is not None:
+            items.append((str(node), (geometry, np.asarray(transform, np.float64))))
+
+    def one(item, full: str):
+        geometry, transform = item
+        struct = register_one(geometry, full, options)
+        struct.set_transform(transform)
+        return struct
+
+    return build_group(name, items, one)

@@ -108,7 +108,9 @@ class SlicePlane:
         return self._draw_plane
 
     def set_draw_widget(self, val: bool) -> None:
-        """Stored for polyscope compatibility; the drag gizmo is not drawn yet."""
+        """Draw the plane's handle (arrow along the normal and a ring, on by default);
+        dragging it in the window moves the plane along its normal
+        (core/slice_plane_widget.py)."""
         self._draw_widget = check_bool("val", val)
         self._bump()
 

@@ -38,6 +38,20 @@ def check_array_bytes(name: str, size: int, itemsize: int) -> None:
         )
 
 
+#: The render device's 'max-buffer-size', set once a device exists (None before): arrays
+#: uploaded as one GPU buffer are checked against it at registration, not at draw time.
+GPU_MAX_BUFFER_BYTES: int | None = None
+
+
+def check_gpu_buffer_bytes(name: str, nbytes: int) -> None:
+    """Raise MemoryError, naming the argument, for data bigger than one GPU buffer."""
+    if GPU_MAX_BUFFER_BYTES is not None and int(nbytes) > GPU_MAX_BUFFER_BYTES:
+        raise MemoryError(
+            f"'{name}' needs {int(nbytes):,} bytes on the GPU, more than its max buffer "
+            f"size (max-buffer-size = {GPU_MAX_BUFFER_BYTES:,} bytes)"
+        )
+
+
 def _describe(values: Any) -> str:
     if isinstance(values, np.ndarray):
         return f"array of shape {values.shape} and dtype {values.dtype}"

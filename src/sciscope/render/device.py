@@ -82,6 +82,12 @@ def _pick_adapter() -> wgpu.GPUAdapter:
     return adapter
 
 
+def reset_device() -> None:
+    """Forget the shared device: the next :func:`get_device` requests a new one."""
+    global _current
+    _current = None
+
+
 def get_device() -> DeviceInfo:
     """The shared device, created on first use with the limits sciscope relies on."""
     global _current
@@ -106,6 +112,9 @@ def get_device() -> DeviceInfo:
     device = adapter.request_device_sync(
         label="sciscope", required_features=features, required_limits=required_limits
     )
+    from ..core import validation  # registration checks arrays against this device
+
+    validation.GPU_MAX_BUFFER_BYTES = int(device.limits["max-buffer-size"])
     _current = DeviceInfo(
         device=device,
         adapter=adapter,

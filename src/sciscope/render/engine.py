@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import numpy as np
 import wgpu
@@ -10,6 +11,7 @@ import wgpu
 from ..core.scene import Scene
 from . import (  # noqa: F401
     curve_network,
+    device,
     point_cloud,
     surface_mesh,
     vectors,
@@ -25,6 +27,7 @@ from .resources import TU, SharedResources
 # imgui's sRGB colors in sRGB space, as imgui's look assumes (an -srgb target would blend
 # them in linear space: translucent panels come out washed out).
 OFFSCREEN_FORMAT = "rgba8unorm"
+T = TypeVar("T")
 
 
 class Engine:
@@ -70,3 +73,56 @@ def get_engine() -> Engine:
     if _engine is None:
         _engine = Engine(get_device())
     return _engine
+
+
+def reset_engine() -> None:
+    """Drop the engine, its device, shared caches and every renderer; the next call that
+    renders creates them again from the scene (used after a device loss)."""
+    global _engine
+    old, _engine = _engine, None
+    device.reset_device()
+    from ..ui import _drop_layer
+
+    _drop_layer()
+    if old is not None:
+        try:
+            old.device.destroy()
+        except Exception:  # a lost device may refuse; it is dropped either way
+            pass
+
+
+def _is_device_lost(exc: BaseException) -> bool:
+    text = str(exc).lower()
+    return "device is lost" in text or "device lost" in text or "device was lost" in text
+
+
+def run_on_engine(what: str, call: Callable[[Engine], T]) -> T:
+    """``call(engine)`` for the public call ``what``, surviving GPU errors.
+
+    A lost device is recreated (with caches and renderers) and ``call`` retried once, so
+    the caller sees nothing. Any other wgpu error, or a loss that happens again, raises
+    sciscope's GPUError naming ``what``; the engine is then reset, so the next call starts
+    from a clean device.
+    """
+    from .._gpu import GPUError, GPUOutOfMemoryError
+
+    for attempt in range(2):
+        engine = get_engine()
+        try:
+            return call(engine)
+        except wgpu.GPUError as exc:
+            lost = _is_device_lost(exc)
+            reset_engine()
+            if lost and attempt == 0:
+                continue
+            kind = type(exc).__name__
+            if isinstance(exc, wgpu.GPUOutOfMemoryError):
+                raise GPUOutOfMemoryError(
+                    f"{what}: the GPU ran out of memory ({kind}: {exc}); remove or shrink "
+                    "structures, or lower ssaa_factor, and call again"
+                ) from exc
+            hint = ("the GPU device was lost again after being recreated; check the "
+                    "driver" if lost else "the frame was dropped and the device reset; "
+                    "call again, and report this error if it repeats")
+            raise GPUError(f"{what}: {kind}: {exc}; {hint}") from exc
+    raise AssertionError("unreachable")

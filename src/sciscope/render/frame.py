@@ -23,6 +23,7 @@ from .render_image import RenderImagePass
 from .renderer import StructureRenderer, renderer_class_for
 from .resources import TU, SharedResources, create_uniform
 from .slice_plane import SlicePlaneArray, SlicePlaneRenderer
+from .slice_plane_widget import SlicePlaneWidgets
 
 HDR_FORMAT = "rgba16float"
 DEPTH_FORMAT = "depth32float"
@@ -50,6 +51,7 @@ class FrameGraph:
         self.camera_uniform = create_uniform(device, CAMERA, "camera")
         self.slice_plane_array = SlicePlaneArray(device)
         self.slice_plane_renderer = SlicePlaneRenderer(device, shared)
+        self.slice_plane_widgets = SlicePlaneWidgets()
         self.camera_bind_group = device.create_bind_group(
             layout=shared.camera_layout,
             entries=[{"binding": 0, "resource": {"buffer": self.camera_uniform}},
@@ -153,6 +155,7 @@ class FrameGraph:
         self._write_camera(scene, sw, sh, ls)
         frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls, sw, sh)
         shown = self._sync_renderers(frame)
+        handles = self.slice_plane_widgets.sync(frame)
         color, depth = self._scene_targets(sw, sh)
 
         opaque = [r for r in shown if not r.is_transparent()]
@@ -179,6 +182,7 @@ class FrameGraph:
         self.render_images.draw(rpass, frame)
         if scene.options.ground_plane_mode != "none" and len(scene.registry):
             self.ground.draw(rpass, frame)
+        self.slice_plane_widgets.draw(handles, rpass, frame)
         self.slice_plane_renderer.draw(rpass, frame)
         for r in transparent:
             r.draw("transparent", rpass, frame)

@@ -31,9 +31,13 @@ def create_storage(device: wgpu.GPUDevice, data: np.ndarray, label: str) -> wgpu
     return buf
 
 
+def max_buffer_size(device: wgpu.GPUDevice) -> int:
+    return int(device.limits["max-buffer-size"])
+
+
 def check_buffer_size(device: wgpu.GPUDevice, nbytes: int, label: str) -> None:
     """MemoryError for a buffer the device cannot create (its 'max-buffer-size')."""
-    limit = int(device.limits["max-buffer-size"])
+    limit = max_buffer_size(device)
     if nbytes > limit:
         raise MemoryError(
             f"{label}: {nbytes:,} bytes exceed the GPU's max buffer size "

@@ -4,7 +4,7 @@
 (snippets/slice_planes.wgsl); the frame graph writes it once per frame, and the active
 count goes into the camera uniform. :class:`SlicePlaneRenderer` draws each plane with
 ``draw_plane`` on as a gridded square, after the opaque pass (depth tested, not written).
-The drag widget (``set_draw_widget``) is not drawn yet.
+The handle (``set_draw_widget``) is drawn by render/slice_plane_widget.py.
 """
 
 from __future__ import annotations

@@ -123,7 +123,8 @@ class VolumeMeshRenderer(SurfaceMeshRenderer):
     def values_extension(self, q):
         sp = self._slice
         n_v = self.structure.n_vertices()
-        if sp is None or q is None or q.defined_on != "vertices" or sp.points.shape[0] == 0:
+        if (sp is None or q is None or q.defined_on not in ("vertices", "nodes")
+                or sp.points.shape[0] == 0):
             return None
 
         def extend(q, values):

@@ -14,6 +14,7 @@ from ..core.validation import (
     as_array,
     check_bool,
     check_enum,
+    check_gpu_buffer_bytes,
     check_name,
     check_number,
 )
@@ -24,7 +25,10 @@ DEFAULT_POINT_RADIUS = 0.005
 
 def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray:
     """(n, 3) or (n, 2) finite numbers -> (n, 3) float32 (2D gets z = 0)."""
+    if isinstance(values, np.ndarray) and values.ndim == 2:  # before converting anything
+        check_gpu_buffer_bytes(name, values.shape[0] * 12)
     arr = as_array(name, values, (None, (2, 3)), np.float32, count=count)
+    check_gpu_buffer_bytes(name, arr.shape[0] * 12)
     if arr.shape[1] == 2:
         arr = np.concatenate([arr, np.zeros((arr.shape[0], 1), np.float32)], axis=1)
     return arr

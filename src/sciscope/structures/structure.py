@@ -246,6 +246,14 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     def reset_transform(self) -> None:
         self.set_transform(np.eye(4))
 
+    def set_transform_gizmo_enabled(self, enabled: bool) -> None:
+        """Show a transformation gizmo (ImGuizmo) on this structure in the window; dragging
+        it edits the transform through :meth:`set_transform`."""
+        self._transform_gizmo = check_bool("enabled", enabled)
+
+    def get_transform_gizmo_enabled(self) -> bool:
+        return bool(getattr(self, "_transform_gizmo", False))
+
     def set_position(self, position: Any) -> None:
         """Place the object-space origin at ``position``."""
         p = as_array("position", position, (3,), np.float64)

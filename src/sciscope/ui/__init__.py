@@ -41,6 +41,17 @@ def get_layer() -> Any:
     return _layer
 
 
+def _drop_layer() -> None:
+    """Forget the imgui layer: its GPU objects belong to a lost device (see
+    render.engine.reset_engine); the next use creates a new one on the new device."""
+    global _layer
+    from ..app import window
+
+    if _layer is not None and window.get_ui_layer() is _layer:
+        window._state.ui_layer = None
+    _layer = None
+
+
 def current_layer() -> Any:
     """The UI that screenshots with ``include_UI=True`` draw.
 

@@ -21,8 +21,10 @@ from imgui_bundle import imgui
 
 from ..app import window
 from .base import MARGIN, left_width
+from .gizmo import draw_gizmos, gizmo_wants_pointer
 from .input import InputBridge
 from .renderer import ImguiRenderPass
+from .selection_panel import SelectionPanel
 from .settings import ui_options
 from .structure_panel import StructurePanel
 from .view_panel import ViewPanel
@@ -69,6 +71,7 @@ class ImguiLayer:
         self.input = InputBridge(self.context)
         self.view_panel = ViewPanel()
         self.structure_panel = StructurePanel()
+        self.selection_panel = SelectionPanel()
         self.canvas: Any = None
         self.frame_open = False
         self.window_frame = False  # between the window's begin_frame and end_frame
@@ -195,6 +198,8 @@ class ImguiLayer:
     def _finish_frame(self) -> None:
         """Close the user window, add sciscope's panels and end the frame (draw data ready)."""
         self._close_user_window()
+        if ui_options.build_gui:
+            draw_gizmos()
         if ui_options.build_gui and ui_options.build_default_gui_panels:
             imgui.internal.error_recovery_store_state(self._recovery)
             try:
@@ -238,6 +243,8 @@ class ImguiLayer:
         width = left_width()
         bottom = self.view_panel.draw_window(MARGIN, MARGIN, width, height * 0.5)
         top = bottom + MARGIN
+        if self.selection_panel.visible():
+            top = self.selection_panel.draw_window(MARGIN, top, width, height * 0.3) + MARGIN
         self.structure_panel.draw_window(MARGIN, top, width, height - top - MARGIN)
 
     def _layout_settled(self) -> bool:
@@ -266,7 +273,7 @@ class ImguiLayer:
     def wants_pointer(self) -> bool:
         """True while imgui uses the mouse (over a panel, dragging a slider)."""
         imgui.set_current_context(self.context)
-        return bool(imgui.get_io().want_capture_mouse)
+        return bool(imgui.get_io().want_capture_mouse) or gizmo_wants_pointer()
 
     # --- the frame graph's UI pass ----------------------------------------------------------
     def prepare(self, width: int, height: int) -> None:

@@ -13,6 +13,7 @@ from typing import get_args
 from imgui_bundle import imgui
 
 from .. import _appearance, _output, _view
+from ..core import navigation
 from ..core.scene import scene
 from ..core.typing import FrontDir, ProjectionMode, UpDir
 from .base import Panel
@@ -73,6 +74,10 @@ class ViewPanel(Panel):
 
     def _camera(self) -> None:
         cam = scene.camera
+        picked = combo("navigation", navigation.get_navigation_style(),
+                       navigation.NAVIGATION_STYLES)
+        if picked:
+            apply("view/navigation", navigation.set_navigation_style, picked)
         picked = combo("projection", cam.projection_mode, get_args(ProjectionMode))
         if picked:
             apply("view/projection", _view.set_view_projection_mode, picked)
