@@ -11,6 +11,8 @@ from ._appearance import (
     get_background_color,
     get_ground_plane_height,
     get_ground_plane_mode,
+    get_shadow_blur_iters,
+    get_shadow_darkness,
     get_SSAA_factor,
     set_background_color,
     set_exposure,
@@ -18,6 +20,8 @@ from ._appearance import (
     set_ground_plane_height_factor,
     set_ground_plane_height_mode,
     set_ground_plane_mode,
+    set_shadow_blur_iters,
+    set_shadow_darkness,
     set_SSAA_factor,
     set_white_level,
 )

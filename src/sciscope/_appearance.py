@@ -8,11 +8,11 @@ from .core.scene import scene
 from .core.typing import GroundPlaneHeightMode
 from .core.validation import as_array, check_bool, check_enum, check_int, check_number
 
-GROUND_MODES = ("none", "tile")
+GROUND_MODES = ("none", "tile", "tile_reflection", "shadow_only")
 
 
 def set_ground_plane_mode(mode: str) -> None:
-    """'tile' (default) or 'none'."""
+    """'tile' (default), 'tile_reflection', 'shadow_only' or 'none'."""
     if not isinstance(mode, str) or mode not in GROUND_MODES:
         raise ValueError(f"'mode' must be one of {list(GROUND_MODES)}, got {mode!r}")
     scene.options.set("ground_plane_mode", mode)
@@ -20,6 +20,24 @@ def set_ground_plane_mode(mode: str) -> None:
 
 def get_ground_plane_mode() -> str:
     return scene.options.ground_plane_mode
+
+
+def set_shadow_blur_iters(n: int) -> None:
+    """Blur of the 'shadow_only' ground shadow (0: hard edges; at most 16)."""
+    scene.options.set("shadow_blur_iters", check_int("n", n, low=0, high=16))
+
+
+def get_shadow_blur_iters() -> int:
+    return scene.options.shadow_blur_iters
+
+
+def set_shadow_darkness(val: float) -> None:
+    """Opacity of the 'shadow_only' ground shadow, in [0, 1]."""
+    scene.options.set("shadow_darkness", check_number("val", val, low=0.0, high=1.0))
+
+
+def get_shadow_darkness() -> float:
+    return scene.options.shadow_darkness
 
 
 def set_ground_plane_height_mode(mode: str) -> None:

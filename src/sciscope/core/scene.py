@@ -18,7 +18,12 @@ class SceneOptions(Options):
     background_color: tuple[float, float, float, float] = option(
         (1.0, 1.0, 1.0, 0.0), doc="RGBA clear color (alpha used for transparent screenshots)"
     )
-    ground_plane_mode: str = option("tile", tier="pipeline", doc="'none' or 'tile'")
+    ground_plane_mode: str = option(
+        "tile", tier="pipeline", doc="'none', 'tile', 'tile_reflection' or 'shadow_only'"
+    )
+    shadow_blur_iters: int = option(2, doc="ground shadow blur radius ('shadow_only')")
+    shadow_darkness: float = option(0.25, doc="ground shadow darkness in [0, 1]",
+                                    range=(0.0, 1.0))
     ground_plane_height_mode: str = option("automatic", doc="'automatic' or 'manual'")
     ground_plane_height: float = option(0.0, doc="height of the ground along up in manual mode")
     ground_plane_height_factor: float = option(
@@ -97,7 +102,10 @@ class Scene:
         return bottom - offset - 1e-4 * ls
 
     def reset(self) -> None:
+        from ..quantities.image import floating_images  # late: quantities import core
+
         self.__init__()
+        floating_images.remove_all_quantities()
 
 
 scene = Scene()

@@ -17,6 +17,7 @@ from ..core.scene import Scene
 from .composite import CompositePass
 from .drawer import sync_drawers
 from .ground import GroundRenderer
+from .ground_effects import GroundEffects
 from .layout import CAMERA
 from .pick import PickPass, PickSample
 from .render_image import RenderImagePass
@@ -58,7 +59,8 @@ class FrameGraph:
                      {"binding": 1, "resource": {"buffer": self.slice_plane_array.buffer}}],
         )
         self.renderers: dict[int, StructureRenderer] = {}
-        self.ground = GroundRenderer(device, shared)
+        self.ground_effects = GroundEffects(device, shared, self.slice_plane_array.buffer)
+        self.ground = GroundRenderer(device, shared, self.ground_effects)
         self.render_images = RenderImagePass(device, shared)
         self.composite = CompositePass(device)
         self.pick_pass = PickPass(device)
@@ -119,7 +121,7 @@ class FrameGraph:
         u["ground_height"] = scene.ground_height()
         u["exposure"] = scene.options.exposure
         u["white_level"] = scene.options.white_level
-        u["slice_plane_count"] = self.slice_plane_array.write(scene)
+        u["slice_plane_count"] = self._slice_count = self.slice_plane_array.write(scene)
         self.device.queue.write_buffer(self.camera_uniform, 0, u.tobytes())
 
     # --- picking ------------------------------------------------------------------------
@@ -165,6 +167,9 @@ class FrameGraph:
             key=lambda r: -float(np.linalg.norm(np.mean(r.structure.bounding_box(), 0) - eye)),
         )
         encoder = self.device.create_command_encoder(label="frame")
+        draw_ground = scene.options.ground_plane_mode != "none" and len(scene.registry)
+        if draw_ground:  # mirror / shadow passes, only in the modes that need them
+            self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
         rpass = encoder.begin_render_pass(
             color_attachments=[{
                 "view": color.create_view(), "load_op": "clear", "store_op": "store",
@@ -180,7 +185,7 @@ class FrameGraph:
             for d in r.drawers.values():
                 d.draw("opaque", rpass, frame)
         self.render_images.draw(rpass, frame)
-        if scene.options.ground_plane_mode != "none" and len(scene.registry):
+        if draw_ground:
             self.ground.draw(rpass, frame)
         self.slice_plane_widgets.draw(handles, rpass, frame)
         self.slice_plane_renderer.draw(rpass, frame)

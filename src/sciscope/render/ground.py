@@ -1,4 +1,8 @@
-"""The ground plane renderer ('tile' mode): a quad below the scene, fading with distance."""
+"""The ground plane renderer: a quad below the scene, fading with distance.
+
+'tile_reflection' and 'shadow_only' read the textures of render/ground_effects.py
+(bind group 2), recorded by the frame graph before the scene pass.
+"""
 
 from __future__ import annotations
 
@@ -6,15 +10,17 @@ import numpy as np
 import wgpu
 
 from ..core.camera import axis_vector
+from .ground_effects import GROUND_MODE_CODES, REFLECTION_WEIGHT
 from .layout import GROUND
 from .renderer import ALPHA_BLEND
 from .resources import create_uniform, uniform_entry
 
 
 class GroundRenderer:
-    def __init__(self, device: wgpu.GPUDevice, shared):
+    def __init__(self, device: wgpu.GPUDevice, shared, effects):
         self.device = device
         self.shared = shared
+        self.effects = effects  # a GroundEffects (its bind group is group 2)
         self.uniform = create_uniform(device, GROUND, "ground uniform")
         self.layout = device.create_bind_group_layout(
             label="ground", entries=[uniform_entry(0, GROUND)]
@@ -31,7 +37,8 @@ class GroundRenderer:
 
             module = shader_module(self.device, "ground.wgsl")
             layout = self.device.create_pipeline_layout(
-                bind_group_layouts=[self.shared.camera_layout, self.layout]
+                bind_group_layouts=[self.shared.camera_layout, self.layout,
+                                    self.effects.layout]
             )
             self._pipeline = self.device.create_render_pipeline(
                 label="ground", layout=layout,
@@ -61,8 +68,15 @@ class GroundRenderer:
         u["normal"] = (*up, 0.0)
         u["tile_size"] = 0.5 * ls
         u["extent"] = 4.5 * ls
+        effects = self.effects
+        u["mode"] = GROUND_MODE_CODES[scene.options.ground_plane_mode]
+        u["shadow_darkness"] = scene.options.shadow_darkness
+        u["blur_iters"] = scene.options.shadow_blur_iters
+        u["reflection_weight"] = REFLECTION_WEIGHT
+        u["light_view_proj"] = effects.light_view_proj.T
         self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
         rpass.set_pipeline(self._get_pipeline(frame))
         rpass.set_bind_group(0, frame.camera_bind_group)
         rpass.set_bind_group(1, self.bind_group)
+        rpass.set_bind_group(2, effects.bind_group)
         rpass.draw(6)

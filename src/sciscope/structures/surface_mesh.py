@@ -11,7 +11,7 @@ import numpy as np
 from ..core.options import option
 from ..core.palette import next_unique_color
 from ..core.typing import BackFacePolicy
-from ..core.validation import check_bool, check_enum, check_name, check_number
+from ..core.validation import check_bool, check_enum, check_name
 from ..geometry.mesh_methods import MeshGeometryMethods
 from .mesh_permutation import MeshPermutationMethods
 from .mesh_uv import MeshParameterizationMethods
@@ -28,6 +28,7 @@ from .polygons import (
     vertex_normals,
 )
 from .structure import Structure, StructureOptions
+from .vertex_mesh import VertexMeshMethods
 
 
 @dataclass
@@ -42,8 +43,8 @@ class SurfaceMeshOptions(StructureOptions):
                                                          doc="color of back faces ('custom')")
 
 
-class SurfaceMesh(MeshPermutationMethods, MeshParameterizationMethods, MeshVectorMethods,
-                  MeshGeometryMethods, Structure):
+class SurfaceMesh(VertexMeshMethods, MeshPermutationMethods, MeshParameterizationMethods,
+                  MeshVectorMethods, MeshGeometryMethods, Structure):
     """A polygon mesh. Faces may mix degrees; they are fan-triangulated for drawing only."""
 
     type_name = "Surface Mesh"
@@ -132,9 +133,6 @@ class SurfaceMesh(MeshPermutationMethods, MeshParameterizationMethods, MeshVecto
             return (0.5 * (self.vertices[e[:, 0]] + self.vertices[e[:, 1]])).astype(np.float32)
         return super().element_positions(location)
 
-    def n_vertices(self) -> int:
-        return int(self.vertices.shape[0])
-
     def n_faces(self) -> int:
         return self.polygons.n_faces
 
@@ -147,13 +145,6 @@ class SurfaceMesh(MeshPermutationMethods, MeshParameterizationMethods, MeshVecto
     def n_halfedges(self) -> int:
         return self.polygons.n_corners
 
-    def update_vertex_positions(self, vertices: Any) -> None:
-        """Move the vertices (same count); written into the existing GPU buffer."""
-        verts = as_positions("vertices", vertices, count=self.vertices.shape[0])
-        verts.setflags(write=False)
-        self.vertices = verts
-        self.data_version += 1
-
     # --- options ------------------------------------------------------------------------
     def set_color(self, color) -> None:
         self.options.set("color", self._check_color("color", color))
@@ -162,18 +153,6 @@ class SurfaceMesh(MeshPermutationMethods, MeshParameterizationMethods, MeshVecto
     def get_color(self):
         return self.options.color
 
-    def set_edge_color(self, color) -> None:
-        self.options.set("edge_color", self._check_color("color", color))
-
-    def get_edge_color(self):
-        return self.options.edge_color
-
-    def set_edge_width(self, width: float) -> None:
-        """Wireframe width in pixels (0 hides the wireframe)."""
-        self.options.set("edge_width", check_number("width", width, low=0.0, high=32.0))
-
-    def get_edge_width(self) -> float:
-        return self.options.edge_width
 
     def set_smooth_shade(self, val: bool) -> None:
         self.options.set("smooth_shade", check_bool("val", val))

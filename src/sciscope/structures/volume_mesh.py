@@ -11,11 +11,12 @@ import numpy as np
 
 from ..core.options import option
 from ..core.palette import next_unique_color
-from ..core.validation import check_name, check_number
+from ..core.validation import check_name
 from .cells import CELL_TYPES, cell_centroids, cell_sizes, exterior_faces, read_cells
 from .point_cloud import as_positions
 from .polygons import Polygons, Triangulation, triangulate, vertex_normals
 from .structure import Structure, StructureOptions
+from .vertex_mesh import VertexMeshMethods
 
 
 @dataclass
@@ -36,7 +37,7 @@ class VolumeMeshOptions(StructureOptions):
         return self.interior_color
 
 
-class VolumeMesh(Structure):
+class VolumeMesh(VertexMeshMethods, Structure):
     """Cells given as polyscope does (tets, hexes or -1 padded mixed cells).
 
     Quantities live on 'vertices' or 'cells'. The drawn geometry is the set of exterior
@@ -124,22 +125,12 @@ class VolumeMesh(Structure):
             return cell_centroids(self.vertices, self.cells)
         return super().element_positions(location)
 
-    def n_vertices(self) -> int:
-        return int(self.vertices.shape[0])
-
     def n_cells(self) -> int:
         return int(self.cells.shape[0])
 
     def n_faces(self) -> int:
         """Number of exterior faces (the drawn ones)."""
         return self.exterior_polygons.n_faces
-
-    def update_vertex_positions(self, vertices: Any) -> None:
-        """Move the vertices (same count); quantities are kept."""
-        verts = as_positions("vertices", vertices, count=self.vertices.shape[0])
-        verts.setflags(write=False)
-        self.vertices = verts
-        self.data_version += 1
 
     # --- options ------------------------------------------------------------------------
     def set_color(self, color) -> None:
@@ -155,18 +146,6 @@ class VolumeMesh(Structure):
     def get_interior_color(self):
         return self.options.interior_color
 
-    def set_edge_color(self, color) -> None:
-        self.options.set("edge_color", self._check_color("color", color))
-
-    def get_edge_color(self):
-        return self.options.edge_color
-
-    def set_edge_width(self, width: float) -> None:
-        """Wireframe width in pixels (0 hides the wireframe)."""
-        self.options.set("edge_width", check_number("width", width, low=0.0, high=32.0))
-
-    def get_edge_width(self) -> float:
-        return self.options.edge_width
 
 
 def _desaturate(color) -> tuple[float, float, float]:

@@ -22,6 +22,7 @@ from imgui_bundle import imgui
 from ..app import window
 from .base import MARGIN, left_width
 from .gizmo import draw_gizmos, gizmo_wants_pointer
+from .image_windows import ImageWindows
 from .input import InputBridge
 from .renderer import ImguiRenderPass
 from .selection_panel import SelectionPanel
@@ -72,6 +73,7 @@ class ImguiLayer:
         self.view_panel = ViewPanel()
         self.structure_panel = StructurePanel()
         self.selection_panel = SelectionPanel()
+        self.image_windows = ImageWindows(self.pass_)
         self.canvas: Any = None
         self.frame_open = False
         self.window_frame = False  # between the window's begin_frame and end_frame
@@ -206,6 +208,13 @@ class ImguiLayer:
                 self.build_default_panels()
             except Exception:
                 log.exception("sciscope UI panel failed")
+                imgui.internal.error_recovery_try_to_recover_state(self._recovery)
+        if ui_options.build_gui:
+            imgui.internal.error_recovery_store_state(self._recovery)
+            try:
+                self.image_windows.draw()
+            except Exception:
+                log.exception("sciscope image windows failed")
                 imgui.internal.error_recovery_try_to_recover_state(self._recovery)
         self._place_new_user_windows()
         imgui.render()

@@ -133,6 +133,10 @@ class ImguiRenderPass:
         self._textures[tex_id] = (view, group)
         return imgui.ImTextureRef(tex_id)
 
+    def unregister_texture(self, ref: Any) -> None:
+        """Forget a texture given by :meth:`register_texture` (its draws then skip)."""
+        self._textures.pop(ref.get_tex_id(), None)
+
     def _sync_texture(self, tex: Any) -> None:
         """Create, update or destroy the wgpu side of one of imgui's textures."""
         status = tex.status
