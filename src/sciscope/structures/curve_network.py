@@ -10,8 +10,9 @@ import numpy as np
 from ..core.options import Scaled, option
 from ..core.palette import next_unique_color
 from ..core.typing import CurveRenderMode
-from ..core.validation import as_array, check_bool, check_enum, check_name, check_number
+from ..core.validation import as_array, check_bool, check_enum, check_name
 from .point_cloud import as_positions
+from .radius import RadiusMethods
 from .structure import Structure, StructureOptions
 
 DEFAULT_CURVE_RADIUS = 0.005
@@ -76,7 +77,7 @@ class CurveNetworkOptions(StructureOptions):
     edge_radius_autoscale: bool = option(True, doc="scale edge radii to max = radius")
 
 
-class CurveNetwork(Structure):
+class CurveNetwork(RadiusMethods, Structure):
     """Nodes joined by edges, drawn as ray-cast tubes with a sphere at every node."""
 
     type_name = "Curve Network"
@@ -128,25 +129,6 @@ class CurveNetwork(Structure):
         self.data_version += 1
 
     # --- options ----------------------------------------------------------------------
-    def set_color(self, color) -> None:
-        """Base color (RGB in [0, 1]) used when no quantity is shown."""
-        self.options.set("color", self._check_color("color", color))
-
-    def get_color(self) -> tuple[float, float, float]:
-        """The base color."""
-        return self.options.color
-
-    def set_radius(self, rad: float, relative: bool = True) -> None:
-        """Tube radius; relative to the scene length scale unless ``relative=False``."""
-        r = check_number("rad", rad, low=0.0)
-        self.options.set("radius", Scaled(r, check_bool("relative", relative)))
-
-    def get_radius(self) -> float:
-        """The radius in world units (as polyscope returns it)."""
-        from ..core.scene import scene
-
-        return self.options.radius.resolve(scene.length_scale)
-
     def set_render_mode(self, mode: str) -> None:
         """'tube' (default) or 'line': unshaded lines 1.5 px wide, no joints (sciscope only)."""
         self.options.set("render_mode", check_enum("mode", mode, CurveRenderMode))

@@ -16,8 +16,8 @@ from ..core.validation import (
     check_enum,
     check_gpu_buffer_bytes,
     check_name,
-    check_number,
 )
+from .radius import RadiusMethods
 from .structure import Structure, StructureOptions
 
 DEFAULT_POINT_RADIUS = 0.005
@@ -43,7 +43,7 @@ class PointCloudOptions(StructureOptions):
     radius_autoscale: bool = option(True, doc="scale the radius quantity to max = radius")
 
 
-class PointCloud(Structure):
+class PointCloud(RadiusMethods, Structure):
     """A set of points, each drawn as a ray-cast sphere (or a flat disc in 'quad' mode)."""
 
     type_name = "Point Cloud"
@@ -81,23 +81,6 @@ class PointCloud(Structure):
         self.data_version += 1
 
     # --- options ----------------------------------------------------------------------
-    def set_color(self, color) -> None:
-        self.options.set("color", self._check_color("color", color))
-
-    def get_color(self) -> tuple[float, float, float]:
-        return self.options.color
-
-    def set_radius(self, rad: float, relative: bool = True) -> None:
-        """Point radius; relative to the scene length scale unless ``relative=False``."""
-        r = check_number("rad", rad, low=0.0)
-        self.options.set("radius", Scaled(r, check_bool("relative", relative)))
-
-    def get_radius(self) -> float:
-        """The radius in world units (as polyscope returns it)."""
-        from ..core.scene import scene
-
-        return self.options.radius.resolve(scene.length_scale)
-
     def add_scalar_quantity(self, name: str, values: Any, datatype: str = "standard",
                             **options: Any):
         """Add (or replace) a scalar per point; polyscope's third argument is ``datatype``."""

@@ -3,7 +3,8 @@
 Cell ``(i, j, k)`` spans ``origin + (i, j, k) * grid_cell_width`` to one cell width beyond.
 The grid is kept as a hex volume mesh: its nodes are the distinct corners of the occupied
 cells, so a face shared by two occupied neighbors is found (by its sorted node ids) and
-culled once at registration, and drawing, cell/node quantities, picking and slice planes
+culled once at registration (unless ``cube_size_factor`` shrinks the cubes apart, when
+each cell is drawn whole from corners of its own), and drawing, cell/node quantities, picking and slice planes
 (whole cells) all go through the volume mesh code.
 
 Node quantities are given as polyscope takes them: ``node_indices`` (N, 3) integer node
@@ -141,8 +142,17 @@ class SparseVolumeGrid(VolumeMesh):
 
     # --- options ------------------------------------------------------------------------
     def set_cube_size_factor(self, val: float) -> None:
-        """Stored for polyscope compatibility; cubes are drawn full size."""
+        """Shrink every cube about its center to ``1 - val`` of the cell width (polyscope's
+        meaning): 0 draws touching cubes, larger values leave gaps between them."""
         self._cube_size_factor = check_number("val", val, low=0.0, high=0.99)
+
+    def cube_corner_vertices(self) -> np.ndarray:
+        """(8 C, 3) object-space corners of the shrunk cubes, cell by cell in the hex
+        vertex order; corner ``8 c + j`` belongs to node ``cells[c, j]``."""
+        corners = self.vertices[self.cells].astype(np.float64)  # (C, 8, 3)
+        center = corners.mean(axis=1, keepdims=True)
+        scale = 1.0 - self._cube_size_factor
+        return (center + (corners - center) * scale).reshape(-1, 3)
 
     def get_cube_size_factor(self) -> float:
         return self._cube_size_factor

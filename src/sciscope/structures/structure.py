@@ -231,6 +231,13 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     def _check_color(self, name: str, color: Any) -> tuple[float, float, float]:
         return check_color(name, color)
 
+    def set_color(self, color) -> None:
+        """Base color (RGB in [0, 1]) used where no quantity colors the structure."""
+        self.options.set("color", self._check_color("color", color))
+
+    def get_color(self) -> tuple[float, float, float]:
+        return self.options.color
+
     # --- transforms -----------------------------------------------------------------------
     def set_transform(self, transform: Any) -> None:
         """Set the 4x4 object-to-world matrix."""

@@ -300,15 +300,9 @@ class VolumeGrid(Structure):
         return self.add_scalar_quantity(name, values, defined_on, datatype, **options)
 
     def add_color_quantity(self, *args, **kwargs):
-        raise NotImplementedError("volume grids take scalar quantities only (as polyscope)")
+        raise TypeError("volume grids take scalar quantities only (as in polyscope)")
 
     # --- options ------------------------------------------------------------------------
-    def set_color(self, val: Any) -> None:
-        self.options.set("color", self._check_color("val", val))
-
-    def get_color(self) -> tuple[float, float, float]:
-        return self.options.color
-
     def set_edge_color(self, val: Any) -> None:
         self.options.set("edge_color", self._check_color("val", val))
 
