@@ -49,6 +49,7 @@ from ._errors import get_errors_throw_exceptions, set_errors_throw_exceptions
 from ._errors import wrap_public as _wrap_public
 from ._gpu import GPUError, GPUOutOfMemoryError, render_device_info
 from ._groups import create_group, get_group, has_group, remove_all_groups, remove_group
+from ._logging import set_print_prefix, set_verbosity
 from ._output import init, is_initialized, screenshot, screenshot_to_buffer
 from ._picking import pick, screen_coords_to_world_position
 from ._registration import (
@@ -127,6 +128,16 @@ from .app.window import (
     show,
     unshow,
     window_requests_close,
+)
+from .app.window_options import (
+    get_always_redraw,
+    get_enable_vsync,
+    get_max_fps,
+    request_redraw,
+    set_always_redraw,
+    set_enable_vsync,
+    set_max_fps,
+    set_program_name,
 )
 from .core.camera_parameters import CameraExtrinsics, CameraIntrinsics, CameraParameters
 from .core.colormaps import known_colormaps

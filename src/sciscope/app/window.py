@@ -32,6 +32,7 @@ from ..core import navigation
 from ..core.options import TIERS
 from ..core.scene import scene
 from . import flight
+from .window_options import window_options
 
 log = logging.getLogger("sciscope")
 
@@ -42,8 +43,7 @@ NO_DISPLAY_HELP = (
     "`xvfb-run`, or start `Xvfb :99` and set DISPLAY=:99."
 )
 
-WINDOW_TITLE = "sciscope"
-MAX_FPS = 60.0
+UI_SETTLE_FRAMES = 8
 WATCH_INTERVAL_S = 0.1  # how often the blocking loop checks the scene for changes
 CLICK_SLOP_PX = 3.0  # a press and release closer than this (logical pixels) is a click
 HOME_VIEW_KEY = "Home"  # resets the camera to the home view (polyscope binds none)
@@ -83,6 +83,7 @@ class _Window:
         self.last_capture: np.ndarray | None = None
         self.signature: tuple | None = None
         self.displayed = False  # put into a notebook cell by show()
+        self.settle_frames = UI_SETTLE_FRAMES  # frames still drawn after the last input
 
 
 class _State:
@@ -312,8 +313,9 @@ def _open_window() -> _Window:
         _check_glfw()
     cam = scene.camera
     try:
-        canvas = RenderCanvas(size=(cam.width, cam.height), title=WINDOW_TITLE,
-                              update_mode="ondemand", max_fps=MAX_FPS)
+        canvas = RenderCanvas(size=(cam.width, cam.height), title=window_options.title,
+                              update_mode="ondemand", max_fps=window_options.max_fps or 1000.0,
+                              vsync=window_options.vsync)
     except Exception as exc:
         raise RuntimeError(
             f"sciscope could not open a window: {exc}. To render without a window use "
@@ -328,6 +330,12 @@ def _open_window() -> _Window:
     if _state.ui_layer is not None:
         _call_ui("attach", canvas)
     return win
+
+
+def _request_draw_if_open() -> None:
+    win = _state.window
+    if win is not None and not win.closed:
+        win.canvas.request_draw()
 
 
 def _default_ui_layer() -> Any:
@@ -607,9 +615,15 @@ def _draw(win: _Window) -> None:
     finally:
         win.drawing = False
         win.frames += 1  # one frame: the user callback ran once
-    if win.blocking and (_state.user_callback is not None or _state.ui_layer is not None
-                         or flight.flying()):
-        win.canvas.request_draw()  # animate: keep drawing while someone draws per frame
+    # Lazy redraw: keep drawing only while something animates (a user callback, a flight,
+    # the UI settling for a few frames after input); a still scene costs no GPU work.
+    settling = win.settle_frames > 0
+    win.settle_frames = max(win.settle_frames - 1, 0)
+    requested = window_options.redraw_requested
+    window_options.redraw_requested = False
+    if win.blocking and (_state.user_callback is not None or settling or requested
+                         or window_options.always_redraw or flight.flying()):
+        win.canvas.request_draw()
 
 
 def _read_texture(texture: Any, fmt: str) -> np.ndarray | None:
@@ -638,6 +652,15 @@ def _logical_size(canvas: Any) -> tuple[float, float]:
 
 def _attach_handlers(win: _Window) -> None:
     canvas = win.canvas
+
+    def on_any_input(event: dict) -> None:
+        # imgui animates hover and open/close over a few frames after each event.
+        win.settle_frames = UI_SETTLE_FRAMES
+        if win.blocking:
+            canvas.request_draw()
+
+    canvas.add_event_handler(on_any_input, "pointer_down", "pointer_up", "pointer_move",
+                             "wheel", "key_down", "key_up", "resize")
 
     def ui_has_pointer() -> bool:
         return bool(_call_ui("wants_pointer"))
