@@ -13,6 +13,7 @@ from . import (  # noqa: F401
     curve_network,
     device,
     point_cloud,
+    sparse_volume_grid,
     surface_mesh,
     vectors,
     volume_grid,

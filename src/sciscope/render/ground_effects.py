@@ -115,7 +115,7 @@ class GroundEffects:
     def _pair(self, w: int, h: int, label: str):
         from .frame import DEPTH_FORMAT, HDR_FORMAT
 
-        usage = TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING
+        usage = TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING | TU.COPY_SRC
         color = self.device.create_texture(label=f"{label} color", size=(w, h, 1),
                                            format=HDR_FORMAT, usage=usage)
         depth = self.device.create_texture(label=f"{label} depth", size=(w, h, 1),

@@ -40,21 +40,19 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) 
     if (HAS_RADII) {
         radius = b_radii[point];
     }
-    var right = vec3f(1.0, 0.0, 0.0);
-    var up = vec3f(0.0, 1.0, 0.0);
-    var half = radius;
-    if (u_camera.is_ortho == 0u && !QUAD_MODE) {
-        // Billboard through the center, facing the eye, sized to the tangent cone.
-        let d = length(center);
-        let dir = center / max(d, 1e-30);
-        var helper = vec3f(0.0, 1.0, 0.0);
-        if (abs(dir.y) > 0.99) {
-            helper = vec3f(1.0, 0.0, 0.0);
-        }
-        right = normalize(cross(dir, helper));
-        up = cross(right, dir);
-        half = radius * d / sqrt(max(d * d - radius * radius, 1e-30));
-    }
+    // No branch reads a uniform here: lavapipe inlines uniforms that decide branches and
+    // recompiles the shader whenever the bound uniform buffer changes, i.e. for every
+    // structure drawn (0.7 ms a draw; see benchmarks/NOTES.md). `select` keeps it one shader.
+    // Perspective: billboard through the center, facing the eye, sized to the tangent cone.
+    let d = length(center);
+    let dir = center / max(d, 1e-30);
+    let helper = select(vec3f(0.0, 1.0, 0.0), vec3f(1.0, 0.0, 0.0), abs(dir.y) > 0.99);
+    let p_right = normalize(cross(dir, helper));
+    let p_half = radius * d / sqrt(max(d * d - radius * radius, 1e-30));
+    let billboard = u_camera.is_ortho == 0u && !QUAD_MODE;
+    let right = select(vec3f(1.0, 0.0, 0.0), p_right, billboard);
+    let up = select(vec3f(0.0, 1.0, 0.0), cross(p_right, dir), billboard);
+    let half = select(radius, p_half, billboard);
     let corner = CORNERS[vi];
     let pos = center + (corner.x * right + corner.y * up) * half;
     var out: VertexOut;
@@ -64,9 +62,8 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) 
     out.radius = radius;
     out.index = point;
     // Slice planes cull whole points by their center, as polyscope does.
-    if (radius <= 0.0 || slice_discard(world.xyz, u_structure.slice_ignore_mask)) {
-        out.clip = vec4f(2.0, 2.0, 2.0, 1.0);  // culled: outside the clip volume
-    }
+    let culled = radius <= 0.0 || slice_discard(world.xyz, u_structure.slice_ignore_mask);
+    out.clip = select(out.clip, vec4f(2.0, 2.0, 2.0, 1.0), culled);  // culled: off clip volume
     return out;
 }
 

@@ -4,8 +4,8 @@ Cell ``(i, j, k)`` spans ``origin + (i, j, k) * grid_cell_width`` to one cell wi
 The grid is kept as a hex volume mesh: its nodes are the distinct corners of the occupied
 cells, so a face shared by two occupied neighbors is found (by its sorted node ids) and
 culled once at registration (unless ``cube_size_factor`` shrinks the cubes apart, when
-each cell is drawn whole from corners of its own), and drawing, cell/node quantities, picking and slice planes
-(whole cells) all go through the volume mesh code.
+each cell is drawn whole from corners of its own), and drawing, cell/node quantities,
+picking and slice planes (whole cells) all go through the volume mesh code.
 
 Node quantities are given as polyscope takes them: ``node_indices`` (N, 3) integer node
 coordinates (node ``(i, j, k)`` sits at ``origin + (i, j, k) * grid_cell_width``) and one

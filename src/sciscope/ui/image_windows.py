@@ -65,9 +65,9 @@ class ImageWindows:
         else:
             if entry is not None:
                 self.ui_pass.unregister_texture(entry[2])
+            usage = wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST
             texture = device.create_texture(label=f"image {q.name}", size=(w, h, 1),
-                                            format="rgba8unorm", usage=wgpu.TextureUsage.TEXTURE_BINDING
-                                            | wgpu.TextureUsage.COPY_DST)
+                                            format="rgba8unorm", usage=usage)
             ref = self.ui_pass.register_texture(texture.create_view())
         device.queue.write_texture({"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
                                    np.ascontiguousarray(rgba),

@@ -1,0 +1,91 @@
+"""Sparse volume grid renderer: the volume mesh renderer, plus shrunk cubes.
+
+With ``cube_size_factor`` 0 the grid is drawn as its hex mesh (shared corner nodes, the
+faces between occupied neighbors culled). Above 0 every cube is shrunk about its center,
+so no two touch: each cell gets 8 corners of its own and all 6 of its faces are drawn.
+Node quantities then read their values through the corner -> node map (``cells`` ravelled)
+and picking maps a picked corner back to its node. Slice planes still hide whole cells;
+in the per-pixel ('inspect') mode the shrunk cubes are cut but no slice polygons are drawn.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..structures.sparse_volume_grid import SparseVolumeGrid
+from ..structures.volume_slice import cell_topology, kept_cells
+from .renderer import register_renderer
+from .surface_mesh import SurfaceMeshRenderer
+from .volume_mesh import VolumeMeshRenderer
+
+
+@register_renderer(SparseVolumeGrid)
+class SparseVolumeGridRenderer(VolumeMeshRenderer):
+    def __init__(self, frame, structure: SparseVolumeGrid):
+        self._shrunk_key = None  # None: drawn as the shared-node hex mesh
+        self._corners = np.zeros((0, 3), np.float32)
+        super().__init__(frame, structure)
+
+    def _shrunk(self) -> bool:
+        return self._shrunk_key is not None
+
+    def sync(self, frame) -> None:
+        grid: SparseVolumeGrid = self.structure
+        factor = grid.get_cube_size_factor()
+        if factor <= 0.0:
+            if self._shrunk():  # back to the shared-node mesh: rebuild it all
+                self._shrunk_key, self._cull_key, self._data_version = None, None, -1
+            super().sync(frame)
+            return
+        whole = grid.get_cull_whole_elements()
+        planes = self._cut_planes(frame.scene)
+        key = (grid.data_version, grid.options.transform.tobytes(), factor, whole,
+               tuple((tuple(n), o) for n, o in planes))
+        if key != self._shrunk_key:
+            corners = grid.cube_corner_vertices()
+            n_cells = grid.cells.shape[0]
+            keep = np.ones(n_cells, bool)
+            if planes and whole:
+                m = grid.options.transform.astype(np.float64)
+                world = grid.vertices.astype(np.float64) @ m[:3, :3].T + m[:3, 3]
+                keep = kept_cells(world, grid.cells, planes)
+            own = np.arange(8 * n_cells, dtype=np.int64).reshape(n_cells, 8)
+            self._corners = corners.astype(np.float32)
+            self._topology, self._slice = cell_topology(corners, own, keep), None
+            self._slice_version += 1
+            self._data_version = -1  # the corners replace the node positions
+            self._upload_topology()
+            self._shrunk_key, self._cull_key = key, None
+        SurfaceMeshRenderer.sync(self, frame)
+
+    def vertex_arrays(self) -> tuple:
+        if not self._shrunk():
+            return super().vertex_arrays()
+        corners = self._corners.reshape(-1, 8, 3)
+        normals = corners - corners.mean(axis=1, keepdims=True)
+        normals /= np.maximum(np.linalg.norm(normals, axis=-1, keepdims=True), 1e-12)
+        return self._corners, normals.reshape(-1, 3).astype(np.float32)
+
+    def values_extension(self, q):
+        if not self._shrunk():
+            return super().values_extension(q)
+        if q is None or q.defined_on not in ("vertices", "nodes"):
+            return None
+        corner_node = self.structure.cells.reshape(-1)
+        n_nodes = self.structure.n_vertices()
+
+        def per_corner(q, values):
+            values = np.asarray(values)
+            return values[corner_node] if values.shape[0] == n_nodes else values
+
+        return (("corners", self._slice_version), per_corner)
+
+    def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
+        if not self._shrunk():
+            return super().interpret_pick(element, sub)
+        corners = self._tri_vertices
+        self._tri_vertices = self.structure.cells.reshape(-1)[corners].astype(np.uint32)
+        try:
+            return super().interpret_pick(element, sub)
+        finally:
+            self._tri_vertices = corners
