@@ -174,3 +174,22 @@ def test_quad_points_and_line_curves_are_picked(offscreen_128):
     r = ps.pick(screen_coords=_pixel_of((0.2, 0.25, 0)))
     assert r.structure_name == "l" and r.structure_data["element_type"] == "edge"
     assert r.structure_data["t"] == pytest.approx(0.75, abs=0.03)
+
+
+def test_four_million_points_pick_point_three_million(offscreen_128):
+    """A 2000 x 2000 grid (x fastest); zoomed onto #3,000,000 at x = 0, y = 1500."""
+    n_side = 2000
+    i, j = np.meshgrid(np.arange(n_side, dtype=np.float32), np.arange(n_side, dtype=np.float32))
+    pts = np.stack([i.ravel(), j.ravel(), np.zeros(n_side * n_side, np.float32)], axis=1)
+    assert pts.shape[0] == 4_000_000
+    target = pts[3_000_000]
+    assert tuple(target) == (0.0, 1500.0, 0.0)
+    _points("grid", pts, radius=0.3)
+    ps.set_length_scale(10.0)
+    ps.set_view_projection_mode("orthographic")
+    ps.look_at(target + [0.0, 0.0, 5.0], target)
+    for offset, index in [((0, 0), 3_000_000), ((1, 0), 3_000_001), ((0, 1), 3_002_000)]:
+        p = target + [offset[0], offset[1], 0.0]
+        r = ps.pick(screen_coords=_pixel_of(p))
+        assert r.is_hit and r.structure_name == "grid"
+        assert r.structure_data["index"] == index
