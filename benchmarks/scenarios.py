@@ -141,6 +141,29 @@ def run_mesh(ps, settings: Settings) -> dict[str, list[float]]:
     return metrics
 
 
+MANY_COUNTS = (200, 1_000)
+MANY_POINTS = 100
+
+
+def run_many_structures(ps, settings: Settings) -> dict[str, list[float]]:
+    """Per-structure overhead: 200, then 1,000 point clouds of 100 points each (cloud i is
+    standard-normal points from seed i, shifted by i along x); register and time frames."""
+    metrics: dict[str, list[float]] = {}
+    have = 0
+    for count in MANY_COUNTS:
+        t0 = time.perf_counter()
+        for i in range(have, count):
+            pts = random_points(MANY_POINTS, seed=SEED + i)
+            pts[:, 0] += i
+            ps.register_point_cloud(f"cloud {i}", pts)
+        metrics[f"register_{count}"] = [time.perf_counter() - t0]
+        have = count
+        frames = frame_metrics(ps, settings)
+        metrics[f"first_frame_{count}"] = frames["first_frame"]
+        metrics[f"frame_{count}"] = frames["frame"]
+    return metrics
+
+
 SCENARIOS: dict[str, Callable[..., dict[str, list[float]]]] = {
     "points_1e5": lambda ps, s: run_points(ps, 100_000, s),
     "points_1e6": lambda ps, s: run_points(ps, 1_000_000, s),
@@ -150,6 +173,7 @@ SCENARIOS: dict[str, Callable[..., dict[str, list[float]]]] = {
     "curves_1e6": lambda ps, s: run_curves(ps, 1_000_000, s),
     "vectors_1e5": lambda ps, s: run_vectors(ps, 100_000, s),
     "vectors_1e6": lambda ps, s: run_vectors(ps, 1_000_000, s),
+    "many_structures": run_many_structures,
 }
 COLD_START = "cold_start"
 ALL_SCENARIOS = (*SCENARIOS, COLD_START)

@@ -11,18 +11,24 @@ from ._appearance import (
     get_background_color,
     get_ground_plane_height,
     get_ground_plane_mode,
+    get_render_scene,
     get_shadow_blur_iters,
     get_shadow_darkness,
     get_SSAA_factor,
+    get_transparency_mode,
+    get_transparency_render_passes,
     set_background_color,
     set_exposure,
     set_ground_plane_height,
     set_ground_plane_height_factor,
     set_ground_plane_height_mode,
     set_ground_plane_mode,
+    set_render_scene,
     set_shadow_blur_iters,
     set_shadow_darkness,
     set_SSAA_factor,
+    set_transparency_mode,
+    set_transparency_render_passes,
     set_white_level,
 )
 from ._camera_views import (
@@ -47,6 +53,13 @@ from ._camera_views import (
 )
 from ._errors import get_errors_throw_exceptions, set_errors_throw_exceptions
 from ._errors import wrap_public as _wrap_public
+from ._gizmos import (
+    add_transformation_gizmo,
+    get_all_transformation_gizmos,
+    get_transformation_gizmo,
+    remove_all_transformation_gizmos,
+    remove_transformation_gizmo,
+)
 from ._gpu import GPUError, GPUOutOfMemoryError, render_device_info
 from ._groups import create_group, get_group, has_group, remove_all_groups, remove_group
 from ._logging import set_print_prefix, set_verbosity
@@ -156,6 +169,7 @@ from .structures import (
 )
 from .structures.sparse_volume_grid import SparseVolumeGrid
 from .ui import (
+    build_pick_gui,
     build_polyscope_gui,
     build_structure_gui,
     get_build_gui,

@@ -86,6 +86,39 @@ def get_SSAA_factor() -> int:  # noqa: N802
     return scene.options.ssaa_factor
 
 
+TRANSPARENCY_MODES = ("none", "simple", "pretty")
+
+
+def set_transparency_mode(mode: str) -> None:
+    """'none' (transparency ignored), 'simple' (sorted blending) or 'pretty' (depth peeling)."""
+    if not isinstance(mode, str) or mode not in TRANSPARENCY_MODES:
+        raise ValueError(f"'mode' must be one of {list(TRANSPARENCY_MODES)}, got {mode!r}")
+    scene.options.set("transparency_mode", mode)
+
+
+def get_transparency_mode() -> str:
+    return scene.options.transparency_mode
+
+
+def set_transparency_render_passes(n: int) -> None:
+    """Depth-peeling layers drawn in 'pretty' mode (at least 1; default 8)."""
+    scene.options.set("transparency_render_passes", check_int("n", n, low=1))
+
+
+def get_transparency_render_passes() -> int:
+    return scene.options.transparency_render_passes
+
+
+def set_render_scene(b: bool) -> None:
+    """Draw the 3D scene (True, default) or only the background and the UI (False)."""
+    scene.options.set("render_scene", check_bool("b", b))
+
+
+def get_render_scene() -> bool:
+    """Whether the 3D scene is drawn (see :func:`set_render_scene`)."""
+    return bool(scene.options.render_scene)
+
+
 def set_exposure(e: float) -> None:
     scene.options.set("exposure", check_number("e", e, low=0.0, low_open=True))
 

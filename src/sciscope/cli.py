@@ -38,17 +38,19 @@ def build_parser() -> argparse.ArgumentParser:
     from . import __version__
 
     parser = argparse.ArgumentParser(
-        prog="sciscope", description="View 3D geometry data: meshes and point clouds.")
+        prog="sciscope", description="View 3D geometry data: meshes, point clouds, volumes.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"sciscope {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 
     demo = sub.add_parser("demo", help="show a demo scene made from generated data",
                           description="Show a demo scene (torus, point coil, polygon sphere).")
-    demo.add_argument("--output", "-o", type=_png_path, metavar="PATH",
-                      help="write the image to PATH instead of opening a window")
+    demo.add_argument("--screenshot", "--output", "-o", dest="output", type=_png_path,
+                      metavar="PNG", help="render headless, write the image to PNG and exit "
+                      "(--output is an alias)")
     demo.add_argument("--headless", action="store_true",
-                      help=f"never open a window; write {DEFAULT_DEMO_OUTPUT} (or --output)")
+                      help=f"never open a window; write {DEFAULT_DEMO_OUTPUT} (or --screenshot)")
     demo.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH",
                       help="window / image size in pixels (default 1280x720)")
 
@@ -56,14 +58,32 @@ def build_parser() -> argparse.ArgumentParser:
                           description="Load each file and show it: VTK files (.vtu, .vtk, "
                           ".vti, ...) through pyvista, .mesh/.msh/... through meshio, "
                           "the rest (.ply, .obj, .stl, .glb, ...) through trimesh.")
-    view.add_argument("files", nargs="+", metavar="FILE", help="mesh or point cloud files")
-    view.add_argument("--output", "-o", type=_png_path, metavar="PNG",
-                      help="write the image to PNG instead of opening a window")
+    view.add_argument("files", nargs="+", metavar="FILE", help="mesh, point cloud or volume files")
+    view.add_argument("--screenshot", "--output", "-o", dest="output", type=_png_path,
+                      metavar="PNG", help="render headless, write the image to PNG and exit "
+                      "(--output is an alias)")
     view.add_argument("--headless", action="store_true",
-                      help=f"never open a window; write {DEFAULT_VIEW_OUTPUT} (or --output)")
+                      help=f"never open a window; write {DEFAULT_VIEW_OUTPUT} (or --screenshot)")
     view.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH",
                       help="window / image size in pixels (default 1280x720)")
+    parser.epilog = _commands_summary(sub)
     return parser
+
+
+def _commands_summary(sub: Any) -> str:
+    """Every command's options, one line each, for ``sciscope --help``."""
+    lines = ["commands and their options (see `sciscope COMMAND --help`):"]
+    for command in sub.choices.values():
+        usage = command.format_usage().split(":", 1)[1].split()
+        lines.append(f"  {' '.join(usage)}")
+        for action in command._actions:
+            if action.help and action.option_strings and "--help" not in action.option_strings:
+                metavar = f" {action.metavar}" if action.metavar else ""
+                flags = ", ".join(action.option_strings)
+                lines.append(f"      {flags}{metavar}: {action.help}")
+            elif action.help and not action.option_strings:
+                lines.append(f"      {action.metavar}: {action.help}")
+    return "\n".join(lines)
 
 
 def _error(message: str) -> None:

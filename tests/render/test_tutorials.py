@@ -19,6 +19,9 @@ NEEDS = {
     "01_points_and_meshes.ipynb": ["trimesh"],
     "02_quantities_from_libigl.ipynb": ["trimesh", "igl"],
     "03_volumes_and_pyvista.ipynb": ["pyvista"],
+    "04_trimesh.ipynb": ["trimesh"],
+    "05_animation_and_updates.ipynb": [],
+    "06_picking_and_custom_ui.ipynb": ["trimesh", "imgui_bundle"],
 }
 
 

@@ -31,10 +31,12 @@ class SceneOptions(Options):
     )
     ground_plane_height_factor_relative: bool = option(True, doc="factor is relative")
     transparency_mode: str = option("none", tier="pipeline", doc="'none', 'simple', 'pretty'")
+    transparency_render_passes: int = option(8, doc="depth-peeling layers in 'pretty' mode")
     exposure: float = option(1.0, doc="tone mapping exposure")
     white_level: float = option(0.75, doc="tone mapping white level")
     gamma: float = option(2.2, doc="display gamma (applied by the sRGB target)")
     ssaa_factor: int = option(1, tier="pipeline", doc="supersampling factor 1-4")
+    render_scene: bool = option(True, doc="draw the 3D scene (False: background and UI only)")
 
 
 class Scene:

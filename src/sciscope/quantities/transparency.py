@@ -52,6 +52,11 @@ class TransparencyQuantity(Quantity):
                 if other is not self and isinstance(other, TransparencyQuantity):
                     other.options.set("enabled", False)
         self.options.set("enabled", enabled)
+        if enabled:  # polyscope: per-element transparency turns mode 'none' into 'pretty'
+            from ..core.scene import scene
+
+            if scene.options.transparency_mode == "none":
+                scene.options.set("transparency_mode", "pretty")
 
     def update_values(self, values: Any) -> None:
         """Replace the opacities (same element count)."""

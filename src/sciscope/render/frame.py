@@ -19,6 +19,7 @@ from .drawer import sync_drawers
 from .ground import GroundRenderer
 from .ground_effects import GroundEffects
 from .layout import CAMERA
+from .peel import PeelPass
 from .pick import PickPass, PickSample
 from .render_image import RenderImagePass
 from .renderer import StructureRenderer, renderer_class_for
@@ -41,6 +42,8 @@ class FrameContext:
     length_scale: float
     width: int
     height: int
+    #: the depth-peeling passes of 'pretty' transparency (build_pipeline adds PEEL)
+    peel: bool = False
 
 
 class FrameGraph:
@@ -56,7 +59,8 @@ class FrameGraph:
         self.camera_bind_group = device.create_bind_group(
             layout=shared.camera_layout,
             entries=[{"binding": 0, "resource": {"buffer": self.camera_uniform}},
-                     {"binding": 1, "resource": {"buffer": self.slice_plane_array.buffer}}],
+                     {"binding": 1, "resource": {"buffer": self.slice_plane_array.buffer}},
+                     {"binding": 2, "resource": shared.no_peel_depth}],
         )
         self.renderers: dict[int, StructureRenderer] = {}
         self.ground_effects = GroundEffects(device, shared, self.slice_plane_array.buffer)
@@ -64,6 +68,7 @@ class FrameGraph:
         self.render_images = RenderImagePass(device, shared)
         self.composite = CompositePass(device)
         self.pick_pass = PickPass(device)
+        self.peel = PeelPass(device, shared)
         #: pick id -> renderer, rebuilt every frame (0 is the background)
         self.pick_table: dict[int, StructureRenderer] = {}
         self._targets: tuple[int, int, wgpu.GPUTexture, wgpu.GPUTexture] | None = None
@@ -78,7 +83,7 @@ class FrameGraph:
             )
             depth = self.device.create_texture(
                 label="scene depth", size=(width, height, 1), format=DEPTH_FORMAT,
-                usage=TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING,
+                usage=TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING | TU.COPY_SRC,  # copy: peel
             )
             self._targets = (width, height, color, depth)
         return self._targets[2], self._targets[3]
@@ -156,18 +161,25 @@ class FrameGraph:
         ls = scene.length_scale
         self._write_camera(scene, sw, sh, ls)
         frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls, sw, sh)
-        shown = self._sync_renderers(frame)
+        draw_scene = bool(scene.options.render_scene)  # set_render_scene(False): no 3D
+        shown = self._sync_renderers(frame) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
         color, depth = self._scene_targets(sw, sh)
 
-        opaque = [r for r in shown if not r.is_transparent()]
+        mode = scene.options.transparency_mode  # 'none': everything drawn opaque
+
+        def translucent(r: StructureRenderer) -> bool:
+            return mode != "none" and r.is_transparent()
+
+        opaque = [r for r in shown if not translucent(r)]
         eye = scene.camera.position
         transparent = sorted(
-            (r for r in shown if r.is_transparent()),
+            (r for r in shown if translucent(r)),
             key=lambda r: -float(np.linalg.norm(np.mean(r.structure.bounding_box(), 0) - eye)),
         )
         encoder = self.device.create_command_encoder(label="frame")
-        draw_ground = scene.options.ground_plane_mode != "none" and len(scene.registry)
+        draw_ground = draw_scene and scene.options.ground_plane_mode != "none" and \
+            len(scene.registry)
         if draw_ground:  # mirror / shadow passes, only in the modes that need them
             self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
         rpass = encoder.begin_render_pass(
@@ -184,16 +196,23 @@ class FrameGraph:
             r.draw("opaque", rpass, frame)
             for d in r.drawers.values():
                 d.draw("opaque", rpass, frame)
-        self.render_images.draw(rpass, frame)
+        if draw_scene:
+            self.render_images.draw(rpass, frame)
         if draw_ground:
             self.ground.draw(rpass, frame)
-        self.slice_plane_widgets.draw(handles, rpass, frame)
-        self.slice_plane_renderer.draw(rpass, frame)
-        for r in transparent:
+        if draw_scene:
+            self.slice_plane_widgets.draw(handles, rpass, frame)
+            self.slice_plane_renderer.draw(rpass, frame)
+        peel = mode == "pretty" and bool(transparent)
+        for r in [] if peel else transparent:  # 'simple': sorted back to front
             r.draw("transparent", rpass, frame)
             for d in r.drawers.values():
                 d.draw("transparent", rpass, frame)
         rpass.end()
+        if peel:
+            self.peel.encode(encoder, frame, transparent,
+                             int(scene.options.transparency_render_passes), color, depth,
+                             self.camera_uniform, self.slice_plane_array.buffer)
         self.composite.encode(
             encoder, color, target, target_format, scene, ssaa, transparent_bg
         )

@@ -95,7 +95,8 @@ class GroundEffects:
             self.bind_groups[name] = device.create_bind_group(
                 layout=shared.camera_layout,
                 entries=[{"binding": 0, "resource": {"buffer": buf}},
-                         {"binding": 1, "resource": {"buffer": slice_plane_buffer}}],
+                         {"binding": 1, "resource": {"buffer": slice_plane_buffer}},
+                         {"binding": 2, "resource": shared.no_peel_depth}],
             )
         self.layout = device.create_bind_group_layout(label="ground effects", entries=[
             {"binding": 0, "visibility": wgpu.ShaderStage.FRAGMENT,

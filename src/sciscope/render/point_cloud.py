@@ -92,6 +92,8 @@ class PointCloudRenderer(StructureRenderer):
         constants = self.base_constants()
         constants["HAS_RADII"] = pc.options.radius_quantity is not None
         constants["QUAD_MODE"] = pc.options.point_render_mode == "quad"
+        # An override, not u_camera.is_ortho: see vs_main in point_cloud.wgsl.
+        constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
         pipeline = build_pipeline(
             frame, self.shader,

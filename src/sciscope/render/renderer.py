@@ -125,6 +125,8 @@ class StructureRenderer:
         # Normals transform by inverse(model)^T; its transpose is inverse(model).
         u["normal_model"] = np.linalg.inv(model)
         u["alpha"] = self.structure.options.transparency
+        if frame.scene.options.transparency_mode == "none":
+            u["alpha"] = 1.0  # transparency ignored: drawn opaque
         u["pick_id"] = self.pick_id
         u["slice_ignore_mask"] = self.slice_ignore_mask(frame)
         for key, value in fields.items():
@@ -147,7 +149,7 @@ class StructureRenderer:
 
 
 #: overrides only fragment shaders read (the vertex stage must not be given them)
-FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED")
+FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "PEEL")
 
 
 def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constants: dict,
@@ -162,6 +164,10 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
     from .pick import PICK_FORMAT
     from .shader import shader_module
 
+    if transparent and frame.peel and not pick:
+        # A depth-peeling layer (render/peel.py): the nearest fragment behind the last
+        # layer, written premultiplied (OPAQUE_BLEND) and composited later.
+        constants, transparent = {**constants, "PEEL": True}, False
     key = (entry, tuple(id(g) for g in group_layouts), tuple(sorted(constants.items())),
            transparent, cull_mode, pick)
 

@@ -135,8 +135,15 @@ class SharedResources:
             address_mode_v="clamp-to-edge",
         )
         self.camera_layout = device.create_bind_group_layout(
-            label="camera", entries=[uniform_entry(0, CAMERA), storage_entry(1)]  # 1: slice planes
+            label="camera", entries=[uniform_entry(0, CAMERA), storage_entry(1),  # 1: slice planes
+                                     # 2: previous peel layer's depth (render/peel.py)
+                                     texture_entry(2, sample_type="depth")],
         )
+        # Bound as binding 2 of camera bind groups that do not peel.
+        self.no_peel_depth = device.create_texture(
+            label="no peel depth", size=(1, 1, 1), format="depth32float",
+            usage=TU.TEXTURE_BINDING | TU.RENDER_ATTACHMENT,
+        ).create_view()
         self.quantity_layout = device.create_bind_group_layout(
             label="quantity",
             entries=[uniform_entry(0, QUANTITY), storage_entry(1), texture_entry(2),

@@ -125,7 +125,8 @@ class VectorDrawer(QuantityDrawer):
         u["color"] = (*o.color, 1.0)
         u["length_mult"] = q.length_factor(frame.length_scale)
         u["radius"] = o.radius.resolve(frame.length_scale)
-        u["alpha"] = q.structure.options.transparency
+        u["alpha"] = (q.structure.options.transparency
+                      if frame.scene.options.transparency_mode != "none" else 1.0)
         u["copies"] = q.n_copies
         from .slice_plane import ignore_mask_of
 

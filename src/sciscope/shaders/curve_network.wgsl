@@ -13,6 +13,7 @@
 #include "snippets/quantity.wgsl"
 #include "snippets/pick.wgsl"
 #include "snippets/slice_planes.wgsl"
+#include "snippets/peel.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -350,5 +351,6 @@ fn fs_main(in: VertexOut) -> FragmentOut {
     var out: FragmentOut;
     out.color = vec4f(rgb, base.a * u_structure.alpha);
     out.depth = depth;
+    peel_discard(in.clip.xy, depth);
     return out;
 }

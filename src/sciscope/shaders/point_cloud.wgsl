@@ -9,6 +9,7 @@
 #include "snippets/quantity.wgsl"
 #include "snippets/pick.wgsl"
 #include "snippets/slice_planes.wgsl"
+#include "snippets/peel.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -16,6 +17,7 @@
 
 override HAS_RADII: bool = false;
 override QUAD_MODE: bool = false;
+override ORTHO: bool = false;  // the camera projection (vertex stage; see vs_main)
 
 struct VertexOut {
     @builtin(position) clip: vec4f,
@@ -40,19 +42,21 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) 
     if (HAS_RADII) {
         radius = b_radii[point];
     }
-    // No branch reads a uniform here: lavapipe inlines uniforms that decide branches and
-    // recompiles the shader whenever the bound uniform buffer changes, i.e. for every
-    // structure drawn (0.7 ms a draw; see benchmarks/NOTES.md). `select` keeps it one shader.
+    // Nothing in this stage depends on u_camera.is_ortho or branches on a uniform (ORTHO is
+    // an override): with them, lavapipe (mesa 22.3) recompiled the vertex shader whenever a
+    // bind group changed, i.e. for every point cloud drawn (0.7 ms a draw, measured; see
+    // benchmarks/NOTES.md). The slice test and the radius <= 0 cull are per fragment.
+    radius = max(radius, 0.0);
     // Perspective: billboard through the center, facing the eye, sized to the tangent cone.
     let d = length(center);
     let dir = center / max(d, 1e-30);
     let helper = select(vec3f(0.0, 1.0, 0.0), vec3f(1.0, 0.0, 0.0), abs(dir.y) > 0.99);
     let p_right = normalize(cross(dir, helper));
     let p_half = radius * d / sqrt(max(d * d - radius * radius, 1e-30));
-    let billboard = u_camera.is_ortho == 0u && !QUAD_MODE;
-    let right = select(vec3f(1.0, 0.0, 0.0), p_right, billboard);
-    let up = select(vec3f(0.0, 1.0, 0.0), cross(p_right, dir), billboard);
-    let half = select(radius, p_half, billboard);
+    let persp = select(1.0, 0.0, QUAD_MODE || ORTHO);
+    let right = mix(vec3f(1.0, 0.0, 0.0), p_right, persp);
+    let up = mix(vec3f(0.0, 1.0, 0.0), cross(p_right, dir), persp);
+    let half = mix(radius, p_half, persp);
     let corner = CORNERS[vi];
     let pos = center + (corner.x * right + corner.y * up) * half;
     var out: VertexOut;
@@ -61,9 +65,6 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) 
     out.center = center;
     out.radius = radius;
     out.index = point;
-    // Slice planes cull whole points by their center, as polyscope does.
-    let culled = radius <= 0.0 || slice_discard(world.xyz, u_structure.slice_ignore_mask);
-    out.clip = select(out.clip, vec4f(2.0, 2.0, 2.0, 1.0), culled);  // culled: off clip volume
     return out;
 }
 
@@ -84,6 +85,10 @@ fn point_color(index: u32) -> vec4f {
 
 // The view-space point of the fragment's ray on the sphere (w: 0 on a miss).
 fn sphere_hit(in: VertexOut) -> vec4f {
+    // Slice planes cull whole points by their center, as polyscope does.
+    if (in.radius <= 0.0 || slice_discard_view(in.center, u_structure.slice_ignore_mask)) {
+        return vec4f(0.0);
+    }
     if (QUAD_MODE) {
         return vec4f(in.view_pos, 1.0);
     }
@@ -124,5 +129,6 @@ fn fs_main(in: VertexOut) -> FragmentOut {
     var out: FragmentOut;
     out.color = vec4f(light_surface(base.rgb, normal), base.a * u_structure.alpha * element_alpha(in.index));
     out.depth = depth_of_view_point(hit);
+    peel_discard(in.clip.xy, out.depth);
     return out;
 }

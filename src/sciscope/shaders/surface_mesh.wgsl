@@ -14,6 +14,7 @@
 #include "snippets/parameterization.wgsl"
 #include "snippets/pick.wgsl"
 #include "snippets/slice_planes.wgsl"
+#include "snippets/peel.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -191,6 +192,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (slice_discard_view(in.view_pos, u_structure.slice_ignore_mask)) {
         discard;
     }
+    peel_discard(in.clip.xy, in.clip.z);
     let f = frag_values(in);
     var n = normalize(in.normal);
     if (u_structure.smooth_shade == 0u) {

@@ -12,6 +12,7 @@
 #include "snippets/matcap.wgsl"
 #include "snippets/raycast.wgsl"
 #include "snippets/slice_planes.wgsl"
+#include "snippets/peel.wgsl"
 #struct VectorUniforms
 @group(1) @binding(0) var<uniform> u_vector: VectorUniforms;
 @group(1) @binding(3) var<storage, read> b_anchors: array<f32>;
@@ -177,5 +178,6 @@ fn fs_main(in: VertexOut) -> FragmentOut {
     var out: FragmentOut;
     out.color = vec4f(light_surface(base, hit.normal), u_vector.alpha);
     out.depth = depth_of_view_point(o + hit.t * d);
+    peel_discard(in.clip.xy, out.depth);
     return out;
 }

@@ -12,6 +12,7 @@
 #include "snippets/quantity.wgsl"
 #include "snippets/pick.wgsl"
 #include "snippets/slice_planes.wgsl"
+#include "snippets/peel.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_grid: array<f32>;
@@ -138,6 +139,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     if (slice_discard_view(in.view_pos, u_structure.slice_ignore_mask)) {
         discard;
     }
+    peel_discard(in.clip.xy, in.clip.z);
     let value = frag_value(in);
     // Derivatives in uniform control flow (the branches below depend on overrides only).
     let value_width = fwidth(value);

@@ -31,6 +31,10 @@ def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray
     check_gpu_buffer_bytes(name, arr.shape[0] * 12)
     if arr.shape[1] == 2:
         arr = np.concatenate([arr, np.zeros((arr.shape[0], 1), np.float32)], axis=1)
+    elif isinstance(values, np.ndarray) and np.may_share_memory(arr, values):
+        # C-contiguous float32 input comes back as is: copy once, so that the structure's
+        # read-only array is its own and the caller's array stays writable.
+        arr = arr.copy()
     return arr
 
 

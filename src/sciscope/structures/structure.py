@@ -218,6 +218,11 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     def set_transparency(self, alpha: float) -> None:
         """Opacity in [0, 1]."""
         self.options.set("transparency", check_number("alpha", alpha, low=0.0, high=1.0))
+        if alpha < 1.0:  # polyscope: a translucent structure turns 'none' into 'pretty'
+            from ..core.scene import scene
+
+            if scene.options.transparency_mode == "none":
+                scene.options.set("transparency_mode", "pretty")
 
     def get_transparency(self) -> float:
         return self.options.transparency

@@ -116,7 +116,31 @@ def build_structure_gui(window: bool = True) -> None:
         layer.structure_panel.update()
 
 
+def build_pick_gui(window: bool = True) -> None:
+    """Draw the selection panel (what the last click picked, its quantities' values there).
+
+    For custom layouts with ``set_build_gui(False)``, inside the user callback.
+    ``window=False`` draws into the current imgui window instead of the panel's own.
+
+    Raises
+    ------
+    RuntimeError
+        Outside a UI frame (call it from the user callback).
+    """
+    layer = _require_frame()
+    if window:
+        from imgui_bundle import imgui
+
+        from .base import MARGIN, left_width
+
+        height = imgui.get_io().display_size.y
+        layer.selection_panel.draw_window(MARGIN, height * 0.5, left_width(), height * 0.3)
+    else:
+        layer.selection_panel.update()
+
+
 __all__ = [
+    "build_pick_gui",
     "build_polyscope_gui",
     "build_structure_gui",
     "current_layer",

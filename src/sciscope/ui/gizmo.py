@@ -1,5 +1,6 @@
 """Transformation gizmos: ImGuizmo handles on structures with
-``set_transform_gizmo_enabled(True)``; a drag edits the structure's transform."""
+``set_transform_gizmo_enabled(True)`` and on the enabled free-standing gizmos of
+``add_transformation_gizmo``; a drag edits the target's transform."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from typing import Any
 import numpy as np
 from imgui_bundle import imgui, imguizmo
 
+from ..core import transformation_gizmo
 from ..core.scene import scene
 
 log = logging.getLogger("sciscope")
@@ -25,6 +27,12 @@ def gizmo_structures() -> list[Any]:
             and s.is_enabled()]
 
 
+def gizmo_targets() -> list[Any]:
+    """What the gizmos of this frame edit: structures, then enabled free-standing gizmos."""
+    free = [g for g in transformation_gizmo.gizmos.values() if g.get_enabled()]
+    return gizmo_structures() + free
+
+
 def _matrix16(m: np.ndarray) -> Any:
     return gz.Matrix16([float(v) for v in np.asarray(m, float).T.reshape(-1)])  # column-major
 
@@ -38,7 +46,7 @@ def gl_projection(proj: np.ndarray) -> np.ndarray:
 
 def draw_gizmos() -> bool:
     """Draw the gizmos of this UI frame; True when one of them changed a transform."""
-    structures = gizmo_structures()
+    structures = gizmo_targets()
     if not structures:
         return False
     cam = scene.camera
@@ -61,7 +69,8 @@ def draw_gizmos() -> bool:
                     structure.set_transform(mat)
                     changed = True
         except Exception:
-            log.exception("sciscope: transformation gizmo of %r failed", structure.name)
+            log.exception("sciscope: transformation gizmo of %r failed",
+                          getattr(structure, "name", structure))
         finally:
             gz.pop_id()
     return changed
@@ -70,6 +79,6 @@ def draw_gizmos() -> bool:
 def gizmo_wants_pointer() -> bool:
     """True while the pointer is over a gizmo or drags one."""
     try:
-        return bool(gizmo_structures()) and bool(gz.is_over() or gz.is_using())
+        return bool(gizmo_targets()) and bool(gz.is_over() or gz.is_using())
     except Exception:
         return False

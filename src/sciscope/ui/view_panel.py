@@ -17,6 +17,7 @@ from ..core import navigation
 from ..core.scene import scene
 from ..core.typing import FrontDir, ProjectionMode, UpDir
 from .base import Panel
+from .slice_plane_panel import SlicePlanePanel
 from .widgets import apply, combo, draw_color
 
 log = logging.getLogger("sciscope")
@@ -29,6 +30,7 @@ class ViewPanel(Panel):
 
     def __init__(self) -> None:
         self._to_open: set[str] = set()
+        self.slice_plane_panel = SlicePlanePanel()
 
     def expand(self, section: str) -> None:
         """Open a section ('View' or 'Appearance') next frame; they start collapsed."""
@@ -71,6 +73,8 @@ class ViewPanel(Panel):
             self._camera()
         if self._section("Appearance"):
             self._appearance()
+        if self._section("Slice planes"):
+            self.slice_plane_panel.update()
 
     def _camera(self) -> None:
         cam = scene.camera

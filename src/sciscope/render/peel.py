@@ -1,0 +1,134 @@
+"""Depth peeling, the 'pretty' transparency mode.
+
+Each of ``transparency_render_passes`` passes draws every transparent renderer into a
+layer target: its depth starts as a copy of the opaque depth (so the opaque scene
+occludes), and the PEEL override of the shaders (snippets/peel.wgsl) drops fragments not
+behind the previous layer's depth, so the depth test keeps the next-nearest fragment.
+Layers come out premultiplied and are composited front to back, each under the ones
+before it; the sum goes over the opaque scene at the end. The order structures are drawn
+in does not matter.
+
+Depths are kept in ``depth32float`` textures read with ``textureLoad``: no
+'float32-filterable' or 'float32-blendable' feature is needed (lavapipe has neither
+guaranteed), so there is no half-float fallback to fall back to.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import wgpu
+
+from .resources import SS, TU
+from .shader import shader_module
+
+LAYER_FORMAT = "rgba16float"
+PEEL_DEPTH_FORMAT = "depth32float"
+
+_UNDER = {  # front to back: the new layer goes under what has been gathered
+    "color": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
+    "alpha": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
+}
+_OVER = {  # the gathered layers over the opaque scene
+    "color": {"src_factor": "one", "dst_factor": "one-minus-src-alpha", "operation": "add"},
+    "alpha": {"src_factor": "one", "dst_factor": "one-minus-src-alpha", "operation": "add"},
+}
+
+
+class PeelPass:
+    """Targets, bind groups and composite pipelines of depth peeling for one frame graph."""
+
+    def __init__(self, device: wgpu.GPUDevice, shared):
+        self.device = device
+        self.shared = shared
+        self.layout = device.create_bind_group_layout(label="peel layer", entries=[
+            {"binding": 0, "visibility": SS.FRAGMENT,
+             "texture": {"sample_type": "unfilterable-float", "view_dimension": "2d"}},
+        ])
+        self._pipelines: dict[str, wgpu.GPURenderPipeline] = {}
+        self._size: tuple[int, int] | None = None
+        self.passes_drawn = 0  # of the last frame (for tests)
+
+    def _pipeline(self, mode: str, color_format: str) -> wgpu.GPURenderPipeline:
+        if mode not in self._pipelines:
+            module = shader_module(self.device, "peel_composite.wgsl")
+            self._pipelines[mode] = self.device.create_render_pipeline(
+                label=f"peel {mode}",
+                layout=self.device.create_pipeline_layout(bind_group_layouts=[self.layout]),
+                vertex={"module": module, "entry_point": "vs_main"},
+                fragment={"module": module, "entry_point": "fs_main", "targets": [{
+                    "format": color_format, "blend": _UNDER if mode == "under" else _OVER}]},
+                primitive={"topology": "triangle-list"},
+            )
+        return self._pipelines[mode]
+
+    def _targets(self, frame, camera_uniform, slice_buffer) -> None:
+        size = (frame.width, frame.height)
+        if self._size == size:
+            return
+        dev = self.device
+
+        def color(label):
+            return dev.create_texture(label=label, size=(*size, 1), format=LAYER_FORMAT,
+                                      usage=TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING)
+
+        self.layer, self.accum = color("peel layer"), color("peel accumulated")
+        self.depths = [dev.create_texture(
+            label=f"peel depth {i}", size=(*size, 1), format=PEEL_DEPTH_FORMAT,
+            usage=TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING | TU.COPY_DST) for i in (0, 1)]
+        # camera_groups[i] reads depths[i] (the previous layer) while depths[1 - i] is drawn
+        self.camera_groups = [dev.create_bind_group(
+            layout=self.shared.camera_layout,
+            entries=[{"binding": 0, "resource": {"buffer": camera_uniform}},
+                     {"binding": 1, "resource": {"buffer": slice_buffer}},
+                     {"binding": 2, "resource": d.create_view()}]) for d in self.depths]
+        self.layer_group = dev.create_bind_group(layout=self.layout, entries=[
+            {"binding": 0, "resource": self.layer.create_view()}])
+        self.accum_group = dev.create_bind_group(layout=self.layout, entries=[
+            {"binding": 0, "resource": self.accum.create_view()}])
+        self._size = size
+
+    def encode(self, encoder, frame, renderers: list, passes: int,
+               scene_color: wgpu.GPUTexture, scene_depth: wgpu.GPUTexture,
+               camera_uniform, slice_buffer) -> None:
+        """Peel ``passes`` layers of ``renderers`` and blend them over ``scene_color``."""
+        self._targets(frame, camera_uniform, slice_buffer)
+        w, h = frame.width, frame.height
+        # "No previous layer": depth 0 in depths[0], which the first pass reads.
+        encoder.begin_render_pass(color_attachments=[], depth_stencil_attachment={
+            "view": self.depths[0].create_view(), "depth_load_op": "clear",
+            "depth_store_op": "store", "depth_clear_value": 0.0}).end()
+        self._blit(encoder, None, self.accum, "clear")
+        for i in range(passes):
+            read, write = i % 2, 1 - i % 2
+            encoder.copy_texture_to_texture(
+                {"texture": scene_depth, "mip_level": 0, "origin": (0, 0, 0)},
+                {"texture": self.depths[write], "mip_level": 0, "origin": (0, 0, 0)},
+                (w, h, 1))
+            sub = dataclasses.replace(frame, camera_bind_group=self.camera_groups[read],
+                                      peel=True)
+            rpass = encoder.begin_render_pass(
+                color_attachments=[{"view": self.layer.create_view(), "load_op": "clear",
+                                    "store_op": "store", "clear_value": (0, 0, 0, 0)}],
+                depth_stencil_attachment={"view": self.depths[write].create_view(),
+                                          "depth_load_op": "load", "depth_store_op": "store"},
+            )
+            for r in renderers:
+                r.draw("transparent", rpass, sub)
+                for d in r.drawers.values():
+                    d.draw("transparent", rpass, sub)
+            rpass.end()
+            self._blit(encoder, ("under", self.layer_group), self.accum, "load")
+        self._blit(encoder, ("over", self.accum_group), scene_color, "load")
+        self.passes_drawn = passes
+
+    def _blit(self, encoder, what, target: wgpu.GPUTexture, load_op: str) -> None:
+        rpass = encoder.begin_render_pass(color_attachments=[{
+            "view": target.create_view(), "load_op": load_op, "store_op": "store",
+            "clear_value": (0, 0, 0, 0)}])
+        if what is not None:
+            mode, group = what
+            rpass.set_pipeline(self._pipeline(mode, LAYER_FORMAT))
+            rpass.set_bind_group(0, group)
+            rpass.draw(3)
+        rpass.end()

@@ -1,0 +1,87 @@
+"""Position updates reuse their GPU buffer; renderers write nothing on an unchanged frame."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import wgpu
+
+import sciscope as ps
+from sciscope.render.engine import get_engine
+
+pytestmark = pytest.mark.render
+
+
+@pytest.fixture
+def offscreen_64():
+    ps.set_window_size(64, 64)
+
+
+@pytest.fixture
+def queue_writes(monkeypatch):
+    """The buffers passed to queue.write_buffer, in order (the real calls still run)."""
+    ps.screenshot_to_buffer()  # the engine and its device exist from here on
+    queue = get_engine().device.queue
+    written: list = []
+    real = queue.write_buffer
+
+    def counted(buffer, *args, **kwargs):
+        written.append(buffer)
+        return real(buffer, *args, **kwargs)
+
+    monkeypatch.setattr(queue, "write_buffer", counted)
+    return written
+
+
+def renderer_buffers(structures) -> set[int]:
+    """ids of the GPU buffers the structures' renderers (and quantity bindings) own."""
+    renderers = get_engine().frame_graph.renderers
+    out = set()
+    for s in structures:
+        r = renderers[id(s)]
+        for owner in (r, r.quantity):
+            out |= {id(v) for v in vars(owner).values() if isinstance(v, wgpu.GPUBuffer)}
+    return out
+
+
+def test_thousand_updates_reuse_the_position_buffer(offscreen_64):
+    pts = np.random.default_rng(0).random((1_000, 3))
+    pc = ps.register_point_cloud("p", pts)
+    ps.screenshot_to_buffer()
+    renderer = get_engine().frame_graph.renderers[id(pc)]
+    buffer = renderer.positions
+    uploads = renderer.stats["data_uploads"]
+    for i in range(1_000):
+        pc.update_point_positions(pts + 1e-3 * (i % 5))
+        if i % 100 == 0:
+            ps.screenshot_to_buffer()
+            assert renderer.positions is buffer
+    ps.screenshot_to_buffer()
+    assert renderer.positions is buffer
+    assert renderer.stats["data_uploads"] == uploads + 11  # once per frame that saw a change
+
+
+def test_update_keeps_the_callers_float32_array_its_own(offscreen_64):
+    pts = np.random.default_rng(1).random((10, 3)).astype(np.float32)
+    pc = ps.register_point_cloud("p", pts * 0)
+    pc.update_point_positions(pts)
+    assert pts.flags.writeable  # not frozen by the structure
+    pts[0] = 7.0
+    assert not np.any(pc.points == 7.0)
+
+
+def test_unchanged_frame_issues_no_queue_writes(offscreen_64, queue_writes):
+    rng = np.random.default_rng(2)
+    pc = ps.register_point_cloud("p", rng.random((100, 3)))
+    pc.add_scalar_quantity("s", rng.random(100), enabled=True)
+    for i in range(5):
+        ps.register_point_cloud(f"small {i}", rng.random((10, 3)))
+    ps.screenshot_to_buffer()
+    ps.screenshot_to_buffer()
+    owned = renderer_buffers(ps.get_all_structures())
+    queue_writes.clear()
+    ps.screenshot_to_buffer()
+    assert [b.label for b in queue_writes if id(b) in owned] == []
+    pc.update_point_positions(rng.random((100, 3)))
+    ps.screenshot_to_buffer()
+    assert [b.label for b in queue_writes if id(b) in owned] == ["p"]  # only the positions
