@@ -109,3 +109,33 @@ def test_show_in_a_notebook_gives_a_widget_and_animates(tmp_path):
     assert any(WIDGET_MIME in o.get("data", {}) for o in nb.cells[3].outputs)
     text = "".join(o.get("text", "") for o in nb.cells[3].outputs)
     assert "views 2" in text
+
+
+def test_frame_tick_loop_without_show_keeps_the_screenshot_size():
+    """frame_tick in a kernel opens an unseen widget (1 x 1): callbacks still run and
+    screenshots keep the scene's window size."""
+    cells = [
+        """
+        import numpy as np
+        import sciscope as ps
+        ps.set_window_size(96, 64)
+        pc = ps.register_point_cloud("p", np.random.default_rng(0).normal(size=(50, 3)))
+        count = []
+        ps.set_user_callback(lambda: count.append(1))
+        """,
+        """
+        for i in range(3):
+            pc.update_point_positions(np.random.default_rng(i).normal(size=(50, 3)))
+            ps.frame_tick()
+        img = ps.screenshot_to_buffer()
+        print("result", img.shape, len(count))
+        """,
+    ]
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell(textwrap.dedent(c)) for c in cells]
+    try:
+        out = nbclient.NotebookClient(nb, timeout=180, kernel_name="python3").execute()
+    except nbclient.exceptions.CellExecutionError as exc:
+        pytest.fail(f"notebook failed: {exc}")
+    text = "".join(o.get("text", "") for c in out.cells for o in c.get("outputs", []))
+    assert "result (64, 96, 4) 3" in text

@@ -190,3 +190,18 @@ def test_real_data_bunny_curvature(data_dir):
     mesh = ps.register(m, "bunny")
     k = mesh.add_curvature_quantities()
     assert np.isfinite(k["mean curvature"].values).all()
+
+
+def test_tangent_basis_from_arrays_is_orthonormal_and_tangent():
+    from sciscope.geometry import tangent_basis
+
+    s = trimesh.creation.icosphere(subdivisions=2)
+    bx, by = tangent_basis(s.vertices, s.faces)
+    normals = s.vertices / np.linalg.norm(s.vertices, axis=1, keepdims=True)
+    np.testing.assert_allclose(np.linalg.norm(bx, axis=1), 1, atol=1e-5)
+    np.testing.assert_allclose(np.einsum("ij,ij->i", bx, by), 0, atol=1e-5)
+    assert np.abs(np.einsum("ij,ij->i", bx, normals)).max() < 0.05
+    fx, _ = tangent_basis(s.vertices, s.faces, "faces")
+    assert fx.shape == (len(s.faces), 3)
+    with pytest.raises(ValueError, match="faces"):
+        tangent_basis(s.vertices, [[0, 1, 99999]])

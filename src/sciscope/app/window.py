@@ -593,12 +593,15 @@ def _draw(win: _Window) -> None:
     try:
         width, height = (int(v) for v in win.canvas.get_physical_size())
         cam = scene.camera
-        if width > 0 and height > 0 and (cam.width, cam.height) != (width, height):
+        # A notebook widget reports 1 x 1 until a browser shows it: keep the scene's size
+        # (screenshots use it) and draw nothing, but still run the user callback.
+        unseen = min(width, height) <= 1
+        if not unseen and (cam.width, cam.height) != (width, height):
             cam.set_window_size(width, height)
         flight.advance()  # a fly-to under way moves the camera for this frame
         _call_ui("begin_frame", width, height)
         run_user_callback()
-        if _canvas_closed(win.canvas):  # the callback closed the window
+        if _canvas_closed(win.canvas) or unseen:  # closed by the callback, or not shown
             return
         texture = win.context.get_current_texture()
         width, height = int(texture.size[0]), int(texture.size[1])

@@ -19,7 +19,8 @@ from ._igl import (
     mesh_edges,
     principal_curvature,
 )
+from .frames import tangent_basis
 
 __all__ = ["check_triangle_mesh", "exterior_derivative", "gaussian_curvature", "gradient",
            "harmonic_parameterization", "heat_geodesic", "lscm", "mean_curvature",
-           "mesh_edges", "principal_curvature"]
+           "mesh_edges", "principal_curvature", "tangent_basis"]
