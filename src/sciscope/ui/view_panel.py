@@ -104,6 +104,22 @@ class ViewPanel(Panel):
         picked = combo("ground plane", opts.ground_plane_mode, _appearance.GROUND_MODES)
         if picked:
             apply("view/ground", _appearance.set_ground_plane_mode, picked)
+        if opts.ground_plane_mode == "shadow_only":
+            changed, d = imgui.slider_float("shadow darkness", float(opts.shadow_darkness),
+                                            0.0, 1.0, "%.2f")
+            if changed:
+                apply("view/shadow", _appearance.set_shadow_darkness, d)
+            changed, b = imgui.slider_int("shadow blur", int(opts.shadow_blur_iters), 0, 16)
+            if changed:
+                apply("view/blur", _appearance.set_shadow_blur_iters, b)
+        picked = combo("transparency", opts.transparency_mode, _appearance.TRANSPARENCY_MODES)
+        if picked:
+            apply("view/transparency", _appearance.set_transparency_mode, picked)
+        if opts.transparency_mode == "pretty":
+            changed, n = imgui.slider_int("peel passes", int(opts.transparency_render_passes),
+                                          1, 32)
+            if changed:
+                apply("view/passes", _appearance.set_transparency_render_passes, n)
         changed, e = imgui.slider_float("exposure", float(opts.exposure), 0.05, 8.0, "%.2f",
                                         imgui.SliderFlags_.logarithmic)
         if changed:
