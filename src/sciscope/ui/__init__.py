@@ -83,13 +83,7 @@ def build_polyscope_gui(window: bool = True) -> None:
     RuntimeError
         Outside a UI frame (call it from the user callback).
     """
-    layer = _require_frame()
-    if window:
-        from .base import MARGIN, left_width
-
-        layer.view_panel.draw_window(MARGIN, MARGIN, left_width(), 1e6)
-    else:
-        layer.view_panel.update()
+    _draw_panel(_require_frame().view_panel, window, None, None)
 
 
 def build_structure_gui(window: bool = True) -> None:
@@ -103,17 +97,7 @@ def build_structure_gui(window: bool = True) -> None:
     RuntimeError
         Outside a UI frame (call it from the user callback).
     """
-    layer = _require_frame()
-    if window:
-        from imgui_bundle import imgui
-
-        from .base import MARGIN, left_width
-
-        height = imgui.get_io().display_size.y
-        layer.structure_panel.draw_window(MARGIN, height * 0.45, left_width(),
-                                          height * 0.55 - MARGIN)
-    else:
-        layer.structure_panel.update()
+    _draw_panel(_require_frame().structure_panel, window, 0.45, 0.55)
 
 
 def build_pick_gui(window: bool = True) -> None:
@@ -127,16 +111,25 @@ def build_pick_gui(window: bool = True) -> None:
     RuntimeError
         Outside a UI frame (call it from the user callback).
     """
-    layer = _require_frame()
-    if window:
-        from imgui_bundle import imgui
+    _draw_panel(_require_frame().selection_panel, window, 0.5, 0.3)
 
-        from .base import MARGIN, left_width
 
-        height = imgui.get_io().display_size.y
-        layer.selection_panel.draw_window(MARGIN, height * 0.5, left_width(), height * 0.3)
+def _draw_panel(panel, window: bool, top: float | None, height: float | None) -> None:
+    """A panel in its own window in the left column (``top``/``height`` as fractions of
+    the display height; None: at the top, as tall as it needs), or in the current window."""
+    if not window:
+        panel.update()
+        return
+    from imgui_bundle import imgui
+
+    from .base import MARGIN, left_width
+
+    display = imgui.get_io().display_size.y
+    if top is None:
+        panel.draw_window(MARGIN, MARGIN, left_width(), 1e6)
     else:
-        layer.selection_panel.update()
+        panel.draw_window(MARGIN, display * top, left_width(),
+                          min(display * height, display * (1 - top) - MARGIN))
 
 
 __all__ = [
