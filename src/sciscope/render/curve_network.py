@@ -13,7 +13,7 @@ import wgpu
 from ..structures.curve_network import CurveNetwork, incident_mean
 from .layout import STRUCTURE
 from .pick import curve_pick
-from .renderer import StructureRenderer, build_pipeline, register_renderer
+from .renderer import StructureRenderer, register_renderer
 from .resources import (
     create_storage,
     sampler_entry,
@@ -137,17 +137,7 @@ class CurveNetworkRenderer(StructureRenderer):
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
         constants["NODE_RADII"], constants["EDGE_RADII"] = self._has_radii
         constants["LINE_MODE"] = line
-        pipeline = build_pipeline(
-            frame, self.shader,
-            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
-            constants, transparent=pass_kind == "transparent",
-            pick=pass_kind == "pick",
-        )
-        rpass.set_pipeline(pipeline)
-        rpass.set_bind_group(0, frame.camera_bind_group)
-        rpass.set_bind_group(1, self.bind_group)
-        rpass.set_bind_group(2, self.quantity.bind_group)
-        rpass.draw(6, instances)
+        self.draw_structure(pass_kind, rpass, frame, constants, 6, instances)
 
     def release(self) -> None:
         for buf in self.buffers.values():

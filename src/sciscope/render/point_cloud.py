@@ -7,7 +7,7 @@ import wgpu
 
 from ..structures.point_cloud import PointCloud
 from .layout import STRUCTURE
-from .renderer import StructureRenderer, build_pipeline, register_renderer
+from .renderer import StructureRenderer, register_renderer
 from .resources import (
     create_storage,
     sampler_entry,
@@ -95,14 +95,4 @@ class PointCloudRenderer(StructureRenderer):
         # An override, not u_camera.is_ortho: see vs_main in point_cloud.wgsl.
         constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
-        pipeline = build_pipeline(
-            frame, self.shader,
-            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
-            constants, transparent=pass_kind == "transparent",
-            pick=pass_kind == "pick",
-        )
-        rpass.set_pipeline(pipeline)
-        rpass.set_bind_group(0, frame.camera_bind_group)
-        rpass.set_bind_group(1, self.bind_group)
-        rpass.set_bind_group(2, self.quantity.bind_group)
-        rpass.draw(6, pc.n_points())
+        self.draw_structure(pass_kind, rpass, frame, constants, 6, pc.n_points())

@@ -138,6 +138,22 @@ class StructureRenderer:
             self._uniform_bytes = data
             self.stats["uniform_writes"] += 1
 
+    def draw_structure(self, pass_kind: str, rpass, frame: FrameContext, constants: dict,
+                       vertices: int, instances: int = 1, cull_mode: str = "none") -> None:
+        """Record this structure's one draw: its pipeline variant for the pass, the camera,
+        structure and quantity bind groups, then ``vertices`` x ``instances``."""
+        pipeline = build_pipeline(
+            frame, self.shader,
+            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
+            constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
+            cull_mode=cull_mode,
+        )
+        rpass.set_pipeline(pipeline)
+        rpass.set_bind_group(0, frame.camera_bind_group)
+        rpass.set_bind_group(1, self.bind_group)
+        rpass.set_bind_group(2, self.quantity.bind_group)
+        rpass.draw(vertices, instances)
+
     def release(self) -> None:
         """Drop GPU objects now rather than at garbage collection."""
         for d in self.drawers.values():

@@ -8,7 +8,7 @@ import wgpu
 from ..structures.surface_mesh import SurfaceMesh
 from .layout import STRUCTURE
 from .pick import mesh_pick
-from .renderer import StructureRenderer, build_pipeline, register_renderer
+from .renderer import StructureRenderer, register_renderer
 from .resources import (
     sampler_entry,
     storage_entry,
@@ -121,17 +121,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         q = self.shown_quantity()
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.sample_location, 0) if q else 0
         cull = "back" if mesh.options.back_face_policy == "cull" else "none"
-        pipeline = build_pipeline(
-            frame, self.shader,
-            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
-            constants, transparent=pass_kind == "transparent",
-            pick=pass_kind == "pick", cull_mode=cull,
-        )
-        rpass.set_pipeline(pipeline)
-        rpass.set_bind_group(0, frame.camera_bind_group)
-        rpass.set_bind_group(1, self.bind_group)
-        rpass.set_bind_group(2, self.quantity.bind_group)
-        rpass.draw(3 * n_tri)
+        self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull)
 
     def release(self) -> None:
         for buf in self.buffers.values():
