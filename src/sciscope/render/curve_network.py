@@ -52,8 +52,6 @@ class CurveNetworkRenderer(StructureRenderer):
         self._radii_key = None
         self._has_radii = (False, False)
         self._node_values_key = None
-        self._bind_key = None
-        self.bind_group = None
 
     def _write(self, key: str, data: np.ndarray) -> None:
         self.buffers[key] = write_storage(self.device, self.buffers[key], data,
@@ -110,18 +108,7 @@ class CurveNetworkRenderer(StructureRenderer):
             element_count=cn.n_edges(),
         )
         matcap = self.shared.matcap_view(cn.options.material)
-        bind_key = (id(matcap),) + tuple(id(self.buffers[k]) for k in BUFFERS)
-        if bind_key != self._bind_key:
-            entries = [
-                {"binding": 0, "resource": {"buffer": self.uniform}},
-                {"binding": 1, "resource": matcap},
-                {"binding": 2, "resource": self.shared.sampler},
-            ]
-            entries += [{"binding": 3 + i, "resource": {"buffer": self.buffers[k]}}
-                        for i, k in enumerate(BUFFERS)]
-            self.bind_group = self.device.create_bind_group(layout=self.group_layout,
-                                                            entries=entries)
-            self._bind_key = bind_key
+        self.bind_structure_group(matcap, [self.buffers[k] for k in BUFFERS])
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return curve_pick(self.structure, element, sub)

@@ -23,7 +23,7 @@ from .peel import PeelPass
 from .pick import PickPass, PickSample
 from .render_image import RenderImagePass
 from .renderer import StructureRenderer, renderer_class_for
-from .resources import TU, SharedResources, create_uniform
+from .resources import TU, SharedResources, begin_cleared_pass, create_uniform
 from .slice_plane import SlicePlaneArray, SlicePlaneRenderer
 from .slice_plane_widget import SlicePlaneWidgets
 
@@ -182,20 +182,9 @@ class FrameGraph:
             len(scene.registry)
         if draw_ground:  # mirror / shadow passes, only in the modes that need them
             self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
-        rpass = encoder.begin_render_pass(
-            color_attachments=[{
-                "view": color.create_view(), "load_op": "clear", "store_op": "store",
-                "clear_value": (0.0, 0.0, 0.0, 0.0),
-            }],
-            depth_stencil_attachment={
-                "view": depth.create_view(), "depth_load_op": "clear",
-                "depth_store_op": "store", "depth_clear_value": 1.0,
-            },
-        )
+        rpass = begin_cleared_pass(encoder, color, depth)
         for r in opaque:
-            r.draw("opaque", rpass, frame)
-            for d in r.drawers.values():
-                d.draw("opaque", rpass, frame)
+            r.draw_with_drawers("opaque", rpass, frame)
         if draw_scene:
             self.render_images.draw(rpass, frame)
         if draw_ground:
@@ -205,9 +194,7 @@ class FrameGraph:
             self.slice_plane_renderer.draw(rpass, frame)
         peel = mode == "pretty" and bool(transparent)
         for r in [] if peel else transparent:  # 'simple': sorted back to front
-            r.draw("transparent", rpass, frame)
-            for d in r.drawers.values():
-                d.draw("transparent", rpass, frame)
+            r.draw_with_drawers("transparent", rpass, frame)
         rpass.end()
         if peel:
             self.peel.encode(encoder, frame, transparent,

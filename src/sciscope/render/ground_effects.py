@@ -26,7 +26,7 @@ import wgpu
 from ..core.camera import axis_vector, look_at_matrix
 from ..core.scene import Scene
 from .layout import CAMERA
-from .resources import TU, create_uniform
+from .resources import TU, begin_cleared_pass, create_uniform
 
 #: the ground shader's MODE codes (u_ground.mode)
 GROUND_MODE_CODES = {"tile": 0, "tile_reflection": 1, "shadow_only": 2}
@@ -179,16 +179,7 @@ class GroundEffects:
         width, height = size if size is not None else (frame.width, frame.height)
         sub = dataclasses.replace(frame, camera_bind_group=self.bind_groups[name],
                                   width=width, height=height)
-        rpass = encoder.begin_render_pass(
-            color_attachments=[{
-                "view": color.create_view(), "load_op": "clear", "store_op": "store",
-                "clear_value": (0.0, 0.0, 0.0, 0.0),
-            }],
-            depth_stencil_attachment={
-                "view": depth.create_view(), "depth_load_op": "clear",
-                "depth_store_op": "store", "depth_clear_value": 1.0,
-            },
-        )
+        rpass = begin_cleared_pass(encoder, color, depth)
         for r in opaque:
             r.draw("opaque", rpass, sub)
         rpass.end()

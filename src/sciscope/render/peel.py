@@ -114,9 +114,7 @@ class PeelPass:
                                           "depth_load_op": "load", "depth_store_op": "store"},
             )
             for r in renderers:
-                r.draw("transparent", rpass, sub)
-                for d in r.drawers.values():
-                    d.draw("transparent", rpass, sub)
+                r.draw_with_drawers("transparent", rpass, sub)
             rpass.end()
             self._blit(encoder, ("under", self.layer_group), self.accum, "load")
         self._blit(encoder, ("over", self.accum_group), scene_color, "load")

@@ -16,7 +16,7 @@ import numpy as np
 import wgpu
 
 from ..structures.polygons import NO_EDGE
-from .resources import TU
+from .resources import TU, begin_cleared_pass
 
 if TYPE_CHECKING:
     from ..structures.curve_network import CurveNetwork
@@ -67,16 +67,7 @@ class PickPass:
         """Draw ``renderers`` (pick ids already assigned) and read the texel at (x, y)."""
         ids, depth = self._pick_targets(frame.width, frame.height)
         encoder = self.device.create_command_encoder(label="pick")
-        rpass = encoder.begin_render_pass(
-            color_attachments=[{
-                "view": ids.create_view(), "load_op": "clear", "store_op": "store",
-                "clear_value": (0, 0, 0, 0),
-            }],
-            depth_stencil_attachment={
-                "view": depth.create_view(), "depth_load_op": "clear",
-                "depth_store_op": "discard", "depth_clear_value": 1.0,
-            },
-        )
+        rpass = begin_cleared_pass(encoder, ids, depth, depth_store="discard")
         # Only the asked-for pixel runs fragment work (the targets keep the view's size,
         # so every shader sees the same viewport as in the scene pass).
         rpass.set_scissor_rect(x, y, 1, 1)

@@ -35,8 +35,6 @@ class PointCloudRenderer(StructureRenderer):
         self.radii: wgpu.GPUBuffer | None = None
         self._data_version = -1
         self._radii_key = None
-        self._bind_key = None
-        self.bind_group = None
         self._matcap_baked = False
 
     def sync(self, frame) -> None:
@@ -67,20 +65,7 @@ class PointCloudRenderer(StructureRenderer):
         color = pc.options.color if self.shown_quantity() is None else None
         matcap, self._matcap_baked = self.shared.surface_matcap(pc.options.material, color,
                                                                    pc.n_points())
-        # The view itself, not its id: baked views are evicted and ids come back.
-        bind_key = (id(self.positions), id(self.radii), matcap)
-        if bind_key != self._bind_key:
-            self.bind_group = self.device.create_bind_group(
-                layout=self.group_layout,
-                entries=[
-                    {"binding": 0, "resource": {"buffer": self.uniform}},
-                    {"binding": 1, "resource": matcap},
-                    {"binding": 2, "resource": self.shared.sampler},
-                    {"binding": 3, "resource": {"buffer": self.positions}},
-                    {"binding": 4, "resource": {"buffer": self.radii}},
-                ],
-            )
-            self._bind_key = bind_key
+        self.bind_structure_group(matcap, [self.positions, self.radii])
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return element, {"index": element}

@@ -69,6 +69,8 @@ class StructureRenderer:
         self.drawers: dict = {}  # self-drawing quantities (see drawer.py)
         self.pick_id = 0  # this frame's id in the pick pass, set by the frame graph
         self._uniform_bytes = b""
+        self._bind_key: tuple | None = None
+        self.bind_group: wgpu.GPUBindGroup | None = None
 
     # --- protocol -----------------------------------------------------------------------
     def sync(self, frame: FrameContext) -> None:
@@ -137,6 +139,29 @@ class StructureRenderer:
             self.device.queue.write_buffer(self.uniform, 0, data)
             self._uniform_bytes = data
             self.stats["uniform_writes"] += 1
+
+    def draw_with_drawers(self, pass_kind: str, rpass, frame: FrameContext) -> None:
+        """This structure's draws for one pass, then those of its self-drawing quantities."""
+        self.draw(pass_kind, rpass, frame)
+        for d in self.drawers.values():
+            d.draw(pass_kind, rpass, frame)
+
+    def bind_structure_group(self, matcap: wgpu.GPUTextureView, buffers: list) -> None:
+        """(Re)build group 1 when its resources changed: the structure uniform, the matcap
+        and its sampler at bindings 0-2, then ``buffers`` (storage) from binding 3 on."""
+        # The view itself, not its id: baked matcap views are evicted and ids come back.
+        key = (matcap, *(id(b) for b in buffers))
+        if key == self._bind_key:
+            return
+        entries = [
+            {"binding": 0, "resource": {"buffer": self.uniform}},
+            {"binding": 1, "resource": matcap},
+            {"binding": 2, "resource": self.shared.sampler},
+        ]
+        entries += [{"binding": 3 + i, "resource": {"buffer": b}} for i, b in enumerate(buffers)]
+        self.bind_group = self.device.create_bind_group(layout=self.group_layout,
+                                                        entries=entries)
+        self._bind_key = key
 
     def draw_structure(self, pass_kind: str, rpass, frame: FrameContext, constants: dict,
                        vertices: int, instances: int = 1, cull_mode: str = "none") -> None:

@@ -104,6 +104,21 @@ def create_data_texture(device: wgpu.GPUDevice, image: np.ndarray,
     return tex
 
 
+def begin_cleared_pass(encoder, color: wgpu.GPUTexture, depth: wgpu.GPUTexture,
+                       depth_store: str = "store") -> wgpu.GPURenderPassEncoder:
+    """A render pass that clears ``color`` to transparent black and ``depth`` to 1."""
+    return encoder.begin_render_pass(
+        color_attachments=[{
+            "view": color.create_view(), "load_op": "clear", "store_op": "store",
+            "clear_value": (0.0, 0.0, 0.0, 0.0),
+        }],
+        depth_stencil_attachment={
+            "view": depth.create_view(), "depth_load_op": "clear",
+            "depth_store_op": depth_store, "depth_clear_value": 1.0,
+        },
+    )
+
+
 def _linear_to_srgb_u8(c: np.ndarray) -> np.ndarray:
     c = np.clip(c, 0.0, 1.0)
     s = np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1 / 2.4) - 0.055)

@@ -37,8 +37,6 @@ class SurfaceMeshRenderer(StructureRenderer):
         )
         self.buffers: dict[str, wgpu.GPUBuffer] = {}
         self._data_version = -1
-        self._bind_key = None
-        self.bind_group = None
         self._upload_topology()
 
     def _upload_topology(self) -> None:
@@ -84,18 +82,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         )
         matcap = self.shared.matcap_view(o.material)
         order = ("positions", "normals") + TOPOLOGY_BUFFERS
-        bind_key = (id(matcap),) + tuple(id(self.buffers[k]) for k in order)
-        if bind_key != self._bind_key:
-            entries = [
-                {"binding": 0, "resource": {"buffer": self.uniform}},
-                {"binding": 1, "resource": matcap},
-                {"binding": 2, "resource": self.shared.sampler},
-            ]
-            entries += [{"binding": 3 + i, "resource": {"buffer": self.buffers[k]}}
-                        for i, k in enumerate(order)]
-            self.bind_group = self.device.create_bind_group(layout=self.group_layout,
-                                                            entries=entries)
-            self._bind_key = bind_key
+        self.bind_structure_group(matcap, [self.buffers[k] for k in order])
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return mesh_pick(self.structure, element, sub)

@@ -66,8 +66,6 @@ class VolumeGridRenderer(StructureRenderer):
         )
         self.grid_buf = None
         self._grid_bytes = b""
-        self._bind_key = None
-        self.bind_group = None
         self._iso_key = None
         self.iso_renderer: _IsosurfaceRenderer | None = None
 
@@ -108,15 +106,7 @@ class VolumeGridRenderer(StructureRenderer):
             element_count=grid.n_cells(),
         )
         matcap = self.shared.matcap_view(o.material)
-        bind_key = (id(matcap), id(self.grid_buf))
-        if bind_key != self._bind_key:
-            self.bind_group = self.device.create_bind_group(layout=self.group_layout, entries=[
-                {"binding": 0, "resource": {"buffer": self.uniform}},
-                {"binding": 1, "resource": matcap},
-                {"binding": 2, "resource": self.shared.sampler},
-                {"binding": 3, "resource": {"buffer": self.grid_buf}},
-            ])
-            self._bind_key = bind_key
+        self.bind_structure_group(matcap, [self.grid_buf])
         self._sync_isosurface(frame)
 
     def _sync_isosurface(self, frame) -> None:
