@@ -11,29 +11,22 @@ from typing import TYPE_CHECKING
 
 import wgpu
 
+from .class_table import ClassTable
+
 if TYPE_CHECKING:
     from ..quantities.base import Quantity
     from .frame import FrameContext
     from .renderer import StructureRenderer
 
-_DRAWERS: dict[type, type] = {}
+_DRAWERS = ClassTable("drawer")
 
 
-def register_drawer(quantity_cls: type):
-    """Class decorator: use this drawer for ``quantity_cls`` and its subclasses."""
-
-    def wrap(drawer_cls: type) -> type:
-        _DRAWERS[quantity_cls] = drawer_cls
-        return drawer_cls
-
-    return wrap
+#: class decorator: use this drawer for a quantity class and its subclasses
+register_drawer = _DRAWERS.register
 
 
 def drawer_class_for(quantity: Quantity) -> type:
-    for cls in type(quantity).__mro__:
-        if cls in _DRAWERS:
-            return _DRAWERS[cls]
-    raise TypeError(f"no drawer is registered for {type(quantity).__name__}")
+    return _DRAWERS.lookup(quantity)
 
 
 class QuantityDrawer:

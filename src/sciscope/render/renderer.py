@@ -9,6 +9,7 @@ import wgpu
 
 from ..core.materials import is_flat
 from ..structures.structure import Structure
+from .class_table import ClassTable
 from .layout import STRUCTURE
 from .quantity import QuantityBinding, quantity_kind
 from .resources import create_uniform
@@ -16,7 +17,6 @@ from .resources import create_uniform
 if TYPE_CHECKING:
     from .frame import FrameContext
 
-_RENDERERS: dict[type, type] = {}
 
 # Blend state for structures with transparency < 1 (premultiplied accumulation of alpha).
 ALPHA_BLEND = {
@@ -29,21 +29,13 @@ OPAQUE_BLEND = {
 }
 
 
-def register_renderer(structure_cls: type):
-    """Class decorator: use this renderer for ``structure_cls`` and its subclasses."""
-
-    def wrap(renderer_cls: type) -> type:
-        _RENDERERS[structure_cls] = renderer_cls
-        return renderer_cls
-
-    return wrap
+_RENDERERS = ClassTable("renderer")
+#: class decorator: use this renderer for a structure class and its subclasses
+register_renderer = _RENDERERS.register
 
 
 def renderer_class_for(structure: Structure) -> type:
-    for cls in type(structure).__mro__:
-        if cls in _RENDERERS:
-            return _RENDERERS[cls]
-    raise TypeError(f"no renderer is registered for {type(structure).__name__}")
+    return _RENDERERS.lookup(structure)
 
 
 class StructureRenderer:
