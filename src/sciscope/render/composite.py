@@ -6,7 +6,7 @@ import numpy as np
 import wgpu
 
 from .layout import COMPOSITE
-from .resources import BU, SS, create_uniform, uniform_entry
+from .resources import BU, SS, create_uniform, uniform_entry, write_if_changed
 from .shader import shader_module
 
 
@@ -58,11 +58,11 @@ class CompositePass:
         u["white_level"] = scene.options.white_level
         u["ssaa"] = ssaa
         u["encode_srgb"] = int(not target_format.endswith("-srgb"))
-        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
+        write_if_changed(self.device, self.uniform, u.tobytes())
         bg = np.zeros(4, np.float32)
         bg[:3] = srgb_to_linear(scene.options.background_color[:3])
         bg[3] = scene.options.background_color[3]
-        self.device.queue.write_buffer(self.background, 0, bg.tobytes())
+        write_if_changed(self.device, self.background, bg.tobytes())
         if self._bind is None or self._bind[0] is not scene_color:
             group = self.device.create_bind_group(
                 layout=self.layout,

@@ -23,7 +23,7 @@ from .peel import PeelPass
 from .pick import PickPass, PickSample
 from .render_image import RenderImagePass
 from .renderer import StructureRenderer, renderer_class_for
-from .resources import TU, SharedResources, begin_cleared_pass, create_uniform
+from .resources import TU, SharedResources, begin_cleared_pass, create_uniform, write_if_changed
 from .slice_plane import SlicePlaneArray, SlicePlaneRenderer
 from .slice_plane_widget import SlicePlaneWidgets
 
@@ -127,7 +127,7 @@ class FrameGraph:
         u["exposure"] = scene.options.exposure
         u["white_level"] = scene.options.white_level
         u["slice_plane_count"] = self._slice_count = self.slice_plane_array.write(scene)
-        self.device.queue.write_buffer(self.camera_uniform, 0, u.tobytes())
+        write_if_changed(self.device, self.camera_uniform, u.tobytes())
 
     # --- picking ------------------------------------------------------------------------
     def pick(self, scene: Scene, x: int, y: int, width: int, height: int) -> PickSample | None:

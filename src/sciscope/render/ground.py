@@ -13,7 +13,7 @@ from ..core.camera import axis_vector
 from .ground_effects import GROUND_MODE_CODES, REFLECTION_WEIGHT
 from .layout import GROUND
 from .renderer import ALPHA_BLEND
-from .resources import create_uniform, uniform_entry
+from .resources import create_uniform, uniform_entry, write_if_changed
 
 
 class GroundRenderer:
@@ -74,7 +74,7 @@ class GroundRenderer:
         u["blur_iters"] = scene.options.shadow_blur_iters
         u["reflection_weight"] = REFLECTION_WEIGHT
         u["light_view_proj"] = effects.light_view_proj.T
-        self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
+        write_if_changed(self.device, self.uniform, u.tobytes())
         rpass.set_pipeline(self._get_pipeline(frame))
         rpass.set_bind_group(0, frame.camera_bind_group)
         rpass.set_bind_group(1, self.bind_group)

@@ -21,7 +21,13 @@ from ..quantities import (
     TransparencyQuantity,
 )
 from .layout import QUANTITY
-from .resources import SharedResources, create_data_texture, create_uniform, write_storage
+from .resources import (
+    SharedResources,
+    create_data_texture,
+    create_uniform,
+    write_if_changed,
+    write_storage,
+)
 
 KIND_NONE, KIND_SCALAR, KIND_COLOR, KIND_PARAM, KIND_TEXTURE_SCALAR, KIND_TEXTURE_COLOR = range(6)
 #: ``param_style`` codes of snippets/parameterization.wgsl
@@ -239,10 +245,7 @@ class QuantityBinding:
         u = QUANTITY.new()
         if q is not None:
             painter.write(q, u, length_scale)
-        data = u.tobytes()
-        if data != getattr(self, "_uniform_bytes", None):  # queue writes cost per call
-            self.device.queue.write_buffer(self.uniform, 0, data)
-            self._uniform_bytes = data
+        write_if_changed(self.device, self.uniform, u.tobytes())
         cmap = painter.cmap(q) if q is not None else "viridis"
         bind_key = (self._resource_gen, cmap)
         if bind_key != self._bind_key:

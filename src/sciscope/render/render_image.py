@@ -21,6 +21,7 @@ from .resources import (
     sampler_entry,
     texture_entry,
     uniform_entry,
+    write_if_changed,
 )
 
 SHADER = "render_image.wgsl"
@@ -43,7 +44,6 @@ class _ImageGPU:
         self.bind_key = None
         self.textures: list[wgpu.GPUTexture] = []
         self.bind_group = None
-        self._uniform_bytes = b""
 
     def sync(self, device, shared, layout) -> None:
         q = self.quantity
@@ -67,9 +67,7 @@ class _ImageGPU:
         u["alpha"] = o.transparency
         u["has_normals"] = int(q.normals is not None)
         u["lit"] = int(q.lit)
-        if u.tobytes() != self._uniform_bytes:  # queue writes cost per call: skip repeats
-            self._uniform_bytes = u.tobytes()
-            device.queue.write_buffer(self.uniform, 0, self._uniform_bytes)
+        write_if_changed(device, self.uniform, u.tobytes())
         matcap = shared.matcap_view(o.material)
         bind_key = (id(matcap),) + tuple(id(t) for t in self.textures)
         if bind_key != self.bind_key:

@@ -12,7 +12,7 @@ from ..structures.structure import Structure
 from .class_table import ClassTable
 from .layout import STRUCTURE
 from .quantity import QuantityBinding, quantity_kind
-from .resources import create_uniform
+from .resources import create_uniform, write_if_changed
 
 if TYPE_CHECKING:
     from .frame import FrameContext
@@ -60,7 +60,6 @@ class StructureRenderer:
         self.stats = {"data_uploads": 0, "pipeline_builds": 0, "uniform_writes": 0}
         self.drawers: dict = {}  # self-drawing quantities (see drawer.py)
         self.pick_id = 0  # this frame's id in the pick pass, set by the frame graph
-        self._uniform_bytes = b""
         self._bind_key: tuple | None = None
         self.bind_group: wgpu.GPUBindGroup | None = None
 
@@ -125,11 +124,7 @@ class StructureRenderer:
         u["slice_ignore_mask"] = self.slice_ignore_mask(frame)
         for key, value in fields.items():
             u[key] = value
-        data = u.tobytes()
-        # Queue writes cost per call (staging and a copy at submit): skip unchanged ones.
-        if data != self._uniform_bytes:
-            self.device.queue.write_buffer(self.uniform, 0, data)
-            self._uniform_bytes = data
+        if write_if_changed(self.device, self.uniform, u.tobytes()):
             self.stats["uniform_writes"] += 1
 
     def draw_with_drawers(self, pass_kind: str, rpass, frame: FrameContext) -> None:

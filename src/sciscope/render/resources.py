@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 import wgpu
 
@@ -102,6 +104,22 @@ def create_data_texture(device: wgpu.GPUDevice, image: np.ndarray,
         {"offset": 0, "bytes_per_row": img.strides[0], "rows_per_image": h}, (w, h, 1),
     )
     return tex
+
+
+_last_written: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def write_if_changed(device: wgpu.GPUDevice, buffer: wgpu.GPUBuffer, data: bytes) -> bool:
+    """Write ``data`` to the start of a (uniform) buffer unless it already holds it.
+
+    Each queue write costs a staging copy at submit, so per-frame uniforms that did not
+    change are skipped. Returns whether a write happened.
+    """
+    if _last_written.get(buffer) == data:
+        return False
+    device.queue.write_buffer(buffer, 0, data)
+    _last_written[buffer] = data
+    return True
 
 
 def begin_cleared_pass(encoder, color: wgpu.GPUTexture, depth: wgpu.GPUTexture,
