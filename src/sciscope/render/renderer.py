@@ -60,6 +60,7 @@ class StructureRenderer:
         self.stats = {"data_uploads": 0, "pipeline_builds": 0, "uniform_writes": 0}
         self.drawers: dict = {}  # self-drawing quantities (see drawer.py)
         self.pick_id = 0  # this frame's id in the pick pass, set by the frame graph
+        self.scene = frame.scene
         self._bind_key: tuple | None = None
         self.bind_group: wgpu.GPUBindGroup | None = None
 
@@ -79,7 +80,10 @@ class StructureRenderer:
                 or self.alpha_location() > 0)
 
     def alpha_quantity(self):
-        """The enabled transparency quantity this renderer draws, or None."""
+        """The enabled transparency quantity this renderer draws, or None (always None in
+        transparency mode 'none', where everything is drawn opaque)."""
+        if self.scene.options.transparency_mode == "none":
+            return None
         q = self.structure.transparency_quantity()
         return q if q is not None and q.defined_on in self.alpha_location_codes else None
 
