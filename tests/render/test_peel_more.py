@@ -54,3 +54,73 @@ def test_mode_none_draws_transparency_quantities_opaque(offscreen_128, kind):
     assert np.abs(flat - opaque).max() <= 1  # fully covered, the same red
     ps.set_transparency_mode("simple")
     assert abs(_shot(True)[64, 64, 3] - 0.3 * 255) <= 3
+
+
+# --- curve networks -------------------------------------------------------------------------
+def _curve(alpha_on: str, values) -> ps.CurveNetwork:
+    nodes = np.array([[-1.2, 0, 0], [0, 0, 0], [1.2, 0, 0]], float)
+    cn = ps.register_curve_network("c", nodes, "line", material="flat", color=(0, 0, 1))
+    cn.set_radius(0.15, relative=False)
+    cn.add_transparency_quantity("a", values, defined_on=alpha_on, enabled=True)
+    ps.set_view_projection_mode("orthographic")
+    _front_view()
+    return cn
+
+
+def test_curve_edge_transparency_quantity(offscreen_128):
+    _curve("edges", [0.25, 1.0])
+    img = _shot(True)
+    row = img[64, :, 3]
+    covered = np.flatnonzero(row > 0)
+    left, right = covered.min(), covered.max()
+    # The left edge is a quarter opaque, the right one opaque; the end node spheres (seen
+    # past the tube ends) take the opacity of their one edge.
+    assert abs(row[left + (64 - left) // 2] - 0.25 * 255) <= 3
+    assert row[64 + (right - 64) // 2] >= 254
+    assert abs(row[left + 2] - 0.25 * 255) <= 3
+    assert row[right - 2] >= 254
+    assert img[64, 64 + (right - 64) // 2, 2] > 200  # still the blue color
+    # Mode 'none': all of it opaque; 'simple' blends as 'pretty' does for one structure.
+    ps.set_transparency_mode("none")
+    assert (_shot(True)[64, left + 1:right, 3] >= 254).all()
+    ps.set_transparency_mode("simple")
+    assert abs(_shot(True)[64, left + (64 - left) // 2, 3] - 0.25 * 255) <= 3
+
+
+def test_curve_edge_transparency_on_joints_is_the_incident_mean(offscreen_128):
+    nodes = np.array([[-1, -1, 0], [0, 0, 0], [1, -1, 0], [1, 1, 0]], float)
+    cn = ps.register_curve_network("v", nodes, np.array([[0, 1], [1, 2]]), material="flat")
+    cn.set_radius(0.15, relative=False)
+    cn.add_transparency_quantity("a", [0.2, 0.6], defined_on="edges", enabled=True)
+    ps.set_view_projection_mode("orthographic")
+    _front_view()
+    img = _shot(True)
+    # Above the joint of the V only its node sphere is drawn: the mean of its two edges.
+    top = np.flatnonzero(img[:64, 64, 3] > 0).min()
+    assert abs(img[top + 2, 64, 3] - 0.4 * 255) <= 3
+    # Node 3 has no edge: its sphere is opaque.
+    right = np.flatnonzero(img[:64, :, 3].max(axis=0) > 0).max()
+    assert img[:64, right - 3, 3].max() >= 254
+
+
+def test_curve_node_transparency_interpolates_along_edges(offscreen_128):
+    _curve("nodes", [0.0, 1.0, 0.2])
+    img = _shot(True)
+    row = img[64, :, 3]
+    covered = np.flatnonzero(row > 0)
+    left, right = covered.min() - 1, covered.max()
+    # Node spheres: 0 (invisible), 1, 0.2; along each edge the opacity is interpolated.
+    quarter = int(round(left + (64 - left) * 0.5))
+    assert abs(row[quarter] - 0.5 * 255) <= 12
+    assert row[64] >= 254
+    assert abs(row[right - 2] - 0.2 * 255) <= 4
+    assert row[left:quarter].mean() < row[quarter:64].mean()
+
+
+def test_curve_transparency_quantity_rejects_bad_values():
+    cn = ps.register_curve_network("c", np.eye(3), "line")
+    with pytest.raises(ValueError):
+        cn.add_transparency_quantity("t", np.ones(3), defined_on="edges")
+    with pytest.raises(ValueError):
+        cn.add_transparency_quantity("t", [0.5, 2.0, 1.0])
+    assert not cn.has_quantity("t")

@@ -99,8 +99,11 @@ def test_transparency_locations():
     with pytest.raises(ValueError, match="defined_on"):
         mesh.add_transparency_quantity("t", np.ones(5), defined_on="edges")
     cn = ps.register_curve_network("cn", np.eye(3), "line")
+    assert cn.add_transparency_quantity("t", np.ones(2), defined_on="edges").defined_on == \
+        "edges"
+    vol = ps.register_volume_grid("g", (2, 2, 2), (0, 0, 0), (1, 1, 1))
     with pytest.raises(ValueError, match="add_transparency_quantity"):
-        cn.add_transparency_quantity("t", np.ones(3))
+        vol.add_transparency_quantity("t", np.ones(8))
 
 
 def test_transparency_update_values(mesh):

@@ -29,10 +29,22 @@ LINE_WIDTH_PX = 1.5
 BUFFERS = ("positions", "edges", "node_radii", "edge_radii", "node_values")
 
 
+class _AlphaUpload:
+    """What the alpha buffer holds for an edge transparency quantity: the E edge opacities,
+    then per node their mean over its incident edges (1 for a node without edges), which
+    the node spheres show."""
+
+    def __init__(self, cn: CurveNetwork, q):
+        means = incident_mean(cn.edges, cn.n_nodes(), q.values)
+        self.values = np.concatenate([q.values, np.nan_to_num(means, nan=1.0)])
+        self.data_version = q.data_version
+
+
 @register_renderer(CurveNetwork)
 class CurveNetworkRenderer(StructureRenderer):
     shader = "curve_network.wgsl"
     passes = ("opaque", "transparent", "pick")
+    alpha_location_codes = LOCATION_CODES
 
     def __init__(self, frame, structure: CurveNetwork):
         super().__init__(frame, structure)
@@ -52,6 +64,7 @@ class CurveNetworkRenderer(StructureRenderer):
         self._radii_key = None
         self._has_radii = (False, False)
         self._node_values_key = None
+        self._alpha = (None, None)  # (key, what the alpha buffer holds)
 
     def _write(self, key: str, data: np.ndarray) -> None:
         self.buffers[key] = write_storage(self.device, self.buffers[key], data,
@@ -90,6 +103,16 @@ class CurveNetworkRenderer(StructureRenderer):
             self._write("node_values", values)
             self._node_values_key = key
 
+    def _alpha_upload(self):
+        q = self.alpha_quantity()
+        if q is None or q.defined_on == "nodes":
+            return q
+        cn: CurveNetwork = self.structure
+        key = (q, q.data_version, cn.data_version)
+        if key != self._alpha[0]:
+            self._alpha = (key, _AlphaUpload(cn, q))
+        return self._alpha[1]
+
     def sync(self, frame) -> None:
         cn: CurveNetwork = self.structure
         if cn.data_version != self._data_version:
@@ -99,7 +122,7 @@ class CurveNetworkRenderer(StructureRenderer):
         self._sync_radii(frame)
         q = self.shown_quantity()
         self._sync_node_values(q)
-        self.quantity.sync(q, frame.length_scale)
+        self.quantity.sync(q, frame.length_scale, alpha=self._alpha_upload())
         self.write_structure_uniform(
             frame,
             color=(*cn.options.color, 1.0),

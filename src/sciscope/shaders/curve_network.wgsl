@@ -272,6 +272,18 @@ fn rgba_at(ids: vec4u, axial: f32) -> vec4f {
     return element_rgba(ids.x);
 }
 
+// Opacity from the transparency quantity (ALPHA_LOCATION 1 nodes, interpolated along edges;
+// 2 edges, with the node spheres' incident means stored after the E edge values).
+fn alpha_at(ids: vec4u, axial: f32) -> f32 {
+    if (ALPHA_LOCATION == 1u) {
+        return mix(element_alpha(ids.y), element_alpha(ids.z), axial);
+    }
+    if (ALPHA_LOCATION == 2u && ids.w == 1u) {
+        return element_alpha(u_structure.element_count + ids.x);
+    }
+    return element_alpha(ids.x);
+}
+
 struct FragmentOut {
     @location(0) color: vec4f,
     @builtin(frag_depth) depth: f32,
@@ -349,7 +361,7 @@ fn fs_main(in: VertexOut) -> FragmentOut {
         rgb = inverse_tonemap(base.rgb);  // lines are unlit: they show their color exactly
     }
     var out: FragmentOut;
-    out.color = vec4f(rgb, base.a * u_structure.alpha);
+    out.color = vec4f(rgb, base.a * u_structure.alpha * alpha_at(in.ids, axial));
     out.depth = depth;
     peel_discard(in.clip.xy, depth);
     return out;

@@ -83,6 +83,7 @@ class CurveNetwork(RadiusMethods, Structure):
     type_name = "Curve Network"
     default_location = "nodes"
     locations = ("nodes", "edges")
+    transparency_locations = ("nodes", "edges")
 
     def __init__(self, name: str, nodes: Any, edges: Any, **options: Any):
         check_name("name", name)
