@@ -124,3 +124,50 @@ def test_curve_transparency_quantity_rejects_bad_values():
     with pytest.raises(ValueError):
         cn.add_transparency_quantity("t", [0.5, 2.0, 1.0])
     assert not cn.has_quantity("t")
+
+
+# --- vector arrows in the ground passes -----------------------------------------------------
+def _pixel_of(world) -> tuple[int, int]:
+    """(row, column) of a world point in the last screenshot's camera."""
+    from sciscope.core.scene import scene
+
+    cam = scene.camera
+    clip = cam.projection(scene.length_scale) @ cam.view @ np.append(world, 1.0)
+    x, y = clip[:2] / clip[3]
+    return int((1 - y) / 2 * 128), int((x + 1) / 2 * 128)
+
+
+def _arrows_over_ground(mode: str, with_vectors: bool) -> np.ndarray:
+    ps.remove_all_structures()
+    pts = np.array([[-0.8, 0.0, z] for z in np.linspace(-0.3, 0.3, 8)])
+    pc = ps.register_point_cloud("p", pts)
+    pc.set_radius(0.01, relative=False)
+    if with_vectors:  # long sideways arrows, far past the points
+        pc.add_vector_quantity("v", np.tile([1.6, 0.0, 0.0], (8, 1)), vectortype="ambient",
+                               enabled=True, radius=0.06, color=(1, 0, 0), material="flat")
+        pc.get_quantity("v").set_radius(0.06, relative=False)
+    ps.set_ground_plane_mode(mode)
+    ps.set_ground_plane_height_mode("manual")
+    ps.set_ground_plane_height(-0.5)
+    ps.look_at((1.5, 3.0, 2.5), (0.0, -0.5, 0.0))
+    return _shot(mode == "shadow_only")
+
+
+def test_vector_arrows_cast_ground_shadows(offscreen_128):
+    bare = _arrows_over_ground("shadow_only", False)
+    arrows = _arrows_over_ground("shadow_only", True)
+    r, c = _pixel_of((0.4, -0.5, 0.0))  # the ground under the middle of the arrows
+    assert bare[r, c, 3] == 0  # no shadow without the vector quantity
+    assert arrows[r, c, 3] > 30 and arrows[r, c, :3].max() < 10
+    far = _pixel_of((0.4, -0.5, 1.5))  # beside the arrows: no shadow
+    assert arrows[far[0], far[1], 3] == 0
+
+
+def test_vector_arrows_show_in_the_ground_reflection(offscreen_128):
+    bare = _arrows_over_ground("tile_reflection", False)
+    arrows = _arrows_over_ground("tile_reflection", True)
+    # The arrows' mirror image, below the ground: the tile tinted red.
+    r, c = _pixel_of((0.4, -1.0, 0.0))
+    tint = lambda img: img[r - 1:r + 2, c - 1:c + 2].mean(axis=(0, 1))  # noqa: E731
+    t_bare, t_arrows = tint(bare), tint(arrows)
+    assert t_arrows[0] - t_arrows[2] > t_bare[0] - t_bare[2] + 10

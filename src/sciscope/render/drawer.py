@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+import numpy as np
 import wgpu
 
 from .class_table import ClassTable
@@ -43,6 +44,11 @@ class QuantityDrawer:
 
     def draw(self, pass_kind: str, rpass: wgpu.GPURenderPassEncoder, frame: FrameContext):
         raise NotImplementedError
+
+    def world_bounds(self, frame: FrameContext) -> tuple[np.ndarray, np.ndarray] | None:
+        """(low, high) world corners of what this drawer draws where it reaches past its
+        structure (the ground's shadow map must cover it), or None."""
+        return None
 
     def release(self) -> None:
         for value in list(vars(self).values()):

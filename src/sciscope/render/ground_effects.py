@@ -12,8 +12,8 @@ their cached pipelines are reused:
 - 'shadow_only': an orthographic light looking down ``-up`` over the scene's bounding
   box; the ground shader compares its depth map with the ground's depth in that view.
 
-Self-drawing quantities (vector arrows) are left out of both passes: they write their own
-camera-dependent transforms.
+Self-drawing quantities (vector arrows) are drawn with their structures: they read the
+camera from the same bind group.
 """
 
 from __future__ import annotations
@@ -62,9 +62,12 @@ def mirror_matrix(up: np.ndarray, height: float) -> np.ndarray:
     return m
 
 
-def light_matrices(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
-    """(view, orthographic projection) of a light looking down -up over the scene box."""
+def light_matrices(scene: Scene, bounds: list | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(view, orthographic projection) of a light looking down -up over the scene box,
+    grown to hold the (low, high) boxes of ``bounds``."""
     low, high, ls = scene.extents()
+    for lo, hi in bounds or ():
+        low, high = np.minimum(low, lo), np.maximum(high, hi)
     up = axis_vector(scene.camera.up_dir)
     center = 0.5 * (low + high)
     radius = 0.5 * float(np.linalg.norm(high - low)) + 0.05 * ls
@@ -80,6 +83,12 @@ def light_matrices(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     proj[2, 3] = near / (near - far)
     proj[3, 3] = 1.0
     return view, proj
+
+
+def drawn_bounds(frame, renderers: list) -> list:
+    """World boxes of self-drawing quantities that may reach past their structures."""
+    boxes = (d.world_bounds(frame) for r in renderers for d in r.drawers.values())
+    return [b for b in boxes if b is not None]
 
 
 class GroundEffects:
@@ -158,7 +167,7 @@ class GroundEffects:
             self._draw(encoder, frame, opaque, "mirror", data, color, depth)
             refl_color = color
         elif mode == "shadow_only":
-            view, proj = light_matrices(scene)
+            view, proj = light_matrices(scene, drawn_bounds(frame, opaque))
             self.light_view_proj = proj @ view
             s = SHADOW_MAP_SIZE
             data = camera_uniform_bytes(scene, view, proj, s, s, frame.length_scale, True,
@@ -181,6 +190,6 @@ class GroundEffects:
                                   width=width, height=height)
         rpass = begin_cleared_pass(encoder, color, depth)
         for r in opaque:
-            r.draw("opaque", rpass, sub)
+            r.draw_with_drawers("opaque", rpass, sub)
         rpass.end()
         self.passes_run += 1

@@ -152,7 +152,7 @@ COMPOSITE = UniformLayout(
 VECTOR = UniformLayout(
     "VectorUniforms",
     [
-        ("model_view", "mat4x4f"),  # object space -> view space
+        ("model", "mat4x4f"),  # object space -> world space
         ("color", "vec4f"),  # sRGB
         ("length_mult", "f32"),  # stored vector -> drawn arrow
         ("radius", "f32"),  # head radius, world units

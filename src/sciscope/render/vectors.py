@@ -64,6 +64,8 @@ class VectorDrawer(QuantityDrawer):
         self._arrows_version = -1
         self._bind_key = None
         self._baked = False
+        self._bounds_key = None
+        self._bounds = None
         self.stats = {"data_uploads": 0, "bind_group_builds": 0}
 
     def sync(self, frame) -> None:
@@ -121,7 +123,8 @@ class VectorDrawer(QuantityDrawer):
         o = q.options
         u = VECTOR.new()
         # Matrices go to WGSL column-major: numpy row-major data of the transpose.
-        u["model_view"] = (frame.scene.camera.view @ q.structure.options.transform).T
+        # Not premultiplied by the view: the ground passes draw it from other cameras.
+        u["model"] = q.structure.options.transform.T
         u["color"] = (*o.color, 1.0)
         u["length_mult"] = q.length_factor(frame.length_scale)
         u["radius"] = o.radius.resolve(frame.length_scale)
@@ -132,6 +135,20 @@ class VectorDrawer(QuantityDrawer):
 
         u["slice_ignore_mask"] = ignore_mask_of(frame.scene, q.structure)
         self.device.queue.write_buffer(self.uniform, 0, u.tobytes())
+
+    def world_bounds(self, frame):
+        q: VectorQuantity = self.quantity
+        transform = q.structure.options.transform
+        key = (self._anchors_version, self._arrows_version, q.length_factor(frame.length_scale),
+               transform.tobytes())
+        if key != self._bounds_key:
+            anchors = np.asarray(q.structure.element_positions(q.defined_on), np.float64)
+            tips = anchors[None] + q.length_factor(frame.length_scale) * q.arrows
+            ends = np.concatenate([anchors, tips.reshape(-1, 3)])
+            ends = ends @ transform[:3, :3].T + transform[:3, 3]
+            self._bounds = (ends.min(axis=0), ends.max(axis=0)) if len(ends) else None
+            self._bounds_key = key
+        return self._bounds
 
     def draw(self, pass_kind: str, rpass, frame) -> None:
         if pass_kind not in ("opaque", "transparent") or not self.bind_groups:

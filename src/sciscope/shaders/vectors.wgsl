@@ -50,8 +50,9 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     let v3 = 3u * arrow;
     let anchor = vec3f(b_anchors[a3], b_anchors[a3 + 1u], b_anchors[a3 + 2u]);
     let vec = vec3f(b_arrows[v3], b_arrows[v3 + 1u], b_arrows[v3 + 2u]);
-    let tail = (u_vector.model_view * vec4f(anchor, 1.0)).xyz;
-    let tip = tail + (u_vector.model_view * vec4f(vec, 0.0)).xyz * u_vector.length_mult;
+    let model_view = u_camera.view * u_vector.model;
+    let tail = (model_view * vec4f(anchor, 1.0)).xyz;
+    let tip = tail + (model_view * vec4f(vec, 0.0)).xyz * u_vector.length_mult;
     let r = min(u_vector.radius, HEAD_LENGTH * length(tip - tail));
     // Cut the axis at the near plane, so nothing behind the eye is projected.
     let zc = -near_distance();
