@@ -1,4 +1,4 @@
-"""Scene appearance options: ground plane, background, tone mapping, SSAA."""
+"""Scene appearance options: ground plane, background, tone mapping, SSAA, SSAO."""
 
 from __future__ import annotations
 
@@ -125,3 +125,56 @@ def set_exposure(e: float) -> None:
 
 def set_white_level(w: float) -> None:
     scene.options.set("white_level", check_number("w", w, low=0.0, low_open=True))
+
+
+def get_exposure() -> float:
+    return float(scene.options.exposure)
+
+
+def get_white_level() -> float:
+    return float(scene.options.white_level)
+
+
+def set_gamma(g: float) -> None:
+    """Display gamma (default 2.2: the sRGB curve alone; larger values brighten)."""
+    scene.options.set("gamma", check_number("g", g, low=0.0, low_open=True))
+
+
+def get_gamma() -> float:
+    return float(scene.options.gamma)
+
+
+def set_SSAO_enabled(enabled: bool) -> None:  # noqa: N802 (polyscope-style SSAA naming)
+    """Screen-space ambient occlusion on every structure type (off by default)."""
+    scene.options.set("ssao_enabled", check_bool("enabled", enabled))
+
+
+def get_SSAO_enabled() -> bool:  # noqa: N802
+    return bool(scene.options.ssao_enabled)
+
+
+def set_SSAO_radius(radius: float) -> None:  # noqa: N802
+    """Sampling radius of SSAO, relative to the length scale (default 0.05)."""
+    scene.options.set("ssao_radius", check_number("radius", radius, low=0.0, low_open=True))
+
+
+def get_SSAO_radius() -> float:  # noqa: N802
+    return float(scene.options.ssao_radius)
+
+
+def set_SSAO_strength(strength: float) -> None:  # noqa: N802
+    """How strongly occlusion darkens (0: none; default 1)."""
+    scene.options.set("ssao_strength", check_number("strength", strength, low=0.0))
+
+
+def get_SSAO_strength() -> float:  # noqa: N802
+    return float(scene.options.ssao_strength)
+
+
+def set_SSAO_sample_count(n: int) -> None:  # noqa: N802
+    """Occlusion samples per pixel, 1 to 64 (default 16)."""
+    scene.options.set("ssao_sample_count", check_int("n", n, low=1, high=64))
+
+
+def get_SSAO_sample_count() -> int:  # noqa: N802
+    return int(scene.options.ssao_sample_count)

@@ -34,7 +34,12 @@ class SceneOptions(Options):
     transparency_render_passes: int = option(8, doc="depth-peeling layers in 'pretty' mode")
     exposure: float = option(1.0, doc="tone mapping exposure")
     white_level: float = option(0.75, doc="tone mapping white level")
-    gamma: float = option(2.2, doc="display gamma (applied by the sRGB target)")
+    gamma: float = option(2.2, doc="display gamma; 2.2 is the plain sRGB encoding")
+    ssao_enabled: bool = option(False, doc="screen-space ambient occlusion")
+    ssao_radius: float = option(0.05, doc="SSAO sampling radius, relative to the length scale",
+                                range=(0.005, 0.5))
+    ssao_strength: float = option(1.0, doc="SSAO darkening strength", range=(0.0, 4.0))
+    ssao_sample_count: int = option(16, doc="SSAO samples per pixel (1-64)", range=(1, 64))
     ssaa_factor: int = option(1, tier="pipeline", doc="supersampling factor 1-4")
     render_scene: bool = option(True, doc="draw the 3D scene (False: background and UI only)")
 

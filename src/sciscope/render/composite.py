@@ -6,13 +6,17 @@ import numpy as np
 import wgpu
 
 from .layout import COMPOSITE
-from .resources import BU, SS, create_uniform, uniform_entry, write_if_changed
+from .resources import BU, SS, TU, create_uniform, uniform_entry, write_if_changed
 from .shader import shader_module
 
 
 def srgb_to_linear(c) -> np.ndarray:
     c = np.asarray(c, dtype=np.float64)
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+#: the gamma the sRGB encoding stands for; set_gamma(g) adds a power of DISPLAY_GAMMA / g
+DISPLAY_GAMMA = 2.2
 
 
 class CompositePass:
@@ -28,13 +32,19 @@ class CompositePass:
                 uniform_entry(1, COMPOSITE, SS.FRAGMENT),
                 {"binding": 2, "visibility": SS.FRAGMENT,
                  "buffer": {"type": "uniform", "min_binding_size": 16}},
+                {"binding": 3, "visibility": SS.FRAGMENT,
+                 "texture": {"sample_type": "unfilterable-float", "view_dimension": "2d"}},
             ],
         )
+        # bound in place of the occlusion factor when SSAO is off (never read then)
+        self.no_occlusion = device.create_texture(
+            label="no occlusion", size=(1, 1, 1), format="r8unorm", usage=TU.TEXTURE_BINDING)
         self._pipelines: dict[tuple, wgpu.GPURenderPipeline] = {}
         self._bind: tuple | None = None
 
-    def _pipeline(self, target_format: str, transparent_bg: bool) -> wgpu.GPURenderPipeline:
-        key = (target_format, transparent_bg)
+    def _pipeline(self, target_format: str, transparent_bg: bool,
+                  occlusion: bool) -> wgpu.GPURenderPipeline:
+        key = (target_format, transparent_bg, occlusion)
         if key not in self._pipelines:
             module = shader_module(self.device, "composite.wgsl")
             layout = self.device.create_pipeline_layout(bind_group_layouts=[self.layout])
@@ -45,39 +55,45 @@ class CompositePass:
                 fragment={
                     "module": module, "entry_point": "fs_main",
                     "targets": [{"format": target_format}],
-                    "constants": {"ENCODE_SRGB": encode, "TRANSPARENT_BG": transparent_bg},
+                    "constants": {"ENCODE_SRGB": encode, "TRANSPARENT_BG": transparent_bg,
+                                  "OCCLUSION": occlusion},
                 },
                 primitive={"topology": "triangle-list"},
             )
         return self._pipelines[key]
 
     def encode(self, encoder, scene_color: wgpu.GPUTexture, target: wgpu.GPUTextureView,
-               target_format: str, scene, ssaa: int, transparent_bg: bool) -> None:
+               target_format: str, scene, ssaa: int, transparent_bg: bool,
+               occlusion: wgpu.GPUTexture | None = None) -> None:
+        """Resolve ``scene_color`` into ``target``; ``occlusion``: SSAO factors to apply."""
         u = COMPOSITE.new()
         u["exposure"] = scene.options.exposure
         u["white_level"] = scene.options.white_level
         u["ssaa"] = ssaa
         u["encode_srgb"] = int(not target_format.endswith("-srgb"))
+        u["gamma_power"] = DISPLAY_GAMMA / scene.options.gamma
         write_if_changed(self.device, self.uniform, u.tobytes())
         bg = np.zeros(4, np.float32)
         bg[:3] = srgb_to_linear(scene.options.background_color[:3])
         bg[3] = scene.options.background_color[3]
         write_if_changed(self.device, self.background, bg.tobytes())
-        if self._bind is None or self._bind[0] is not scene_color:
+        ao = self.no_occlusion if occlusion is None else occlusion
+        if self._bind is None or self._bind[0] is not scene_color or self._bind[1] is not ao:
             group = self.device.create_bind_group(
                 layout=self.layout,
                 entries=[
                     {"binding": 0, "resource": scene_color.create_view()},
                     {"binding": 1, "resource": {"buffer": self.uniform}},
                     {"binding": 2, "resource": {"buffer": self.background}},
+                    {"binding": 3, "resource": ao.create_view()},
                 ],
             )
-            self._bind = (scene_color, group)
+            self._bind = (scene_color, ao, group)
         rpass = encoder.begin_render_pass(color_attachments=[{
             "view": target, "load_op": "clear", "store_op": "store",
             "clear_value": (0.0, 0.0, 0.0, 0.0),
         }])
-        rpass.set_pipeline(self._pipeline(target_format, transparent_bg))
-        rpass.set_bind_group(0, self._bind[1])
+        rpass.set_pipeline(self._pipeline(target_format, transparent_bg, occlusion is not None))
+        rpass.set_bind_group(0, self._bind[2])
         rpass.draw(3)
         rpass.end()

@@ -26,6 +26,7 @@ from .renderer import StructureRenderer, renderer_class_for
 from .resources import TU, SharedResources, begin_cleared_pass, create_uniform, write_if_changed
 from .slice_plane import SlicePlaneArray, SlicePlaneRenderer
 from .slice_plane_widget import SlicePlaneWidgets
+from .ssao import SSAOPass
 
 HDR_FORMAT = "rgba16float"
 DEPTH_FORMAT = "depth32float"
@@ -67,6 +68,7 @@ class FrameGraph:
         self.ground = GroundRenderer(device, shared, self.ground_effects)
         self.render_images = RenderImagePass(device, shared)
         self.composite = CompositePass(device)
+        self.ssao = SSAOPass(device)
         self.pick_pass = PickPass(device)
         self.peel = PeelPass(device, shared)
         #: pick id -> renderer, rebuilt every frame (0 is the background)
@@ -182,26 +184,35 @@ class FrameGraph:
             len(scene.registry)
         if draw_ground:  # mirror / shadow passes, only in the modes that need them
             self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
+        # 'pretty': the ground and translucent render images are peeled with the structures.
+        peel = mode == "pretty" and (bool(transparent) or (
+            draw_scene and self.render_images.any_translucent(scene)))
         rpass = begin_cleared_pass(encoder, color, depth)
         for r in opaque:
             r.draw_with_drawers("opaque", rpass, frame)
         if draw_scene:
-            self.render_images.draw(rpass, frame)
-        if draw_ground:
+            self.render_images.draw(rpass, frame, "opaque")
+        if draw_ground and not peel:
             self.ground.draw(rpass, frame)
+        if draw_scene and not peel:  # after the ground, which writes no depth
+            self.render_images.draw(rpass, frame, "translucent")
         if draw_scene:
             self.slice_plane_widgets.draw(handles, rpass, frame)
             self.slice_plane_renderer.draw(rpass, frame)
-        peel = mode == "pretty" and bool(transparent)
         for r in [] if peel else transparent:  # 'simple': sorted back to front
             r.draw_with_drawers("transparent", rpass, frame)
         rpass.end()
         if peel:
+            layers = ([self.render_images] if draw_scene else []) + \
+                ([self.ground] if draw_ground else [])
             self.peel.encode(encoder, frame, transparent,
                              int(scene.options.transparency_render_passes), color, depth,
-                             self.camera_uniform, self.slice_plane_array.buffer)
+                             self.camera_uniform, self.slice_plane_array.buffer, layers)
+        occlusion = None
+        if draw_scene and scene.options.ssao_enabled:
+            occlusion = self.ssao.encode(encoder, frame, depth)
         self.composite.encode(
-            encoder, color, target, target_format, scene, ssaa, transparent_bg
+            encoder, color, target, target_format, scene, ssaa, transparent_bg, occlusion
         )
         if ui is not None:
             ui.encode(encoder, target, target_format, width, height)

@@ -145,6 +145,21 @@ COMPOSITE = UniformLayout(
         ("white_level", "f32"),
         ("ssaa", "u32"),
         ("encode_srgb", "u32"),
+        ("gamma_power", "f32"),  # 2.2 / gamma: 1 at the default gamma
+    ],
+)
+
+# Screen-space ambient occlusion from the scene depth (render/ssao.py).
+SSAO = UniformLayout(
+    "SSAOUniforms",
+    [
+        ("proj", "mat4x4f"),  # the scene camera's view -> clip
+        ("inv_proj", "mat4x4f"),
+        ("size", "vec2f"),  # depth target width, height in pixels
+        ("radius", "f32"),  # view-space sampling radius, world units
+        ("strength", "f32"),
+        ("bias", "f32"),  # world units a sample must be behind the surface to count
+        ("sample_count", "u32"),
     ],
 )
 
@@ -188,4 +203,4 @@ RENDER_IMAGE = UniformLayout(
 )
 
 ALL_LAYOUTS = (CAMERA, SLICE_PLANE, SLICE_PLANE_DRAW, STRUCTURE, QUANTITY, GROUND, COMPOSITE,
-               VECTOR, RENDER_IMAGE)
+               SSAO, VECTOR, RENDER_IMAGE)

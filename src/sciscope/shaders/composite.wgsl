@@ -1,14 +1,17 @@
 // composite: resolves the scene target into the output once: SSAA box filter, tone map
-// (exposure, extended Reinhard on luminance with a white level), then the background.
+// (exposure, extended Reinhard on luminance with a white level, a gamma adjustment relative
+// to the sRGB curve), optional SSAO factors, then the background.
 // The output target applies the sRGB encoding; ENCODE_SRGB does it here when it cannot.
 // Bind groups: 0 t_scene (rgba16float, premultiplied), u_composite (CompositeUniforms).
 #struct CompositeUniforms
 @group(0) @binding(0) var t_scene: texture_2d<f32>;
 @group(0) @binding(1) var<uniform> u_composite: CompositeUniforms;
 @group(0) @binding(2) var<uniform> u_background: vec4f;
+@group(0) @binding(3) var t_occlusion: texture_2d<f32>;  // SSAO factors (render/ssao.py)
 
 override ENCODE_SRGB: bool = false;
 override TRANSPARENT_BG: bool = false;
+override OCCLUSION: bool = false;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4f {
@@ -40,7 +43,12 @@ fn fs_main(@builtin(position) frag: vec4f) -> @location(0) vec4f {
     var acc = vec4f(0.0);
     for (var j = 0u; j < n; j++) {
         for (var i = 0u; i < n; i++) {
-            acc += textureLoad(t_scene, base + vec2u(i, j), 0);
+            let px = base + vec2u(i, j);
+            var c = textureLoad(t_scene, px, 0);
+            if (OCCLUSION) {
+                c = vec4f(c.rgb * textureLoad(t_occlusion, px, 0).r, c.a);
+            }
+            acc += c;
         }
     }
     acc = acc / f32(n * n);
@@ -48,6 +56,7 @@ fn fs_main(@builtin(position) frag: vec4f) -> @location(0) vec4f {
     var rgb = vec3f(0.0);
     if (a > 0.0) {
         rgb = clamp(tonemap(acc.rgb / a), vec3f(0.0), vec3f(1.0));
+        rgb = pow(rgb, vec3f(u_composite.gamma_power));
     }
     var out: vec4f;
     if (TRANSPARENT_BG) {

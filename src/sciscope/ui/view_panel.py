@@ -128,6 +128,22 @@ class ViewPanel(Panel):
                                         "%.2f", imgui.SliderFlags_.logarithmic)
         if changed:
             apply("view/white", _appearance.set_white_level, w)
+        changed, on = imgui.checkbox("SSAO", bool(opts.ssao_enabled))
+        if changed:
+            apply("view/ssao", _appearance.set_SSAO_enabled, on)
+        imgui.set_item_tooltip("screen-space ambient occlusion")
+        if opts.ssao_enabled:
+            changed, r = imgui.slider_float("SSAO radius", float(opts.ssao_radius), 0.005, 0.5,
+                                            "%.3f", imgui.SliderFlags_.logarithmic)
+            if changed:
+                apply("view/ssao_radius", _appearance.set_SSAO_radius, r)
+            changed, st = imgui.slider_float("SSAO strength", float(opts.ssao_strength), 0.0,
+                                             4.0, "%.2f")
+            if changed:
+                apply("view/ssao_strength", _appearance.set_SSAO_strength, st)
+            changed, k = imgui.slider_int("SSAO samples", int(opts.ssao_sample_count), 1, 64)
+            if changed:
+                apply("view/ssao_samples", _appearance.set_SSAO_sample_count, k)
         changed, n = imgui.slider_int("SSAA", int(opts.ssaa_factor), 1, 4)
         if changed:
             apply("view/ssaa", _appearance.set_SSAA_factor, n)
