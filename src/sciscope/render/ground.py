@@ -1,7 +1,9 @@
 """The ground plane renderer: a quad below the scene, fading with distance.
 
 'tile_reflection' and 'shadow_only' read the textures of render/ground_effects.py
-(bind group 2), recorded by the frame graph before the scene pass.
+(bind group 2), recorded by the frame graph before the scene pass. In 'pretty'
+transparency the ground is one of the peeled layers (:meth:`GroundRenderer.draw_layer`),
+so transparent structures in front of or behind its translucent parts blend in order.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import wgpu
 from ..core.camera import axis_vector
 from .ground_effects import GROUND_MODE_CODES, REFLECTION_WEIGHT
 from .layout import GROUND
-from .renderer import ALPHA_BLEND
+from .renderer import ALPHA_BLEND, OPAQUE_BLEND
 from .resources import create_uniform, uniform_entry, write_if_changed
 
 
@@ -28,10 +30,12 @@ class GroundRenderer:
         self.bind_group = device.create_bind_group(
             layout=self.layout, entries=[{"binding": 0, "resource": {"buffer": self.uniform}}]
         )
-        self._pipeline = None
+        self._pipelines: dict[bool, wgpu.GPURenderPipeline] = {}
 
-    def _get_pipeline(self, frame) -> wgpu.GPURenderPipeline:
-        if self._pipeline is None:
+    def _get_pipeline(self, peel: bool) -> wgpu.GPURenderPipeline:
+        """The scene-pass pipeline (blended, no depth write), or the depth-peeling layer
+        one (premultiplied, writing depth so each layer keeps its nearest fragment)."""
+        if peel not in self._pipelines:
             from .frame import DEPTH_FORMAT, HDR_FORMAT
             from .shader import shader_module
 
@@ -40,16 +44,22 @@ class GroundRenderer:
                 bind_group_layouts=[self.shared.camera_layout, self.layout,
                                     self.effects.layout]
             )
-            self._pipeline = self.device.create_render_pipeline(
-                label="ground", layout=layout,
+            self._pipelines[peel] = self.device.create_render_pipeline(
+                label="ground peel" if peel else "ground", layout=layout,
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={"module": module, "entry_point": "fs_main",
-                          "targets": [{"format": HDR_FORMAT, "blend": ALPHA_BLEND}]},
+                          "constants": {"PEEL": peel},
+                          "targets": [{"format": HDR_FORMAT,
+                                       "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
                 primitive={"topology": "triangle-list"},
-                depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": False,
+                depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": peel,
                                "depth_compare": "less"},
             )
-        return self._pipeline
+        return self._pipelines[peel]
+
+    def draw_layer(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
+        """Draw the ground into one depth-peeling layer (render/peel.py)."""
+        self.draw(rpass, frame)
 
     def draw(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
         scene = frame.scene
@@ -75,7 +85,7 @@ class GroundRenderer:
         u["reflection_weight"] = REFLECTION_WEIGHT
         u["light_view_proj"] = effects.light_view_proj.T
         write_if_changed(self.device, self.uniform, u.tobytes())
-        rpass.set_pipeline(self._get_pipeline(frame))
+        rpass.set_pipeline(self._get_pipeline(frame.peel))
         rpass.set_bind_group(0, frame.camera_bind_group)
         rpass.set_bind_group(1, self.bind_group)
         rpass.set_bind_group(2, effects.bind_group)

@@ -1,9 +1,10 @@
 """Depth peeling, the 'pretty' transparency mode.
 
-Each of ``transparency_render_passes`` passes draws every transparent renderer into a
-layer target: its depth starts as a copy of the opaque depth (so the opaque scene
-occludes), and the PEEL override of the shaders (snippets/peel.wgsl) drops fragments not
-behind the previous layer's depth, so the depth test keeps the next-nearest fragment.
+Each of ``transparency_render_passes`` passes draws every transparent renderer (and the
+``layers`` beside them: the ground, translucent render images) into a layer target: its
+depth starts as a copy of the opaque depth (so the opaque scene occludes), and the PEEL
+override of the shaders (snippets/peel.wgsl) drops fragments not behind the previous
+layer's depth, so the depth test keeps the next-nearest fragment.
 Layers come out premultiplied and are composited front to back, each under the ones
 before it; the sum goes over the opaque scene at the end. The order structures are drawn
 in does not matter.
@@ -90,8 +91,11 @@ class PeelPass:
 
     def encode(self, encoder, frame, renderers: list, passes: int,
                scene_color: wgpu.GPUTexture, scene_depth: wgpu.GPUTexture,
-               camera_uniform, slice_buffer) -> None:
-        """Peel ``passes`` layers of ``renderers`` and blend them over ``scene_color``."""
+               camera_uniform, slice_buffer, layers: tuple = ()) -> None:
+        """Peel ``passes`` layers of ``renderers`` and blend them over ``scene_color``.
+
+        ``layers``: more things peeled with them, each with ``draw_layer(rpass, frame)``.
+        """
         self._targets(frame, camera_uniform, slice_buffer)
         w, h = frame.width, frame.height
         # "No previous layer": depth 0 in depths[0], which the first pass reads.
@@ -115,6 +119,8 @@ class PeelPass:
             )
             for r in renderers:
                 r.draw_with_drawers("transparent", rpass, sub)
+            for layer in layers:
+                layer.draw_layer(rpass, sub)
             rpass.end()
             self._blit(encoder, ("under", self.layer_group), self.accum, "load")
         self._blit(encoder, ("over", self.accum_group), scene_color, "load")

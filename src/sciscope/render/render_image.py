@@ -3,7 +3,8 @@
 Each image's depth, normals and colors become three textures (re-uploaded only when the
 quantity's data or color options change); shaders/render_image.wgsl writes frag_depth
 from the per-pixel ray distance. Floating render images and those of visible structures
-(camera views) are drawn, opaque ones first.
+(camera views) are drawn, opaque ones first. In 'pretty' transparency the translucent
+ones are drawn in the depth-peeling layers instead (:meth:`RenderImagePass.draw_layer`).
 """
 
 from __future__ import annotations
@@ -99,7 +100,36 @@ class RenderImagePass:
         )
         self.images: dict[int, _ImageGPU] = {}
 
-    def draw(self, rpass, frame) -> None:
+    def any_translucent(self, scene) -> bool:
+        """Whether a shown render image blends (transparency < 1 or an alpha channel)."""
+        return any(self._transparent(q) for q in shown_render_images(scene))
+
+    def draw_layer(self, rpass, frame) -> None:
+        """Draw the translucent images into one depth-peeling layer (render/peel.py)."""
+        self.draw(rpass, frame, "translucent")
+
+    def draw(self, rpass, frame, which: str = "all") -> None:
+        """Sync and draw the shown render images; ``which``: 'all', 'opaque' or
+        'translucent' ones. A 'translucent' call draws what the last other call synced."""
+        if which != "translucent":
+            self._sync(frame)
+        # Opaque images first, so translucent ones blend over them.
+        order = sorted(self.images.values(), key=lambda g: self._transparent(g.quantity))
+        for gpu in order:
+            q = gpu.quantity
+            transparent = self._transparent(q)
+            if which != "all" and transparent != (which == "translucent"):
+                continue
+            pipeline = build_pipeline(
+                frame, SHADER, [self.shared.camera_layout, self.layout],
+                {"MATERIAL_FLAT": is_flat(q.options.material)}, transparent=transparent,
+            )
+            rpass.set_pipeline(pipeline)
+            rpass.set_bind_group(0, frame.camera_bind_group)
+            rpass.set_bind_group(1, gpu.bind_group)
+            rpass.draw(3)
+
+    def _sync(self, frame) -> None:
         shown = shown_render_images(frame.scene)
         live = {}
         for q in shown:
@@ -111,20 +141,8 @@ class RenderImagePass:
             if live.get(key) is not gpu:
                 gpu.release()
         self.images = live
-        # Opaque images first, so translucent ones blend over them.
-        order = sorted(live.values(), key=lambda g: self._transparent(g.quantity))
-        for gpu in order:
+        for gpu in live.values():
             gpu.sync(self.device, self.shared, self.layout)
-            q = gpu.quantity
-            pipeline = build_pipeline(
-                frame, SHADER, [self.shared.camera_layout, self.layout],
-                {"MATERIAL_FLAT": is_flat(q.options.material)},
-                transparent=self._transparent(q),
-            )
-            rpass.set_pipeline(pipeline)
-            rpass.set_bind_group(0, frame.camera_bind_group)
-            rpass.set_bind_group(1, gpu.bind_group)
-            rpass.draw(3)
 
     @staticmethod
     def _transparent(q) -> bool:

@@ -2,10 +2,12 @@
 // concrete-gray tile grid that fades out with distance from the scene center.
 // Modes (u_ground.mode): 0 tile; 1 tile + the mirrored scene blended in; 2 shadow only, a
 // black plane whose alpha is the shadow (render/ground_effects.py renders both textures).
-// Snippets: camera, color. Bind groups: 0 camera; 1 u_ground (GroundUniforms);
+// Snippets: camera, color, peel (a layer of 'pretty' transparency with PEEL on).
+// Bind groups: 0 camera; 1 u_ground (GroundUniforms);
 // 2 t_mirror (the mirrored view, x flipped), t_shadow (the light's depth map).
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
+#include "snippets/peel.wgsl"
 #struct GroundUniforms
 @group(1) @binding(0) var<uniform> u_ground: GroundUniforms;
 @group(2) @binding(0) var t_mirror: texture_2d<f32>;
@@ -80,6 +82,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let eye_world = u_camera.inv_view[3].xyz;
     let height = dot(eye_world - u_ground.center.xyz, u_ground.normal.xyz);
     alpha = alpha * smoothstep(0.0, 0.1, height / u_camera.length_scale);
+    peel_discard(in.clip.xy, in.clip.z);
     if (u_ground.mode == 2u) {
         let shadow = shadow_at(in.world);
         alpha = alpha * u_ground.shadow_darkness * pow(shadow, 0.25);

@@ -2,12 +2,14 @@
 // scene pass. Each pixel's depth is a distance along the scene camera's view ray; the
 // fragment turns it into a view-space point and writes its frag_depth, so geometry and the
 // image occlude each other correctly. The image is resampled to the target (nearest pixel).
-// Snippets: camera, color, matcap. Bind groups: 0 camera; 1 u_image (RenderImageUniforms),
+// Snippets: camera, color, matcap, peel (a layer of 'pretty' transparency with PEEL on).
+// Bind groups: 0 camera; 1 u_image (RenderImageUniforms),
 // t_matcap + smp_matcap (matcap.wgsl), t_depth (r32float, < 0: empty), t_normal (world
 // normals), t_color (sRGB RGBA, straight alpha).
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
+#include "snippets/peel.wgsl"
 #struct RenderImageUniforms
 @group(1) @binding(0) var<uniform> u_image: RenderImageUniforms;
 @group(1) @binding(3) var t_depth: texture_2d<f32>;
@@ -70,5 +72,6 @@ fn fs_main(@builtin(position) frag: vec4f) -> FragOut {
     var out: FragOut;
     out.color = vec4f(rgb, alpha);
     out.depth = clamp(depth_of_view_point(p_view), 0.0, 1.0);
+    peel_discard(frag.xy, out.depth);
     return out;
 }
