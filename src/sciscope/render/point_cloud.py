@@ -1,4 +1,9 @@
-"""Point cloud renderer: instanced sphere impostors read from a positions storage buffer."""
+"""Point cloud renderer: instanced sphere impostors read from a positions storage buffer.
+
+Clouds whose per-point arrays exceed one storage binding (128 MiB on lavapipe) are drawn in
+chunks: each chunk binds aligned windows of the same buffers and a uniform holding its
+first point's global index, which picking and the pick ids report.
+"""
 
 from __future__ import annotations
 
@@ -7,11 +12,15 @@ import wgpu
 
 from ..structures.point_cloud import PointCloud
 from .layout import STRUCTURE
-from .renderer import StructureRenderer, register_renderer
+from .renderer import StructureRenderer, build_pipeline, register_renderer
 from .resources import (
+    chunk_base_entry,
+    chunk_elements,
     create_storage,
     sampler_entry,
+    storage_binding_limit,
     storage_entry,
+    storage_window,
     texture_entry,
     uniform_entry,
     write_storage,
@@ -29,13 +38,16 @@ class PointCloudRenderer(StructureRenderer):
         self.group_layout = self.shared.bind_layout(
             "point cloud",
             [uniform_entry(0, STRUCTURE), texture_entry(1, "2d-array"), sampler_entry(2),
-             storage_entry(3), storage_entry(4)],
+             storage_entry(3), storage_entry(4), chunk_base_entry(5)],
         )
         self.positions: wgpu.GPUBuffer | None = None
         self.radii: wgpu.GPUBuffer | None = None
         self._data_version = -1
         self._radii_key = None
         self._matcap_baked = False
+        #: (first point, point count, group 1, group 2) per draw when split, else []
+        self.chunks: list[tuple[int, int, wgpu.GPUBindGroup, wgpu.GPUBindGroup]] = []
+        self._chunk_key: tuple | None = None
 
     def sync(self, frame) -> None:
         pc: PointCloud = self.structure
@@ -65,7 +77,49 @@ class PointCloudRenderer(StructureRenderer):
         color = pc.options.color if self.shown_quantity() is None else None
         matcap, self._matcap_baked = self.shared.surface_matcap(pc.options.material, color,
                                                                    pc.n_points())
-        self.bind_structure_group(matcap, [self.positions, self.radii])
+        self._bind_groups(matcap, radii is not None)
+
+    def _strides(self, has_radii: bool) -> tuple[int, int, int]:
+        """Bytes per point of the radii, quantity values and alpha buffers (0: not per point)."""
+        n = self.structure.n_points()
+        q = self.shown_quantity()
+        values = getattr(q, "values", None)
+        value_stride = values.nbytes // n if values is not None and len(values) == n else 0
+        alpha_stride = 4 if self.alpha_quantity() is not None else 0
+        return (4 if has_radii else 0), value_stride, alpha_stride
+
+    def _bind_groups(self, matcap, has_radii: bool) -> None:
+        """Group 1 (and, when split, per-chunk groups 1 and 2) for this frame's buffers."""
+        n = self.structure.n_points()
+        strides = self._strides(has_radii)
+        per_point = [12, *strides]
+        limit = storage_binding_limit(self.device)
+        if n * max(per_point) <= limit:
+            self.chunks = []
+            self._chunk_key = None
+            self.bind_structure_group(matcap, [self.positions, self.radii,
+                                               self.shared.chunk_base(0)])
+            return
+        key = (matcap, self.positions, self.radii, self.quantity.bind_group, strides, n, limit)
+        if key == self._chunk_key:
+            return
+        step = chunk_elements(self.device, per_point)
+        self.chunks = []
+        for start in range(0, n, step):
+            count = min(step, n - start)
+            entries = [
+                {"binding": 0, "resource": {"buffer": self.uniform}},
+                {"binding": 1, "resource": matcap},
+                {"binding": 2, "resource": self.shared.sampler},
+                {"binding": 3, "resource": storage_window(self.positions, start, count, 12)},
+                {"binding": 4, "resource": storage_window(self.radii, start, count, strides[0])},
+                {"binding": 5, "resource": {"buffer": self.shared.chunk_base(start)}},
+            ]
+            group1 = self.device.create_bind_group(layout=self.group_layout, entries=entries)
+            group2 = self.quantity.window_group(start, count, strides[1], strides[2])
+            self.chunks.append((start, count, group1, group2))
+        self._chunk_key = key
+        self._bind_key = None  # group 1 of bind_structure_group is stale once split
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return element, {"index": element}
@@ -80,4 +134,17 @@ class PointCloudRenderer(StructureRenderer):
         # An override, not u_camera.is_ortho: see vs_main in point_cloud.wgsl.
         constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
-        self.draw_structure(pass_kind, rpass, frame, constants, 6, pc.n_points())
+        if not self.chunks:
+            self.draw_structure(pass_kind, rpass, frame, constants, 6, pc.n_points())
+            return
+        pipeline = build_pipeline(
+            frame, self.shader,
+            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
+            constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
+        )
+        rpass.set_pipeline(pipeline)
+        rpass.set_bind_group(0, frame.camera_bind_group)
+        for _, count, group1, group2 in self.chunks:
+            rpass.set_bind_group(1, group1)
+            rpass.set_bind_group(2, group2)
+            rpass.draw(6, count)

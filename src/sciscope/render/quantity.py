@@ -25,6 +25,8 @@ from .resources import (
     SharedResources,
     create_data_texture,
     create_uniform,
+    storage_binding,
+    storage_window,
     write_if_changed,
     write_storage,
 )
@@ -200,6 +202,7 @@ class QuantityBinding:
         self._seen: object = _UNSET
         self._image_seen: object = _UNSET
         self._bind_key: tuple | None = None
+        self._cmap = "viridis"
         # Bumped when a buffer or texture is replaced (ids of dropped objects get reused).
         self._resource_gen = 0
 
@@ -249,15 +252,27 @@ class QuantityBinding:
         cmap = painter.cmap(q) if q is not None else "viridis"
         bind_key = (self._resource_gen, cmap)
         if bind_key != self._bind_key:
-            self.bind_group = self.device.create_bind_group(
-                layout=self.shared.quantity_layout,
-                entries=[
-                    {"binding": 0, "resource": {"buffer": self.uniform}},
-                    {"binding": 1, "resource": {"buffer": self.values_buf}},
-                    {"binding": 2, "resource": self.shared.colormap_view(cmap)},
-                    {"binding": 3, "resource": self.shared.sampler},
-                    {"binding": 4, "resource": self.image_view},
-                    {"binding": 5, "resource": {"buffer": self.alpha_buf}},
-                ],
-            )
+            self._cmap = cmap
+            self.bind_group = self._group(storage_binding(self.device, self.values_buf),
+                                          storage_binding(self.device, self.alpha_buf))
             self._bind_key = bind_key
+
+    def window_group(self, start: int, count: int, value_stride: int,
+                     alpha_stride: int) -> wgpu.GPUBindGroup:
+        """The bind group of elements ``start .. start + count`` only, for draws split at
+        the storage-binding limit; strides in bytes per element (0: bind the whole buffer)."""
+        return self._group(storage_window(self.values_buf, start, count, value_stride),
+                           storage_window(self.alpha_buf, start, count, alpha_stride))
+
+    def _group(self, values: dict, alpha: dict) -> wgpu.GPUBindGroup:
+        return self.device.create_bind_group(
+            layout=self.shared.quantity_layout,
+            entries=[
+                {"binding": 0, "resource": {"buffer": self.uniform}},
+                {"binding": 1, "resource": values},
+                {"binding": 2, "resource": self.shared.colormap_view(self._cmap)},
+                {"binding": 3, "resource": self.shared.sampler},
+                {"binding": 4, "resource": self.image_view},
+                {"binding": 5, "resource": alpha},
+            ],
+        )

@@ -58,6 +58,53 @@ def write_storage(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer | None, data: np.n
     return create_storage(device, raw, label)
 
 
+#: a smaller storage-binding ceiling than the device's, in bytes (a multiple of 4), for
+#: tests of split bindings without allocating the real limit; None: the device's
+STORAGE_BINDING_LIMIT: int | None = None
+
+
+def storage_binding_limit(device: wgpu.GPUDevice) -> int:
+    """The most bytes one storage binding may hold ('max-storage-buffer-binding-size')."""
+    limit = int(device.limits["max-storage-buffer-binding-size"])
+    return limit if STORAGE_BINDING_LIMIT is None else min(limit, STORAGE_BINDING_LIMIT)
+
+
+def storage_binding(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer) -> dict:
+    """A binding resource of ``buf`` from its start, cut at the storage-binding limit.
+
+    Buffers bigger than the limit are drawn in chunks (see :func:`chunk_elements`); their
+    whole-buffer bindings then cover the first chunk only, and stay valid.
+    """
+    return {"buffer": buf, "offset": 0, "size": min(buf.size, storage_binding_limit(device))}
+
+
+def chunk_elements(device: wgpu.GPUDevice, strides: list[int]) -> int:
+    """The most elements one draw may cover when element i of an array with stride ``s``
+    bytes lives at byte ``i * s``: every array's window fits one storage binding, and every
+    chunk start is a multiple of this count, at the device's storage offset alignment."""
+    strides = [s for s in strides if s > 0]
+    if not strides:
+        raise ValueError("chunk_elements: 'strides' must hold at least one positive stride")
+    align = int(device.limits["min-storage-buffer-offset-alignment"])
+    step = 1
+    for s in strides:
+        step = np.lcm(step, align // np.gcd(align, s))
+    most = storage_binding_limit(device) // max(strides)
+    if most < step:
+        raise MemoryError(f"storage binding limit {storage_binding_limit(device):,} bytes is "
+                          f"below one aligned chunk ({step} elements of {max(strides)} bytes)")
+    return int(most // step * step)
+
+
+def storage_window(buf: wgpu.GPUBuffer, start: int, count: int, stride: int) -> dict:
+    """A binding resource of elements ``start .. start + count`` (``stride`` bytes each);
+    ``stride`` 0 binds the whole (small, per-structure) buffer."""
+    if stride == 0:
+        return {"buffer": buf, "offset": 0, "size": buf.size}
+    offset = start * stride
+    return {"buffer": buf, "offset": offset, "size": min(count * stride, buf.size - offset)}
+
+
 def create_uniform(device: wgpu.GPUDevice, layout: UniformLayout, label: str) -> wgpu.GPUBuffer:
     return device.create_buffer(label=label, size=layout.size, usage=BU.UNIFORM | BU.COPY_DST)
 
@@ -68,6 +115,12 @@ def uniform_entry(binding: int, layout: UniformLayout, visibility=SS.VERTEX | SS
         "visibility": visibility,
         "buffer": {"type": "uniform", "min_binding_size": layout.size},
     }
+
+
+def chunk_base_entry(binding: int):
+    """Layout entry of :meth:`SharedResources.chunk_base`'s uniform (one vec4u)."""
+    return {"binding": binding, "visibility": SS.VERTEX | SS.FRAGMENT,
+            "buffer": {"type": "uniform", "min_binding_size": 16}}
 
 
 def storage_entry(binding: int, visibility=SS.VERTEX | SS.FRAGMENT):
@@ -192,6 +245,7 @@ class SharedResources:
         self._colormaps: dict[str, wgpu.GPUTextureView] = {}
         self._empty_quantity = None
         self._pipelines: dict[tuple, wgpu.GPURenderPipeline] = {}
+        self._chunk_bases: dict[int, wgpu.GPUBuffer] = {}
 
     # --- textures -------------------------------------------------------------------
     def matcap_view(self, name: str) -> wgpu.GPUTextureView:
@@ -292,6 +346,17 @@ class SharedResources:
             buf = self.device.create_buffer_with_data(label="quad indices", data=idx,
                                                       usage=BU.INDEX)
             self._quad_index = (buf, have)
+        return buf
+
+    def chunk_base(self, base: int) -> wgpu.GPUBuffer:
+        """A 16-byte uniform holding ``(base, 0, 0, 0)`` u32: the global index of a draw
+        chunk's first element (0 for draws that are not split), shared by every renderer."""
+        buf = self._chunk_bases.get(base)
+        if buf is None:
+            buf = self.device.create_buffer_with_data(
+                label=f"chunk base {base}", data=np.array([base, 0, 0, 0], np.uint32),
+                usage=BU.UNIFORM)
+            self._chunk_bases[base] = buf
         return buf
 
     def bind_layout(self, name: str, entries: list) -> wgpu.GPUBindGroupLayout:

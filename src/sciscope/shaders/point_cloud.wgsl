@@ -1,7 +1,10 @@
 // point_cloud: points as ray-cast sphere impostors (or flat camera-facing squares).
 // Snippets: camera, color, matcap, quantity.
-// Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_radii);
+// Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_radii, u_chunk);
 //              2 quantity (values per point).
+// Clouds bigger than one storage binding are drawn in chunks (render/point_cloud.py): the
+// buffers of groups 1 and 2 are then windows starting at point u_chunk.x, so arrays are read
+// at the local instance index and picking reports u_chunk.x + that index.
 // Each instance is one point; six vertices make the billboard that bounds its silhouette.
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
@@ -14,6 +17,7 @@
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
 @group(1) @binding(4) var<storage, read> b_radii: array<f32>;
+@group(1) @binding(5) var<uniform> u_chunk: vec4u;  // x: global index of instance 0
 
 override HAS_RADII: bool = false;
 override QUAD_MODE: bool = false;
@@ -24,7 +28,7 @@ struct VertexOut {
     @location(0) view_pos: vec3f,
     @location(1) @interpolate(flat) center: vec3f,
     @location(2) @interpolate(flat) radius: f32,
-    @location(3) @interpolate(flat) index: u32,
+    @location(3) @interpolate(flat) index: u32,  // in this draw's chunk
 };
 
 const CORNERS = array<vec2f, 6>(
@@ -111,7 +115,7 @@ fn fs_pick(in: VertexOut) -> PickOut {
     if (hit.w == 0.0) {
         discard;
     }
-    return pick_out(in.index, 0u, hit.xyz);
+    return pick_out(u_chunk.x + in.index, 0u, hit.xyz);
 }
 
 @fragment
