@@ -16,6 +16,7 @@ from ..core.camera import axis_vector
 from ..core.scene import Scene
 from .composite import CompositePass
 from .drawer import sync_drawers
+from .gpu_timer import GpuTimer
 from .ground import GroundRenderer
 from .ground_effects import GroundEffects
 from .layout import CAMERA
@@ -75,6 +76,8 @@ class FrameGraph:
         self.pick_table: dict[int, StructureRenderer] = {}
         self._targets: tuple[int, int, wgpu.GPUTexture, wgpu.GPUTexture] | None = None
         self.frames_rendered = 0
+        #: GPU time of the scene and composite passes (benchmarks; off by default)
+        self.gpu_timer = GpuTimer(device, device.features)
 
     # --- targets ------------------------------------------------------------------------
     def _scene_targets(self, width: int, height: int):
@@ -180,6 +183,7 @@ class FrameGraph:
             key=lambda r: -float(np.linalg.norm(np.mean(r.structure.bounding_box(), 0) - eye)),
         )
         encoder = self.device.create_command_encoder(label="frame")
+        self.gpu_timer.begin(encoder)
         draw_ground = draw_scene and scene.options.ground_plane_mode != "none" and \
             len(scene.registry)
         if draw_ground:  # mirror / shadow passes, only in the modes that need them
@@ -214,6 +218,7 @@ class FrameGraph:
         self.composite.encode(
             encoder, color, target, target_format, scene, ssaa, transparent_bg, occlusion
         )
+        self.gpu_timer.end(encoder)
         if ui is not None:
             ui.encode(encoder, target, target_format, width, height)
         self.device.queue.submit([encoder.finish()])
