@@ -171,3 +171,109 @@ def test_vector_arrows_show_in_the_ground_reflection(offscreen_128):
     tint = lambda img: img[r - 1:r + 2, c - 1:c + 2].mean(axis=(0, 1))  # noqa: E731
     t_bare, t_arrows = tint(bare), tint(arrows)
     assert t_arrows[0] - t_arrows[2] > t_bare[0] - t_bare[2] + 10
+
+
+# --- render images and the ground in 'pretty' -----------------------------------------------
+def _plane(name: str, z: float, color, alpha: float) -> ps.SurfaceMesh:
+    v = np.array([[-1, -1, z], [1, -1, z], [1, 1, z], [-1, 1, z]], float)
+    m = ps.register_surface_mesh(name, v, [[0, 1, 2], [0, 2, 3]], material="flat",
+                                 color=color)
+    m.set_transparency(alpha)
+    return m
+
+
+def _image_plane(z: float, alpha: float, color=(1.0, 0.0, 0.0)):
+    """A raw-color render image of the plane z = ``z``, seen from the current camera."""
+    rays = ps.get_view_camera_parameters().generate_camera_rays((128, 128))
+    eye_z = ps.get_view_camera_parameters().get_position()[2]
+    depth = (z - eye_z) / rays[..., 2]
+    q = ps.add_raw_color_render_image_quantity("img", depth, np.tile(color, (128, 128, 1)),
+                                               enabled=True)
+    q.set_transparency(alpha)
+    return q
+
+
+@pytest.fixture
+def no_floating():
+    yield
+    ps.remove_all_floating_quantities()
+
+
+def _image_and_mesh(image_z: float, mode: str) -> np.ndarray:
+    ps.remove_all_structures()
+    ps.remove_all_floating_quantities()
+    _plane("m", 0.0, (0, 1, 0), 0.5)
+    _front_view()
+    _image_plane(image_z, 0.5)
+    ps.set_transparency_mode(mode)
+    return _shot()[64, 64, :3]
+
+
+def test_pretty_peels_render_images_with_structures(offscreen_128, no_floating):
+    front = _image_and_mesh(1.0, "pretty")  # red image in front of the green mesh
+    back = _image_and_mesh(-1.0, "pretty")
+    # Behind the mesh the order is unambiguous for 'simple' too: both agree.
+    assert np.abs(back - _image_and_mesh(-1.0, "simple")).max() <= 2
+    # Front to back: half of the first, then half of the second, then the background. In
+    # front, the mesh shows through the image (not hidden behind the image's depth).
+    red, green = (255, 0, 0), (0, 255, 0)
+    assert np.abs(front - _over(red, _over(green, WHITE, 0.5), 0.5)).max() <= 6
+    assert np.abs(back - _over(green, _over(red, WHITE, 0.5), 0.5)).max() <= 6
+    assert front[0] > back[0] + 20 and back[1] > front[1] + 20
+    got = _image_and_mesh(1.0, "none")  # the mesh drawn opaque: no white behind it
+    assert got[1] > 150 and got[2] < 30
+
+
+def test_translucent_render_image_and_the_ground_in_depth_order(offscreen_128, no_floating):
+    ps.register_point_cloud("anchor", np.array([[-1.0, -0.2, -1.0], [1.0, -0.2, 1.0]]),
+                            radius=0.001)
+    ps.set_ground_plane_mode("tile")
+    ps.set_ground_plane_height_mode("manual")
+    ps.set_ground_plane_height(-0.5)
+    ps.look_at((0.0, 1.0, 4.0), (0.0, -0.5, 0.0))
+    # Row 84 sees the ground beyond z = 1.5; row 124 sees it before (nearer the eye).
+    behind, before = (84, 70), (124, 70)
+    ground = _shot()
+    assert ground[behind][:3].max() < 230 and ground[before][:3].max() < 230  # gray tile
+    _image_plane(1.5, 0.5, (0.0, 0.0, 1.0))  # covers the whole view
+    shown = {}
+    for mode in ("pretty", "simple"):
+        ps.set_transparency_mode(mode)
+        shown[mode] = _shot()
+    got = shown["pretty"]
+    # The ground behind the image shows through it, as 'simple' draws it too.
+    assert np.abs(got[behind] - shown["simple"][behind]).max() <= 2
+    blue = (0, 0, 255)
+    assert np.abs(got[behind][:3] - _over(blue, ground[behind][:3], 0.5)).max() <= 6
+    assert np.abs(got[behind][:3] - _over(blue, WHITE, 0.5)).max() > 20
+    # Nearer than the image, the (opaque) ground hides it in 'pretty'.
+    assert np.abs(got[before] - ground[before]).max() <= 2
+
+
+def _mesh_and_ground(height: float, mode: str, alpha: float = 0.5) -> np.ndarray:
+    ps.remove_all_structures()
+    v = np.array([[-1, 0, -1], [1, 0, -1], [1, 0, 1], [-1, 0, 1]], float)
+    m = ps.register_surface_mesh("m", v, [[0, 1, 2], [0, 2, 3]], material="flat",
+                                 color=(1, 0, 0))
+    m.set_transparency(alpha)
+    ps.set_ground_plane_mode("tile")
+    ps.set_ground_plane_height_mode("manual")
+    ps.set_ground_plane_height(height)
+    ps.set_transparency_mode(mode)
+    ps.look_at((0.0, 4.0, 0.5), (0.0, 0.0, 0.0))
+    return _shot()[58, 58, :3]  # inside a tile, off the joints
+
+
+def test_pretty_peels_the_ground_with_transparent_structures(offscreen_128):
+    above = {mode: _mesh_and_ground(-0.5, mode) for mode in ("pretty", "simple")}
+    # The mesh above the ground: the tile shows through it, as 'simple' draws it too.
+    assert np.abs(above["pretty"] - above["simple"]).max() <= 2
+    tile = _mesh_and_ground(-0.5, "pretty", alpha=0.0)
+    assert tile.max() < 230 and np.ptp(tile) <= 1  # gray
+    red = _mesh_and_ground(-0.5, "pretty", alpha=1.0)
+    assert np.abs(above["pretty"] - _over(red, tile, 0.5)).max() <= 6
+    # Below the (opaque) middle of the ground the mesh is hidden in 'pretty'; 'simple'
+    # draws it over the ground, which writes no depth.
+    below = _mesh_and_ground(0.5, "pretty")
+    assert np.abs(below - _mesh_and_ground(0.5, "pretty", alpha=0.0)).max() <= 2
+    assert np.ptp(below) <= 1
