@@ -114,7 +114,9 @@ def save_image(img: np.ndarray, path: str, fmt: str = "PNG") -> None:
     fd, tmp = tempfile.mkstemp(prefix=".sciscope-", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "wb") as fh:
-            pil.save(fh, format=fmt)
+            # PNG: zlib level 1 writes a frame several times faster than the default 6,
+            # for files about a third larger
+            pil.save(fh, format=fmt, **({"compress_level": 1} if fmt == "PNG" else {}))
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual file mode

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import os
-import re
 from dataclasses import dataclass
 
 import wgpu
+
+from .cffi_setup import import_wgpu_native
 
 NO_ADAPTER_HELP = (
     "sciscope found no GPU adapter. On Linux without a GPU, install the Vulkan CPU "
@@ -31,39 +32,6 @@ class DeviceInfo:
 
 
 _current: DeviceInfo | None = None
-_TYPE_NAME = re.compile(r"^\s*(\w+)\s*(\*?)\s*$")
-
-
-def _speed_up_cffi_type_lookup() -> None:
-    """Resolve wgpu-native's ``"WGPUType *"`` cffi lookups from the parsed header.
-
-    wgpu-py creates its C structs through ``ffi.new("WGPUType *")``; cffi parses each new
-    type string with pycparser, re-reading every typedef name of the header each time,
-    which made up about 70% of sciscope's first frame (roughly 1 s on a CPU). A plain
-    typedef name, optionally followed by ``*``, maps to the model cffi already holds, so
-    the lookup answers it directly and leaves every other string to cffi.
-    """
-    try:
-        from cffi import model
-        from wgpu.backends.wgpu_native._ffi import ffi
-
-        parser = ffi._parser
-        declarations = parser._declarations
-        original = parser.parse_type
-    except (ImportError, AttributeError):
-        return
-    if getattr(original, "_sciscope_fast", False):
-        return
-
-    def parse_type(cdecl):
-        match = _TYPE_NAME.match(cdecl) if isinstance(cdecl, str) else None
-        entry = declarations.get("typedef " + match.group(1)) if match else None
-        if entry is None:
-            return original(cdecl)
-        return model.PointerType(entry[0]) if match.group(2) else entry[0]
-
-    parse_type._sciscope_fast = True
-    parser.parse_type = parse_type
 
 
 def _pick_adapter() -> wgpu.GPUAdapter:
@@ -93,7 +61,7 @@ def get_device() -> DeviceInfo:
     global _current
     if _current is not None:
         return _current
-    _speed_up_cffi_type_lookup()
+    import_wgpu_native()
     try:
         adapter = _pick_adapter()
     except RuntimeError as exc:
