@@ -9,7 +9,9 @@ times, so one shader path serves both.
 from __future__ import annotations
 
 import functools
+import io
 import os
+from pathlib import Path
 
 import numpy as np
 
@@ -48,9 +50,24 @@ def material_images(name: str) -> np.ndarray:
 
 @functools.lru_cache(maxsize=16)
 def _builtin_images(name: str) -> np.ndarray:
-    from .matcap import render_matcap
+    """The rendered built-in matcap, kept in the user cache (keyed by the renderer's code)."""
+    from .. import _cache
+    from . import matcap
 
-    imgs = np.ascontiguousarray(render_matcap(name), dtype=np.float32)
+    source = Path(matcap.__file__).read_bytes()
+    path = _cache.cache_path("matcap", name, np.__version__, source, suffix=".npy")
+    cached = _cache.read_cached(path)
+    imgs = None
+    if cached is not None:
+        try:
+            imgs = np.load(io.BytesIO(cached), allow_pickle=False)
+        except (ValueError, OSError, EOFError):
+            imgs = None
+    if imgs is None or imgs.dtype != np.float32 or imgs.ndim != 4:
+        imgs = np.ascontiguousarray(matcap.render_matcap(name), dtype=np.float32)
+        out = io.BytesIO()
+        np.save(out, imgs, allow_pickle=False)
+        _cache.write_cached(path, out.getvalue())
     imgs.setflags(write=False)
     return imgs
 

@@ -11,12 +11,10 @@ strings are mapped to the models cffi holds. Anything unexpected falls back to c
 
 from __future__ import annotations
 
-import hashlib
-import os
 import pickle
 import re
-import tempfile
-from pathlib import Path
+
+from .._cache import cache_path, read_cached, write_cached
 
 _WORD = re.compile(r"\w+")
 _TYPE_NAME = re.compile(r"^\s*(\w+)\s*(\*|\[\])?\s*$")
@@ -25,36 +23,12 @@ _PARSER_STATE = ("_declarations", "_included_declarations", "_anonymous_counter"
                  "_options", "_int_constants", "_recomplete")
 
 
-def cache_folder() -> Path:
-    """Where sciscope keeps caches: $SCISCOPE_CACHE_DIR, else $XDG_CACHE_HOME/sciscope."""
-    explicit = os.environ.get("SCISCOPE_CACHE_DIR")
-    if explicit:
-        return Path(explicit)
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "sciscope"
-
-
-def _header_cache_path(csource: str, options: tuple) -> Path:
+def _header_cache_path(csource: str, options: tuple):
     import cffi
     import wgpu
 
-    key = hashlib.sha256(
-        f"{cffi.__version__}|{wgpu.__version__}|{options!r}|".encode() + csource.encode()
-    ).hexdigest()[:32]
-    return cache_folder() / f"wgpu-header-{key}.pickle"
-
-
-def _write_atomically(path: Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".sciscope-", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    return cache_path("wgpu-header", cffi.__version__, wgpu.__version__, repr(options),
+                      csource, suffix=".pickle")
 
 
 def import_wgpu_native() -> None:
@@ -75,21 +49,22 @@ def import_wgpu_native() -> None:
         if self._declarations or not isinstance(csource, str):
             return original(self, csource, *options)
         path = _header_cache_path(csource, options)
+        data = read_cached(path)
         try:
-            state = pickle.loads(path.read_bytes())
+            state = pickle.loads(data) if data else {}
             if set(state) == set(_PARSER_STATE):
                 for name, value in state.items():
                     setattr(self, name, value)
                 install_fast_type_lookup(self)
                 return None
-        except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError,
-                TypeError, ValueError):
+        except (EOFError, pickle.UnpicklingError, AttributeError, ImportError, TypeError,
+                ValueError):
             pass
         result = original(self, csource, *options)
         try:
             state = {name: getattr(self, name) for name in _PARSER_STATE}
-            _write_atomically(path, pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL))
-        except (OSError, pickle.PicklingError, AttributeError, TypeError):
+            write_cached(path, pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL))
+        except (pickle.PicklingError, AttributeError, TypeError):
             pass  # no cache this time; the parse itself succeeded
         install_fast_type_lookup(self)
         return result

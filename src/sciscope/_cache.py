@@ -1,0 +1,51 @@
+"""A per-user folder for things sciscope can rebuild but need not at every start.
+
+Entries are keyed by a digest of everything they depend on, written atomically, and
+optional: an unreadable or unwritable folder only means the work is done again.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import tempfile
+from pathlib import Path
+
+
+def cache_folder() -> Path:
+    """$SCISCOPE_CACHE_DIR, else $XDG_CACHE_HOME/sciscope (~/.cache/sciscope)."""
+    explicit = os.environ.get("SCISCOPE_CACHE_DIR")
+    if explicit:
+        return Path(explicit)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "sciscope"
+
+
+def cache_path(kind: str, *parts: bytes | str, suffix: str = "") -> Path:
+    """The cache file of ``kind`` for the given key parts."""
+    digest = hashlib.sha256()
+    for part in parts:
+        digest.update(part.encode() if isinstance(part, str) else part)
+        digest.update(b"\0")
+    return cache_folder() / f"{kind}-{digest.hexdigest()[:32]}{suffix}"
+
+
+def read_cached(path: Path) -> bytes | None:
+    try:
+        return path.read_bytes()
+    except OSError:
+        return None
+
+
+def write_cached(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically; failures are ignored (no cache this time)."""
+    tmp = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".sciscope-", dir=path.parent)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except OSError:
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)
