@@ -84,7 +84,7 @@ class PointCloudRenderer(StructureRenderer):
         n = self.structure.n_points()
         q = self.shown_quantity()
         values = getattr(q, "values", None)
-        value_stride = values.nbytes // n if values is not None and len(values) == n else 0
+        value_stride = values.nbytes // n if values is not None and n and len(values) == n else 0
         alpha_stride = 4 if self.alpha_quantity() is not None else 0
         return (4 if has_radii else 0), value_stride, alpha_stride
 
