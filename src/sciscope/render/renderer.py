@@ -8,6 +8,7 @@ import numpy as np
 import wgpu
 
 from ..core.materials import is_flat
+from ..core.slice_plane import ignore_mask
 from ..structures.structure import Structure
 from .class_table import ClassTable
 from .layout import STRUCTURE
@@ -63,6 +64,9 @@ class StructureRenderer:
         self.scene = frame.scene
         self._bind_key: tuple | None = None
         self.bind_group: wgpu.GPUBindGroup | None = None
+        self._uniform_key: tuple | None = None
+        self._pipelines: dict[tuple, wgpu.GPURenderPipeline] = {}
+        self._bundles: dict[tuple, wgpu.GPURenderBundle] = {}
 
     # --- protocol -----------------------------------------------------------------------
     def sync(self, frame: FrameContext) -> None:
@@ -110,26 +114,35 @@ class StructureRenderer:
 
     def slice_ignore_mask(self, frame: FrameContext) -> int:
         """Bit i: active slice plane i leaves this structure whole (its ignore list)."""
-        from .slice_plane import ignore_mask_of
-
-        return ignore_mask_of(frame.scene, self.structure)
+        ignored = self.structure.ignored_slice_planes()
+        return ignore_mask(frame.scene.slice_planes.active_planes(), ignored) if ignored else 0
 
     def write_structure_uniform(self, frame: FrameContext, **fields) -> None:
+        """Write the STRUCTURE uniform from the options and ``fields`` (its other values).
+
+        The record is built only when one of its inputs changed: with many structures,
+        building it every frame was most of the per-structure Python time.
+        """
+        o = self.structure.options
+        opaque = frame.scene.options.transparency_mode == "none"
+        key = (o.transform.tobytes(), o.transparency, opaque, self.pick_id,
+               self.slice_ignore_mask(frame), tuple(fields.items()))
+        if _same_key(key, self._uniform_key):
+            return
         u = STRUCTURE.new()
-        model = self.structure.options.transform.astype(np.float64)
+        model = o.transform.astype(np.float64)
         # Matrices go to WGSL column-major: numpy row-major data of the transpose.
         u["model"] = model.T
         # Normals transform by inverse(model)^T; its transpose is inverse(model).
         u["normal_model"] = np.linalg.inv(model)
-        u["alpha"] = self.structure.options.transparency
-        if frame.scene.options.transparency_mode == "none":
-            u["alpha"] = 1.0  # transparency ignored: drawn opaque
+        u["alpha"] = 1.0 if opaque else o.transparency  # 'none': drawn opaque
         u["pick_id"] = self.pick_id
-        u["slice_ignore_mask"] = self.slice_ignore_mask(frame)
-        for key, value in fields.items():
-            u[key] = value
+        u["slice_ignore_mask"] = key[4]
+        for name, value in fields.items():
+            u[name] = value
         if write_if_changed(self.device, self.uniform, u.tobytes()):
             self.stats["uniform_writes"] += 1
+        self._uniform_key = key
 
     def draw_with_drawers(self, pass_kind: str, rpass, frame: FrameContext) -> None:
         """This structure's draws for one pass, then those of its self-drawing quantities."""
@@ -155,20 +168,39 @@ class StructureRenderer:
         self._bind_key = key
 
     def draw_structure(self, pass_kind: str, rpass, frame: FrameContext, constants: dict,
-                       vertices: int, instances: int = 1, cull_mode: str = "none") -> None:
+                       vertices: int, instances: int = 1, cull_mode: str = "none",
+                       index_buffer: wgpu.GPUBuffer | None = None) -> None:
         """Record this structure's one draw: its pipeline variant for the pass, the camera,
-        structure and quantity bind groups, then ``vertices`` x ``instances``."""
-        pipeline = build_pipeline(
-            frame, self.shader,
-            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
-            constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
-            cull_mode=cull_mode,
-        )
-        rpass.set_pipeline(pipeline)
-        rpass.set_bind_group(0, frame.camera_bind_group)
-        rpass.set_bind_group(1, self.bind_group)
-        rpass.set_bind_group(2, self.quantity.bind_group)
-        rpass.draw(vertices, instances)
+        structure and quantity bind groups, then ``vertices`` x ``instances`` (with
+        ``index_buffer``: that many uint32 indices)."""
+        pkey = (pass_kind, frame.peel, cull_mode, *constants.items())
+        pipeline = self._pipelines.get(pkey)
+        if pipeline is None:
+            pipeline = build_pipeline(
+                frame, self.shader,
+                [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
+                constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
+                cull_mode=cull_mode,
+            )
+            self._pipelines[pkey] = pipeline
+        groups = (frame.camera_bind_group, self.bind_group, self.quantity.bind_group)
+        # Replayed from a render bundle: one call per frame instead of five, re-recorded only
+        # when the pipeline, a bind group or the counts change.
+        key = (pipeline, *groups, vertices, instances, index_buffer)
+        bundle = self._bundles.get(key)
+        if bundle is None:
+            if len(self._bundles) >= 8:  # old variants: their bind groups were replaced
+                self._bundles.clear()
+            from .frame import DEPTH_FORMAT, HDR_FORMAT
+            from .pick import PICK_FORMAT
+
+            # The formats every pipeline of build_pipeline renders to.
+            enc = self.device.create_render_bundle_encoder(
+                color_formats=[PICK_FORMAT if pass_kind == "pick" else HDR_FORMAT],
+                depth_stencil_format=DEPTH_FORMAT)
+            _record_draw(enc, pipeline, groups, vertices, instances, index_buffer)
+            bundle = self._bundles[key] = enc.finish()
+        rpass.execute_bundles([bundle])
 
     def release(self) -> None:
         """Drop GPU objects now rather than at garbage collection."""
@@ -180,8 +212,28 @@ class StructureRenderer:
                 value.destroy()
 
 
+def _record_draw(enc, pipeline, groups: tuple, vertices: int, instances: int,
+                 index_buffer) -> None:
+    enc.set_pipeline(pipeline)
+    for i, g in enumerate(groups):
+        enc.set_bind_group(i, g)
+    if index_buffer is None:
+        enc.draw(vertices, instances)
+    else:
+        enc.set_index_buffer(index_buffer, "uint32")
+        enc.draw_indexed(vertices, instances)
+
+
+def _same_key(a: tuple, b: tuple | None) -> bool:
+    """``a == b`` for keys that may hold arrays (compared whole)."""
+    try:
+        return a == b
+    except ValueError:  # an array among the values: its == has no single truth value
+        return False
+
+
 #: overrides only fragment shaders read (the vertex stage must not be given them)
-FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "PEEL")
+FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "PEEL", "SLICED")
 
 
 def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constants: dict,

@@ -1,4 +1,8 @@
-"""Surface mesh renderer: non-indexed triangles that pull every attribute by index."""
+"""Surface mesh renderer: triangles that pull every attribute by index.
+
+Draws are non-indexed (3 vertex invocations per triangle, each knowing its triangle and
+corner) unless nothing drawn needs those: then an indexed draw shades each vertex once.
+"""
 
 from __future__ import annotations
 
@@ -8,8 +12,10 @@ import wgpu
 from ..structures.surface_mesh import SurfaceMesh
 from .layout import STRUCTURE
 from .pick import mesh_pick
+from .quantity import KIND_PARAM
 from .renderer import StructureRenderer, register_renderer
 from .resources import (
+    BU,
     sampler_entry,
     storage_entry,
     texture_entry,
@@ -37,6 +43,11 @@ class SurfaceMeshRenderer(StructureRenderer):
         )
         self.buffers: dict[str, wgpu.GPUBuffer] = {}
         self._data_version = -1
+        #: (T, 3) uint32 vertex ids for indexed draws; None: always non-indexed (renderers
+        #: that upload their own topology)
+        self._index_source: np.ndarray | None = None
+        self._index: tuple[np.ndarray, wgpu.GPUBuffer] | None = None
+        self.stats["indexed_draws"] = 0
         self._upload_topology()
 
     def _upload_topology(self) -> None:
@@ -53,6 +64,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         for key, arr in arrays.items():
             self.buffers[key] = write_storage(self.device, None, arr, f"{mesh.name} {key}")
         self._has_edge_ids = False
+        self._index_source = mesh.triangle_vertices
 
     def sync(self, frame) -> None:
         mesh: SurfaceMesh = self.structure
@@ -107,10 +119,37 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants = self.base_constants()
         q = self.shown_quantity()
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.sample_location, 0) if q else 0
+        constants["SLICED"] = bool(frame.scene.slice_planes.active_planes())
+        index = self._index_buffer() if self._vertex_rate(pass_kind, constants) else None
+        constants["INDEXED"] = index is not None
+        self.stats["indexed_draws"] += index is not None
         cull = "back" if mesh.options.back_face_policy == "cull" else "none"
-        self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull)
+        self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
+                            index_buffer=index)
+
+    def _vertex_rate(self, pass_kind: str, constants: dict) -> bool:
+        """Whether this draw's fragments need nothing per triangle or corner: no picking
+        (barycentrics), wireframe, face/corner/edge values or alpha, parameterization."""
+        return (self._index_source is not None and pass_kind != "pick"
+                and self.structure.options.edge_width <= 0
+                and constants["QUANTITY_LOCATION"] == LOCATION_CODES["vertices"]
+                and constants["QUANTITY_KIND"] != KIND_PARAM
+                and constants["ALPHA_LOCATION"] in (0, LOCATION_CODES["vertices"] + 1))
+
+    def _index_buffer(self) -> wgpu.GPUBuffer:
+        src = self._index_source
+        if self._index is None or self._index[0] is not src:
+            data = np.ascontiguousarray(src, np.uint32)
+            buf = self.device.create_buffer(label=f"{self.structure.name} indices",
+                                            size=max(16, data.nbytes),
+                                            usage=BU.INDEX | BU.COPY_DST)
+            self.device.queue.write_buffer(buf, 0, data)
+            self._index = (src, buf)
+        return self._index[1]
 
     def release(self) -> None:
         for buf in self.buffers.values():
             buf.destroy()
+        if self._index is not None:
+            self._index[1].destroy()
         super().release()

@@ -27,6 +27,13 @@
 
 // Where the quantity lives: 0 vertices, 1 faces, 2 corners, 3 edges, 4 halfedges.
 override QUANTITY_LOCATION: u32 = 0u;
+// An indexed draw over the mesh's vertices (render/surface_mesh.py uses it when no
+// fragment needs its triangle or barycentrics): each shared vertex is shaded once, not
+// once per triangle, and `tri` and `bary` are left 0.
+override INDEXED: bool = false;
+// Off when no slice plane is active: without the discard, lavapipe tests depth before
+// shading and skips hidden fragments.
+override SLICED: bool = true;
 const NO_EDGE: u32 = 0xffffffffu;
 
 struct VertexOut {
@@ -52,9 +59,16 @@ fn read_vec3(buf_index: u32, which: u32) -> vec3f {
 
 @vertex
 fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
-    let tri = vi / 3u;
-    let k = vi % 3u;
-    let vertex = b_tri_vertices[3u * tri + k];
+    var tri = vi / 3u;
+    var k = vi % 3u;
+    var vertex = 0u;
+    if (INDEXED) {
+        vertex = vi;
+        tri = 0u;
+        k = 3u;
+    } else {
+        vertex = b_tri_vertices[3u * tri + k];
+    }
     let world = u_structure.model * vec4f(read_vec3(vertex, 0u), 1.0);
     let view_pos = (u_camera.view * world).xyz;
     let n_world = (u_structure.normal_model * vec4f(read_vec3(vertex, 1u), 0.0)).xyz;
@@ -189,7 +203,7 @@ fn wire_distance(tri: u32, bary: vec3f) -> f32 {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
-    if (slice_discard_view(in.view_pos, u_structure.slice_ignore_mask)) {
+    if (SLICED && slice_discard_view(in.view_pos, u_structure.slice_ignore_mask)) {
         discard;
     }
     peel_discard(in.clip.xy, in.clip.z);

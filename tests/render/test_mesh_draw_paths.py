@@ -1,0 +1,67 @@
+"""Surface meshes drawn indexed (each vertex shaded once) or per triangle corner: one picture."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+import sciscope as ps
+from sciscope.render.engine import get_engine
+
+pytestmark = pytest.mark.render
+
+
+def _sphere():
+    m = trimesh.creation.icosphere(subdivisions=3)
+    return np.asarray(m.vertices), np.asarray(m.faces)
+
+
+def _renderer(mesh):
+    return next(r for r in get_engine().frame_graph.renderers.values()
+                if r.structure is mesh)
+
+
+def _shot(mesh, name, values, defined_on):
+    mesh.add_scalar_quantity(name, values, defined_on=defined_on, enabled=True,
+                             isolines_enabled=True)
+    before = _renderer(mesh).stats["indexed_draws"] if name != "first" else 0
+    img = ps.screenshot_to_buffer()
+    return img, _renderer(mesh).stats["indexed_draws"] - before
+
+
+def test_vertex_values_draw_indexed_like_their_corner_values(offscreen_128):
+    """Vertex values take the indexed draw, the same values on corners the per-corner
+    draw; both shade the same surface, so the pictures agree."""
+    verts, faces = _sphere()
+    mesh = ps.register_surface_mesh("sphere", verts, faces)
+    ps.look_at((0.3, 0.4, 3.0), (0, 0, 0))
+    z = verts[:, 2]
+    ps.screenshot_to_buffer()  # creates the renderer
+    by_vertex, indexed = _shot(mesh, "z", z, "vertices")
+    by_corner, indexed_after = _shot(mesh, "zc", z[faces.reshape(-1)], "corners")
+    assert indexed == 1 and indexed_after == 0
+    assert (by_vertex[..., 3] > 0).sum() > 3000  # the sphere is in view
+    np.testing.assert_array_equal(by_vertex, by_corner)
+
+
+def test_wireframe_and_pick_use_the_per_corner_draw(offscreen_128):
+    verts, faces = _sphere()
+    mesh = ps.register_surface_mesh("sphere", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    n = r.stats["indexed_draws"]
+    ps.screenshot_to_buffer()
+    assert r.stats["indexed_draws"] == n + 1
+    mesh.set_edge_width(1.0)
+    wired = ps.screenshot_to_buffer()
+    assert r.stats["indexed_draws"] == n + 1
+    mesh.set_edge_width(0.0)
+    plain = ps.screenshot_to_buffer()
+    assert r.stats["indexed_draws"] == n + 2
+    assert np.abs(wired.astype(int) - plain.astype(int)).max() > 50  # the edges show
+    # Picking needs barycentrics: the pick pass draws per corner and finds a face.
+    result = ps.pick(screen_coords=(64, 64))
+    assert result.is_hit and result.structure_name == "sphere"
+    assert r.stats["indexed_draws"] == n + 2
