@@ -1,0 +1,47 @@
+"""The window's surface: its canvas context configured for the engine's device, and reading
+back what it shows."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .state import _Window
+
+
+def _configure_context(win: _Window, engine: Any) -> None:
+    context = win.canvas.get_context("wgpu")
+    preferred = context.get_preferred_format(engine.info.adapter)
+    # Like screenshots, prefer a plain unorm surface: the composite pass encodes sRGB and
+    # the UI then blends imgui's sRGB colors in sRGB space, as imgui expects.
+    formats = dict.fromkeys([preferred.removesuffix("-srgb"), preferred])
+    usages = ("RENDER_ATTACHMENT|COPY_SRC", "RENDER_ATTACHMENT")
+    attempts = [(f, u) for f in formats for u in usages]
+    for i, (fmt, usage) in enumerate(attempts):
+        try:
+            context.configure(device=engine.device, format=fmt, usage=usage)
+        except Exception:
+            if i == len(attempts) - 1:
+                raise
+            continue
+        win.can_copy = "COPY_SRC" in usage
+        break
+    win.context, win.format = context, fmt
+
+
+def _read_texture(texture: Any, fmt: str) -> np.ndarray | None:
+    if not fmt.startswith(("rgba8", "bgra8")):
+        return None
+    from ..render.engine import get_engine
+
+    w, h = int(texture.size[0]), int(texture.size[1])
+    data = get_engine().device.queue.read_texture(
+        {"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
+        {"offset": 0, "bytes_per_row": w * 4, "rows_per_image": h},
+        (w, h, 1),
+    )
+    img = np.frombuffer(data, np.uint8).reshape(h, w, 4)
+    if fmt.startswith("bgra8"):
+        img = img[..., [2, 1, 0, 3]]
+    return np.ascontiguousarray(img)
