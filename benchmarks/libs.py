@@ -34,6 +34,28 @@ def init(lib: str, ps, width: int, height: int) -> None:
     ps.set_ground_plane_mode("tile")
 
 
+def gpu_timer(lib: str):
+    """A function returning the last frame's GPU time in seconds (None if unmeasured), or
+    None where the library or adapter cannot measure it (polyscope; no 'timestamp-query').
+
+    sciscope times its scene and composite passes with timestamp queries; the readback
+    happens after each timed frame, outside its timing."""
+    if lib != "sciscope":
+        return None
+    from sciscope.render.engine import get_engine
+
+    timer = get_engine().frame_graph.gpu_timer
+    if not timer.available:
+        return None
+    timer.enabled = True
+
+    def read() -> float | None:
+        ms = timer.read_ms()
+        return None if ms is None else ms / 1000.0
+
+    return read
+
+
 def adapter(lib: str) -> dict:
     """What the initialized library renders on."""
     if lib == "sciscope":

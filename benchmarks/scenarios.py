@@ -12,6 +12,10 @@ SEED = 0
 WARMUP_FRAMES = 2
 MIN_SAMPLES = 3
 ICOSPHERE_SUBDIVISIONS = 7  # 327,680 faces
+BIG_ICOSPHERE_SUBDIVISIONS = 8  # 1,310,720 faces
+GRID_MESH_SIDE = 1582  # nodes per side: 2 * 1581**2 = 4,999,122 faces
+TET_GRID_CUBES = 36  # cubes per side, 6 tets each: 279,936 tets
+VOLUME_GRID_NODES = 128  # 128**3 nodes
 COLD_START_SUBDIVISIONS = 4  # 5,120 faces: cold start is about start-up, not mesh size
 
 
@@ -21,6 +25,8 @@ class Settings:
 
     repeats: int = 10
     budget_s: float = 60.0
+    #: the GPU time of the last frame in seconds, or None (set where the library has it)
+    gpu_time: Callable[[], float | None] | None = None
 
 
 def random_points(n: int, seed: int = SEED) -> np.ndarray:
@@ -50,24 +56,39 @@ def timed(fn: Callable[[], object]) -> float:
     return time.perf_counter() - t0
 
 
-def sample(fn: Callable[[], object], settings: Settings) -> list[float]:
-    """Time ``fn`` ``repeats`` times, stopping early (after MIN_SAMPLES) past the budget."""
+def sample(fn: Callable[[], object], settings: Settings,
+           after: Callable[[], object] | None = None) -> list[float]:
+    """Time ``fn`` ``repeats`` times, stopping early (after MIN_SAMPLES) past the budget;
+    ``after`` runs after each call, outside the timing."""
     samples: list[float] = []
     start = time.perf_counter()
     for _ in range(settings.repeats):
         samples.append(timed(fn))
+        if after is not None:
+            after()
         if len(samples) >= MIN_SAMPLES and time.perf_counter() - start > settings.budget_s:
             break
     return samples
 
 
 def frame_metrics(ps, settings: Settings) -> dict[str, list[float]]:
-    """First frame, further warm-up frames, then the steady screenshot_to_buffer frames."""
+    """First frame, further warm-up frames, then the steady screenshot_to_buffer frames,
+    and their GPU times as ``gpu_frame`` where the library measures them."""
     frame = lambda: ps.screenshot_to_buffer(transparent_bg=False)  # noqa: E731
     first = [timed(frame)]
     for _ in range(WARMUP_FRAMES - 1):
         timed(frame)
-    return {"first_frame": first, "frame": sample(frame, settings)}
+    gpu: list[float] = []
+
+    def read_gpu():
+        secs = settings.gpu_time() if settings.gpu_time is not None else None
+        if secs is not None:
+            gpu.append(secs)
+
+    metrics = {"first_frame": first, "frame": sample(frame, settings, read_gpu)}
+    if gpu:
+        metrics["gpu_frame"] = gpu
+    return metrics
 
 
 def run_points(ps, n: int, settings: Settings) -> dict[str, list[float]]:
@@ -128,13 +149,87 @@ def run_vectors(ps, n: int, settings: Settings) -> dict[str, list[float]]:
     return metrics
 
 
+def wavy_grid(side: int = GRID_MESH_SIDE) -> tuple[np.ndarray, np.ndarray]:
+    """A ``side`` x ``side`` node height field on [-1, 1]^2, two triangles per cell."""
+    t = np.linspace(-1.0, 1.0, side)
+    x, y = np.meshgrid(t, t, indexing="xy")
+    z = 0.1 * np.sin(6.0 * x) * np.cos(6.0 * y)
+    verts = np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1)
+    ids = np.arange(side * side, dtype=np.int64).reshape(side, side)
+    a, b = ids[:-1, :-1].ravel(), ids[:-1, 1:].ravel()
+    c, d = ids[1:, :-1].ravel(), ids[1:, 1:].ravel()
+    faces = np.concatenate([np.stack([a, b, d], 1), np.stack([a, d, c], 1)])
+    return verts, faces
+
+
+def tet_grid(cubes: int = TET_GRID_CUBES) -> tuple[np.ndarray, np.ndarray]:
+    """The unit cube as ``cubes``^3 cubes of 6 tets each (Freudenthal split along the
+    cube diagonal): vertices (float64), tets (int64)."""
+    n = cubes + 1
+    t = np.linspace(0.0, 1.0, n)
+    gx, gy, gz = np.meshgrid(t, t, t, indexing="ij")
+    verts = np.stack([gx.ravel(), gy.ravel(), gz.ravel()], axis=1)
+    ids = np.arange(n**3, dtype=np.int64).reshape(n, n, n)
+    corner = ids[:-1, :-1, :-1].ravel()
+    step = np.array([n * n, n, 1], dtype=np.int64)  # +1 along x, y, z
+    tets = []
+    for order in ((0, 1, 2), (1, 2, 0), (2, 0, 1), (0, 2, 1), (1, 0, 2), (2, 1, 0)):
+        v1 = corner + step[order[0]]
+        v2 = v1 + step[order[1]]
+        tet = [corner, v1, v2, corner + step.sum()]
+        if len(tets) >= 3:  # odd permutations: swap two corners for a positive volume
+            tet[1], tet[2] = tet[2], tet[1]
+        tets.append(np.stack(tet, axis=1))
+    return verts, np.concatenate(tets)
+
+
+def run_surface(ps, verts: np.ndarray, faces: np.ndarray, settings: Settings,
+                transparency: float | None = None) -> dict[str, list[float]]:
+    """Register a mesh with its z coordinate as an enabled vertex scalar; time frames.
+
+    ``transparency``: 'pretty' (depth-peeled) transparency with this mesh transparency."""
+    def register():
+        mesh = ps.register_surface_mesh("mesh", verts, faces)
+        mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+        if transparency is not None:
+            ps.set_transparency_mode("pretty")
+            mesh.set_transparency(transparency)
+
+    metrics = {"register": [timed(register)]}
+    metrics.update(frame_metrics(ps, settings))
+    return metrics
+
+
 def run_mesh(ps, settings: Settings) -> dict[str, list[float]]:
-    """Register the icosphere with its z coordinate as an enabled vertex scalar; time frames."""
-    verts, faces = icosphere()
+    """The subdivision-7 icosphere with an enabled vertex scalar ``z``."""
+    return run_surface(ps, *icosphere(), settings)
+
+
+def run_volume_mesh(ps, settings: Settings) -> dict[str, list[float]]:
+    """The tet grid with an enabled vertex scalar (distance from the cube's center)."""
+    verts, tets = tet_grid()
+    values = np.linalg.norm(verts - 0.5, axis=1)
 
     def register():
-        mesh = ps.register_surface_mesh("icosphere", verts, faces)
-        mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+        mesh = ps.register_volume_mesh("tets", verts, tets=tets)
+        mesh.add_scalar_quantity("r", values, enabled=True)
+
+    metrics = {"register": [timed(register)]}
+    metrics.update(frame_metrics(ps, settings))
+    return metrics
+
+
+def run_volume_grid(ps, settings: Settings) -> dict[str, list[float]]:
+    """A 128^3-node grid on [-1, 1]^3 with an enabled node scalar (distance from the center),
+    shown as each library shows a grid scalar by default (polyscope: the grid cubes)."""
+    n = VOLUME_GRID_NODES
+    t = np.linspace(-1.0, 1.0, n)
+    x, y, z = np.meshgrid(t, t, t, indexing="ij")
+    values = np.sqrt(x * x + y * y + z * z)
+
+    def register():
+        grid = ps.register_volume_grid("grid", (n, n, n), (-1.0, -1.0, -1.0), (1.0, 1.0, 1.0))
+        grid.add_scalar_quantity("r", values, defined_on="nodes", enabled=True)
 
     metrics = {"register": [timed(register)]}
     metrics.update(frame_metrics(ps, settings))
@@ -158,16 +253,21 @@ def run_many_structures(ps, settings: Settings) -> dict[str, list[float]]:
             ps.register_point_cloud(f"cloud {i}", pts)
         metrics[f"register_{count}"] = [time.perf_counter() - t0]
         have = count
-        frames = frame_metrics(ps, settings)
-        metrics[f"first_frame_{count}"] = frames["first_frame"]
-        metrics[f"frame_{count}"] = frames["frame"]
+        for name, samples in frame_metrics(ps, settings).items():
+            metrics[f"{name}_{count}"] = samples
     return metrics
 
 
 SCENARIOS: dict[str, Callable[..., dict[str, list[float]]]] = {
     "points_1e5": lambda ps, s: run_points(ps, 100_000, s),
     "points_1e6": lambda ps, s: run_points(ps, 1_000_000, s),
+    "points_1e7": lambda ps, s: run_points(ps, 10_000_000, s),
     "mesh_327k": run_mesh,
+    "mesh_1.3m": lambda ps, s: run_surface(ps, *icosphere(BIG_ICOSPHERE_SUBDIVISIONS), s),
+    "mesh_5m": lambda ps, s: run_surface(ps, *wavy_grid(), s),
+    "mesh_pretty": lambda ps, s: run_surface(ps, *icosphere(), s, transparency=0.5),
+    "volume_mesh_280k": run_volume_mesh,
+    "volume_grid_128": run_volume_grid,
     "curves_1e4": lambda ps, s: run_curves(ps, 10_000, s),
     "curves_1e5": lambda ps, s: run_curves(ps, 100_000, s),
     "curves_1e6": lambda ps, s: run_curves(ps, 1_000_000, s),

@@ -54,6 +54,7 @@ def scenario(lib: str, name: str, size: tuple[int, int], settings: scenarios.Set
     t0 = time.perf_counter()
     libs.init(lib, ps, *size)
     metrics = {"import": [t_import], "init": [time.perf_counter() - t0]}
+    settings.gpu_time = libs.gpu_timer(lib)
     metrics.update(scenarios.SCENARIOS[name](ps, settings))
     return {"metrics": metrics, "adapter": libs.adapter(lib), "versions": libs.versions(lib)}
 
