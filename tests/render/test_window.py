@@ -216,3 +216,59 @@ def test_user_callback_must_be_callable():
     assert app.get_user_callback() is None
     app.set_user_callback(None)
     assert app.get_user_callback() is None
+
+
+DEVICE_LOSS_SCRIPT = textwrap.dedent(
+    """
+    import json
+    import numpy as np
+    import sciscope as ps
+    from sciscope import app
+    from sciscope.render import engine
+
+    ps.set_window_size(320, 240)
+    rng = np.random.default_rng(1)
+    ps.register_point_cloud("pc", rng.normal(size=(400, 3)), color=(0.9, 0.1, 0.1))
+    app.show(forFrames=12)  # the UI settles over a few frames
+    before = app.read_window_pixels()
+    out = {"readback": before is not None}
+    if before is not None:
+        flat = before.reshape(-1, 4).astype(int)
+        out["red_pixels"] = int(np.sum((flat[:, 0] > 150) & (flat[:, 1] < 100)))
+        bare = ps.screenshot_to_buffer(transparent_bg=False, include_UI=False)
+        out["ui_pixels"] = int(np.any(bare != before, axis=-1).sum())
+        lost, lost_ui = engine.get_engine(), app.window.get_ui_layer()
+        lost.device.destroy()  # a real loss: every later call on that device fails
+        app.frame_tick()
+        out["new_engine"] = engine.get_engine() is not lost
+        ui = app.window.get_ui_layer()
+        out["new_ui"] = ui is not None and ui is not lost_ui
+        for _ in range(11):
+            app.frame_tick()
+        after = app.read_window_pixels()
+        out["max_diff"] = int(np.abs(after.astype(int) - before.astype(int)).max())
+        out["open"] = app.window.is_window_open()
+    print("RESULT " + json.dumps(out))
+    """
+)
+
+
+@pytest.mark.render
+def test_window_recovers_from_device_loss(xvfb_display, tmp_path):
+    script = tmp_path / "device_loss_script.py"
+    script.write_text(DEVICE_LOSS_SCRIPT)
+    proc = subprocess.run(
+        [sys.executable, str(script)], env=_env_with_display(xvfb_display, tmp_path),
+        cwd=tmp_path, capture_output=True, text=True, timeout=180,
+    )
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT ")]
+    assert lines, proc.stdout[-2000:] + proc.stderr[-2000:]
+    out = json.loads(lines[-1][len("RESULT "):])
+    if not out["readback"]:
+        pytest.skip("this surface cannot be read back")
+    assert out["red_pixels"] > 50  # the scene is on screen
+    assert out["ui_pixels"] > 100  # and the UI over it
+    assert out["new_engine"] and out["new_ui"]  # both recreated on the new device
+    assert out["open"]
+    assert out["max_diff"] == 0  # the same picture as before the loss, UI included

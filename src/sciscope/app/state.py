@@ -21,6 +21,8 @@ class _Window:
         self.loop = loop
         self.context: Any = None
         self.format: str | None = None
+        self.engine: Any = None  # the render engine whose device the context is configured for
+        self.ui_layer: Any = None  # the UI layer of the last frame (see window._restore_ui)
         self.can_copy = False
         self.frames = 0
         self.closed = False

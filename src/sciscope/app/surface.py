@@ -27,16 +27,25 @@ def _configure_context(win: _Window, engine: Any) -> None:
             continue
         win.can_copy = "COPY_SRC" in usage
         break
-    win.context, win.format = context, fmt
+    win.context, win.format, win.engine = context, fmt, engine
 
 
-def _read_texture(texture: Any, fmt: str) -> np.ndarray | None:
+def _ensure_surface(win: _Window, engine: Any) -> None:
+    """Check ``engine``'s device and configure the window's context for it if needed."""
+    # wgpu-native aborts the process when the surface of a lost device is asked for a
+    # texture; an empty command buffer raises the loss as a wgpu error instead, which
+    # run_on_engine answers with a new engine (and this function with a new configuration).
+    engine.device.create_command_encoder().finish()
+    if win.engine is not engine:  # the engine was recreated since the context was configured
+        _configure_context(win, engine)
+
+
+def _read_texture(engine: Any, texture: Any, fmt: str) -> np.ndarray | None:
+    """``texture`` (a window's surface texture in ``fmt``) as (H, W, 4) uint8 RGBA."""
     if not fmt.startswith(("rgba8", "bgra8")):
         return None
-    from ..render.engine import get_engine
-
     w, h = int(texture.size[0]), int(texture.size[1])
-    data = get_engine().device.queue.read_texture(
+    data = engine.device.queue.read_texture(
         {"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
         {"offset": 0, "bytes_per_row": w * 4, "rows_per_image": h},
         (w, h, 1),

@@ -33,7 +33,7 @@ from .input import _attach_handlers
 from .loop import _pump, _run_blocking, _scene_signature
 from .notebook import _in_notebook, _is_notebook_canvas, _refresh_other_views, _show_in_notebook
 from .state import _call_ui, _canvas_closed, _mark_closed, _state, _Window, log
-from .surface import _configure_context, _read_texture
+from .surface import _configure_context, _ensure_surface, _read_texture
 from .window_options import window_options
 
 NO_DISPLAY_HELP = (
@@ -151,6 +151,8 @@ def set_ui_layer(layer: Any) -> None:
     _state.ui_layer = layer
     _state.ui_layer_chosen = True
     win = _state.window
+    if win is not None:
+        win.ui_layer = layer
     if layer is not None and win is not None and not win.closed:
         _call_ui("attach", win.canvas)
 
@@ -336,7 +338,7 @@ def run_user_callback() -> None:
 
 def _draw(win: _Window) -> None:
     """The canvas' draw function: user callback, scene, UI, optional readback."""
-    from ..render.engine import get_engine
+    from ..render.engine import run_on_engine
 
     win.drawing = True
     try:
@@ -352,17 +354,8 @@ def _draw(win: _Window) -> None:
         run_user_callback()
         if _canvas_closed(win.canvas) or unseen:  # closed by the callback, or not shown
             return
-        texture = win.context.get_current_texture()
-        width, height = int(texture.size[0]), int(texture.size[1])
-        if (cam.width, cam.height) != (width, height):
-            cam.set_window_size(width, height)
-        view = texture.create_view()
-        ui = _state.ui_layer if hasattr(_state.ui_layer, "encode") else None
-        get_engine().frame_graph.render(scene, view, win.format, width, height, ui=ui)
-        _call_ui("end_frame", view, win.format, width, height)
-        if win.capture_next:
-            win.last_capture = _read_texture(texture, win.format)
-            win.capture_next = False
+        run_on_engine("the window's frame", lambda engine: _draw_scene(win, engine))
+        _restore_ui(win)
         win.signature = _scene_signature()
     finally:
         win.drawing = False
@@ -376,3 +369,29 @@ def _draw(win: _Window) -> None:
     if win.blocking and (_state.user_callback is not None or settling or requested
                          or window_options.always_redraw or flight.flying()):
         win.canvas.request_draw()
+
+
+def _draw_scene(win: _Window, engine: Any) -> None:
+    """Scene and UI into the window's current texture, on ``engine``'s device."""
+    _ensure_surface(win, engine)
+    texture = win.context.get_current_texture()
+    width, height = int(texture.size[0]), int(texture.size[1])
+    cam = scene.camera
+    if (cam.width, cam.height) != (width, height):
+        cam.set_window_size(width, height)
+    view = texture.create_view()
+    ui = _state.ui_layer if hasattr(_state.ui_layer, "encode") else None
+    engine.frame_graph.render(scene, view, win.format, width, height, ui=ui)
+    _call_ui("end_frame", view, win.format, width, height)
+    if win.capture_next:
+        win.last_capture = _read_texture(engine, texture, win.format)
+        win.capture_next = False
+
+
+def _restore_ui(win: _Window) -> None:
+    """After a device loss dropped sciscope's UI layer (its GPU objects were on the old
+    device), give the window a new one; a UI removed with ``set_ui_layer(None)`` stays off."""
+    if _state.ui_layer is None and win.ui_layer is not None:
+        _default_ui_layer()  # installs itself as the window's layer
+        win.canvas.request_draw()
+    win.ui_layer = _state.ui_layer
