@@ -45,7 +45,7 @@ def _cloud(n: int = 1000) -> ps.PointCloud:
     return pc
 
 
-@pytest.mark.parametrize("quantity", ["scalar", "color", "transparency"])
+@pytest.mark.parametrize("quantity", ["scalar", "color", "transparency", "pretty", "ground"])
 def test_split_cloud_renders_the_same_pixels(offscreen_128, fake_limit, quantity):
     pc = _cloud()
     rng = np.random.default_rng(4)
@@ -53,9 +53,14 @@ def test_split_cloud_renders_the_same_pixels(offscreen_128, fake_limit, quantity
         pc.add_scalar_quantity("s", rng.normal(size=1000), enabled=True)
     elif quantity == "color":
         pc.add_color_quantity("rgb", rng.uniform(0, 1, (1000, 3)), enabled=True)
+    elif quantity == "ground":  # the reflection pass draws the cloud mirrored
+        pc.add_scalar_quantity("s", rng.normal(size=1000), enabled=True)
+        ps.set_ground_plane_mode("tile_reflection")
     else:
         pc.add_scalar_quantity("s", rng.normal(size=1000), enabled=True)
         pc.add_transparency_quantity("a", rng.uniform(0.2, 1, 1000), enabled=True)
+        if quantity == "pretty":
+            ps.set_transparency_mode("pretty")
     whole = ps.screenshot_to_buffer()
     assert _renderer("c").chunks == []
     resources.STORAGE_BINDING_LIMIT = fake_limit
