@@ -65,3 +65,39 @@ def test_wireframe_and_pick_use_the_per_corner_draw(offscreen_128):
     result = ps.pick(screen_coords=(64, 64))
     assert result.is_hit and result.structure_name == "sphere"
     assert r.stats["indexed_draws"] == n + 2
+
+
+SQUARES_V = np.array(
+    [[-1, -0.5, 0], [0, -0.5, 0], [1, -0.5, 0], [-1, 0.5, 0], [0, 0.5, 0], [1, 0.5, 0]], float
+)
+SQUARES_F = np.array([[0, 1, 4, 3], [1, 2, 5, 4]])
+
+
+def test_categorical_and_isoline_switches_follow_the_quantity(offscreen_128):
+    """The categorical lookup and the isolines are compiled in only for the quantities
+    that use them; switching between such quantities redraws each one right."""
+    from sciscope.core.colormaps import colormap_table
+
+    mesh = ps.register_surface_mesh("sq", SQUARES_V, SQUARES_F, material="flat")
+    ps.set_ground_plane_mode("none")
+    ps.set_view_projection_mode("orthographic")
+    ps.look_at((0, 0, 5), (0, 0, 0))
+    table = np.round(colormap_table("viridis")[:, :3] * 255)
+    mesh.add_scalar_quantity("c", np.array([0.0, 1.0]), defined_on="faces",
+                             datatype="categorical", cmap="viridis", enabled=True)
+    img = ps.screenshot_to_buffer()
+    # Category 0 takes the first entry, category 1 the middle one (van der Corput order).
+    np.testing.assert_allclose(img[64, 40, :3], table[0], atol=1)
+    np.testing.assert_allclose(img[64, 88, :3], table[128], atol=1)
+    # The same values as a standard scalar: the colormap's ends.
+    mesh.add_scalar_quantity("s", np.array([0.0, 1.0]), defined_on="faces", enabled=True)
+    img = ps.screenshot_to_buffer()
+    np.testing.assert_allclose(img[64, 88, :3], table[255], atol=1)
+    # Isolines on a vertex scalar darken every other band; off, the band is plain.
+    x = (SQUARES_V[:, 0] + 1) / 2
+    q = mesh.add_scalar_quantity("x", x, enabled=True, isolines_enabled=False)
+    plain = ps.screenshot_to_buffer()
+    q.set_isolines_enabled(True)
+    striped = ps.screenshot_to_buffer()
+    dark = striped[64, :, :3].astype(int).sum(-1) < plain[64, :, :3].astype(int).sum(-1) - 20
+    assert 5 < dark.sum() < 120

@@ -47,6 +47,10 @@ class Painter:
         """The ``QUANTITY_KIND`` that draws ``q``."""
         return self.kind
 
+    def constants(self, q: Quantity) -> dict:
+        """Override constants of snippets/quantity.wgsl that leave unused code out."""
+        return {}
+
     def values_key(self, q: Quantity) -> tuple:
         """Changes whenever :meth:`values` would return other data.
 
@@ -78,6 +82,11 @@ class ScalarPainter(Painter):
 
     def cmap(self, q: ScalarQuantity) -> str:
         return q.options.cmap
+
+    def constants(self, q: ScalarQuantity) -> dict:
+        categorical = q.datatype == "categorical"
+        return {"ISOLINES": bool(q.options.isolines_enabled) and not categorical,
+                "CATEGORICAL": categorical}
 
     def write(self, q: ScalarQuantity, u: np.ndarray, length_scale: float) -> None:
         o = q.options
@@ -184,6 +193,14 @@ def painter_for(q: Quantity | None) -> Painter:
 def quantity_kind(q: Quantity | None) -> int:
     """The ``QUANTITY_KIND`` shader constant that draws ``q``."""
     return painter_for(q).shader_kind(q) if q is not None else KIND_NONE
+
+
+def quantity_constants(q: Quantity | None) -> dict:
+    """``QUANTITY_KIND`` and the other snippets/quantity.wgsl constants that draw ``q``."""
+    if q is None:
+        return {"QUANTITY_KIND": KIND_NONE}
+    painter = painter_for(q)
+    return {"QUANTITY_KIND": painter.shader_kind(q), **painter.constants(q)}
 
 
 class QuantityBinding:

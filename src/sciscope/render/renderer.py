@@ -12,7 +12,7 @@ from ..core.slice_plane import ignore_mask
 from ..structures.structure import Structure
 from .class_table import ClassTable
 from .layout import STRUCTURE
-from .quantity import QuantityBinding, quantity_kind
+from .quantity import QuantityBinding, quantity_constants
 from .resources import create_uniform, write_if_changed
 
 if TYPE_CHECKING:
@@ -105,9 +105,8 @@ class StructureRenderer:
         return self.structure.dominant_quantity()
 
     def base_constants(self) -> dict:
-        q = self.shown_quantity()
         return {
-            "QUANTITY_KIND": quantity_kind(q),
+            **quantity_constants(self.shown_quantity()),
             "ALPHA_LOCATION": self.alpha_location(),
             "MATERIAL_FLAT": is_flat(self.structure.options.material),
         }
@@ -233,7 +232,8 @@ def _same_key(a: tuple, b: tuple | None) -> bool:
 
 
 #: overrides only fragment shaders read (the vertex stage must not be given them)
-FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "PEEL", "SLICED")
+FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "PEEL", "SLICED", "WIREFRAME", "SMOOTH",
+                      "BACK_POLICY")
 
 
 def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constants: dict,

@@ -120,10 +120,14 @@ class SurfaceMeshRenderer(StructureRenderer):
         q = self.shown_quantity()
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.sample_location, 0) if q else 0
         constants["SLICED"] = bool(frame.scene.slice_planes.active_planes())
+        o = mesh.options
+        constants["WIREFRAME"] = o.edge_width > 0
+        constants["SMOOTH"] = bool(o.smooth_shade)
+        constants["BACK_POLICY"] = BACK_POLICY_CODES[o.back_face_policy]
         index = self._index_buffer() if self._vertex_rate(pass_kind, constants) else None
         constants["INDEXED"] = index is not None
         self.stats["indexed_draws"] += index is not None
-        cull = "back" if mesh.options.back_face_policy == "cull" else "none"
+        cull = "back" if o.back_face_policy == "cull" else "none"
         self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
                             index_buffer=index)
 
@@ -131,7 +135,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         """Whether this draw's fragments need nothing per triangle or corner: no picking
         (barycentrics), wireframe, face/corner/edge values or alpha, parameterization."""
         return (self._index_source is not None and pass_kind != "pick"
-                and self.structure.options.edge_width <= 0
+                and not constants["WIREFRAME"]
                 and constants["QUANTITY_LOCATION"] == LOCATION_CODES["vertices"]
                 and constants["QUANTITY_KIND"] != KIND_PARAM
                 and constants["ALPHA_LOCATION"] in (0, LOCATION_CODES["vertices"] + 1))

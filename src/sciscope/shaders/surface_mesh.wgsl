@@ -34,6 +34,11 @@ override INDEXED: bool = false;
 // Off when no slice plane is active: without the discard, lavapipe tests depth before
 // shading and skips hidden fragments.
 override SLICED: bool = true;
+// Shading switches as constants, not uniforms: lavapipe runs both sides of a branch on a
+// uniform (masked), so code behind a switch that is off still cost every fragment.
+override WIREFRAME: bool = true;  // edge_width > 0
+override SMOOTH: bool = true;  // smooth_shade
+override BACK_POLICY: u32 = 0u;  // BACK_POLICY_CODES in render/surface_mesh.py
 const NO_EDGE: u32 = 0xffffffffu;
 
 struct VertexOut {
@@ -209,7 +214,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     peel_discard(in.clip.xy, in.clip.z);
     let f = frag_values(in);
     var n = normalize(in.normal);
-    if (u_structure.smooth_shade == 0u) {
+    if (!SMOOTH) {
         n = normalize(cross(dpdx(in.view_pos), dpdy(in.view_pos)));
         // Screen-space derivatives flip with the y axis; face the normal to the viewer.
         if (dot(n, view_ray_dir(in.view_pos)) > 0.0) {
@@ -220,16 +225,16 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     }
     var color = base_color(in, f);
     if (!front) {
-        if (u_structure.back_policy == 1u) {
+        if (BACK_POLICY == 1u) {
             color = vec4f(color.rgb * 0.4, color.a);
-        } else if (u_structure.back_policy == 2u) {
+        } else if (BACK_POLICY == 2u) {
             color = vec4f(srgb_to_linear(u_structure.back_color.rgb), color.a);
         }
     }
     var rgb = light_surface(color.rgb, n);
     let width = u_structure.edge_width;
     // fwidth needs uniform control flow: the branch depends on a uniform only.
-    if (width > 0.0) {
+    if (WIREFRAME && width > 0.0) {
         let wire = wire_distance_coverage(wire_distance(in.tri, in.bary), width);
         let edge = light_surface(srgb_to_linear(u_structure.edge_color.rgb), n);
         rgb = mix(rgb, edge, wire);

@@ -10,6 +10,9 @@
 //            4 = texture scalar, 5 = texture color (render/quantity.py);
 //            ALPHA_LOCATION 0 = no transparency quantity, else the entry shader's
 //            location code + 1 of the elements b_qalpha holds.
+//            ISOLINES / CATEGORICAL false leave that code out (render/quantity.py sets them
+//            from the quantity; true: the uniform decides). lavapipe runs both sides of a
+//            branch on a uniform, so code that is switched off still cost every fragment.
 #struct QuantityUniforms
 @group(2) @binding(0) var<uniform> u_quantity: QuantityUniforms;
 @group(2) @binding(1) var<storage, read> b_qvalues: array<f32>;
@@ -19,6 +22,8 @@
 @group(2) @binding(5) var<storage, read> b_qalpha: array<f32>;
 override QUANTITY_KIND: u32 = 0u;
 override ALPHA_LOCATION: u32 = 0u;
+override ISOLINES: bool = true;
+override CATEGORICAL: bool = true;
 
 // Opacity of one element from the transparency quantity (1 without one).
 fn element_alpha(index: u32) -> f32 {
@@ -54,7 +59,7 @@ fn scalar_color(v: f32, v_width: f32) -> vec4f {
         return vec4f(srgb_to_linear(u_quantity.missing_color.rgb), 1.0);
     }
     var rgb: vec3f;
-    if (u_quantity.categorical != 0u) {
+    if (CATEGORICAL && u_quantity.categorical != 0u) {
         let n = textureDimensions(t_cmap).x;
         let t = distinct_real(i32(round(v)));
         rgb = textureLoad(t_cmap, vec2u(min(u32(t * f32(n)), n - 1u), 0u), 0).rgb;
@@ -75,7 +80,7 @@ fn apply_isolines(rgb: vec3f, v: f32, v_width: f32) -> vec3f {
     let period = u_quantity.isoline_period;
     let phase = v / period;
     let width = v_width / period;
-    if (u_quantity.isolines_enabled == 0u || period <= 0.0) {
+    if (!ISOLINES || u_quantity.isolines_enabled == 0u || period <= 0.0) {
         return rgb;
     }
     if (u_quantity.isoline_style == 0u) {
