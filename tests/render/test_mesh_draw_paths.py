@@ -101,3 +101,27 @@ def test_categorical_and_isoline_switches_follow_the_quantity(offscreen_128):
     striped = ps.screenshot_to_buffer()
     dark = striped[64, :, :3].astype(int).sum(-1) < plain[64, :, :3].astype(int).sum(-1) - 20
     assert 5 < dark.sum() < 120
+
+
+@pytest.mark.parametrize("first", ["red", "blue"])
+def test_batched_opaque_draws_keep_the_registration_order(offscreen_128, first):
+    """Opaque draws replay from one bundle in order: of two coplanar squares the one drawn
+    first keeps the pixels (depth test 'less'), also with a self-drawing quantity (vector
+    arrows, drawn straight into the pass) between them."""
+    colors = {"red": (1.0, 0.0, 0.0), "blue": (0.0, 0.0, 1.0)}
+    order = [first, "blue" if first == "red" else "red"]
+    for name in order:
+        mesh = ps.register_surface_mesh(name, SQUARES_V, SQUARES_F, material="flat",
+                                        color=colors[name])
+        if name == first:
+            mesh.add_vector_quantity("n", np.tile([0.0, 0.0, 1.0], (6, 1)), enabled=True,
+                                     color=(0.0, 1.0, 0.0), radius=0.05, length=0.3)
+    ps.set_ground_plane_mode("none")
+    ps.set_length_scale(2.0)
+    ps.set_view_projection_mode("orthographic")
+    ps.look_at((0, 0, 5), (0, 0, 0))
+    img = ps.screenshot_to_buffer()
+    np.testing.assert_allclose(img[64, 40, :3], np.array(colors[first]) * 255, atol=2)
+    rgb = img[..., :3].astype(int)
+    green = (rgb[..., 1] > rgb[..., 0] + 40) & (rgb[..., 1] > rgb[..., 2] + 40)
+    assert green.sum() > 4  # the arrows, seen end-on

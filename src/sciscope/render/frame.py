@@ -23,7 +23,7 @@ from .layout import CAMERA
 from .peel import PeelPass
 from .pick import PickPass, PickSample
 from .render_image import RenderImagePass
-from .renderer import StructureRenderer, renderer_class_for
+from .renderer import StructureRenderer, draw_renderers, renderer_class_for
 from .resources import TU, SharedResources, begin_cleared_pass, create_uniform, write_if_changed
 from .slice_plane import SlicePlaneArray, SlicePlaneRenderer
 from .slice_plane_widget import SlicePlaneWidgets
@@ -76,6 +76,7 @@ class FrameGraph:
         self.pick_table: dict[int, StructureRenderer] = {}
         self._targets: tuple[int, int, wgpu.GPUTexture, wgpu.GPUTexture] | None = None
         self.frames_rendered = 0
+        self.bundles: dict = {}  # the opaque draws' render bundle (draw_renderers)
         #: GPU time of the scene and composite passes (benchmarks; off by default)
         self.gpu_timer = GpuTimer(device, device.features)
 
@@ -192,8 +193,7 @@ class FrameGraph:
         peel = mode == "pretty" and (bool(transparent) or (
             draw_scene and self.render_images.any_translucent(scene)))
         rpass = begin_cleared_pass(encoder, color, depth)
-        for r in opaque:
-            r.draw_with_drawers("opaque", rpass, frame)
+        draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
         if draw_scene:
             self.render_images.draw(rpass, frame, "opaque")
         if draw_ground and not peel:

@@ -183,22 +183,17 @@ class StructureRenderer:
             )
             self._pipelines[pkey] = pipeline
         groups = (frame.camera_bind_group, self.bind_group, self.quantity.bind_group)
+        item = (pipeline, *groups, vertices, instances, index_buffer)
+        if isinstance(rpass, BatchedPass):
+            rpass.add(item)
+            return
         # Replayed from a render bundle: one call per frame instead of five, re-recorded only
         # when the pipeline, a bind group or the counts change.
-        key = (pipeline, *groups, vertices, instances, index_buffer)
-        bundle = self._bundles.get(key)
+        bundle = self._bundles.get(item)
         if bundle is None:
             if len(self._bundles) >= 8:  # old variants: their bind groups were replaced
                 self._bundles.clear()
-            from .frame import DEPTH_FORMAT, HDR_FORMAT
-            from .pick import PICK_FORMAT
-
-            # The formats every pipeline of build_pipeline renders to.
-            enc = self.device.create_render_bundle_encoder(
-                color_formats=[PICK_FORMAT if pass_kind == "pick" else HDR_FORMAT],
-                depth_stencil_format=DEPTH_FORMAT)
-            _record_draw(enc, pipeline, groups, vertices, instances, index_buffer)
-            bundle = self._bundles[key] = enc.finish()
+            bundle = self._bundles[item] = record_bundle(self.device, pass_kind, [item])
         rpass.execute_bundles([bundle])
 
     def release(self) -> None:
@@ -211,16 +206,76 @@ class StructureRenderer:
                 value.destroy()
 
 
-def _record_draw(enc, pipeline, groups: tuple, vertices: int, instances: int,
-                 index_buffer) -> None:
-    enc.set_pipeline(pipeline)
-    for i, g in enumerate(groups):
-        enc.set_bind_group(i, g)
-    if index_buffer is None:
-        enc.draw(vertices, instances)
-    else:
-        enc.set_index_buffer(index_buffer, "uint32")
-        enc.draw_indexed(vertices, instances)
+def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.GPURenderBundle:
+    """A render bundle of draw items (pipeline, 3 bind groups, vertices, instances, index
+    buffer or None), setting the pipeline and bind groups only where they change."""
+    from .frame import DEPTH_FORMAT, HDR_FORMAT
+    from .pick import PICK_FORMAT
+
+    # The formats every pipeline of build_pipeline renders to.
+    enc = device.create_render_bundle_encoder(
+        color_formats=[PICK_FORMAT if pass_kind == "pick" else HDR_FORMAT],
+        depth_stencil_format=DEPTH_FORMAT)
+    bound: list = [None] * 5  # pipeline, groups 0-2, index buffer
+    for pipeline, *groups, vertices, instances, index_buffer in items:
+        if pipeline is not bound[0]:
+            enc.set_pipeline(pipeline)
+            bound[0] = pipeline
+        for i, g in enumerate(groups):
+            if g is not bound[1 + i]:
+                enc.set_bind_group(i, g)
+                bound[1 + i] = g
+        if index_buffer is None:
+            enc.draw(vertices, instances)
+        else:
+            if index_buffer is not bound[4]:
+                enc.set_index_buffer(index_buffer, "uint32")
+                bound[4] = index_buffer
+            enc.draw_indexed(vertices, instances)
+    return enc.finish()
+
+
+class BatchedPass:
+    """A render pass seen through :func:`draw_renderers`: consecutive
+    ``draw_structure`` draws are gathered and replayed from one render bundle, cached
+    while the same draws repeat; any other call on the pass replays the gathered ones
+    first, so the order of commands is kept."""
+
+    def __init__(self, rpass, device: wgpu.GPUDevice, pass_kind: str, cache: dict):
+        self._rpass, self._device, self._kind, self._cache = rpass, device, pass_kind, cache
+        self._items: list = []
+
+    def add(self, item: tuple) -> None:
+        self._items.append(item)
+
+    def flush(self) -> None:
+        if not self._items:
+            return
+        key = (self._kind, tuple(self._items))
+        bundle = self._cache.get(key)
+        if bundle is None:
+            if len(self._cache) >= 8:  # old draw lists
+                self._cache.clear()
+            bundle = self._cache[key] = record_bundle(self._device, self._kind, self._items)
+        self._items = []
+        self._rpass.execute_bundles([bundle])
+
+    def __getattr__(self, name: str):
+        self.flush()
+        return getattr(self._rpass, name)
+
+
+def draw_renderers(renderers: list, pass_kind: str, rpass, frame: FrameContext,
+                   cache: dict) -> None:
+    """Draw ``renderers`` (and their drawers) for one pass, in order.
+
+    With many small structures the per-draw calls were most of the frame's Python time:
+    their draws are replayed from one bundle (``cache`` keeps it between frames).
+    """
+    batched = BatchedPass(rpass, frame.device, pass_kind, cache)
+    for r in renderers:
+        r.draw_with_drawers(pass_kind, batched, frame)
+    batched.flush()
 
 
 def _same_key(a: tuple, b: tuple | None) -> bool:
