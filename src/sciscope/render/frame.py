@@ -116,7 +116,8 @@ class FrameGraph:
                 self.pick_table[r.pick_id] = r
         for r in shown:
             r.sync(frame)
-            sync_drawers(r, frame)
+            if r.drawers or r.structure.quantities:  # else no drawer to make or drop
+                sync_drawers(r, frame)
         return shown
 
     def _write_camera(self, scene: Scene, width: int, height: int, ls: float) -> None:

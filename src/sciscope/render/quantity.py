@@ -35,6 +35,7 @@ KIND_NONE, KIND_SCALAR, KIND_COLOR, KIND_PARAM, KIND_TEXTURE_SCALAR, KIND_TEXTUR
 #: ``param_style`` codes of snippets/parameterization.wgsl
 PARAM_STYLES = {"checker": 0, "grid": 1, "local_check": 2, "local_rad": 3, "checker_islands": 4}
 _NO_VALUES = np.zeros(4, np.float32)
+_ZERO_UNIFORM = QUANTITY.new().tobytes()
 _UNSET = object()
 
 
@@ -219,6 +220,7 @@ class QuantityBinding:
         self._seen: object = _UNSET
         self._image_seen: object = _UNSET
         self._bind_key: tuple | None = None
+        self._uniform_empty = False
         self._cmap = "viridis"
         # Bumped when a buffer or texture is replaced (ids of dropped objects get reused).
         self._resource_gen = 0
@@ -262,10 +264,14 @@ class QuantityBinding:
                 self.image_view = view
                 self._resource_gen += 1
             self._image_seen = image_key
-        u = QUANTITY.new()
         if q is not None:
+            u = QUANTITY.new()
             painter.write(q, u, length_scale)
-        write_if_changed(self.device, self.uniform, u.tobytes())
+            write_if_changed(self.device, self.uniform, u.tobytes())
+            self._uniform_empty = False
+        elif not self._uniform_empty:  # no quantity: zeros, written once
+            write_if_changed(self.device, self.uniform, _ZERO_UNIFORM)
+            self._uniform_empty = True
         cmap = painter.cmap(q) if q is not None else "viridis"
         bind_key = (self._resource_gen, cmap)
         if bind_key != self._bind_key:
