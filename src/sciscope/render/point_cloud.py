@@ -135,7 +135,7 @@ class PointCloudRenderer(StructureRenderer):
         constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
         if not self.chunks:
-            self.draw_structure(pass_kind, rpass, frame, constants, 6, pc.n_points())
+            self.draw_structure(pass_kind, rpass, frame, constants, 3, pc.n_points())
             return
         pipeline = build_pipeline(
             frame, self.shader,

@@ -5,7 +5,9 @@
 // Clouds bigger than one storage binding are drawn in chunks (render/point_cloud.py): the
 // buffers of groups 1 and 2 are then windows starting at point u_chunk.x, so arrays are read
 // at the local instance index and picking reports u_chunk.x + that index.
-// Each instance is one point; six vertices make the billboard that bounds its silhouette.
+// Each instance is one point; one triangle circumscribing its silhouette is its billboard:
+// half the vertices and triangles of a square, which is what bounds huge clouds on a CPU
+// rasterizer, for 30% more (discarded) fragments.
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
@@ -29,11 +31,12 @@ struct VertexOut {
     @location(1) @interpolate(flat) center: vec3f,
     @location(2) @interpolate(flat) radius: f32,
     @location(3) @interpolate(flat) index: u32,  // in this draw's chunk
+    @location(4) local: vec2f,  // billboard coordinates, the silhouette's radius = 1
 };
 
-const CORNERS = array<vec2f, 6>(
-    vec2f(-1.0, -1.0), vec2f(1.0, -1.0), vec2f(1.0, 1.0),
-    vec2f(-1.0, -1.0), vec2f(1.0, 1.0), vec2f(-1.0, 1.0),
+// An equilateral triangle around the unit circle (its inradius is 1).
+const CORNERS = array<vec2f, 3>(
+    vec2f(-1.7320508, -1.0), vec2f(1.7320508, -1.0), vec2f(0.0, 2.0),
 );
 
 @vertex
@@ -69,6 +72,7 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) 
     out.center = center;
     out.radius = radius;
     out.index = point;
+    out.local = corner;
     return out;
 }
 
@@ -93,8 +97,8 @@ fn sphere_hit(in: VertexOut) -> vec4f {
     if (in.radius <= 0.0 || slice_discard_view(in.center, u_structure.slice_ignore_mask)) {
         return vec4f(0.0);
     }
-    if (QUAD_MODE) {
-        return vec4f(in.view_pos, 1.0);
+    if (QUAD_MODE) {  // a flat square of side 2 radius
+        return select(vec4f(in.view_pos, 1.0), vec4f(0.0), any(abs(in.local) > vec2f(1.0)));
     }
     let origin = view_ray_origin(in.view_pos);
     let dir = view_ray_dir(in.view_pos);
