@@ -22,6 +22,7 @@ NEEDS = {
     "04_trimesh.ipynb": ["trimesh"],
     "05_animation_and_updates.ipynb": [],
     "06_picking_and_custom_ui.ipynb": ["trimesh", "imgui_bundle"],
+    "07_rendering_quality.ipynb": ["trimesh"],
 }
 
 
