@@ -148,3 +148,42 @@ def test_pretty_covers_every_structure_type(offscreen_128):
         opaque, peeled = shown["none"][row, col], shown["pretty"][row, col]
         assert opaque.min() < 200  # something is drawn there
         assert peeled.mean() > opaque.mean() + 15  # and lets the white background through
+
+
+@pytest.mark.parametrize("kind", ["volume_mesh", "sparse_grid", "isosurface"])
+def test_pretty_peels_volume_structures_over_an_opaque_backdrop(offscreen_128, kind):
+    """A transparent volume structure in front of a red wall: both show, in every mode."""
+    ps.set_ground_plane_mode("none")
+    wall = np.array([[-2, -2, -1], [2, -2, -1], [2, 2, -1], [-2, 2, -1]], float)
+    ps.register_surface_mesh("wall", wall, [[0, 1, 2, 3]], color=(1.0, 0.0, 0.0),
+                             material="flat")
+    if kind == "volume_mesh":
+        corners = np.array([[x, y, z] for z in (-0.4, 0.4) for y in (-0.4, 0.4)
+                            for x in (-0.4, 0.4)])
+        s = ps.register_volume_mesh("s", corners, hexes=np.array([[0, 1, 3, 2, 4, 5, 7, 6]]),
+                                    color=(0.0, 0.0, 1.0), material="flat")
+    elif kind == "sparse_grid":
+        s = ps.register_sparse_volume_grid("s", (-0.4, -0.4, -0.4), (0.4, 0.4, 0.4),
+                                           np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0],
+                                                     [1, 1, 0]]))
+        s.set_color((0.0, 0.0, 1.0))
+        s.set_material("flat")
+    else:
+        grid = ps.register_volume_grid("g", (12, 12, 12), (-0.6, -0.6, -0.6), (0.6, 0.6, 0.6))
+        x = np.linspace(-0.6, 0.6, 12)
+        dist = np.linalg.norm(np.stack(np.meshgrid(x, x, x, indexing="ij"), -1), axis=-1)
+        q = grid.add_scalar_quantity("d", dist, defined_on="nodes", enabled=True)
+        q.set_isosurface_level(0.45)
+        q.set_isosurface_viz_enabled(True)
+        q.set_slice_planes_affect_isosurface(False)
+        s = grid
+    ps.look_at((0, 0, 4), (0, 0, 0))
+    s.set_transparency(0.5)
+    center = {}
+    for mode in ("none", "simple", "pretty"):
+        ps.set_transparency_mode(mode)
+        center[mode] = ps.screenshot_to_buffer(transparent_bg=False)[64, 64, :3].astype(int)
+    assert center["none"][0] < 60  # opaque: the structure hides the red wall
+    for mode in ("simple", "pretty"):
+        assert center[mode][0] > 100, (mode, center)  # the wall shows through
+        assert center[mode][2] > 60, (mode, center)  # and the structure too
