@@ -27,6 +27,10 @@ from .resources import (
 )
 
 
+#: vertices of a point's billboard (one triangle, point_cloud.wgsl's CORNERS)
+BILLBOARD_VERTICES = 3
+
+
 @register_renderer(PointCloud)
 class PointCloudRenderer(StructureRenderer):
     shader = "point_cloud.wgsl"
@@ -135,7 +139,8 @@ class PointCloudRenderer(StructureRenderer):
         constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
         if not self.chunks:
-            self.draw_structure(pass_kind, rpass, frame, constants, 3, pc.n_points())
+            self.draw_structure(pass_kind, rpass, frame, constants, BILLBOARD_VERTICES,
+                                pc.n_points())
             return
         pipeline = build_pipeline(
             frame, self.shader,
@@ -147,4 +152,4 @@ class PointCloudRenderer(StructureRenderer):
         for _, count, group1, group2 in self.chunks:
             rpass.set_bind_group(1, group1)
             rpass.set_bind_group(2, group2)
-            rpass.draw(6, count)
+            rpass.draw(BILLBOARD_VERTICES, count)
