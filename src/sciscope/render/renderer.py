@@ -241,9 +241,13 @@ class BatchedPass:
     while the same draws repeat; any other call on the pass replays the gathered ones
     first, so the order of commands is kept."""
 
-    def __init__(self, rpass, device: wgpu.GPUDevice, pass_kind: str, cache: dict):
+    def __init__(self, rpass, device: wgpu.GPUDevice, pass_kind: str, cache: dict,
+                 main_view: bool = False):
         self._rpass, self._device, self._kind, self._cache = rpass, device, pass_kind, cache
         self._items: list = []
+        #: the scene camera's own pass (not a mirror or light view): renderers may cull
+        #: what this view cannot show (SurfaceMeshRenderer: a closed mesh's far side)
+        self.main_view = main_view
 
     def add(self, item: tuple) -> None:
         self._items.append(item)
@@ -266,13 +270,14 @@ class BatchedPass:
 
 
 def draw_renderers(renderers: list, pass_kind: str, rpass, frame: FrameContext,
-                   cache: dict) -> None:
+                   cache: dict, main_view: bool = True) -> None:
     """Draw ``renderers`` (and their drawers) for one pass, in order.
 
     With many small structures the per-draw calls were most of the frame's Python time:
     their draws are replayed from one bundle (``cache`` keeps it between frames).
+    ``main_view``: the pass is seen through the scene camera (see BatchedPass).
     """
-    batched = BatchedPass(rpass, frame.device, pass_kind, cache)
+    batched = BatchedPass(rpass, frame.device, pass_kind, cache, main_view)
     for r in renderers:
         r.draw_with_drawers(pass_kind, batched, frame)
     batched.flush()

@@ -10,6 +10,7 @@ import numpy as np
 import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
+from .hidden_side import box_in_front, is_closed, orientation
 from .layout import STRUCTURE
 from .pick import mesh_pick
 from .quantity import KIND_PARAM
@@ -47,7 +48,10 @@ class SurfaceMeshRenderer(StructureRenderer):
         #: that upload their own topology)
         self._index_source: np.ndarray | None = None
         self._index: tuple[np.ndarray, wgpu.GPUBuffer] | None = None
+        self._closed: tuple[np.ndarray, bool] | None = None  # (topology, closed and oriented)
+        self._shape_key: tuple | None = None  # (key, orientation sign, world bounding box)
         self.stats["indexed_draws"] = 0
+        self.stats["hidden_side_culls"] = 0
         self._upload_topology()
 
     def _upload_topology(self) -> None:
@@ -128,6 +132,9 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants["INDEXED"] = index is not None
         self.stats["indexed_draws"] += index is not None
         cull = "back" if o.back_face_policy == "cull" else "none"
+        if cull == "none" and pass_kind == "opaque" and getattr(rpass, "main_view", False):
+            cull = self._hidden_side(frame)
+            self.stats["hidden_side_culls"] += cull != "none"
         self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
                             index_buffer=index)
 
@@ -139,6 +146,29 @@ class SurfaceMeshRenderer(StructureRenderer):
                 and constants["QUANTITY_LOCATION"] == LOCATION_CODES["vertices"]
                 and constants["QUANTITY_KIND"] != KIND_PARAM
                 and constants["ALPHA_LOCATION"] in (0, LOCATION_CODES["vertices"] + 1))
+
+    def _hidden_side(self, frame) -> str:
+        """'back' ('front' for an inside-out mesh) when the scene view cannot show that side
+        of this mesh (see hidden_side.py), else 'none'."""
+        mesh: SurfaceMesh = self.structure
+        src = self._index_source
+        if src is None or frame.scene.slice_planes.active_planes():
+            return "none"
+        m = mesh.options.transform
+        key = (src, mesh.data_version, m.tobytes())
+        if self._shape_key is None or self._shape_key[0] != key:
+            if self._closed is None or self._closed[0] is not src:
+                self._closed = (src, is_closed(src))
+            sign = 0
+            if self._closed[1]:
+                sign = orientation(src, mesh.vertices) * int(np.sign(np.linalg.det(m[:3, :3])))
+            self._shape_key = (key, sign, mesh.bounding_box())
+        _, sign, (low, high) = self._shape_key
+        cam = frame.scene.camera
+        near = cam.clip_planes(frame.length_scale)[0]
+        if sign == 0 or not box_in_front(low, high, cam.view, near):
+            return "none"
+        return "back" if sign > 0 else "front"
 
     def _index_buffer(self) -> wgpu.GPUBuffer:
         src = self._index_source

@@ -1,0 +1,45 @@
+"""Which side of a closed mesh the scene view cannot show, so its triangles can be culled.
+
+Seen from outside, every ray that reaches a back face of a closed, consistently oriented
+surface has entered it through a front face first: the back faces are hidden by the depth
+test anyway. Culling them spares lavapipe their setup and shading (half the triangles of a
+closed mesh). The view is outside when the whole bounding box lies in front of the near
+plane (nothing is clipped away to open the surface).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def is_closed(triangles: np.ndarray) -> bool:
+    """Whether ``triangles`` ((T, 3) vertex ids) close a consistently oriented surface:
+    every directed edge appears once and its reverse once (no boundary, no non-manifold
+    edge, no flipped triangle)."""
+    t = np.asarray(triangles, np.int64)
+    if t.shape[0] == 0:
+        return False
+    n = int(t.max()) + 1
+    a, b = t.reshape(-1), t[:, [1, 2, 0]].reshape(-1)
+    directed = np.sort(a * n + b)
+    if np.any(directed[1:] == directed[:-1]):
+        return False
+    return bool(np.array_equal(directed, np.sort(b * n + a)))
+
+
+def orientation(triangles: np.ndarray, positions: np.ndarray) -> int:
+    """+1 when a closed surface is wound counter-clockwise seen from outside (positive
+    enclosed volume), -1 when it is inside out, 0 for no volume."""
+    t = np.asarray(triangles, np.int64)
+    p = np.asarray(positions, np.float64)
+    volume = np.einsum("ij,ij->i", p[t[:, 0]], np.cross(p[t[:, 1]], p[t[:, 2]])).sum()
+    return int(np.sign(volume))
+
+
+def box_in_front(low: np.ndarray, high: np.ndarray, view: np.ndarray, near: float) -> bool:
+    """Whether the world box (low, high) lies wholly in front of the near plane of the view
+    matrix ``view`` (view space looks down -z)."""
+    corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
+                        for z in (low[2], high[2])])
+    z = corners @ view[2, :3] + view[2, 3]
+    return bool(np.all(z < -near * 1.01))

@@ -1,0 +1,82 @@
+"""Closed meshes seen from outside: the hidden side is culled and the picture stays."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+import sciscope as ps
+from sciscope.render.engine import get_engine
+from sciscope.render.hidden_side import is_closed, orientation
+
+pytestmark = pytest.mark.render
+
+
+def _sphere():
+    m = trimesh.creation.icosphere(subdivisions=3)
+    return np.asarray(m.vertices), np.asarray(m.faces)
+
+
+def _culls(mesh) -> int:
+    r = next(r for r in get_engine().frame_graph.renderers.values() if r.structure is mesh)
+    return r.stats["hidden_side_culls"]
+
+
+def _shot_and_reference(mesh):
+    """A frame (culled when the view allows), then the same frame with a slice plane that
+    cuts nothing, which turns culling off."""
+    img = ps.screenshot_to_buffer()  # the mesh's first frame: a new renderer
+    culled = _culls(mesh)
+    plane = ps.add_slice_plane("far away")
+    plane.set_pose((0, 0, -100), (0, 0, 1))
+    before = _culls(mesh)
+    ref = ps.screenshot_to_buffer()
+    assert _culls(mesh) == before
+    ps.remove_all_slice_planes()
+    return img, ref, culled
+
+
+def _assert_same_picture(img, ref):
+    # Silhouette pixels where a back face used to win the depth test by rounding may differ.
+    differ = np.abs(img.astype(int) - ref.astype(int)).max(-1) > 2
+    assert differ.sum() <= 3
+    assert (ref[..., 3] > 0).sum() > 3000  # the mesh fills much of the view
+
+
+@pytest.mark.parametrize("inside_out", [False, True])
+def test_closed_mesh_culls_its_hidden_side_with_the_same_picture(offscreen_128, inside_out):
+    verts, faces = _sphere()
+    if inside_out:
+        faces = faces[:, ::-1]
+    mesh = ps.register_surface_mesh("sphere", verts, faces, back_face_policy="different")
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.5, 0.8, 3.0), (0, 0, 0))
+    img, ref, culled = _shot_and_reference(mesh)
+    assert culled == 1
+    _assert_same_picture(img, ref)
+
+
+def test_no_culling_from_inside_or_for_open_meshes(offscreen_128):
+    verts, faces = _sphere()
+    mesh = ps.register_surface_mesh("sphere", verts, faces, back_face_policy="different")
+    ps.look_at((0.1, 0.1, 0.2), (0, 0, -1))  # inside the sphere: only back faces show
+    img = ps.screenshot_to_buffer()
+    assert _culls(mesh) == 0 and (img[..., 3] > 0).all()
+    mesh.remove()
+    open_mesh = ps.register_surface_mesh("open", verts, faces[1:])
+    ps.look_at((0.5, 0.8, 3.0), (0, 0, 0))
+    img, ref, culled = _shot_and_reference(open_mesh)
+    assert culled == 0
+    np.testing.assert_array_equal(img, ref)
+
+
+def test_closed_and_orientation_tests():
+    verts, faces = _sphere()
+    assert is_closed(faces) and orientation(faces, verts) == 1
+    assert orientation(faces[:, ::-1], verts) == -1
+    assert not is_closed(faces[1:])  # a hole
+    flipped = faces.copy()
+    flipped[0] = flipped[0, ::-1]
+    assert not is_closed(flipped)  # inconsistent winding
+    assert not is_closed(np.concatenate([faces, faces[:1]]))  # a doubled triangle
