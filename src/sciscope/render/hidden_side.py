@@ -16,24 +16,30 @@ def is_closed(triangles: np.ndarray) -> bool:
     """Whether ``triangles`` ((T, 3) vertex ids) close a consistently oriented surface:
     every directed edge appears once and its reverse once (no boundary, no non-manifold
     edge, no flipped triangle)."""
-    t = np.asarray(triangles, np.int64)
+    t = np.asarray(triangles).astype(np.intp)
     if t.shape[0] == 0:
         return False
     n = int(t.max()) + 1
     a, b = t.reshape(-1), t[:, [1, 2, 0]].reshape(-1)
-    directed = np.sort(a * n + b)
+    directed = a * n + b
+    directed.sort()
     if np.any(directed[1:] == directed[:-1]):
         return False
-    return bool(np.array_equal(directed, np.sort(b * n + a)))
+    reverse = b * n + a
+    reverse.sort()
+    return bool(np.array_equal(directed, reverse))
 
 
 def orientation(triangles: np.ndarray, positions: np.ndarray) -> int:
     """+1 when a closed surface is wound counter-clockwise seen from outside (positive
-    enclosed volume), -1 when it is inside out, 0 for no volume."""
-    t = np.asarray(triangles, np.int64)
-    p = np.asarray(positions, np.float64)
-    volume = np.einsum("ij,ij->i", p[t[:, 0]], np.cross(p[t[:, 1]], p[t[:, 2]])).sum()
-    return int(np.sign(volume))
+    enclosed volume), -1 when it is inside out, 0 for (next to) no volume."""
+    t = np.asarray(triangles).astype(np.intp)
+    p = np.asarray(positions, np.float32)
+    p0 = p[t[:, 0]]
+    cross = np.cross(p[t[:, 1]] - p0, p[t[:, 2]] - p0)
+    volume = float(np.einsum("ij,ij->", p0.astype(np.float64), cross.astype(np.float64)))
+    extent = float(np.prod(p.max(axis=0) - p.min(axis=0)))
+    return 0 if abs(volume) <= 1e-6 * extent else int(np.sign(volume))
 
 
 def box_in_front(low: np.ndarray, high: np.ndarray, view: np.ndarray, near: float) -> bool:
