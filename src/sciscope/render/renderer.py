@@ -237,14 +237,15 @@ def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.G
 
 class BatchedPass:
     """A render pass seen through :func:`draw_renderers`: consecutive
-    ``draw_structure`` draws are gathered and replayed from one render bundle, cached
-    while the same draws repeat; any other call on the pass replays the gathered ones
-    first, so the order of commands is kept."""
+    ``draw_structure`` draws are gathered and replayed from one render bundle, kept while
+    the same draws repeat; any other call on the pass replays the gathered ones first, so
+    the order of commands is kept."""
 
     def __init__(self, rpass, device: wgpu.GPUDevice, pass_kind: str, cache: dict,
                  main_view: bool = False):
         self._rpass, self._device, self._kind, self._cache = rpass, device, pass_kind, cache
         self._items: list = []
+        self.runs = 0  # bundles replayed so far
         #: the scene camera's own pass (not a mirror or light view): renderers may cull
         #: what this view cannot show (SurfaceMeshRenderer: a closed mesh's far side)
         self.main_view = main_view
@@ -255,14 +256,16 @@ class BatchedPass:
     def flush(self) -> None:
         if not self._items:
             return
-        key = (self._kind, tuple(self._items))
-        bundle = self._cache.get(key)
-        if bundle is None:
-            if len(self._cache) >= 8:  # old draw lists
-                self._cache.clear()
-            bundle = self._cache[key] = record_bundle(self._device, self._kind, self._items)
+        # One cached bundle per run of gathered draws (a direct draw splits the runs).
+        slot = (self._kind, self.runs)
+        items = tuple(self._items)
+        cached = self._cache.get(slot)
+        if cached is None or cached[0] != items:
+            cached = self._cache[slot] = (items, record_bundle(self._device, self._kind,
+                                                               self._items))
         self._items = []
-        self._rpass.execute_bundles([bundle])
+        self.runs += 1
+        self._rpass.execute_bundles([cached[1]])
 
     def __getattr__(self, name: str):
         self.flush()
@@ -274,13 +277,16 @@ def draw_renderers(renderers: list, pass_kind: str, rpass, frame: FrameContext,
     """Draw ``renderers`` (and their drawers) for one pass, in order.
 
     With many small structures the per-draw calls were most of the frame's Python time:
-    their draws are replayed from one bundle (``cache`` keeps it between frames).
+    their draws are replayed from render bundles that ``cache`` keeps between frames
+    (only this frame's: bundles of removed structures are dropped with them).
     ``main_view``: the pass is seen through the scene camera (see BatchedPass).
     """
     batched = BatchedPass(rpass, frame.device, pass_kind, cache, main_view)
     for r in renderers:
         r.draw_with_drawers(pass_kind, batched, frame)
     batched.flush()
+    for slot in [k for k in cache if k[0] == pass_kind and k[1] >= batched.runs]:
+        del cache[slot]
 
 
 def _same_key(a: tuple, b: tuple | None) -> bool:
