@@ -21,13 +21,13 @@ def is_closed(triangles: np.ndarray) -> bool:
         return False
     n = int(t.max()) + 1
     a, b = t.reshape(-1), t[:, [1, 2, 0]].reshape(-1)
-    directed = a * n + b
-    directed.sort()
-    if np.any(directed[1:] == directed[:-1]):
-        return False
-    reverse = b * n + a
-    reverse.sort()
-    return bool(np.array_equal(directed, reverse))
+    # Undirected edge key, doubled, plus 1 where it runs upward: sorted, a closed oriented
+    # surface gives exact pairs (2u, 2u + 1), one per edge (one sort instead of two).
+    key = (np.minimum(a, b) * n + np.maximum(a, b)) * 2 + (a < b)
+    key.sort()
+    even, odd = key[0::2], key[1::2]
+    return bool(key.size % 2 == 0 and np.all(odd == even + 1) and np.all(even % 2 == 0)
+                and np.all(even[1:] > odd[:-1]))
 
 
 def orientation(triangles: np.ndarray, positions: np.ndarray) -> int:
@@ -35,9 +35,14 @@ def orientation(triangles: np.ndarray, positions: np.ndarray) -> int:
     enclosed volume), -1 when it is inside out, 0 for (next to) no volume."""
     t = np.asarray(triangles).astype(np.intp)
     p = np.asarray(positions, np.float32)
-    p0 = p[t[:, 0]]
-    cross = np.cross(p[t[:, 1]] - p0, p[t[:, 2]] - p0)
-    volume = float(np.einsum("ij,ij->", p0.astype(np.float64), cross.astype(np.float64)))
+    x, y, z = (np.ascontiguousarray(p[:, k]) for k in range(3))
+    i, j, k = t[:, 0], t[:, 1], t[:, 2]
+    x0, y0, z0 = x[i], y[i], z[i]
+    ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
+    bx, by, bz = x[k] - x0, y[k] - y0, z[k] - z0
+    # Six times the enclosed volume: sum of p0 . ((p1 - p0) x (p2 - p0)).
+    volume = float(np.dot(x0, ay * bz - az * by) + np.dot(y0, az * bx - ax * bz)
+                   + np.dot(z0, ax * by - ay * bx))
     extent = float(np.prod(p.max(axis=0) - p.min(axis=0)))
     return 0 if abs(volume) <= 1e-6 * extent else int(np.sign(volume))
 
