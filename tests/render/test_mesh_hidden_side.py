@@ -44,12 +44,14 @@ def _assert_same_picture(img, ref):
     assert (ref[..., 3] > 0).sum() > 3000  # the mesh fills much of the view
 
 
-@pytest.mark.parametrize("inside_out", [False, True])
-def test_closed_mesh_culls_its_hidden_side_with_the_same_picture(offscreen_128, inside_out):
+@pytest.mark.parametrize("variant", ["outward", "inside_out", "mirrored"])
+def test_closed_mesh_culls_its_hidden_side_with_the_same_picture(offscreen_128, variant):
     verts, faces = _sphere()
-    if inside_out:
+    if variant == "inside_out":
         faces = faces[:, ::-1]
     mesh = ps.register_surface_mesh("sphere", verts, faces, back_face_policy="different")
+    if variant == "mirrored":  # a transform of negative determinant turns the winding
+        mesh.set_transform(np.diag([-1.0, 1.0, 1.0, 1.0]))
     mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
     ps.look_at((0.5, 0.8, 3.0), (0, 0, 0))
     img, ref, culled = _shot_and_reference(mesh)
@@ -63,6 +65,9 @@ def test_no_culling_from_inside_or_for_open_meshes(offscreen_128):
     ps.look_at((0.1, 0.1, 0.2), (0, 0, -1))  # inside the sphere: only back faces show
     img = ps.screenshot_to_buffer()
     assert _culls(mesh) == 0 and (img[..., 3] > 0).all()
+    ps.look_at((0.0, 0.0, 1.0005), (0, 0, 0))  # the near plane cuts the front cap open
+    ps.screenshot_to_buffer()
+    assert _culls(mesh) == 0
     mesh.remove()
     open_mesh = ps.register_surface_mesh("open", verts, faces[1:])
     ps.look_at((0.5, 0.8, 3.0), (0, 0, 0))

@@ -154,11 +154,11 @@ class SurfaceMeshRenderer(StructureRenderer):
         src = self._index_source
         if src is None or frame.scene.slice_planes.active_planes():
             return "none"
+        if self._closed is None or self._closed[0] is not src:
+            self._closed, self._shape_key = (src, is_closed(src)), None
         m = mesh.options.transform
-        key = (src, mesh.data_version, m.tobytes())
+        key = (mesh.data_version, m.tobytes())
         if self._shape_key is None or self._shape_key[0] != key:
-            if self._closed is None or self._closed[0] is not src:
-                self._closed = (src, is_closed(src))
             sign = 0
             if self._closed[1]:
                 sign = orientation(src, mesh.vertices) * int(np.sign(np.linalg.det(m[:3, :3])))
