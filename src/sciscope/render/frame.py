@@ -46,6 +46,9 @@ class FrameContext:
     height: int
     #: the depth-peeling passes of 'pretty' transparency (build_pipeline adds PEEL)
     peel: bool = False
+    #: drawn from the scene camera (False: the ground's mirror and light passes), so
+    #: renderers may skip what that camera cannot see
+    main_view: bool = True
 
 
 class FrameGraph:

@@ -187,7 +187,7 @@ class GroundEffects:
         self.device.queue.write_buffer(self.uniforms[name], 0, data)
         width, height = size if size is not None else (frame.width, frame.height)
         sub = dataclasses.replace(frame, camera_bind_group=self.bind_groups[name],
-                                  width=width, height=height)
+                                  width=width, height=height, main_view=False)
         rpass = begin_cleared_pass(encoder, color, depth)
         for r in opaque:
             r.draw_with_drawers("opaque", rpass, sub)

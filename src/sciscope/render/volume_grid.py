@@ -86,6 +86,36 @@ class VolumeGridRenderer(StructureRenderer):
             return 6 * cx * cy * cz
         return 2 * (cy * cz + cz * cx + cx * cy)
 
+    def _quad_ranges(self, pass_kind: str, frame) -> list[tuple[int, int]]:
+        """(first quad, count) runs to draw: of the boundary layout, only the sides that
+        face the scene camera, when nothing behind them can show (opaque, seen from
+        outside the box, no slice plane cutting it open)."""
+        grid: VolumeGrid = self.structure
+        everything = [(0, self.n_quads())]
+        if (grid.options.cube_size_factor > 0.0 or pass_kind == "transparent"
+                or not frame.main_view or frame.scene.slice_planes.active_planes()):
+            return everything
+        cam = frame.scene.camera
+        to_object = np.linalg.inv(grid.options.transform)
+        low, high = np.asarray(grid.bound_low, float), np.asarray(grid.bound_high, float)
+        if cam.projection_mode == "orthographic":
+            look = to_object[:3, :3] @ cam.look_dir
+            outside = [(look[a] > 0.0, look[a] < 0.0) for a in range(3)]
+        else:
+            eye = (to_object @ np.append(cam.position, 1.0))[:3]
+            if np.all((eye > low) & (eye < high)):
+                return everything
+            outside = [(eye[a] < low[a], eye[a] > high[a]) for a in range(3)]
+        cx, cy, cz = (int(c) for c in grid.cell_dims)
+        per_side = (cy * cz, cz * cx, cx * cy)  # quads of one side of axis x, y, z
+        ranges, start = [], 0
+        for a in range(3):
+            for side in range(2):
+                if outside[a][side]:
+                    ranges.append((start + side * per_side[a], per_side[a]))
+            start += 2 * per_side[a]
+        return ranges
+
     def sync(self, frame) -> None:
         grid: VolumeGrid = self.structure
         o = grid.options
@@ -153,7 +183,8 @@ class VolumeGridRenderer(StructureRenderer):
             rpass.set_bind_group(0, frame.camera_bind_group)
             rpass.set_bind_group(1, self.bind_group)
             rpass.set_bind_group(2, self.quantity.bind_group)
-            rpass.draw(6 * self.n_quads())
+            for first, count in self._quad_ranges(pass_kind, frame):
+                rpass.draw(6 * count, 1, 6 * first)
         # The isosurface is not pickable (its triangles are not grid elements).
         if self.iso_renderer is not None and pass_kind != "pick":
             self.iso_renderer.draw(pass_kind, rpass, frame)
