@@ -113,8 +113,11 @@ class StructureRenderer:
 
     def slice_ignore_mask(self, frame: FrameContext) -> int:
         """Bit i: active slice plane i leaves this structure whole (its ignore list)."""
+        planes = frame.scene.slice_planes.active_planes()
+        if not planes:
+            return 0
         ignored = self.structure.ignored_slice_planes()
-        return ignore_mask(frame.scene.slice_planes.active_planes(), ignored) if ignored else 0
+        return ignore_mask(planes, ignored) if ignored else 0
 
     def write_structure_uniform(self, frame: FrameContext, **fields) -> None:
         """Write the STRUCTURE uniform from the options and ``fields`` (its other values).
