@@ -85,3 +85,15 @@ def test_closed_and_orientation_tests():
     flipped[0] = flipped[0, ::-1]
     assert not is_closed(flipped)  # inconsistent winding
     assert not is_closed(np.concatenate([faces, faces[:1]]))  # a doubled triangle
+
+
+def test_ground_reflection_of_a_culled_mesh_is_whole(offscreen_128):
+    """With the scene pass culling the sphere's far side, its ground reflection (drawn
+    from the mirrored camera) is the same as without culling."""
+    verts, faces = _sphere()
+    mesh = ps.register_surface_mesh("sphere", verts + [0, 1.2, 0], faces)
+    ps.set_ground_plane_mode("tile_reflection")
+    ps.look_at((0.0, 1.5, 4.0), (0, 0.5, 0))
+    img, ref, culled = _shot_and_reference(mesh)
+    assert culled == 1
+    _assert_same_picture(img, ref)

@@ -244,14 +244,10 @@ class BatchedPass:
     the same draws repeat; any other call on the pass replays the gathered ones first, so
     the order of commands is kept."""
 
-    def __init__(self, rpass, device: wgpu.GPUDevice, pass_kind: str, cache: dict,
-                 main_view: bool = False):
+    def __init__(self, rpass, device: wgpu.GPUDevice, pass_kind: str, cache: dict):
         self._rpass, self._device, self._kind, self._cache = rpass, device, pass_kind, cache
         self._items: list = []
         self.runs = 0  # bundles replayed so far
-        #: the scene camera's own pass (not a mirror or light view): renderers may cull
-        #: what this view cannot show (SurfaceMeshRenderer: a closed mesh's far side)
-        self.main_view = main_view
 
     def add(self, item: tuple) -> None:
         self._items.append(item)
@@ -276,15 +272,14 @@ class BatchedPass:
 
 
 def draw_renderers(renderers: list, pass_kind: str, rpass, frame: FrameContext,
-                   cache: dict, main_view: bool = True) -> None:
+                   cache: dict) -> None:
     """Draw ``renderers`` (and their drawers) for one pass, in order.
 
     With many small structures the per-draw calls were most of the frame's Python time:
     their draws are replayed from render bundles that ``cache`` keeps between frames
     (only this frame's: bundles of removed structures are dropped with them).
-    ``main_view``: the pass is seen through the scene camera (see BatchedPass).
     """
-    batched = BatchedPass(rpass, frame.device, pass_kind, cache, main_view)
+    batched = BatchedPass(rpass, frame.device, pass_kind, cache)
     for r in renderers:
         r.draw_with_drawers(pass_kind, batched, frame)
     batched.flush()

@@ -132,7 +132,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants["INDEXED"] = index is not None
         self.stats["indexed_draws"] += index is not None
         cull = "back" if o.back_face_policy == "cull" else "none"
-        if cull == "none" and pass_kind == "opaque" and getattr(rpass, "main_view", False):
+        if cull == "none" and pass_kind == "opaque" and frame.main_view:
             cull = self._hidden_side(frame)
             self.stats["hidden_side_culls"] += cull != "none"
         self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
