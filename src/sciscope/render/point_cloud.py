@@ -26,7 +26,6 @@ from .resources import (
     write_storage,
 )
 
-
 #: vertices of a point's billboard (one triangle, point_cloud.wgsl's CORNERS)
 BILLBOARD_VERTICES = 3
 
