@@ -22,6 +22,7 @@ from .ground_effects import GroundEffects
 from .layout import CAMERA
 from .peel import PeelPass
 from .pick import PickPass, PickSample
+from .point_batch import PointBatches
 from .render_image import RenderImagePass
 from .renderer import StructureRenderer, draw_renderers, renderer_class_for
 from .resources import TU, SharedResources, begin_cleared_pass, create_uniform, write_if_changed
@@ -80,6 +81,7 @@ class FrameGraph:
         self._targets: tuple[int, int, wgpu.GPUTexture, wgpu.GPUTexture] | None = None
         self.frames_rendered = 0
         self.bundles: dict = {}  # the opaque draws' render bundle (draw_renderers)
+        self.point_batches = PointBatches(device, shared)  # small plain clouds, one draw
         #: GPU time of the scene and composite passes (benchmarks; off by default)
         self.gpu_timer = GpuTimer(device, device.features)
 
@@ -182,6 +184,7 @@ class FrameGraph:
             return mode != "none" and r.is_transparent()
 
         opaque = [r for r in shown if not translucent(r)]
+        opaque = self.point_batches.apply(frame, opaque)  # after the individual draws
         eye = scene.camera.position
         transparent = sorted(
             (r for r in shown if translucent(r)),

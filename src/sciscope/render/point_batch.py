@@ -1,0 +1,197 @@
+"""Many small plain point clouds drawn in one instanced draw per material.
+
+On a CPU rasterizer every draw costs tens of microseconds whatever its size, so a scene of a
+thousand small clouds spent most of its frame on draws. Clouds that show only their own
+color (no quantity, no radius or transparency quantity, opaque, sphere mode, few points)
+are gathered: their positions in one storage buffer, one u32 per point naming its cloud's
+slot, and one record per cloud (model matrix, color, radius, slice ignore mask, pick id,
+first point). shaders/point_batch.wgsl draws them as point_cloud.wgsl would, one
+circumscribing triangle per point.
+
+Only the opaque scene pass and the ground's mirror and light passes use the batch; the
+pick pass still draws every cloud by itself, so picks report the cloud and its point.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from ..core.materials import is_flat
+from .point_cloud import BILLBOARD_VERTICES, PointCloudRenderer
+from .renderer import build_pipeline
+from .resources import (
+    create_storage,
+    sampler_entry,
+    storage_binding_limit,
+    storage_entry,
+    texture_entry,
+    write_if_changed,
+    write_storage,
+)
+
+#: switch for the whole feature (tests compare against the per-cloud path)
+ENABLED = True
+#: fewest eligible clouds of one material worth a batch (fewer: drawn one by one)
+MIN_CLOUDS = 8
+#: clouds with more points are drawn by themselves (their draw is no longer mostly overhead)
+MAX_POINTS = 5_000
+#: vec4f per cloud record (point_batch.wgsl's CLOUD_VEC4)
+CLOUD_VEC4 = 6
+
+
+def batchable(r) -> bool:
+    """Whether renderer ``r`` draws a cloud the batch can draw with the same pixels."""
+    if type(r) is not PointCloudRenderer or r.drawers:
+        return False
+    pc = r.structure
+    o = pc.options
+    if (o.point_render_mode != "sphere" or o.transparency < 1.0 or o.radius_quantity is not None
+            or not 0 < pc.n_points() <= MAX_POINTS):
+        return False
+    return not any(q.is_enabled() for q in pc.quantities.values())
+
+
+class PointBatches:
+    """The batches of one frame graph, one per material, kept between frames."""
+
+    def __init__(self, device: wgpu.GPUDevice, shared):
+        self.device = device
+        self.shared = shared
+        self.batches: dict[str, PointBatch] = {}
+
+    def apply(self, frame, opaque: list) -> list:
+        """``opaque`` with the batched clouds' renderers replaced by their batches (last)."""
+        if not ENABLED:
+            self.batches = {}
+            return opaque
+        groups: dict[str, list] = {}
+        for r in opaque:
+            if batchable(r):
+                groups.setdefault(r.structure.options.material, []).append(r)
+        groups = {m: rs for m, rs in groups.items() if len(rs) >= MIN_CLOUDS}
+        self.batches = {m: self.batches.get(m) or PointBatch(self.device, self.shared, m)
+                        for m in groups}
+        if not groups:
+            return opaque
+        taken: set[int] = set()
+        for material, members in groups.items():
+            taken.update(id(r) for r in self.batches[material].sync(frame, members))
+        return [r for r in opaque if id(r) not in taken] + list(self.batches.values())
+
+
+class PointBatch:
+    """The clouds of one material in one draw; looks like a renderer to the passes that
+    draw it (``draw_with_drawers``, no drawers)."""
+
+    drawers: dict = {}
+
+    def __init__(self, device: wgpu.GPUDevice, shared, material: str):
+        self.device = device
+        self.shared = shared
+        self.material = material
+        self.layout = shared.bind_layout(
+            "point batch",
+            [texture_entry(1, "2d-array"), sampler_entry(2), storage_entry(3),
+             storage_entry(4), storage_entry(5)],
+        )
+        self.positions: wgpu.GPUBuffer | None = None
+        self.slots: wgpu.GPUBuffer | None = None
+        self.records: wgpu.GPUBuffer | None = None
+        self.bind_group: wgpu.GPUBindGroup | None = None
+        self.points = 0
+        self.members: list = []
+        self._geometry_key: list | None = None
+        self._record_key: list | None = None
+        self._bind_key: tuple | None = None
+        self.stats = {"geometry_uploads": 0, "record_uploads": 0}
+
+    def sync(self, frame, members: list) -> list:
+        """Take ``members`` (or the first of them that fit one storage binding); upload
+        what changed since the last frame. Returns the renderers taken."""
+        limit = storage_binding_limit(self.device) // 12
+        total, count = 0, 0
+        for r in members:
+            if total + r.structure.n_points() > limit:
+                break
+            total += r.structure.n_points()
+            count += 1
+        members = members[:count]
+        geometry_key = [(r, r.structure.data_version) for r in members]
+        if geometry_key != self._geometry_key:
+            self._upload_geometry(members)
+            self._geometry_key = geometry_key
+            self._record_key = None
+        ls = frame.length_scale
+        mask = _slice_masks(frame, members)
+        record_key = [(r.structure.options.transform.tobytes(), r.structure.options.color,
+                       r.structure.options.radius.resolve(ls), r.pick_id, m)
+                      for r, m in zip(members, mask, strict=True)]
+        if record_key != self._record_key:
+            self._upload_records(members, record_key)
+            self._record_key = record_key
+        matcap = self.shared.matcap_view(self.material)
+        bind_key = (matcap, self.positions, self.slots, self.records)
+        if bind_key != self._bind_key:
+            self.bind_group = self.device.create_bind_group(layout=self.layout, entries=[
+                {"binding": 1, "resource": matcap},
+                {"binding": 2, "resource": self.shared.sampler},
+                *({"binding": 3 + i, "resource": {"buffer": b}}
+                  for i, b in enumerate(bind_key[1:])),
+            ])
+            self._bind_key = bind_key
+        self.members = members
+        return members
+
+    def _upload_geometry(self, members: list) -> None:
+        counts = [r.structure.n_points() for r in members]
+        points = np.concatenate([r.structure.points for r in members]).astype(np.float32)
+        slots = np.repeat(np.arange(len(members), dtype=np.uint32), counts)
+        self.positions = write_storage(self.device, self.positions, points, "batch positions")
+        self.slots = write_storage(self.device, self.slots, slots, "batch slots")
+        self.points = len(slots)
+        self._first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.uint32)
+        self.stats["geometry_uploads"] += 1
+
+    def _upload_records(self, members: list, record_key: list) -> None:
+        n = len(record_key)
+        rec = np.zeros((n, CLOUD_VEC4, 4), np.float32)
+        bits = rec.view(np.uint32)
+        for i, (r, (_, color, radius, pick_id, mask)) in enumerate(zip(members, record_key,
+                                                                       strict=True)):
+            # Columns of the model matrix: rows of its transpose.
+            rec[i, :4] = np.asarray(r.structure.options.transform, np.float64).T
+            rec[i, 4, :3] = color[:3]
+            rec[i, 4, 3] = 1.0
+            rec[i, 5, 0] = radius
+            bits[i, 5, 1] = mask
+            bits[i, 5, 2] = pick_id
+            bits[i, 5, 3] = self._first[i]
+        data = rec.tobytes()
+        if self.records is None or self.records.size != len(data):
+            self.records = create_storage(self.device, rec, "batch clouds")
+        else:
+            write_if_changed(self.device, self.records, data)
+        self.stats["record_uploads"] += 1
+
+    def draw_with_drawers(self, pass_kind: str, rpass, frame) -> None:
+        if pass_kind != "opaque" or not self.points:
+            return
+        constants = {
+            "MATERIAL_FLAT": is_flat(self.material),
+            "ORTHO": frame.scene.camera.projection_mode == "orthographic",
+        }
+        pipeline = build_pipeline(frame, "point_batch.wgsl",
+                                  [self.shared.camera_layout, self.layout], constants,
+                                  transparent=False)
+        rpass.set_pipeline(pipeline)
+        rpass.set_bind_group(0, frame.camera_bind_group)
+        rpass.set_bind_group(1, self.bind_group)
+        rpass.draw(BILLBOARD_VERTICES, self.points)
+
+
+def _slice_masks(frame, members: list) -> list[int]:
+    """Each member's slice ignore mask (no lookups while no plane is active)."""
+    if not frame.scene.slice_planes.active_planes():
+        return [0] * len(members)
+    return [r.slice_ignore_mask(frame) for r in members]

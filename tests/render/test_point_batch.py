@@ -1,0 +1,141 @@
+"""Many small plain point clouds in one draw: the same pixels as one draw per cloud."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sciscope as ps
+from sciscope.core.scene import scene
+from sciscope.render import point_batch
+from sciscope.render.engine import get_engine
+
+pytestmark = pytest.mark.render
+
+N_CLOUDS = 20
+
+
+@pytest.fixture
+def batch_switch():
+    yield
+    point_batch.ENABLED = True
+
+
+def _pixel_of(world) -> tuple[float, float]:
+    cam = scene.camera
+    clip = cam.projection(scene.length_scale) @ cam.view @ np.append(np.asarray(world, float), 1)
+    ndc = clip[:2] / clip[3]
+    return (ndc[0] + 1) / 2 * cam.width, (1 - ndc[1]) / 2 * cam.height
+
+
+def _clouds(n: int = N_CLOUDS) -> list[ps.PointCloud]:
+    """Clouds on a 5 x 4 grid, each its own color, radius and transform."""
+    rng = np.random.default_rng(7)
+    clouds = []
+    for i in range(n):
+        pts = rng.uniform(-0.3, 0.3, (40, 3))
+        pc = ps.register_point_cloud(f"c{i}", pts, color=tuple(rng.uniform(0, 1, 3)))
+        pc.set_radius(float(rng.uniform(0.03, 0.06)), relative=False)
+        t = np.eye(4)
+        angle = rng.uniform(0, np.pi)
+        t[:2, :2] = [[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]]
+        t[:3, :3] *= rng.uniform(0.6, 1.2)
+        t[:3, 3] = (i % 5 - 2.0, i // 5 - 1.5, 0.0)
+        pc.set_transform(t)
+        clouds.append(pc)
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0, 6), (0, 0, 0))
+    return clouds
+
+
+def _batched() -> list[str]:
+    """Names of the clouds the last frame drew batched."""
+    batches = get_engine().frame_graph.point_batches.batches.values()
+    return sorted(r.structure.name for b in batches for r in b.members)
+
+
+def _both() -> tuple[np.ndarray, np.ndarray]:
+    point_batch.ENABLED = False
+    single = ps.screenshot_to_buffer()
+    point_batch.ENABLED = True
+    batched = ps.screenshot_to_buffer()
+    return single.astype(int), batched.astype(int)
+
+
+def _assert_close(a: np.ndarray, b: np.ndarray, covered: int = 1000) -> None:
+    assert (a[..., 3] > 0).sum() > covered  # the clouds cover part of the image
+    assert np.abs(a - b).max() <= 1
+
+
+def test_batched_clouds_render_the_same_pixels(offscreen_128, batch_switch):
+    _clouds()
+    single, batched = _both()
+    assert len(_batched()) == N_CLOUDS
+    _assert_close(single, batched)
+    ps.set_ground_plane_mode("shadow_only")  # the light pass draws the batch too
+    single, batched = _both()
+    _assert_close(single, batched)
+
+
+def test_unchanged_frames_upload_nothing(offscreen_128, batch_switch):
+    clouds = _clouds()
+    ps.screenshot_to_buffer()
+    batch = next(iter(get_engine().frame_graph.point_batches.batches.values()))
+    before = dict(batch.stats)
+    ps.screenshot_to_buffer()
+    assert batch.stats == before
+    clouds[3].set_color((1.0, 0.0, 0.0))
+    ps.screenshot_to_buffer()
+    assert batch.stats["record_uploads"] == before["record_uploads"] + 1
+    assert batch.stats["geometry_uploads"] == before["geometry_uploads"]
+
+
+def test_picking_a_batched_cloud_reports_cloud_and_point(offscreen_128, batch_switch):
+    clouds = _clouds()
+    ps.screenshot_to_buffer()
+    assert len(_batched()) == N_CLOUDS
+    for k in (0, 13):
+        pc = clouds[k]
+        i = int(np.argmax(pc.points[:, 2]))  # the nearest point: nothing covers it
+        world = (pc.get_transform() @ np.append(pc.points[i], 1))[:3]
+        r = ps.pick(screen_coords=_pixel_of(world))
+        assert r.is_hit and r.structure_name == f"c{k}", (k, r)
+        assert r.structure_data["index"] == i
+
+
+def test_cloud_with_a_quantity_leaves_the_batch(offscreen_128, batch_switch):
+    clouds = _clouds()
+    clouds[5].add_scalar_quantity("s", np.linspace(0, 1, 40), enabled=True)
+    single, batched = _both()
+    assert "c5" not in _batched() and len(_batched()) == N_CLOUDS - 1
+    _assert_close(single, batched)
+
+
+def test_removing_a_cloud_updates_the_batch(offscreen_128, batch_switch):
+    _clouds()
+    ps.screenshot_to_buffer()
+    ps.remove_point_cloud("c7")
+    single, batched = _both()
+    assert "c7" not in _batched() and len(_batched()) == N_CLOUDS - 1
+    _assert_close(single, batched)
+    for i in range(N_CLOUDS - 1 - point_batch.MIN_CLOUDS + 1):
+        ps.remove_point_cloud(f"c{i + 8}")
+    ps.screenshot_to_buffer()
+    assert _batched() == []  # fewer than MIN_CLOUDS: drawn one by one
+
+
+def test_slice_plane_spares_the_cloud_that_ignores_it(offscreen_128, batch_switch):
+    clouds = _clouds()
+    plane = ps.add_slice_plane()
+    plane.set_pose((0, 0, 0), (1, 0, 0))
+    plane.set_draw_plane(False)
+    plane.set_draw_widget(False)
+    clouds[0].set_ignore_slice_plane(plane, True)  # at x = -2, left of the plane
+    single, batched = _both()
+    _assert_close(single, batched, covered=200)
+    w = batched.shape[1]
+    left = (batched[:, : w // 2 - 4, 3] > 0).sum()
+    clouds[0].set_ignore_slice_plane(plane, False)
+    cut = ps.screenshot_to_buffer().astype(int)
+    assert left > 50 and (cut[:, : w // 2 - 4, 3] > 0).sum() == 0
+    assert len(_batched()) == N_CLOUDS
