@@ -55,6 +55,7 @@ def _batched() -> list[str]:
 
 
 def _both() -> tuple[np.ndarray, np.ndarray]:
+    """(one draw per cloud, batched) screenshots of the scene."""
     point_batch.ENABLED = False
     single = ps.screenshot_to_buffer()
     point_batch.ENABLED = True
@@ -105,9 +106,12 @@ def test_picking_a_batched_cloud_reports_cloud_and_point(offscreen_128, batch_sw
 
 def test_cloud_with_a_quantity_leaves_the_batch(offscreen_128, batch_switch):
     clouds = _clouds()
+    ps.screenshot_to_buffer()  # batched clouds skip their own sync: c5 was never synced
     clouds[5].add_scalar_quantity("s", np.linspace(0, 1, 40), enabled=True)
-    single, batched = _both()
+    batched = ps.screenshot_to_buffer().astype(int)
     assert "c5" not in _batched() and len(_batched()) == N_CLOUDS - 1
+    point_batch.ENABLED = False
+    single = ps.screenshot_to_buffer().astype(int)
     _assert_close(single, batched)
 
 

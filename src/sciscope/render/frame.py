@@ -100,7 +100,8 @@ class FrameGraph:
         return self._targets[2], self._targets[3]
 
     # --- renderers --------------------------------------------------------------------
-    def _sync_renderers(self, frame: FrameContext) -> list[StructureRenderer]:
+    def _sync_renderers(self, frame: FrameContext,
+                        batch: bool = False) -> list[StructureRenderer]:
         live = {}
         for structure in frame.scene.registry:
             key = id(structure)
@@ -119,7 +120,11 @@ class FrameGraph:
             if "pick" in r.passes:
                 r.pick_id = len(self.pick_table) + 1
                 self.pick_table[r.pick_id] = r
+        # Batched clouds (point_batch.py) skip their own sync, except for the pick pass.
+        taken = self.point_batches.sync(frame, shown) if batch else set()
         for r in shown:
+            if id(r) in taken:
+                continue
             r.sync(frame)
             if r.drawers or r.structure.quantities:  # else no drawer to make or drop
                 sync_drawers(r, frame)
@@ -174,7 +179,7 @@ class FrameGraph:
         self._write_camera(scene, sw, sh, ls)
         frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls, sw, sh)
         draw_scene = bool(scene.options.render_scene)  # set_render_scene(False): no 3D
-        shown = self._sync_renderers(frame) if draw_scene else []
+        shown = self._sync_renderers(frame, batch=True) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
         color, depth = self._scene_targets(sw, sh)
 
@@ -184,7 +189,7 @@ class FrameGraph:
             return mode != "none" and r.is_transparent()
 
         opaque = [r for r in shown if not translucent(r)]
-        opaque = self.point_batches.apply(frame, opaque)  # after the individual draws
+        opaque = self.point_batches.apply(opaque)  # batches after the individual draws
         eye = scene.camera.position
         transparent = sorted(
             (r for r in shown if translucent(r)),

@@ -47,9 +47,9 @@ def batchable(r) -> bool:
     pc = r.structure
     o = pc.options
     if (o.point_render_mode != "sphere" or o.transparency < 1.0 or o.radius_quantity is not None
-            or not 0 < pc.n_points() <= MAX_POINTS):
+            or not 0 < len(pc.points) <= MAX_POINTS):
         return False
-    return not any(q.is_enabled() for q in pc.quantities.values())
+    return not any(q.options.enabled for q in pc.quantities.values())
 
 
 class PointBatches:
@@ -59,25 +59,33 @@ class PointBatches:
         self.device = device
         self.shared = shared
         self.batches: dict[str, PointBatch] = {}
+        self._taken: set[int] = set()
 
-    def apply(self, frame, opaque: list) -> list:
-        """``opaque`` with the batched clouds' renderers replaced by their batches (last)."""
+    def sync(self, frame, shown: list) -> set[int]:
+        """Gather this frame's batches from the ``shown`` renderers and upload what changed.
+
+        Returns the ids of the renderers taken: they need no sync of their own for the
+        scene's passes (the pick pass syncs and draws them one by one).
+        """
+        self._taken: set[int] = set()
         if not ENABLED:
             self.batches = {}
-            return opaque
+            return self._taken
         groups: dict[str, list] = {}
-        for r in opaque:
+        for r in shown:
             if batchable(r):
                 groups.setdefault(r.structure.options.material, []).append(r)
         groups = {m: rs for m, rs in groups.items() if len(rs) >= MIN_CLOUDS}
         self.batches = {m: self.batches.get(m) or PointBatch(self.device, self.shared, m)
                         for m in groups}
-        if not groups:
-            return opaque
-        taken: set[int] = set()
         for material, members in groups.items():
-            taken.update(id(r) for r in self.batches[material].sync(frame, members))
-        return [r for r in opaque if id(r) not in taken] + list(self.batches.values())
+            self._taken.update(id(r) for r in self.batches[material].sync(frame, members))
+        return self._taken
+
+    def apply(self, opaque: list) -> list:
+        """``opaque`` with the taken renderers replaced by the batches (drawn last)."""
+        rest = [r for r in opaque if id(r) not in self._taken]
+        return opaque if len(rest) == len(opaque) else rest + list(self.batches.values())
 
 
 class PointBatch:
@@ -112,9 +120,9 @@ class PointBatch:
         limit = storage_binding_limit(self.device) // 12
         total, count = 0, 0
         for r in members:
-            if total + r.structure.n_points() > limit:
+            total += len(r.structure.points)
+            if total > limit:
                 break
-            total += r.structure.n_points()
             count += 1
         members = members[:count]
         geometry_key = [(r, r.structure.data_version) for r in members]
@@ -144,7 +152,7 @@ class PointBatch:
         return members
 
     def _upload_geometry(self, members: list) -> None:
-        counts = [r.structure.n_points() for r in members]
+        counts = [len(r.structure.points) for r in members]
         points = np.concatenate([r.structure.points for r in members]).astype(np.float32)
         slots = np.repeat(np.arange(len(members), dtype=np.uint32), counts)
         self.positions = write_storage(self.device, self.positions, points, "batch positions")
