@@ -68,14 +68,17 @@ def _assert_close(a: np.ndarray, b: np.ndarray, covered: int = 1000) -> None:
     assert np.abs(a - b).max() <= 1
 
 
-def test_batched_clouds_render_the_same_pixels(offscreen_128, batch_switch):
+@pytest.mark.parametrize("projection", ["perspective", "orthographic"])
+def test_batched_clouds_render_the_same_pixels(offscreen_128, batch_switch, projection):
     _clouds()
+    ps.set_view_projection_mode(projection)
     single, batched = _both()
     assert len(_batched()) == N_CLOUDS
     _assert_close(single, batched)
-    ps.set_ground_plane_mode("shadow_only")  # the light pass draws the batch too
-    single, batched = _both()
-    _assert_close(single, batched)
+    for mode in ("shadow_only", "tile_reflection"):  # the light and mirror passes draw it
+        ps.set_ground_plane_mode(mode)
+        single, batched = _both()
+        _assert_close(single, batched)
 
 
 def test_unchanged_frames_upload_nothing(offscreen_128, batch_switch):
