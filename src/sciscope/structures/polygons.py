@@ -89,6 +89,10 @@ class Triangulation:
 def triangulate(poly: Polygons) -> Triangulation:
     """Fan-triangulate every polygon: (c0, ci, ci+1) for i = 1 .. d-2."""
     deg = poly.degrees()
+    if poly.n_faces and deg.min() == 3 and deg.max() == 3:  # triangles: the identity
+        corners = np.arange(3 * poly.n_faces, dtype=np.uint32).reshape(-1, 3)
+        return Triangulation(corners, np.arange(poly.n_faces, dtype=np.uint32),
+                             corners.copy())
     n_tri_per_face = deg - 2
     n_tri = int(n_tri_per_face.sum())
     face = np.repeat(np.arange(poly.n_faces, dtype=np.int64), n_tri_per_face)
@@ -145,15 +149,24 @@ def edges_from_halfedges(tail: np.ndarray, tip: np.ndarray) -> tuple[np.ndarray,
 
 
 def vertex_normals(positions: np.ndarray, tri_vertices: np.ndarray) -> np.ndarray:
-    """Area-weighted vertex normals, (V, 3) float32 (zero-area neighborhoods get +z)."""
-    p = positions.astype(np.float64)
-    a, b, c = p[tri_vertices[:, 0]], p[tri_vertices[:, 1]], p[tri_vertices[:, 2]]
-    fn = np.cross(b - a, c - a)
-    n = np.zeros_like(p)
-    for k in range(3):
-        n += np.stack(
-            [np.bincount(tri_vertices[:, k], weights=fn[:, j], minlength=p.shape[0])
-             for j in range(3)], axis=1)
-    length = np.linalg.norm(n, axis=1, keepdims=True)
+    """Area-weighted vertex normals, (V, 3) float32 (zero-area neighborhoods get +z).
+
+    Face normals in float32 (the precision of the drawn positions), sums in float64.
+    """
+    p = np.ascontiguousarray(positions, dtype=np.float32)
+    t = np.asarray(tri_vertices).astype(np.intp)
+    a = p[t[:, 0]]
+    e1 = p[t[:, 1]] - a
+    e2 = p[t[:, 2]] - a
+    fn = np.empty_like(e1)
+    fn[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+    fn[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+    fn[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    corner_vertex = t.T.ravel()  # every triangle's first corners, then seconds, thirds
+    n = np.empty((p.shape[0], 3))
+    for j in range(3):
+        n[:, j] = np.bincount(corner_vertex, weights=np.tile(fn[:, j], 3),
+                              minlength=p.shape[0])
+    length = np.sqrt(np.einsum("ij,ij->i", n, n))[:, None]
     out = np.where(length > 0, n / np.maximum(length, 1e-300), np.array([0.0, 0.0, 1.0]))
     return out.astype(np.float32)
