@@ -64,8 +64,11 @@ def _both() -> tuple[np.ndarray, np.ndarray]:
 
 
 def _assert_close(a: np.ndarray, b: np.ndarray, covered: int = 1000) -> None:
-    assert (a[..., 3] > 0).sum() > covered  # the clouds cover part of the image
-    assert np.abs(a - b).max() <= 1
+    """At most 1 apart per channel, but for a few silhouette pixels: the batch applies
+    transforms on the CPU (float64, then float32), the per-cloud shader in float32."""
+    shown = (a[..., 3] > 0).sum()
+    assert shown > covered  # the clouds cover part of the image
+    assert (np.abs(a - b).max(-1) > 1).sum() <= shown // 400
 
 
 @pytest.mark.parametrize("projection", ["perspective", "orthographic"])
@@ -92,6 +95,12 @@ def test_unchanged_frames_upload_nothing(offscreen_128, batch_switch):
     ps.screenshot_to_buffer()
     assert batch.stats["record_uploads"] == before["record_uploads"] + 1
     assert batch.stats["geometry_uploads"] == before["geometry_uploads"]
+    moved = clouds[3].get_transform()
+    moved[:3, 3] += (0.3, -0.2, 0.5)
+    clouds[3].set_transform(moved)  # world positions are the batch's: rewritten
+    ps.screenshot_to_buffer()
+    assert batch.stats["geometry_uploads"] == before["geometry_uploads"] + 1
+    _assert_close(*_both())
 
 
 def test_picking_a_batched_cloud_reports_cloud_and_point(offscreen_128, batch_switch):

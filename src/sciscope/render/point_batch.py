@@ -1,12 +1,12 @@
-"""Many small plain point clouds drawn in one instanced draw per material.
+"""Many small plain point clouds drawn in one draw per material.
 
-On a CPU rasterizer every draw costs tens of microseconds whatever its size, so a scene of a
-thousand small clouds spent most of its frame on draws. Clouds that show only their own
-color (no quantity, no radius or transparency quantity, opaque, sphere mode, few points)
-are gathered: their positions in one storage buffer, one u32 per point naming its cloud's
-slot, and one record per cloud (model matrix, color, radius, slice ignore mask, pick id,
-first point). shaders/point_batch.wgsl draws them as point_cloud.wgsl would, one
-circumscribing triangle per point.
+A scene of a thousand small clouds spent most of its frame on per-cloud work: one draw
+each, and each renderer's sync. Clouds that show only their own color (no quantity, no
+radius or transparency quantity, opaque, sphere mode, few points) are gathered: their
+points in world space with their radius (one vec4 each), one u32 per point naming its
+cloud's slot, and one record per cloud (color, slice ignore mask, pick id, first point).
+shaders/point_batch.wgsl draws them as point_cloud.wgsl would, one circumscribing
+triangle per point. A transform or radius change rewrites the points (one upload).
 
 Only the opaque scene pass and the ground's mirror and light passes use the batch; the
 pick pass still draws every cloud by itself, so picks report the cloud and its point.
@@ -37,7 +37,7 @@ MIN_CLOUDS = 8
 #: clouds with more points are drawn by themselves (their draw is no longer mostly overhead)
 MAX_POINTS = 5_000
 #: vec4f per cloud record (point_batch.wgsl's CLOUD_VEC4)
-CLOUD_VEC4 = 6
+CLOUD_VEC4 = 2
 
 
 def batchable(r) -> bool:
@@ -117,7 +117,7 @@ class PointBatch:
     def sync(self, frame, members: list) -> list:
         """Take ``members`` (or the first of them that fit one storage binding); upload
         what changed since the last frame. Returns the renderers taken."""
-        limit = storage_binding_limit(self.device) // 12
+        limit = storage_binding_limit(self.device) // 16
         total, count = 0, 0
         for r in members:
             total += len(r.structure.points)
@@ -125,18 +125,17 @@ class PointBatch:
                 break
             count += 1
         members = members[:count]
-        geometry_key = [(r, r.structure.data_version) for r in members]
-        if geometry_key != self._geometry_key:
-            self._upload_geometry(members)
-            self._geometry_key = geometry_key
-            self._record_key = None
         ls = frame.length_scale
-        mask = _slice_masks(frame, members)
-        record_key = [(r.structure.options.transform.tobytes(), r.structure.options.color,
-                       r.structure.options.radius.resolve(ls), r.pick_id, m)
-                      for r, m in zip(members, mask, strict=True)]
+        geometry_key = [(r, r.structure.data_version, r.structure.options.transform.tobytes(),
+                         r.structure.options.radius.resolve(ls)) for r in members]
+        if geometry_key != self._geometry_key:
+            self._upload_geometry(members, geometry_key)
+            self._geometry_key = geometry_key
+        masks = _slice_masks(frame, members)
+        record_key = [(r.structure.options.color, r.pick_id, m)
+                      for r, m in zip(members, masks, strict=True)]
         if record_key != self._record_key:
-            self._upload_records(members, record_key)
+            self._upload_records(record_key)
             self._record_key = record_key
         matcap = self.shared.matcap_view(self.material)
         bind_key = (matcap, self.positions, self.slots, self.records)
@@ -151,30 +150,31 @@ class PointBatch:
         self.members = members
         return members
 
-    def _upload_geometry(self, members: list) -> None:
+    def _upload_geometry(self, members: list, geometry_key: list) -> None:
+        """World positions and radii (vec4 per point) and the cloud slot of each point."""
         counts = [len(r.structure.points) for r in members]
-        points = np.concatenate([r.structure.points for r in members]).astype(np.float32)
+        points = np.empty((sum(counts), 4), np.float32)
+        start = 0
+        for r, n, (*_, radius) in zip(members, counts, geometry_key, strict=True):
+            t = np.asarray(r.structure.options.transform, np.float64)
+            points[start:start + n, :3] = r.structure.points @ t[:3, :3].T + t[:3, 3]
+            points[start:start + n, 3] = radius
+            start += n
         slots = np.repeat(np.arange(len(members), dtype=np.uint32), counts)
-        self.positions = write_storage(self.device, self.positions, points, "batch positions")
+        self.positions = write_storage(self.device, self.positions, points, "batch points")
         self.slots = write_storage(self.device, self.slots, slots, "batch slots")
         self.points = len(slots)
         self._first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.uint32)
+        self._record_key = None  # the first points moved
         self.stats["geometry_uploads"] += 1
 
-    def _upload_records(self, members: list, record_key: list) -> None:
-        n = len(record_key)
-        rec = np.zeros((n, CLOUD_VEC4, 4), np.float32)
+    def _upload_records(self, record_key: list) -> None:
+        rec = np.zeros((len(record_key), CLOUD_VEC4, 4), np.float32)
         bits = rec.view(np.uint32)
-        for i, (r, (_, color, radius, pick_id, mask)) in enumerate(zip(members, record_key,
-                                                                       strict=True)):
-            # Columns of the model matrix: rows of its transpose.
-            rec[i, :4] = np.asarray(r.structure.options.transform, np.float64).T
-            rec[i, 4, :3] = color[:3]
-            rec[i, 4, 3] = 1.0
-            rec[i, 5, 0] = radius
-            bits[i, 5, 1] = mask
-            bits[i, 5, 2] = pick_id
-            bits[i, 5, 3] = self._first[i]
+        for i, (color, pick_id, mask) in enumerate(record_key):
+            rec[i, 0, :3] = color[:3]
+            rec[i, 0, 3] = 1.0
+            bits[i, 1, :3] = (mask, pick_id, self._first[i])
         data = rec.tobytes()
         if self.records is None or self.records.size != len(data):
             self.records = create_storage(self.device, rec, "batch clouds")
@@ -195,7 +195,7 @@ class PointBatch:
         rpass.set_pipeline(pipeline)
         rpass.set_bind_group(0, frame.camera_bind_group)
         rpass.set_bind_group(1, self.bind_group)
-        rpass.draw(BILLBOARD_VERTICES, self.points)
+        rpass.draw(BILLBOARD_VERTICES * self.points, 1)
 
 
 def _slice_masks(frame, members: list) -> list[int]:

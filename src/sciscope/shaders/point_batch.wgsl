@@ -1,20 +1,22 @@
-// point_batch: many small point clouds in one instanced draw (render/point_batch.py), each
-// point a ray-cast sphere impostor exactly as in point_cloud.wgsl (one circumscribing
-// triangle per point), its cloud's transform, color, radius and slice mask read from a
-// per-cloud record instead of a per-draw uniform.
+// point_batch: many small point clouds in one draw (render/point_batch.py), each point a
+// ray-cast sphere impostor exactly as in point_cloud.wgsl (one circumscribing triangle per
+// point), not instanced: vertex 3 p + k is corner k of point p.
 // Snippets: camera, color, matcap, slice_planes.
-// Bind groups: 0 camera; 1 batch (matcap, sampler, b_positions, b_slots, b_clouds).
-// b_clouds holds CLOUD_VEC4 vec4f per cloud: the model matrix's 4 columns, the sRGB color,
-// then (radius in world units, slice ignore mask bits, pick id bits, first point bits).
+// Bind groups: 0 camera; 1 batch (matcap, sampler, b_points, b_slots, b_clouds).
+// b_points holds each point in world space (the cloud's transform applied) and its radius:
+// one load per vertex. Per-cloud storage reads in the vertex stage tripled the draw's time
+// on lavapipe (measured); the fragment stage reads the cloud's record through b_slots.
+// b_clouds holds CLOUD_VEC4 vec4f per cloud: the sRGB color, then (slice ignore mask bits,
+// pick id bits, first point bits, 0).
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
 #include "snippets/slice_planes.wgsl"
-@group(1) @binding(3) var<storage, read> b_positions: array<f32>;
+@group(1) @binding(3) var<storage, read> b_points: array<vec4f>;
 @group(1) @binding(4) var<storage, read> b_slots: array<u32>;  // cloud slot of each point
 @group(1) @binding(5) var<storage, read> b_clouds: array<vec4f>;
 
-const CLOUD_VEC4: u32 = 6u;
+const CLOUD_VEC4: u32 = 2u;
 override ORTHO: bool = false;  // the camera projection (see point_cloud.wgsl's vs_main)
 
 struct VertexOut {
@@ -22,7 +24,7 @@ struct VertexOut {
     @location(0) view_pos: vec3f,
     @location(1) @interpolate(flat) center: vec3f,
     @location(2) @interpolate(flat) radius: f32,
-    @location(3) @interpolate(flat) slot: u32,
+    @location(3) @interpolate(flat) point: u32,
 };
 
 // An equilateral triangle around the unit circle (its inradius is 1).
@@ -31,15 +33,12 @@ const CORNERS = array<vec2f, 3>(
 );
 
 @vertex
-fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) -> VertexOut {
-    let slot = b_slots[point];
-    let rec = CLOUD_VEC4 * slot;
-    let model = mat4x4f(b_clouds[rec], b_clouds[rec + 1u], b_clouds[rec + 2u],
-                        b_clouds[rec + 3u]);
-    let p = vec3f(b_positions[3u * point], b_positions[3u * point + 1u],
-                  b_positions[3u * point + 2u]);
-    let center = (u_camera.view * (model * vec4f(p, 1.0))).xyz;
-    let radius = max(b_clouds[rec + 5u].x, 0.0);
+fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
+    let point = vertex / 3u;
+    let vi = vertex - 3u * point;
+    let p = b_points[point];
+    let center = (u_camera.view * vec4f(p.xyz, 1.0)).xyz;
+    let radius = max(p.w, 0.0);
     let d = length(center);
     let dir = center / max(d, 1e-30);
     let helper = select(vec3f(0.0, 1.0, 0.0), vec3f(1.0, 0.0, 0.0), abs(dir.y) > 0.99);
@@ -56,7 +55,7 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) 
     out.view_pos = pos;
     out.center = center;
     out.radius = radius;
-    out.slot = slot;
+    out.point = point;
     return out;
 }
 
@@ -67,8 +66,9 @@ struct FragmentOut {
 
 @fragment
 fn fs_main(in: VertexOut) -> FragmentOut {
-    let misc = b_clouds[CLOUD_VEC4 * in.slot + 5u];
-    if (in.radius <= 0.0 || slice_discard_view(in.center, bitcast<u32>(misc.y))) {
+    let rec = CLOUD_VEC4 * b_slots[in.point];
+    let misc = b_clouds[rec + 1u];
+    if (in.radius <= 0.0 || slice_discard_view(in.center, bitcast<u32>(misc.x))) {
         discard;
     }
     let origin = view_ray_origin(in.view_pos);
@@ -82,7 +82,7 @@ fn fs_main(in: VertexOut) -> FragmentOut {
     }
     let hit = origin + (-b - sqrt(h)) * dir;
     let normal = (hit - in.center) / in.radius;
-    let color = b_clouds[CLOUD_VEC4 * in.slot + 4u];
+    let color = b_clouds[rec];
     var out: FragmentOut;
     out.color = vec4f(light_surface(srgb_to_linear(color.rgb), normal), 1.0);
     out.depth = depth_of_view_point(hit);
