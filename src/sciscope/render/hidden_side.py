@@ -16,10 +16,13 @@ def is_closed(triangles: np.ndarray) -> bool:
     """Whether ``triangles`` ((T, 3) vertex ids) close a consistently oriented surface:
     every directed edge appears once and its reverse once (no boundary, no non-manifold
     edge, no flipped triangle)."""
-    t = np.asarray(triangles).astype(np.intp)
+    t = np.asarray(triangles)
     if t.shape[0] == 0:
         return False
     n = int(t.max()) + 1
+    if not _directed_edges_may_pair(t, n):
+        return False
+    t = t.astype(np.intp)
     a, b = t.reshape(-1), t[:, [1, 2, 0]].reshape(-1)
     # Undirected edge key, doubled, plus 1 where it runs upward: sorted, a closed oriented
     # surface gives exact pairs (2u, 2u + 1), one per edge (one sort instead of two).
@@ -28,6 +31,20 @@ def is_closed(triangles: np.ndarray) -> bool:
     even, odd = key[0::2], key[1::2]
     return bool(key.size % 2 == 0 and np.all(odd == even + 1) and np.all(even % 2 == 0)
                 and np.all(even[1:] > odd[:-1]))
+
+
+def _directed_edges_may_pair(triangles: np.ndarray, n: int) -> bool:
+    """A linear-time rejection before the sort: when every directed edge (a, b) has its
+    reverse, the sum over edges of h(a, b) with h(a, b) = -h(b, a) is zero. With
+    h(a, b) = r[a] r[b] (r[b] - r[a]) for random 64-bit r (exact arithmetic modulo 2^64), a
+    surface with a boundary or a flipped triangle gives a nonzero sum but with odds ~2^-64."""
+    r = np.random.default_rng(0x51C5C09E).integers(0, 2**63, size=n, dtype=np.uint64)
+    r0, r1, r2 = r[triangles[:, 0]], r[triangles[:, 1]], r[triangles[:, 2]]
+    with np.errstate(over="ignore"):
+        total = (np.sum(r0 * r1 * (r1 - r0), dtype=np.uint64)
+                 + np.sum(r1 * r2 * (r2 - r1), dtype=np.uint64)
+                 + np.sum(r2 * r0 * (r0 - r2), dtype=np.uint64))
+    return bool(total == 0)
 
 
 def orientation(triangles: np.ndarray, positions: np.ndarray) -> int:
