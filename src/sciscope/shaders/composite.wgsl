@@ -56,7 +56,9 @@ fn fs_main(@builtin(position) frag: vec4f) -> @location(0) vec4f {
     var rgb = vec3f(0.0);
     if (a > 0.0) {
         rgb = clamp(tonemap(acc.rgb / a), vec3f(0.0), vec3f(1.0));
-        rgb = pow(rgb, vec3f(u_composite.gamma_power));
+        if (u_composite.gamma_power != 1.0) {  // pow per pixel is dear on a CPU
+            rgb = pow(rgb, vec3f(u_composite.gamma_power));
+        }
     }
     var out: vec4f;
     if (TRANSPARENT_BG) {
