@@ -139,15 +139,19 @@ class CurveNetworkRenderer(StructureRenderer):
     def draw(self, pass_kind: str, rpass, frame) -> None:
         cn: CurveNetwork = self.structure
         line = cn.options.render_mode == "line"
-        instances = cn.n_edges() if line else cn.n_edges() + cn.n_nodes()
-        if instances == 0:
+        if cn.n_edges() + (0 if line else cn.n_nodes()) == 0:
             return
         q = self.shown_quantity()
         constants = self.base_constants()
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
         constants["NODE_RADII"], constants["EDGE_RADII"] = self._has_radii
         constants["LINE_MODE"] = line
-        self.draw_structure(pass_kind, rpass, frame, constants, 6, instances)
+        # Edges: a quad (6 vertices) each; node spheres: one triangle around the disc.
+        if cn.n_edges():
+            self.draw_structure(pass_kind, rpass, frame, constants, 6, cn.n_edges())
+        if not line and cn.n_nodes():
+            self.draw_structure(pass_kind, rpass, frame, constants, 3, cn.n_nodes(),
+                                first_instance=cn.n_edges())
 
     def release(self) -> None:
         for buf in self.buffers.values():

@@ -171,10 +171,11 @@ class StructureRenderer:
 
     def draw_structure(self, pass_kind: str, rpass, frame: FrameContext, constants: dict,
                        vertices: int, instances: int = 1, cull_mode: str = "none",
-                       index_buffer: wgpu.GPUBuffer | None = None) -> None:
-        """Record this structure's one draw: its pipeline variant for the pass, the camera,
-        structure and quantity bind groups, then ``vertices`` x ``instances`` (with
-        ``index_buffer``: that many uint32 indices)."""
+                       index_buffer: wgpu.GPUBuffer | None = None,
+                       first_instance: int = 0) -> None:
+        """Record a draw of this structure: its pipeline variant for the pass, the camera,
+        structure and quantity bind groups, then ``vertices`` x ``instances`` from instance
+        ``first_instance`` (with ``index_buffer``: that many uint32 indices)."""
         pkey = (pass_kind, frame.peel, cull_mode, *constants.items())
         pipeline = self._pipelines.get(pkey)
         if pipeline is None:
@@ -186,7 +187,7 @@ class StructureRenderer:
             )
             self._pipelines[pkey] = pipeline
         groups = (frame.camera_bind_group, self.bind_group, self.quantity.bind_group)
-        item = (pipeline, *groups, vertices, instances, index_buffer)
+        item = (pipeline, *groups, vertices, instances, first_instance, index_buffer)
         if isinstance(rpass, BatchedPass):
             rpass.add(item)
             return
@@ -210,8 +211,9 @@ class StructureRenderer:
 
 
 def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.GPURenderBundle:
-    """A render bundle of draw items (pipeline, 3 bind groups, vertices, instances, index
-    buffer or None), setting the pipeline and bind groups only where they change."""
+    """A render bundle of draw items (pipeline, 3 bind groups, vertices, instances, first
+    instance, index buffer or None), setting the pipeline and bind groups only where they
+    change."""
     from .frame import DEPTH_FORMAT, HDR_FORMAT
     from .pick import PICK_FORMAT
 
@@ -220,7 +222,7 @@ def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.G
         color_formats=[PICK_FORMAT if pass_kind == "pick" else HDR_FORMAT],
         depth_stencil_format=DEPTH_FORMAT)
     bound: list = [None] * 5  # pipeline, groups 0-2, index buffer
-    for pipeline, *groups, vertices, instances, index_buffer in items:
+    for pipeline, *groups, vertices, instances, first_instance, index_buffer in items:
         if pipeline is not bound[0]:
             enc.set_pipeline(pipeline)
             bound[0] = pipeline
@@ -229,12 +231,12 @@ def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.G
                 enc.set_bind_group(i, g)
                 bound[1 + i] = g
         if index_buffer is None:
-            enc.draw(vertices, instances)
+            enc.draw(vertices, instances, 0, first_instance)
         else:
             if index_buffer is not bound[4]:
                 enc.set_index_buffer(index_buffer, "uint32")
                 bound[4] = index_buffer
-            enc.draw_indexed(vertices, instances)
+            enc.draw_indexed(vertices, instances, 0, 0, first_instance)
     return enc.finish()
 
 

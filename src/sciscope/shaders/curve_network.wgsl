@@ -3,10 +3,11 @@
 // Snippets: camera, color, matcap, quantity.
 // Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_edges,
 //              b_node_radii, b_edge_radii, b_node_values); 2 quantity (per node or per edge).
-// Tube mode draws E + N instances of one quad each: instances below
-// u_structure.element_count (= E) are edges, the rest nodes. Each quad is built in the vertex
-// shader, in a view-space plane, around the projection of its tube or sphere; the fragment
-// shader casts the pixel's ray and writes the hit's depth.
+// Tube mode draws instances 0..E-1 as one quad per edge and, in a second draw,
+// instances E..E+N-1 as one triangle per node (instance_index counts from E there):
+// instances below u_structure.element_count (= E) are edges, the rest nodes. Each
+// billboard is built in the vertex shader, in a view-space plane, around the projection
+// of its tube or sphere; the fragment shader casts the pixel's ray and writes the depth.
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
@@ -48,6 +49,11 @@ struct VertexOut {
 const QUAD = array<vec2f, 6>(
     vec2f(0.0, -1.0), vec2f(1.0, -1.0), vec2f(1.0, 1.0),
     vec2f(0.0, -1.0), vec2f(1.0, 1.0), vec2f(0.0, 1.0),
+);
+
+// A node sphere's billboard: an equilateral triangle around the unit disc (inradius 1).
+const NODE_TRIANGLE = array<vec2f, 3>(
+    vec2f(-1.7320508, -1.0), vec2f(1.7320508, -1.0), vec2f(0.0, 2.0),
 );
 
 fn node_view(i: u32) -> vec3f {
@@ -173,7 +179,10 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) inst: u32) -
     let len = length(e);
     e = select(vec2f(1.0, 0.0), e / len, len > 1e-6 * max(ea, eb));
     let side = q.y * max(ea, eb) * vec2f(-e.y, e.x);
-    let corner = select(ia - ea * e, ib + eb * e, q.x > 0.5) + side;
+    var corner = select(ia - ea * e, ib + eb * e, q.x > 0.5) + side;
+    if (ids.w == 1u) {  // a node: one triangle around the sphere's image disc
+        corner = ia + ea * NODE_TRIANGLE[vi];
+    }
     out.view_pos = vec3f(corner, zq);
     out.clip = view_to_clip(out.view_pos);
     // Any depth inside the clip volume: the fragment shader writes the real one.
