@@ -29,6 +29,18 @@ BACK_POLICY_CODES = {"identical": 0, "different": 1, "custom": 2, "cull": 0}
 TOPOLOGY_BUFFERS = ("tri_vertices", "tri_corners", "tri_face", "tri_edges", "tri_halfedges")
 
 
+def octahedral_u32(normals: np.ndarray) -> np.ndarray:
+    """Unit normals (N, 3) in 4 bytes each: octahedral coordinates as two snorm16 (the
+    shader's unpack2x16snorm); a third of the bytes the vertex stage reads for them."""
+    n = np.asarray(normals, np.float64)
+    p = n[:, :2] / np.maximum(np.abs(n).sum(axis=1, keepdims=True), 1e-30)
+    sign = np.where(p >= 0.0, 1.0, -1.0)
+    folded = (1.0 - np.abs(p[:, ::-1])) * sign
+    p = np.where(n[:, 2:3] < 0.0, folded, p)
+    q = np.round(np.clip(p, -1.0, 1.0) * 32767.0).astype(np.int16).view(np.uint16)
+    return q[:, 0].astype(np.uint32) | (q[:, 1].astype(np.uint32) << np.uint32(16))
+
+
 @register_renderer(SurfaceMesh)
 class SurfaceMeshRenderer(StructureRenderer):
     shader = "surface_mesh.wgsl"
@@ -73,7 +85,8 @@ class SurfaceMeshRenderer(StructureRenderer):
     def sync(self, frame) -> None:
         mesh: SurfaceMesh = self.structure
         if mesh.data_version != self._data_version:
-            for key, arr in zip(("positions", "normals"), self.vertex_arrays(), strict=True):
+            positions, normals = self.vertex_arrays()
+            for key, arr in (("positions", positions), ("normals", octahedral_u32(normals))):
                 self.buffers[key] = write_storage(self.device, self.buffers.get(key), arr,
                                                   f"{mesh.name} {key}")
             self._data_version = mesh.data_version

@@ -18,7 +18,8 @@
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
-@group(1) @binding(4) var<storage, read> b_normals: array<f32>;
+// Normals in octahedral coordinates, two snorm16 per vertex (render/surface_mesh.py).
+@group(1) @binding(4) var<storage, read> b_normals: array<u32>;
 @group(1) @binding(5) var<storage, read> b_tri_vertices: array<u32>;
 @group(1) @binding(6) var<storage, read> b_tri_corners: array<u32>;
 @group(1) @binding(7) var<storage, read> b_tri_face: array<u32>;
@@ -58,8 +59,11 @@ fn read_vec3(buf_index: u32, which: u32) -> vec3f {
         return vec3f(b_positions[3u * buf_index], b_positions[3u * buf_index + 1u],
                      b_positions[3u * buf_index + 2u]);
     }
-    return vec3f(b_normals[3u * buf_index], b_normals[3u * buf_index + 1u],
-                 b_normals[3u * buf_index + 2u]);
+    let p = unpack2x16snorm(b_normals[buf_index]);
+    var n = vec3f(p, 1.0 - abs(p.x) - abs(p.y));
+    let t = max(-n.z, 0.0);
+    n = vec3f(n.x + select(t, -t, n.x >= 0.0), n.y + select(t, -t, n.y >= 0.0), n.z);
+    return normalize(n);
 }
 
 @vertex
