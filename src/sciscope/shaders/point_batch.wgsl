@@ -12,6 +12,7 @@
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
 #include "snippets/slice_planes.wgsl"
+#include "snippets/sphere_impostor.wgsl"
 @group(1) @binding(3) var<storage, read> b_points: array<vec4f>;
 @group(1) @binding(4) var<storage, read> b_slots: array<u32>;  // cloud slot of each point
 @group(1) @binding(5) var<storage, read> b_clouds: array<vec4f>;
@@ -27,11 +28,6 @@ struct VertexOut {
     @location(3) @interpolate(flat) point: u32,
 };
 
-// An equilateral triangle around the unit circle (its inradius is 1).
-const CORNERS = array<vec2f, 3>(
-    vec2f(-1.7320508, -1.0), vec2f(1.7320508, -1.0), vec2f(0.0, 2.0),
-);
-
 @vertex
 fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let point = vertex / 3u;
@@ -39,17 +35,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let p = b_points[point];
     let center = (u_camera.view * vec4f(p.xyz, 1.0)).xyz;
     let radius = max(p.w, 0.0);
-    let d = length(center);
-    let dir = center / max(d, 1e-30);
-    let helper = select(vec3f(0.0, 1.0, 0.0), vec3f(1.0, 0.0, 0.0), abs(dir.y) > 0.99);
-    let p_right = normalize(cross(dir, helper));
-    let p_half = radius * d / sqrt(max(d * d - radius * radius, 1e-30));
-    let persp = select(1.0, 0.0, ORTHO);
-    let right = mix(vec3f(1.0, 0.0, 0.0), p_right, persp);
-    let up = mix(vec3f(0.0, 1.0, 0.0), cross(p_right, dir), persp);
-    let half = mix(radius, p_half, persp);
-    let corner = CORNERS[vi];
-    let pos = center + (corner.x * right + corner.y * up) * half;
+    let pos = billboard_corner(center, radius, BILLBOARD_CORNERS[vi], !ORTHO);
     var out: VertexOut;
     out.clip = view_to_clip(pos);
     out.view_pos = pos;
@@ -71,16 +57,11 @@ fn fs_main(in: VertexOut) -> FragmentOut {
     if (in.radius <= 0.0 || slice_discard_view(in.center, bitcast<u32>(misc.x))) {
         discard;
     }
-    let origin = view_ray_origin(in.view_pos);
-    let dir = view_ray_dir(in.view_pos);
-    let oc = origin - in.center;
-    let b = dot(oc, dir);
-    let c = dot(oc, oc) - in.radius * in.radius;
-    let h = b * b - c;
-    if (h < 0.0) {
+    let sphere = ray_sphere_hit(in.view_pos, in.center, in.radius);
+    if (sphere.w == 0.0) {
         discard;
     }
-    let hit = origin + (-b - sqrt(h)) * dir;
+    let hit = sphere.xyz;
     let normal = (hit - in.center) / in.radius;
     let color = b_clouds[rec];
     var out: FragmentOut;

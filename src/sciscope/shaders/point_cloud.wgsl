@@ -15,6 +15,7 @@
 #include "snippets/pick.wgsl"
 #include "snippets/slice_planes.wgsl"
 #include "snippets/peel.wgsl"
+#include "snippets/sphere_impostor.wgsl"
 #struct StructureUniforms
 @group(1) @binding(0) var<uniform> u_structure: StructureUniforms;
 @group(1) @binding(3) var<storage, read> b_positions: array<f32>;
@@ -34,11 +35,6 @@ struct VertexOut {
     @location(4) local: vec2f,  // billboard coordinates, the silhouette's radius = 1
 };
 
-// An equilateral triangle around the unit circle (its inradius is 1).
-const CORNERS = array<vec2f, 3>(
-    vec2f(-1.7320508, -1.0), vec2f(1.7320508, -1.0), vec2f(0.0, 2.0),
-);
-
 @vertex
 fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) -> VertexOut {
     let p = vec3f(b_positions[3u * point], b_positions[3u * point + 1u],
@@ -54,18 +50,8 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) 
     // bind group changed, i.e. for every point cloud drawn (0.7 ms a draw, measured; see
     // benchmarks/NOTES.md). The slice test and the radius <= 0 cull are per fragment.
     radius = max(radius, 0.0);
-    // Perspective: billboard through the center, facing the eye, sized to the tangent cone.
-    let d = length(center);
-    let dir = center / max(d, 1e-30);
-    let helper = select(vec3f(0.0, 1.0, 0.0), vec3f(1.0, 0.0, 0.0), abs(dir.y) > 0.99);
-    let p_right = normalize(cross(dir, helper));
-    let p_half = radius * d / sqrt(max(d * d - radius * radius, 1e-30));
-    let persp = select(1.0, 0.0, QUAD_MODE || ORTHO);
-    let right = mix(vec3f(1.0, 0.0, 0.0), p_right, persp);
-    let up = mix(vec3f(0.0, 1.0, 0.0), cross(p_right, dir), persp);
-    let half = mix(radius, p_half, persp);
-    let corner = CORNERS[vi];
-    let pos = center + (corner.x * right + corner.y * up) * half;
+    let corner = BILLBOARD_CORNERS[vi];
+    let pos = billboard_corner(center, radius, corner, !(QUAD_MODE || ORTHO));
     var out: VertexOut;
     out.clip = view_to_clip(pos);
     out.view_pos = pos;
@@ -100,16 +86,7 @@ fn sphere_hit(in: VertexOut) -> vec4f {
     if (QUAD_MODE) {  // a flat square of side 2 radius
         return select(vec4f(in.view_pos, 1.0), vec4f(0.0), any(abs(in.local) > vec2f(1.0)));
     }
-    let origin = view_ray_origin(in.view_pos);
-    let dir = view_ray_dir(in.view_pos);
-    let oc = origin - in.center;
-    let b = dot(oc, dir);
-    let c = dot(oc, oc) - in.radius * in.radius;
-    let h = b * b - c;
-    if (h < 0.0) {
-        return vec4f(0.0);
-    }
-    return vec4f(origin + (-b - sqrt(h)) * dir, 1.0);
+    return ray_sphere_hit(in.view_pos, in.center, in.radius);
 }
 
 // Pick variant: the point's index, at the depth of its sphere.
