@@ -12,7 +12,7 @@ import wgpu
 
 from ..structures.point_cloud import PointCloud
 from .layout import STRUCTURE
-from .renderer import StructureRenderer, build_pipeline, register_renderer
+from .renderer import StructureRenderer, register_renderer
 from .resources import (
     chunk_base_entry,
     chunk_elements,
@@ -141,13 +141,7 @@ class PointCloudRenderer(StructureRenderer):
             self.draw_structure(pass_kind, rpass, frame, constants, BILLBOARD_VERTICES,
                                 pc.n_points())
             return
-        pipeline = build_pipeline(
-            frame, self.shader,
-            [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
-            constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
-        )
-        rpass.set_pipeline(pipeline)
-        rpass.set_bind_group(0, frame.camera_bind_group)
+        self.begin_direct_draws(pass_kind, rpass, frame, constants)
         for _, count, group1, group2 in self.chunks:
             rpass.set_bind_group(1, group1)
             rpass.set_bind_group(2, group2)

@@ -169,13 +169,9 @@ class StructureRenderer:
                                                         entries=entries)
         self._bind_key = key
 
-    def draw_structure(self, pass_kind: str, rpass, frame: FrameContext, constants: dict,
-                       vertices: int, instances: int = 1, cull_mode: str = "none",
-                       index_buffer: wgpu.GPUBuffer | None = None,
-                       first_instance: int = 0) -> None:
-        """Record a draw of this structure: its pipeline variant for the pass, the camera,
-        structure and quantity bind groups, then ``vertices`` x ``instances`` from instance
-        ``first_instance`` (with ``index_buffer``: that many uint32 indices)."""
+    def structure_pipeline(self, pass_kind: str, frame: FrameContext, constants: dict,
+                           cull_mode: str = "none") -> wgpu.GPURenderPipeline:
+        """This renderer's pipeline variant for a pass and its constants (cached)."""
         pkey = (pass_kind, frame.peel, cull_mode, *constants.items())
         pipeline = self._pipelines.get(pkey)
         if pipeline is None:
@@ -186,6 +182,23 @@ class StructureRenderer:
                 cull_mode=cull_mode,
             )
             self._pipelines[pkey] = pipeline
+        return pipeline
+
+    def begin_direct_draws(self, pass_kind: str, rpass, frame: FrameContext,
+                           constants: dict) -> None:
+        """Set the pipeline and the camera group for draws recorded on the pass directly
+        (several ranges or bind groups per structure), outside draw_structure's bundles."""
+        rpass.set_pipeline(self.structure_pipeline(pass_kind, frame, constants))
+        rpass.set_bind_group(0, frame.camera_bind_group)
+
+    def draw_structure(self, pass_kind: str, rpass, frame: FrameContext, constants: dict,
+                       vertices: int, instances: int = 1, cull_mode: str = "none",
+                       index_buffer: wgpu.GPUBuffer | None = None,
+                       first_instance: int = 0) -> None:
+        """Record a draw of this structure: its pipeline variant for the pass, the camera,
+        structure and quantity bind groups, then ``vertices`` x ``instances`` from instance
+        ``first_instance`` (with ``index_buffer``: that many uint32 indices)."""
+        pipeline = self.structure_pipeline(pass_kind, frame, constants, cull_mode)
         groups = (frame.camera_bind_group, self.bind_group, self.quantity.bind_group)
         item = (pipeline, *groups, vertices, instances, first_instance, index_buffer)
         if isinstance(rpass, BatchedPass):

@@ -17,7 +17,7 @@ from ..core import palette
 from ..structures.surface_mesh import SurfaceMesh
 from ..structures.volume_grid import VolumeGrid, VolumeGridScalarQuantity
 from .layout import STRUCTURE
-from .renderer import StructureRenderer, build_pipeline, register_renderer
+from .renderer import StructureRenderer, register_renderer
 from .resources import sampler_entry, storage_entry, texture_entry, uniform_entry, write_storage
 from .surface_mesh import SurfaceMeshRenderer
 
@@ -174,13 +174,7 @@ class VolumeGridRenderer(StructureRenderer):
             if q is None or not isinstance(q, VolumeGridScalarQuantity):
                 constants["QUANTITY_KIND"] = 0
             constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
-            pipeline = build_pipeline(
-                frame, self.shader,
-                [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
-                constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
-            )
-            rpass.set_pipeline(pipeline)
-            rpass.set_bind_group(0, frame.camera_bind_group)
+            self.begin_direct_draws(pass_kind, rpass, frame, constants)
             rpass.set_bind_group(1, self.bind_group)
             rpass.set_bind_group(2, self.quantity.bind_group)
             for first, count in self._quad_ranges(pass_kind, frame):
