@@ -277,3 +277,33 @@ def test_pretty_peels_the_ground_with_transparent_structures(offscreen_128):
     below = _mesh_and_ground(0.5, "pretty")
     assert np.abs(below - _mesh_and_ground(0.5, "pretty", alpha=0.0)).max() <= 2
     assert np.ptp(below) <= 1
+
+
+@pytest.mark.parametrize("plane_in_front", [True, False])
+def test_pretty_peels_a_drawn_slice_plane_in_depth_order(offscreen_128, plane_in_front):
+    """A translucent drawn slice plane in front of (behind) a transparent square: the
+    nearer one dominates the blend, whichever it is."""
+    ps.set_ground_plane_mode("none")
+    ps.set_transparency_mode("pretty")
+    square = np.array([[-0.6, -0.6, 0.0], [0.6, -0.6, 0.0], [0.6, 0.6, 0.0],
+                       [-0.6, 0.6, 0.0]])
+    mesh = ps.register_surface_mesh("square", square, [[0, 1, 2, 3]], color=(1.0, 0.0, 0.0),
+                                    material="flat")
+    mesh.set_transparency(0.5)
+    plane = ps.add_scene_slice_plane()
+    # The plane keeps the side its normal points to: the square's side, either way.
+    z = 0.5 if plane_in_front else -0.5
+    plane.set_pose((0.0, 0.0, z), (0.0, 0.0, -1.0 if plane_in_front else 1.0))
+    plane.set_draw_plane(True)
+    plane.set_draw_widget(False)
+    plane.set_color((0.0, 0.0, 1.0))
+    plane.set_grid_line_color((0.0, 0.0, 1.0))  # one flat blue (the grid is dense here)
+    plane.set_transparency(0.5)
+    ps.look_at((0.0, 0.0, 4.0), (0.0, 0.0, 0.0))
+    img = ps.screenshot_to_buffer(transparent_bg=False)
+    r, _, b = img[64, 64, :3].astype(int)
+    assert r > 60 and b > 60  # both are seen
+    if plane_in_front:
+        assert b > r + 20, (r, b)
+    else:
+        assert r > b + 20, (r, b)

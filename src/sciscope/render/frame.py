@@ -201,7 +201,8 @@ class FrameGraph:
             len(scene.registry)
         if draw_ground:  # mirror / shadow passes, only in the modes that need them
             self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
-        # 'pretty': the ground and translucent render images are peeled with the structures.
+        # 'pretty': the ground, translucent render images and drawn slice planes are peeled
+        # with the structures.
         peel = mode == "pretty" and (bool(transparent) or (
             draw_scene and self.render_images.any_translucent(scene)))
         rpass = begin_cleared_pass(encoder, color, depth)
@@ -214,12 +215,13 @@ class FrameGraph:
             self.render_images.draw(rpass, frame, "translucent")
         if draw_scene:
             self.slice_plane_widgets.draw(handles, rpass, frame)
+        if draw_scene and not peel:
             self.slice_plane_renderer.draw(rpass, frame)
         for r in [] if peel else transparent:  # 'simple': sorted back to front
             r.draw_with_drawers("transparent", rpass, frame)
         rpass.end()
         if peel:
-            layers = ([self.render_images] if draw_scene else []) + \
+            layers = ([self.render_images, self.slice_plane_renderer] if draw_scene else []) + \
                 ([self.ground] if draw_ground else [])
             self.peel.encode(encoder, frame, transparent,
                              int(scene.options.transparency_render_passes), color, depth,

@@ -15,7 +15,7 @@ import wgpu
 from ..core.scene import Scene
 from ..core.slice_plane import MAX_SLICE_PLANES, SlicePlane, ignore_mask
 from .layout import SLICE_PLANE, SLICE_PLANE_DRAW
-from .renderer import ALPHA_BLEND
+from .renderer import ALPHA_BLEND, OPAQUE_BLEND
 from .resources import BU, create_uniform, uniform_entry
 
 
@@ -66,7 +66,7 @@ class SlicePlaneRenderer:
             label="slice plane draw", entries=[uniform_entry(0, SLICE_PLANE_DRAW)]
         )
         self._slots: list[tuple[wgpu.GPUBuffer, wgpu.GPUBindGroup]] = []
-        self._pipeline = None
+        self._pipelines: dict[bool, wgpu.GPURenderPipeline] = {}
 
     def _slot(self, i: int):
         while len(self._slots) <= i:
@@ -76,24 +76,32 @@ class SlicePlaneRenderer:
             self._slots.append((buf, group))
         return self._slots[i]
 
-    def _get_pipeline(self) -> wgpu.GPURenderPipeline:
-        if self._pipeline is None:
+    def _get_pipeline(self, peel: bool) -> wgpu.GPURenderPipeline:
+        """Blended without depth writes in the scene pass; in a depth-peeling layer,
+        premultiplied and writing depth (as every peeled layer)."""
+        if peel not in self._pipelines:
             from .frame import DEPTH_FORMAT, HDR_FORMAT
             from .shader import shader_module
 
             module = shader_module(self.device, "slice_plane.wgsl")
             layout = self.device.create_pipeline_layout(
                 bind_group_layouts=[self.shared.camera_layout, self.layout])
-            self._pipeline = self.device.create_render_pipeline(
-                label="slice plane", layout=layout,
+            self._pipelines[peel] = self.device.create_render_pipeline(
+                label="slice plane peel" if peel else "slice plane", layout=layout,
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={"module": module, "entry_point": "fs_main",
-                          "targets": [{"format": HDR_FORMAT, "blend": ALPHA_BLEND}]},
+                          "constants": {"PEEL": peel},
+                          "targets": [{"format": HDR_FORMAT,
+                                       "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
                 primitive={"topology": "triangle-list"},
-                depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": False,
+                depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": peel,
                                "depth_compare": "less"},
             )
-        return self._pipeline
+        return self._pipelines[peel]
+
+    def draw_layer(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
+        """Draw the planes into one depth-peeling layer (render/peel.py)."""
+        self.draw(rpass, frame)
 
     def drawn_planes(self, scene: Scene) -> list[SlicePlane]:
         return [p for p in scene.slice_planes.active_planes() if p.get_draw_plane()]
@@ -104,7 +112,7 @@ class SlicePlaneRenderer:
             return
         low, high, ls = frame.scene.extents()
         extent = max(float(np.linalg.norm(high - low)), ls)
-        rpass.set_pipeline(self._get_pipeline())
+        rpass.set_pipeline(self._get_pipeline(frame.peel))
         rpass.set_bind_group(0, frame.camera_bind_group)
         for i, plane in enumerate(planes):
             buf, group = self._slot(i)

@@ -1,8 +1,10 @@
 // slice_plane: a drawn slice plane, a translucent square in the plane with grid lines
-// (polyscope's set_draw_plane). Drawn after the opaque pass, depth tested, not written.
-// Snippets: camera, color. Bind groups: 0 camera; 1 u_plane (SlicePlaneDrawUniforms).
+// (polyscope's set_draw_plane). Drawn after the opaque pass, depth tested, not written; in
+// 'pretty' transparency one of the peeled layers (PEEL on; render/peel.py).
+// Snippets: camera, color, peel. Bind groups: 0 camera; 1 u_plane (SlicePlaneDrawUniforms).
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
+#include "snippets/peel.wgsl"
 #struct SlicePlaneDrawUniforms
 @group(1) @binding(0) var<uniform> u_plane: SlicePlaneDrawUniforms;
 
@@ -31,6 +33,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     // Distance to the nearest grid line in pixels: lines about 1.5 px wide at any zoom.
     let g = abs(fract(in.coord + 0.5) - 0.5) / max(fwidth(in.coord), vec2f(1e-6));
     let line = 1.0 - smoothstep(0.75, 1.5, min(g.x, g.y));
+    peel_discard(in.clip.xy, in.clip.z);
     let rgb = mix(srgb_to_linear(u_plane.color.rgb), srgb_to_linear(u_plane.grid_color.rgb),
                   line);
     return vec4f(rgb, u_plane.color.a);
