@@ -49,3 +49,14 @@ def srgb_u8_of_linear(c) -> np.ndarray:
 def linear_of_srgb(c) -> np.ndarray:
     c = np.asarray(c, dtype=np.float64)
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def world_to_pixel(world) -> tuple[float, float]:
+    """(x, y) window pixel of a world point in the current camera (x right, y down)."""
+    from sciscope.core.scene import scene
+    from sciscope.core.slice_plane_widget import project
+
+    cam = scene.camera
+    x, y = project(scene, np.asarray(world, float), cam.width, cam.height)[0]
+    return float(x), float(y)
+

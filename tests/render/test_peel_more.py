@@ -8,7 +8,7 @@ import pytest
 
 import sciscope as ps
 
-from .pixels import linear_of_srgb, srgb_u8_of_linear
+from .pixels import linear_of_srgb, srgb_u8_of_linear, world_to_pixel
 
 pytestmark = pytest.mark.render
 
@@ -128,13 +128,9 @@ def test_curve_transparency_quantity_rejects_bad_values():
 
 # --- vector arrows in the ground passes -----------------------------------------------------
 def _pixel_of(world) -> tuple[int, int]:
-    """(row, column) of a world point in the last screenshot's camera."""
-    from sciscope.core.scene import scene
-
-    cam = scene.camera
-    clip = cam.projection(scene.length_scale) @ cam.view @ np.append(world, 1.0)
-    x, y = clip[:2] / clip[3]
-    return int((1 - y) / 2 * 128), int((x + 1) / 2 * 128)
+    """(row, column) of a world point in the current view."""
+    x, y = world_to_pixel(world)
+    return int(y), int(x)
 
 
 def _arrows_over_ground(mode: str, with_vectors: bool) -> np.ndarray:

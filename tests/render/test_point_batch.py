@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 import sciscope as ps
-from sciscope.core.scene import scene
 from sciscope.render import point_batch
 from sciscope.render.engine import get_engine
+
+from .pixels import world_to_pixel
 
 pytestmark = pytest.mark.render
 
@@ -19,13 +20,6 @@ N_CLOUDS = 20
 def batch_switch():
     yield
     point_batch.ENABLED = True
-
-
-def _pixel_of(world) -> tuple[float, float]:
-    cam = scene.camera
-    clip = cam.projection(scene.length_scale) @ cam.view @ np.append(np.asarray(world, float), 1)
-    ndc = clip[:2] / clip[3]
-    return (ndc[0] + 1) / 2 * cam.width, (1 - ndc[1]) / 2 * cam.height
 
 
 def _clouds(n: int = N_CLOUDS) -> list[ps.PointCloud]:
@@ -111,7 +105,7 @@ def test_picking_a_batched_cloud_reports_cloud_and_point(offscreen_128, batch_sw
         pc = clouds[k]
         i = int(np.argmax(pc.points[:, 2]))  # the nearest point: nothing covers it
         world = (pc.get_transform() @ np.append(pc.points[i], 1))[:3]
-        r = ps.pick(screen_coords=_pixel_of(world))
+        r = ps.pick(screen_coords=world_to_pixel(world))
         assert r.is_hit and r.structure_name == f"c{k}", (k, r)
         assert r.structure_data["index"] == i
 

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 import sciscope as ps
-from sciscope.core.scene import scene
 from sciscope.render import resources
 from sciscope.render.device import get_device
 from sciscope.render.engine import get_engine
+
+from .pixels import world_to_pixel
 
 pytestmark = pytest.mark.render
 
@@ -21,13 +22,6 @@ FAKE_LIMIT = 4096
 def fake_limit():
     yield FAKE_LIMIT
     resources.STORAGE_BINDING_LIMIT = None
-
-
-def _pixel_of(world) -> tuple[float, float]:
-    cam = scene.camera
-    clip = cam.projection(scene.length_scale) @ cam.view @ np.append(np.asarray(world, float), 1)
-    ndc = clip[:2] / clip[3]
-    return (ndc[0] + 1) / 2 * cam.width, (1 - ndc[1]) / 2 * cam.height
 
 
 def _renderer(name: str):
@@ -94,7 +88,7 @@ def test_pick_in_a_later_chunk_returns_the_global_index(offscreen_128, fake_limi
     ps.set_ground_plane_mode("none")
     ps.look_at((0, 0, 3.5), (0, 0, 0))
     resources.STORAGE_BINDING_LIMIT = fake_limit
-    r = ps.pick(screen_coords=_pixel_of(pts[target]))
+    r = ps.pick(screen_coords=world_to_pixel(pts[target]))
     assert len(_renderer("c").chunks) == 3
     assert r.is_hit and r.structure_data["index"] == target and r.local_index == target
 
@@ -125,7 +119,7 @@ def test_cloud_beyond_the_device_binding_limit(offscreen_128):
     ps.set_ground_plane_mode("none")
     ps.set_view_projection_mode("orthographic")
     ps.look_at((0, 0, 3), (0, 0, 0))
-    r = ps.pick(screen_coords=_pixel_of(targets[n - 3]))
+    r = ps.pick(screen_coords=world_to_pixel(targets[n - 3]))
     chunks = _renderer("big").chunks
     assert len(chunks) == 2 and chunks[1][0] <= n - 3
     assert r.is_hit and r.structure_data["index"] == n - 3

@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 
 import sciscope as ps
-from sciscope.core.scene import scene
 
-from .pixels import save_on_failure
+from .pixels import save_on_failure, world_to_pixel
 
 pytestmark = pytest.mark.render
 
@@ -16,11 +15,9 @@ SIZE = 256
 
 
 def _pixel(p) -> tuple[int, int]:
-    """(row, column) of world point p in a SIZE x SIZE view of the current camera."""
-    cam = scene.camera
-    clip = cam.projection(scene.length_scale) @ cam.view @ np.append(np.asarray(p, float), 1.0)
-    ndc = clip[:3] / clip[3]
-    return int((0.5 - 0.5 * ndc[1]) * SIZE), int((0.5 * ndc[0] + 0.5) * SIZE)
+    """(row, column) of world point p in the current view."""
+    x, y = world_to_pixel(p)
+    return int(y), int(x)
 
 
 def _luminance(img: np.ndarray, rc: tuple[int, int], half: int = 1) -> float:

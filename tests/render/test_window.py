@@ -150,18 +150,23 @@ def _env_with_display(display: str, tmp_path) -> dict:
     return env
 
 
-@pytest.mark.render
-def test_show_for_frames_runs_callback_and_draws(xvfb_display, tmp_path):
+def _run_window_script(source: str, display: str, tmp_path) -> tuple[dict, str]:
+    """Run ``source`` in a child process on ``display``: its RESULT line's dict, stderr."""
     script = tmp_path / "window_script.py"
-    script.write_text(WINDOW_SCRIPT)
+    script.write_text(source)
     proc = subprocess.run(
-        [sys.executable, str(script)], env=_env_with_display(xvfb_display, tmp_path),
+        [sys.executable, str(script)], env=_env_with_display(display, tmp_path),
         cwd=tmp_path, capture_output=True, text=True, timeout=180,
     )
     assert proc.returncode == 0, proc.stderr[-4000:]
     lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT ")]
     assert lines, proc.stdout[-2000:] + proc.stderr[-2000:]
-    out = json.loads(lines[-1][len("RESULT "):])
+    return json.loads(lines[-1][len("RESULT "):]), proc.stderr
+
+
+@pytest.mark.render
+def test_show_for_frames_runs_callback_and_draws(xvfb_display, tmp_path):
+    out, stderr = _run_window_script(WINDOW_SCRIPT, xvfb_display, tmp_path)
 
     assert out["callback_calls"] == 3
     assert out["requests_close"] is False
@@ -175,7 +180,7 @@ def test_show_for_frames_runs_callback_and_draws(xvfb_display, tmp_path):
     assert out["orbit_dist_change"] < 1e-4
     assert out["zoom_dist_change"] < -1e-3
     assert out["blocking_frames"] == 5
-    assert "broken callback" in proc.stderr  # logged, and the process went on
+    assert "broken callback" in stderr  # logged, and the process went on
 
 
 def test_show_without_display_raises_clear_error(monkeypatch):
@@ -255,16 +260,7 @@ DEVICE_LOSS_SCRIPT = textwrap.dedent(
 
 @pytest.mark.render
 def test_window_recovers_from_device_loss(xvfb_display, tmp_path):
-    script = tmp_path / "device_loss_script.py"
-    script.write_text(DEVICE_LOSS_SCRIPT)
-    proc = subprocess.run(
-        [sys.executable, str(script)], env=_env_with_display(xvfb_display, tmp_path),
-        cwd=tmp_path, capture_output=True, text=True, timeout=180,
-    )
-    assert proc.returncode == 0, proc.stderr[-4000:]
-    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT ")]
-    assert lines, proc.stdout[-2000:] + proc.stderr[-2000:]
-    out = json.loads(lines[-1][len("RESULT "):])
+    out, _ = _run_window_script(DEVICE_LOSS_SCRIPT, xvfb_display, tmp_path)
     if not out["readback"]:
         pytest.skip("this surface cannot be read back")
     assert out["red_pixels"] > 50  # the scene is on screen

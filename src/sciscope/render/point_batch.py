@@ -21,12 +21,10 @@ from ..core.materials import is_flat
 from .point_cloud import BILLBOARD_VERTICES, PointCloudRenderer
 from .renderer import build_pipeline
 from .resources import (
-    create_storage,
     sampler_entry,
     storage_binding_limit,
     storage_entry,
     texture_entry,
-    write_if_changed,
     write_storage,
 )
 
@@ -175,11 +173,7 @@ class PointBatch:
             rec[i, 0, :3] = color[:3]
             rec[i, 0, 3] = 1.0
             bits[i, 1, :3] = (mask, pick_id, self._first[i])
-        data = rec.tobytes()
-        if self.records is None or self.records.size != len(data):
-            self.records = create_storage(self.device, rec, "batch clouds")
-        else:
-            write_if_changed(self.device, self.records, data)
+        self.records = write_storage(self.device, self.records, rec, "batch clouds")
         self.stats["record_uploads"] += 1
 
     def draw_with_drawers(self, pass_kind: str, rpass, frame) -> None:

@@ -12,22 +12,12 @@ import numpy as np
 import wgpu
 
 from .layout import SSAO
-from .resources import SS, TU, create_uniform, uniform_entry, write_if_changed
+from .resources import SS, TU, create_uniform, texture_entry, uniform_entry, write_if_changed
 from .shader import shader_module
 
 AO_FORMAT = "r8unorm"
 #: a sample must lie this fraction of the radius behind the surface to count as occluded
 BIAS_FRACTION = 0.03
-
-
-def _depth_entry(binding: int) -> dict:
-    return {"binding": binding, "visibility": SS.FRAGMENT,
-            "texture": {"sample_type": "depth", "view_dimension": "2d"}}
-
-
-def _float_entry(binding: int) -> dict:
-    return {"binding": binding, "visibility": SS.FRAGMENT,
-            "texture": {"sample_type": "unfilterable-float", "view_dimension": "2d"}}
 
 
 class SSAOPass:
@@ -38,11 +28,12 @@ class SSAOPass:
         self.uniform = create_uniform(device, SSAO, "ssao uniform")
         self.occlusion_layout = device.create_bind_group_layout(
             label="ssao occlusion",
-            entries=[_depth_entry(0), uniform_entry(1, SSAO, SS.FRAGMENT)],
+            entries=[texture_entry(0, sample_type="depth"), uniform_entry(1, SSAO, SS.FRAGMENT)],
         )
         self.blur_layout = device.create_bind_group_layout(
             label="ssao blur",
-            entries=[_depth_entry(0), uniform_entry(1, SSAO, SS.FRAGMENT), _float_entry(2)],
+            entries=[texture_entry(0, sample_type="depth"), uniform_entry(1, SSAO, SS.FRAGMENT),
+                     texture_entry(2, sample_type="unfilterable-float")],
         )
         self._pipelines: dict[str, wgpu.GPURenderPipeline] = {}
         self._targets: tuple | None = None  # (w, h, raw, blurred)
