@@ -6,6 +6,8 @@ Run ``python benchmarks/run.py`` (``make bench``); ``--help`` lists the options.
 from __future__ import annotations
 
 import argparse
+import compileall
+import importlib.util
 import json
 import subprocess
 import sys
@@ -107,8 +109,20 @@ def merge_cold_runs(runs: list[tuple[dict, float]]) -> dict:
     return {"metrics": metrics}
 
 
+def compile_sources() -> None:
+    """Byte-compile every importable library, as a wheel install does: an editable
+    sciscope or a PYTHONDONTWRITEBYTECODE environment would otherwise recompile its
+    sources in every worker process, and cold starts would time the compiler."""
+    for lib in libs.LIBS:
+        spec = importlib.util.find_spec(lib)
+        if spec is not None and spec.submodule_search_locations:
+            for folder in spec.submodule_search_locations:
+                compileall.compile_dir(folder, quiet=1)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
+    compile_sources()
     lib_names = libs.LIBS
     results: dict[str, dict[str, dict]] = {}
     libraries: dict[str, dict] = {}

@@ -7,9 +7,12 @@ optional: an unreadable or unwritable folder only means the work is done again.
 from __future__ import annotations
 
 import hashlib
+import io
 import os
 import tempfile
 from pathlib import Path
+
+import numpy as np
 
 
 def cache_folder() -> Path:
@@ -49,3 +52,23 @@ def write_cached(path: Path, data: bytes) -> None:
     except OSError:
         if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def cached_array(kind: str, parts: tuple, build, dtype) -> np.ndarray:
+    """A read-only array from the cache entry of ``kind`` and ``parts``, else ``build()``
+    (then written for next time). An entry of another dtype counts as missing."""
+    path = cache_path(kind, *parts, suffix=".npy")
+    data = read_cached(path)
+    array = None
+    if data is not None:
+        try:
+            array = np.load(io.BytesIO(data), allow_pickle=False)
+        except (ValueError, OSError, EOFError):
+            array = None
+    if array is None or array.dtype != dtype:
+        array = np.ascontiguousarray(build(), dtype=dtype)
+        out = io.BytesIO()
+        np.save(out, array, allow_pickle=False)
+        write_cached(path, out.getvalue())
+    array.setflags(write=False)
+    return array

@@ -43,3 +43,48 @@ def test_keys_differ_by_every_part(tmp_path, monkeypatch):
     paths = {_cache.cache_path("k", a, b) for a in ("x", "y") for b in (b"1", b"2")}
     assert len(paths) == 4
     assert _cache.cache_path("k", "ab", "c") != _cache.cache_path("k", "a", "bc")
+
+
+def test_srgb_matcap_entry_matches_conversion(tmp_path, monkeypatch):
+    monkeypatch.setenv("SCISCOPE_CACHE_DIR", str(tmp_path))
+    materials._builtin_images.cache_clear()
+    materials._builtin_srgb.cache_clear()
+    try:
+        codes = materials.material_srgb_u8("clay")
+        assert codes.dtype == np.uint8 and not codes.flags.writeable
+        assert len(list(tmp_path.glob("matcap-srgb8-*.npy"))) == 1
+        expected = materials.linear_to_srgb_u8(render_matcap("clay").astype(np.float32))
+        assert np.array_equal(codes, expected)
+        materials._builtin_srgb.cache_clear()
+        assert np.array_equal(materials.material_srgb_u8("clay"), expected)  # from the file
+    finally:
+        materials._builtin_images.cache_clear()
+        materials._builtin_srgb.cache_clear()
+
+
+def test_linear_to_srgb_codes():
+    codes = materials.linear_to_srgb_u8(np.array([-1.0, 0.0, 0.0031308, 0.18, 1.0, 2.0]))
+    assert codes.tolist() == [0, 0, 10, 118, 255, 255]
+
+
+def test_colormap_tables_come_back_from_the_cache(tmp_path, monkeypatch):
+    from cmap import Colormap
+
+    from sciscope.core import colormaps
+
+    monkeypatch.setenv("SCISCOPE_CACHE_DIR", str(tmp_path))
+    colormaps.colormap_table.cache_clear()
+    try:
+        first = colormaps.colormap_table("viridis")
+        (entry,) = tmp_path.glob("colormap-*.npy")
+        expected = np.asarray(Colormap("bids:viridis").lut(colormaps.LUT_SIZE), np.float32)
+        assert np.array_equal(first, expected) and not first.flags.writeable
+        entry.write_bytes(b"not an array")
+        colormaps.colormap_table.cache_clear()
+        assert np.array_equal(colormaps.colormap_table("viridis"), expected)  # rebuilt
+        colormaps.colormap_table.cache_clear()
+        other = colormaps.colormap_table("cmocean:thermal")  # not a polyscope name
+        assert other.shape == (colormaps.LUT_SIZE, 4)
+        assert len(list(tmp_path.glob("colormap-*.npy"))) == 1
+    finally:
+        colormaps.colormap_table.cache_clear()

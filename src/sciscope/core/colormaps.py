@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 import functools
+import importlib.util
+import os
 
 import numpy as np
+
+from .. import _cache
 
 LUT_SIZE = 256
 
@@ -56,9 +60,20 @@ def colormap_table(name: str) -> np.ndarray:
     """
     if not isinstance(name, str):
         raise TypeError(f"'cmap' must be a colormap name, got {type(name).__name__}")
+    key = POLYSCOPE_NAMES.get(name.lower(), name)
+    if key in POLYSCOPE_NAMES.values():
+        # Importing cmap and building its catalog is most of a cold start's colormap
+        # cost, so the standard tables are kept in the user cache.
+        return _cache.cached_array("colormap", (key, str(LUT_SIZE), *_cmap_stamp()),
+                                   lambda: _cmap_lut(name, key), np.float32)
+    table = _cmap_lut(name, key)
+    table.setflags(write=False)
+    return table
+
+
+def _cmap_lut(name: str, key: str) -> np.ndarray:
     from cmap import Colormap
 
-    key = POLYSCOPE_NAMES.get(name.lower(), name)
     try:
         lut = Colormap(key).lut(LUT_SIZE)
     except (ValueError, KeyError, TypeError):
@@ -66,9 +81,18 @@ def colormap_table(name: str) -> np.ndarray:
             f"'cmap' {name!r} is not a known colormap; polyscope names are "
             f"{known_colormaps()} and any name from the cmap catalog is accepted"
         ) from None
-    table = np.ascontiguousarray(lut, dtype=np.float32)
-    table.setflags(write=False)
-    return table
+    return np.ascontiguousarray(lut, dtype=np.float32)
+
+
+@functools.lru_cache(maxsize=1)
+def _cmap_stamp() -> tuple[str, str]:
+    """Where the installed cmap lives and when it was written: a new version is a new key."""
+    spec = importlib.util.find_spec("cmap")
+    origin = (spec.origin if spec else None) or "cmap"
+    try:
+        return origin, str(os.stat(origin).st_mtime_ns)
+    except OSError:
+        return origin, "?"
 
 
 def check_colormap(name: str) -> str:

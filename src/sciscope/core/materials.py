@@ -9,11 +9,12 @@ times, so one shader path serves both.
 from __future__ import annotations
 
 import functools
-import io
 import os
 from pathlib import Path
 
 import numpy as np
+
+from .. import _cache
 
 BUILTIN_MATERIALS = ("clay", "wax", "candy", "flat", "mud", "ceramic", "jade", "normal")
 STATIC_BUILTINS = ("normal",)
@@ -51,25 +52,41 @@ def material_images(name: str) -> np.ndarray:
 @functools.lru_cache(maxsize=16)
 def _builtin_images(name: str) -> np.ndarray:
     """The rendered built-in matcap, kept in the user cache (keyed by the renderer's code)."""
-    from .. import _cache
     from . import matcap
 
-    source = Path(matcap.__file__).read_bytes()
-    path = _cache.cache_path("matcap", name, np.__version__, source, suffix=".npy")
-    cached = _cache.read_cached(path)
-    imgs = None
-    if cached is not None:
-        try:
-            imgs = np.load(io.BytesIO(cached), allow_pickle=False)
-        except (ValueError, OSError, EOFError):
-            imgs = None
-    if imgs is None or imgs.dtype != np.float32 or imgs.ndim != 4:
-        imgs = np.ascontiguousarray(matcap.render_matcap(name), dtype=np.float32)
-        out = io.BytesIO()
-        np.save(out, imgs, allow_pickle=False)
-        _cache.write_cached(path, out.getvalue())
-    imgs.setflags(write=False)
-    return imgs
+    return _cache.cached_array("matcap", _builtin_key(name), lambda: matcap.render_matcap(name),
+                               np.float32)
+
+
+def _builtin_key(name: str) -> tuple:
+    from . import matcap
+
+    return (name, np.__version__, Path(matcap.__file__).read_bytes())
+
+
+def material_srgb_u8(name: str) -> np.ndarray:
+    """(4, H, W, 3) uint8 sRGB-encoded images of a material: what the GPU samples."""
+    if name in _user_materials:
+        return _user_srgb(name, _user_version)
+    return _builtin_srgb(name)
+
+
+@functools.lru_cache(maxsize=16)
+def _builtin_srgb(name: str) -> np.ndarray:
+    return _cache.cached_array("matcap-srgb8", _builtin_key(name),
+                               lambda: linear_to_srgb_u8(_builtin_images(name)), np.uint8)
+
+
+@functools.lru_cache(maxsize=16)
+def _user_srgb(name: str, version: int) -> np.ndarray:
+    return linear_to_srgb_u8(_user_materials[name])
+
+
+def linear_to_srgb_u8(c: np.ndarray) -> np.ndarray:
+    """Linear [0, 1] color to 8-bit sRGB codes (values outside are clamped)."""
+    c = np.clip(c, 0.0, 1.0)
+    s = np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1 / 2.4) - 0.055)
+    return np.round(s * 255.0).astype(np.uint8)
 
 
 def _read_image(path) -> np.ndarray:

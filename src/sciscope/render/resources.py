@@ -8,7 +8,7 @@ import numpy as np
 import wgpu
 
 from ..core.colormaps import colormap_table
-from ..core.materials import is_flat, material_images, material_version
+from ..core.materials import is_flat, material_srgb_u8, material_version
 from .layout import CAMERA, QUANTITY, UniformLayout
 
 BU = wgpu.BufferUsage
@@ -190,12 +190,6 @@ def begin_cleared_pass(encoder, color: wgpu.GPUTexture, depth: wgpu.GPUTexture,
     )
 
 
-def _linear_to_srgb_u8(c: np.ndarray) -> np.ndarray:
-    c = np.clip(c, 0.0, 1.0)
-    s = np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1 / 2.4) - 0.055)
-    return np.round(s * 255.0).astype(np.uint8)
-
-
 def _srgb_u8_to_linear(c: np.ndarray) -> np.ndarray:
     return _srgb_to_linear(c.astype(np.float64) / 255.0)
 
@@ -254,10 +248,10 @@ class SharedResources:
         cached = self._matcaps.get(name)
         if cached is not None and cached[0] == version:
             return cached[1]
-        imgs = material_images(name)
+        imgs = material_srgb_u8(name)
         layers, h, w, _ = imgs.shape
         rgba = np.empty((layers, h, w, 4), np.uint8)
-        rgba[..., :3] = _linear_to_srgb_u8(imgs)
+        rgba[..., :3] = imgs
         rgba[..., 3] = 255
         tex = self.device.create_texture(
             label=f"matcap {name}", size=(w, h, layers), format="rgba8unorm-srgb",
@@ -296,7 +290,7 @@ class SharedResources:
         view = self._baked.get(key)
         if view is not None:
             return view
-        layers = _srgb_u8_to_linear(_linear_to_srgb_u8(material_images(name)))
+        layers = _srgb_u8_to_linear(material_srgb_u8(name))
         c = np.clip(_srgb_to_linear(np.asarray(color, np.float64)), 0.0, 1.0)
         weights = np.array([c[0], c[1], c[2], 1.0 - c.sum()])
         blend = np.tensordot(weights, layers, axes=1)
