@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -170,16 +171,17 @@ class StructureRenderer:
         self._bind_key = key
 
     def structure_pipeline(self, pass_kind: str, frame: FrameContext, constants: dict,
-                           cull_mode: str = "none") -> wgpu.GPURenderPipeline:
+                           cull_mode: str = "none",
+                           vertex_input: VertexInput | None = None) -> wgpu.GPURenderPipeline:
         """This renderer's pipeline variant for a pass and its constants (cached)."""
-        pkey = (pass_kind, frame.peel, cull_mode, *constants.items())
+        pkey = (pass_kind, frame.peel, cull_mode, vertex_input, *constants.items())
         pipeline = self._pipelines.get(pkey)
         if pipeline is None:
             pipeline = build_pipeline(
                 frame, self.shader,
                 [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
                 constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
-                cull_mode=cull_mode,
+                cull_mode=cull_mode, vertex_input=vertex_input,
             )
             self._pipelines[pkey] = pipeline
         return pipeline
@@ -194,13 +196,17 @@ class StructureRenderer:
     def draw_structure(self, pass_kind: str, rpass, frame: FrameContext, constants: dict,
                        vertices: int, instances: int = 1, cull_mode: str = "none",
                        index_buffer: wgpu.GPUBuffer | None = None,
-                       first_instance: int = 0) -> None:
+                       first_instance: int = 0, vertex_input: VertexInput | None = None,
+                       vertex_buffers: tuple = ()) -> None:
         """Record a draw of this structure: its pipeline variant for the pass, the camera,
         structure and quantity bind groups, then ``vertices`` x ``instances`` from instance
-        ``first_instance`` (with ``index_buffer``: that many uint32 indices)."""
-        pipeline = self.structure_pipeline(pass_kind, frame, constants, cull_mode)
+        ``first_instance`` (with ``index_buffer``: that many uint32 indices;
+        ``vertex_buffers`` feed ``vertex_input``'s attributes, in order)."""
+        pipeline = self.structure_pipeline(pass_kind, frame, constants, cull_mode,
+                                           vertex_input)
         groups = (frame.camera_bind_group, self.bind_group, self.quantity.bind_group)
-        item = (pipeline, *groups, vertices, instances, first_instance, index_buffer)
+        item = (pipeline, *groups, vertices, instances, first_instance, index_buffer,
+                tuple(vertex_buffers))
         if isinstance(rpass, BatchedPass):
             rpass.add(item)
             return
@@ -225,8 +231,8 @@ class StructureRenderer:
 
 def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.GPURenderBundle:
     """A render bundle of draw items (pipeline, 3 bind groups, vertices, instances, first
-    instance, index buffer or None), setting the pipeline and bind groups only where they
-    change."""
+    instance, index buffer or None, vertex buffers), setting the pipeline, bind groups and
+    buffers only where they change."""
     from .frame import DEPTH_FORMAT, HDR_FORMAT
     from .pick import PICK_FORMAT
 
@@ -234,8 +240,8 @@ def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.G
     enc = device.create_render_bundle_encoder(
         color_formats=[PICK_FORMAT if pass_kind == "pick" else HDR_FORMAT],
         depth_stencil_format=DEPTH_FORMAT)
-    bound: list = [None] * 5  # pipeline, groups 0-2, index buffer
-    for pipeline, *groups, vertices, instances, first_instance, index_buffer in items:
+    bound: list = [None] * 6  # pipeline, groups 0-2, index buffer, vertex buffers
+    for pipeline, *groups, vertices, instances, first_instance, index_buffer, vbufs in items:
         if pipeline is not bound[0]:
             enc.set_pipeline(pipeline)
             bound[0] = pipeline
@@ -243,6 +249,10 @@ def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.G
             if g is not bound[1 + i]:
                 enc.set_bind_group(i, g)
                 bound[1 + i] = g
+        if vbufs and vbufs != bound[5]:
+            for slot, buf in enumerate(vbufs):
+                enc.set_vertex_buffer(slot, buf)
+            bound[5] = vbufs
         if index_buffer is None:
             enc.draw(vertices, instances, 0, first_instance)
         else:
@@ -315,13 +325,34 @@ FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "PEEL", "SLICED", "WIREFR
                       "BACK_POLICY")
 
 
+@dataclass(frozen=True)
+class VertexInput:
+    """A vertex entry point and the formats of its vertex buffers, one attribute each at
+    locations 0, 1, ... (the buffers are passed to draw_structure in that order)."""
+
+    entry_point: str
+    formats: tuple[str, ...] = ()
+
+    def layouts(self) -> list[dict]:
+        return [{"array_stride": VERTEX_FORMAT_BYTES[fmt],
+                 "attributes": [{"format": fmt, "offset": 0, "shader_location": i}]}
+                for i, fmt in enumerate(self.formats)]
+
+
+VERTEX_FORMAT_BYTES = {"float32": 4, "float32x2": 8, "float32x3": 12, "float32x4": 16,
+                       "uint32": 4}
+#: the default: ``vs_main`` with no vertex buffers (everything pulled from storage)
+PULLED = VertexInput("vs_main")
+
+
 def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constants: dict,
-                   transparent: bool, cull_mode: str = "none",
-                   pick: bool = False) -> wgpu.GPURenderPipeline:
+                   transparent: bool, cull_mode: str = "none", pick: bool = False,
+                   vertex_input: VertexInput | None = None) -> wgpu.GPURenderPipeline:
     """A scene-pass pipeline of an entry shader, shared through the per-device cache.
 
     ``pick``: the pick-pass variant, the same vertex stage with the entry's ``fs_pick``
-    writing ids into the pick target (see snippets/pick.wgsl).
+    writing ids into the pick target (see snippets/pick.wgsl). ``vertex_input``: a vertex
+    entry point fed by vertex buffers (default: ``vs_main``, which pulls from storage).
     """
     from .frame import DEPTH_FORMAT, HDR_FORMAT
     from .pick import PICK_FORMAT
@@ -331,8 +362,9 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
         # A depth-peeling layer (render/peel.py): the nearest fragment behind the last
         # layer, written premultiplied (OPAQUE_BLEND) and composited later.
         constants, transparent = {**constants, "PEEL": True}, False
+    vertex_input = vertex_input or PULLED
     key = (entry, tuple(id(g) for g in group_layouts), tuple(sorted(constants.items())),
-           transparent, cull_mode, pick)
+           transparent, cull_mode, pick, vertex_input)
 
     def build():
         device = frame.device
@@ -350,7 +382,8 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
             }
         return device.create_render_pipeline(
             label=entry, layout=layout,
-            vertex={"module": module, "entry_point": "vs_main", "constants": vertex_constants},
+            vertex={"module": module, "entry_point": vertex_input.entry_point,
+                    "constants": vertex_constants, "buffers": vertex_input.layouts()},
             fragment=fragment,
             primitive={"topology": "triangle-list", "cull_mode": cull_mode},
             depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": True,

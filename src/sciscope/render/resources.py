@@ -18,8 +18,10 @@ SS = wgpu.ShaderStage
 MIN_BUFFER = 16
 
 
-def create_storage(device: wgpu.GPUDevice, data: np.ndarray, label: str) -> wgpu.GPUBuffer:
-    """A storage buffer holding ``data`` (padded to 16 bytes; empty arrays are allowed).
+def create_storage(device: wgpu.GPUDevice, data: np.ndarray, label: str,
+                   usage: int = 0) -> wgpu.GPUBuffer:
+    """A storage buffer holding ``data`` (padded to 16 bytes; empty arrays are allowed);
+    ``usage``: flags it needs besides STORAGE (VERTEX: also read as vertex attributes).
 
     Raises MemoryError, naming the device limit, for data bigger than the device's max
     buffer size (checked before anything is allocated or asked of wgpu).
@@ -27,7 +29,7 @@ def create_storage(device: wgpu.GPUDevice, data: np.ndarray, label: str) -> wgpu
     check_buffer_size(device, np.asarray(data).nbytes, label)
     raw = np.ascontiguousarray(data)
     size = max(MIN_BUFFER, (raw.nbytes + 3) // 4 * 4)
-    buf = device.create_buffer(label=label, size=size, usage=BU.STORAGE | BU.COPY_DST)
+    buf = device.create_buffer(label=label, size=size, usage=BU.STORAGE | BU.COPY_DST | usage)
     if raw.nbytes:
         device.queue.write_buffer(buf, 0, raw)
     return buf
@@ -48,14 +50,15 @@ def check_buffer_size(device: wgpu.GPUDevice, nbytes: int, label: str) -> None:
 
 
 def write_storage(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer | None, data: np.ndarray,
-                  label: str) -> wgpu.GPUBuffer:
-    """Write into ``buf`` when the size matches; otherwise make a new buffer."""
+                  label: str, usage: int = 0) -> wgpu.GPUBuffer:
+    """Write into ``buf`` when the size matches; otherwise make a new buffer (with the extra
+    ``usage`` flags of :func:`create_storage`)."""
     raw = np.ascontiguousarray(data)
     if buf is not None and buf.size == max(MIN_BUFFER, (raw.nbytes + 3) // 4 * 4):
         if raw.nbytes:
             device.queue.write_buffer(buf, 0, raw)
         return buf
-    return create_storage(device, raw, label)
+    return create_storage(device, raw, label, usage)
 
 
 #: a smaller storage-binding ceiling than the device's, in bytes (a multiple of 4), for

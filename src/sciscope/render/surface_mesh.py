@@ -14,7 +14,7 @@ from .hidden_side import box_in_front, is_closed, orientation
 from .layout import STRUCTURE
 from .pick import mesh_pick
 from .quantity import KIND_PARAM
-from .renderer import StructureRenderer, register_renderer
+from .renderer import StructureRenderer, VertexInput, register_renderer
 from .resources import (
     BU,
     sampler_entry,
@@ -27,6 +27,8 @@ from .resources import (
 LOCATION_CODES = {"vertices": 0, "faces": 1, "corners": 2, "edges": 3, "halfedges": 4}
 BACK_POLICY_CODES = {"identical": 0, "different": 1, "custom": 2, "cull": 0}
 TOPOLOGY_BUFFERS = ("tri_vertices", "tri_corners", "tri_face", "tri_edges", "tri_halfedges")
+#: indexed draws read position and packed normal as vertex attributes (surface_mesh.wgsl)
+INDEXED_INPUT = VertexInput("vs_indexed", ("float32x3", "uint32"))
 
 
 def octahedral_u32(normals: np.ndarray) -> np.ndarray:
@@ -88,7 +90,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             positions, normals = self.vertex_arrays()
             for key, arr in (("positions", positions), ("normals", octahedral_u32(normals))):
                 self.buffers[key] = write_storage(self.device, self.buffers.get(key), arr,
-                                                  f"{mesh.name} {key}")
+                                                  f"{mesh.name} {key}", usage=BU.VERTEX)
             self._data_version = mesh.data_version
             self.stats["data_uploads"] += 1
         q = self.shown_quantity()
@@ -142,14 +144,18 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants["SMOOTH"] = bool(o.smooth_shade)
         constants["BACK_POLICY"] = BACK_POLICY_CODES[o.back_face_policy]
         index = self._index_buffer() if self._vertex_rate(pass_kind, constants) else None
-        constants["INDEXED"] = index is not None
         self.stats["indexed_draws"] += index is not None
         cull = "back" if o.back_face_policy == "cull" else "none"
         if cull == "none" and pass_kind == "opaque" and frame.main_view:
             cull = self._hidden_side(frame)
             self.stats["hidden_side_culls"] += cull != "none"
-        self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
-                            index_buffer=index)
+        if index is None:
+            self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull)
+        else:
+            self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
+                                index_buffer=index, vertex_input=INDEXED_INPUT,
+                                vertex_buffers=(self.buffers["positions"],
+                                                self.buffers["normals"]))
 
     def _vertex_rate(self, pass_kind: str, constants: dict) -> bool:
         """Whether this draw's fragments need nothing per triangle or corner: no picking

@@ -28,10 +28,6 @@
 
 // Where the quantity lives: 0 vertices, 1 faces, 2 corners, 3 edges, 4 halfedges.
 override QUANTITY_LOCATION: u32 = 0u;
-// An indexed draw over the mesh's vertices (render/surface_mesh.py uses it when no
-// fragment needs its triangle or barycentrics): each shared vertex is shaded once, not
-// once per triangle, and `tri` and `bary` are left 0.
-override INDEXED: bool = false;
 // Off when no slice plane is active: without the discard, lavapipe tests depth before
 // shading and skips hidden fragments.
 override SLICED: bool = true;
@@ -54,33 +50,41 @@ struct VertexOut {
     @location(7) alpha: f32,  // a vertex or corner transparency quantity's opacity
 };
 
-fn read_vec3(buf_index: u32, which: u32) -> vec3f {
-    if (which == 0u) {
-        return vec3f(b_positions[3u * buf_index], b_positions[3u * buf_index + 1u],
-                     b_positions[3u * buf_index + 2u]);
-    }
-    let p = unpack2x16snorm(b_normals[buf_index]);
+fn unpack_normal(packed: u32) -> vec3f {
+    let p = unpack2x16snorm(packed);
     var n = vec3f(p, 1.0 - abs(p.x) - abs(p.y));
     let t = max(-n.z, 0.0);
     n = vec3f(n.x + select(t, -t, n.x >= 0.0), n.y + select(t, -t, n.y >= 0.0), n.z);
     return normalize(n);
 }
 
+// Non-indexed draws: three invocations per triangle, each knowing its triangle and
+// corner, pulling the vertex from storage.
 @vertex
 fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
-    var tri = vi / 3u;
-    var k = vi % 3u;
-    var vertex = 0u;
-    if (INDEXED) {
-        vertex = vi;
-        tri = 0u;
-        k = 3u;
-    } else {
-        vertex = b_tri_vertices[3u * tri + k];
-    }
-    let world = u_structure.model * vec4f(read_vec3(vertex, 0u), 1.0);
+    let tri = vi / 3u;
+    let k = vi % 3u;
+    let vertex = b_tri_vertices[3u * tri + k];
+    let position = vec3f(b_positions[3u * vertex], b_positions[3u * vertex + 1u],
+                         b_positions[3u * vertex + 2u]);
+    return shade_vertex(vertex, tri, k, position, b_normals[vertex]);
+}
+
+// Indexed draws (render/surface_mesh.py uses them when no fragment needs its triangle or
+// barycentrics): each shared vertex is shaded once, not once per triangle, and `tri` and
+// `bary` are 0. Position and normal arrive as vertex attributes of the same buffers:
+// lavapipe fetches those much faster than it reads storage.
+@vertex
+fn vs_indexed(@builtin(vertex_index) vi: u32, @location(0) position: vec3f,
+              @location(1) normal: u32) -> VertexOut {
+    return shade_vertex(vi, 0u, 3u, position, normal);
+}
+
+fn shade_vertex(vertex: u32, tri: u32, k: u32, position: vec3f, packed_normal: u32)
+        -> VertexOut {
+    let world = u_structure.model * vec4f(position, 1.0);
     let view_pos = (u_camera.view * world).xyz;
-    let n_world = (u_structure.normal_model * vec4f(read_vec3(vertex, 1u), 0.0)).xyz;
+    let n_world = (u_structure.normal_model * vec4f(unpack_normal(packed_normal), 0.0)).xyz;
     var out: VertexOut;
     out.clip = view_to_clip(view_pos);
     out.view_pos = view_pos;
