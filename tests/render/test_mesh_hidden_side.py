@@ -30,6 +30,8 @@ def _shot_and_reference(mesh):
     culled = _culls(mesh)
     plane = ps.add_slice_plane("far away")
     plane.set_pose((0, 0, -100), (0, 0, 1))
+    plane.set_draw_plane(False)  # far away, but some views would still see it
+    plane.set_draw_widget(False)
     before = _culls(mesh)
     ref = ps.screenshot_to_buffer()
     assert _culls(mesh) == before
@@ -74,6 +76,38 @@ def test_no_culling_from_inside_or_for_open_meshes(offscreen_128):
     img, ref, culled = _shot_and_reference(open_mesh)
     assert culled == 0
     np.testing.assert_array_equal(img, ref)
+
+
+def _two_spheres(second_inside_out: bool):
+    verts, faces = _sphere()
+    second = faces[:, ::-1] if second_inside_out else faces
+    return (np.vstack([verts - [1.5, 0, 0], 1.2 * verts + [1.5, 0, 0]]),
+            np.vstack([faces, second + len(verts)]))
+
+
+def test_a_mesh_with_one_inside_out_piece_is_not_culled(offscreen_128):
+    """One closed mesh of two spheres, the bigger one inside out: no single side is
+    hidden, so nothing is culled and both spheres keep their faces."""
+    verts, faces = _two_spheres(second_inside_out=True)
+    assert is_closed(faces) and orientation(faces, verts) == 0
+    mesh = ps.register_surface_mesh("spheres", verts, faces, back_face_policy="different")
+    ps.set_ground_plane_mode("none")  # the reference's far slice plane cuts the ground
+    ps.look_at((0.0, 0.5, 6.0), (0, 0, 0))
+    img, ref, culled = _shot_and_reference(mesh)
+    assert culled == 0
+    np.testing.assert_array_equal(img, ref)
+    # The right sphere shows its back faces (darker: 'different'), the left its front.
+    w = img.shape[1]
+    left, right = (half[half[..., 3] > 0][:, :3].mean() for half in
+                   (img[:, : w // 2], img[:, w // 2:]))
+    assert right < 0.85 * left, (left, right)
+    mesh.remove()
+    verts, faces = _two_spheres(second_inside_out=False)
+    assert orientation(faces, verts) == 1
+    mesh = ps.register_surface_mesh("outward", verts, faces, back_face_policy="different")
+    img, ref, culled = _shot_and_reference(mesh)
+    assert culled == 1
+    _assert_same_picture(img, ref)
 
 
 def test_closed_and_orientation_tests():

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core.bounds import column_min_max
+
 
 def is_closed(triangles: np.ndarray) -> bool:
     """Whether ``triangles`` ((T, 3) vertex ids) close a consistently oriented surface:
@@ -48,20 +50,40 @@ def _directed_edges_may_pair(triangles: np.ndarray, n: int) -> bool:
 
 
 def orientation(triangles: np.ndarray, positions: np.ndarray) -> int:
-    """+1 when a closed surface is wound counter-clockwise seen from outside (positive
-    enclosed volume), -1 when it is inside out, 0 for (next to) no volume."""
+    """+1 when every connected piece of a closed surface is wound counter-clockwise seen
+    from outside (positive enclosed volume), -1 when every piece is inside out, 0 when the
+    pieces disagree or one encloses (next to) no volume.
+
+    Pieces are judged one by one: with one inside-out piece among others, culling by the
+    sign of the total volume would remove the faces of whichever pieces it outweighs.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
     t = np.asarray(triangles).astype(np.intp)
     p = np.asarray(positions, np.float32)
     x, y, z = (np.ascontiguousarray(p[:, k]) for k in range(3))
-    i, j, k = t[:, 0], t[:, 1], t[:, 2]
+    i, j, k = (np.ascontiguousarray(t[:, c]) for c in range(3))
     x0, y0, z0 = x[i], y[i], z[i]
     ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
     bx, by, bz = x[k] - x0, y[k] - y0, z[k] - z0
-    # Six times the enclosed volume: sum of p0 . ((p1 - p0) x (p2 - p0)).
-    volume = float(np.dot(x0, ay * bz - az * by) + np.dot(y0, az * bx - ax * bz)
-                   + np.dot(z0, ax * by - ay * bx))
-    extent = float(np.prod(p.max(axis=0) - p.min(axis=0)))
-    return 0 if abs(volume) <= 1e-6 * extent else int(np.sign(volume))
+    # Six times the enclosed volume, per triangle: p0 . ((p1 - p0) x (p2 - p0)).
+    volume = (x0 * (ay * bz - az * by)).astype(np.float64) + y0 * (az * bx - ax * bz) \
+        + z0 * (ax * by - ay * bx)
+    n = p.shape[0]
+    # Two sides per triangle connect its three corners.
+    graph = coo_matrix((np.ones(2 * i.size, np.int8), (np.concatenate([i, j]),
+                                                       np.concatenate([j, k]))), shape=(n, n))
+    count, label = connected_components(graph, directed=False)
+    piece = label[i]
+    volumes = np.bincount(piece, weights=volume, minlength=count)
+    used = np.bincount(piece, minlength=count) > 0  # vertices in no triangle: no piece
+    low, high = column_min_max(p)
+    tiny = 1e-6 * float(np.prod(high - low))
+    signs = np.sign(np.where(np.abs(volumes) <= tiny, 0.0, volumes))[used]
+    if signs.size == 0 or np.any(signs == 0) or np.any(signs != signs[0]):
+        return 0
+    return int(signs[0])
 
 
 def box_in_front(low: np.ndarray, high: np.ndarray, view: np.ndarray, near: float) -> bool:

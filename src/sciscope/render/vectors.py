@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
+from ..core.bounds import column_min_max
 from ..core.materials import is_flat
 from ..quantities import VectorQuantity
 from .device import get_device
@@ -146,7 +147,7 @@ class VectorDrawer(QuantityDrawer):
             tips = anchors[None] + q.length_factor(frame.length_scale) * q.arrows
             ends = np.concatenate([anchors, tips.reshape(-1, 3)])
             ends = ends @ transform[:3, :3].T + transform[:3, 3]
-            self._bounds = (ends.min(axis=0), ends.max(axis=0)) if len(ends) else None
+            self._bounds = column_min_max(ends) if len(ends) else None
             self._bounds_key = key
         return self._bounds
 

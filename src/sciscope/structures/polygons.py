@@ -152,21 +152,26 @@ def vertex_normals(positions: np.ndarray, tri_vertices: np.ndarray) -> np.ndarra
     """Area-weighted vertex normals, (V, 3) float32 (zero-area neighborhoods get +z).
 
     Face normals in float32 (the precision of the drawn positions), sums in float64.
+    Computed on contiguous coordinate columns: numpy is several times slower on the
+    short rows of (N, 3) arrays.
     """
-    p = np.ascontiguousarray(positions, dtype=np.float32)
-    t = np.asarray(tri_vertices).astype(np.intp)
-    a = p[t[:, 0]]
-    e1 = p[t[:, 1]] - a
-    e2 = p[t[:, 2]] - a
-    fn = np.empty_like(e1)
-    fn[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-    fn[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-    fn[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-    corner_vertex = t.T.ravel()  # every triangle's first corners, then seconds, thirds
-    n = np.empty((p.shape[0], 3))
-    for j in range(3):
-        n[:, j] = np.bincount(corner_vertex, weights=np.tile(fn[:, j], 3),
-                              minlength=p.shape[0])
-    length = np.sqrt(np.einsum("ij,ij->i", n, n))[:, None]
-    out = np.where(length > 0, n / np.maximum(length, 1e-300), np.array([0.0, 0.0, 1.0]))
-    return out.astype(np.float32)
+    p = np.asarray(positions, dtype=np.float32)
+    t = np.asarray(tri_vertices).astype(np.intp, copy=False)
+    i, j, k = (np.ascontiguousarray(t[:, c]) for c in range(3))
+    x, y, z = (np.ascontiguousarray(p[:, c]) for c in range(3))
+    x0, y0, z0 = x[i], y[i], z[i]
+    ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
+    bx, by, bz = x[k] - x0, y[k] - y0, z[k] - z0
+    face_normal = (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
+    corner_vertex = np.concatenate([i, j, k])  # every triangle's first corners, then ...
+    nv = p.shape[0]
+    n = [np.bincount(corner_vertex, weights=np.concatenate([c, c, c]), minlength=nv)
+         for c in face_normal]
+    length = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
+    ok = length > 0
+    inv = np.where(ok, 1.0 / np.where(ok, length, 1.0), 0.0)
+    out = np.empty((nv, 3), np.float32)
+    out[:, 0] = n[0] * inv
+    out[:, 1] = n[1] * inv
+    out[:, 2] = np.where(ok, n[2] * inv, 1.0)
+    return out

@@ -9,6 +9,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from ..core.bounds import column_min_max
 from ..core.materials import check_material
 from ..core.options import Options, option
 from ..core.palette import next_unique_color
@@ -304,8 +305,7 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
         if pos.shape[0] == 0:
             origin = self.options.transform[:3, 3]
             return origin.copy(), origin.copy()
-        low = pos.min(axis=0).astype(np.float64)
-        high = pos.max(axis=0).astype(np.float64)
+        low, high = (b.astype(np.float64) for b in column_min_max(pos))
         corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
                             for z in (low[2], high[2])])
         mat = self.options.transform
@@ -318,8 +318,11 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
         pos = self.object_positions()
         if pos.shape[0] == 0:
             return 0.0
-        center = 0.5 * (pos.min(axis=0).astype(np.float64) + pos.max(axis=0))
-        radius = float(np.sqrt(((pos - center) ** 2).sum(axis=1).max()))
+        low, high = column_min_max(pos)
+        center = 0.5 * (low.astype(np.float64) + high)
+        # Column by column: reductions over the short rows of (N, 3) are slow in numpy.
+        dist2 = sum((pos[:, k] - center[k]) ** 2 for k in range(pos.shape[1]))
+        radius = float(np.sqrt(dist2.max()))
         scale = abs(np.linalg.det(self.options.transform[:3, :3])) ** (1.0 / 3.0)
         return 2.0 * radius * scale
 
