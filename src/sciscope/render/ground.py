@@ -30,12 +30,13 @@ class GroundRenderer:
         self.bind_group = device.create_bind_group(
             layout=self.layout, entries=[{"binding": 0, "resource": {"buffer": self.uniform}}]
         )
-        self._pipelines: dict[bool, wgpu.GPURenderPipeline] = {}
+        self._pipelines: dict[tuple[bool, int], wgpu.GPURenderPipeline] = {}
 
-    def _get_pipeline(self, peel: bool) -> wgpu.GPURenderPipeline:
-        """The scene-pass pipeline (blended, no depth write), or the depth-peeling layer
-        one (premultiplied, writing depth so each layer keeps its nearest fragment)."""
-        if peel not in self._pipelines:
+    def _get_pipeline(self, peel: bool, mode: int) -> wgpu.GPURenderPipeline:
+        """The scene-pass pipeline of a mode (blended, no depth write), or the depth-peeling
+        layer one (premultiplied, writing depth so each layer keeps its nearest fragment)."""
+        key = (peel, mode)
+        if key not in self._pipelines:
             from .frame import DEPTH_FORMAT, HDR_FORMAT
             from .shader import shader_module
 
@@ -44,18 +45,18 @@ class GroundRenderer:
                 bind_group_layouts=[self.shared.camera_layout, self.layout,
                                     self.effects.layout]
             )
-            self._pipelines[peel] = self.device.create_render_pipeline(
+            self._pipelines[key] = self.device.create_render_pipeline(
                 label="ground peel" if peel else "ground", layout=layout,
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={"module": module, "entry_point": "fs_main",
-                          "constants": {"PEEL": peel},
+                          "constants": {"PEEL": peel, "MODE": mode},
                           "targets": [{"format": HDR_FORMAT,
                                        "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
                 primitive={"topology": "triangle-list"},
                 depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": peel,
                                "depth_compare": "less"},
             )
-        return self._pipelines[peel]
+        return self._pipelines[key]
 
     def draw_layer(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
         """Draw the ground into one depth-peeling layer (render/peel.py)."""
@@ -79,13 +80,13 @@ class GroundRenderer:
         u["tile_size"] = 0.5 * ls
         u["extent"] = 4.5 * ls
         effects = self.effects
-        u["mode"] = GROUND_MODE_CODES[scene.options.ground_plane_mode]
+        mode = GROUND_MODE_CODES[scene.options.ground_plane_mode]
         u["shadow_darkness"] = scene.options.shadow_darkness
         u["blur_iters"] = scene.options.shadow_blur_iters
         u["reflection_weight"] = REFLECTION_WEIGHT
         u["light_view_proj"] = effects.light_view_proj.T
         write_if_changed(self.device, self.uniform, u.tobytes())
-        rpass.set_pipeline(self._get_pipeline(frame.peel))
+        rpass.set_pipeline(self._get_pipeline(frame.peel, mode))
         rpass.set_bind_group(0, frame.camera_bind_group)
         rpass.set_bind_group(1, self.bind_group)
         rpass.set_bind_group(2, effects.bind_group)

@@ -130,7 +130,6 @@ GROUND = UniformLayout(
         ("normal", "vec4f"),
         ("extent", "f32"),
         ("tile_size", "f32"),
-        ("mode", "u32"),  # GROUND_MODE_CODES in render/ground_effects.py
         ("shadow_darkness", "f32"),
         ("light_view_proj", "mat4x4f"),  # world -> the shadow light's clip space
         ("blur_iters", "u32"),  # shadow blur radius, in taps each side

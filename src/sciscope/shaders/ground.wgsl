@@ -1,6 +1,6 @@
 // ground: polyscope's 'tile' ground plane, a large quad below the scene with a light
 // concrete-gray tile grid that fades out with distance from the scene center.
-// Modes (u_ground.mode): 0 tile; 1 tile + the mirrored scene blended in; 2 shadow only, a
+// Modes (MODE): 0 tile; 1 tile + the mirrored scene blended in; 2 shadow only, a
 // black plane whose alpha is the shadow (render/ground_effects.py renders both textures).
 // Snippets: camera, color, peel (a layer of 'pretty' transparency with PEEL on).
 // Bind groups: 0 camera; 1 u_ground (GroundUniforms);
@@ -12,6 +12,10 @@
 @group(1) @binding(0) var<uniform> u_ground: GroundUniforms;
 @group(2) @binding(0) var t_mirror: texture_2d<f32>;
 @group(2) @binding(1) var t_shadow: texture_depth_2d;
+
+// The mode as a constant, not a uniform: lavapipe runs both sides of a branch on a uniform,
+// so every tile fragment paid for the shadow taps and the mirror read.
+override MODE: u32 = 0u;
 
 struct VertexOut {
     @builtin(position) clip: vec4f,
@@ -68,14 +72,13 @@ fn shadow_at(world: vec3f) -> f32 {
 fn fs_main(in: VertexOut) -> @location(0) vec4f {
     // Each tile gets a slightly different gray, like poured concrete slabs.
     let cell = floor(in.coord);
-    let shade = 0.6 + 0.04 * hash2(cell);
-    var rgb = vec3f(shade);
+    var shade = 0.6 + 0.04 * hash2(cell);
     // Thin dark joints between tiles, anti-aliased over one pixel; they fade where a pixel
     // spans a large part of a tile (far away), instead of flickering.
     let f = abs(in.coord - round(in.coord));
     let aa = max(fwidth(in.coord).x, fwidth(in.coord).y);
     let joint = 1.0 - smoothstep(0.006, 0.006 + aa, min(f.x, f.y));
-    rgb = mix(rgb, rgb * 0.35, joint * clamp(1.0 - 6.0 * aa, 0.0, 1.0));
+    shade = mix(shade, shade * 0.35, joint * clamp(1.0 - 6.0 * aa, 0.0, 1.0));
     // Fade out far from the scene center, and when seen from below.
     let radius = length(in.coord);
     var alpha = 1.0 - smoothstep(8.0, 8.5, radius);
@@ -83,7 +86,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let height = dot(eye_world - u_ground.center.xyz, u_ground.normal.xyz);
     alpha = alpha * smoothstep(0.0, 0.1, height / u_camera.length_scale);
     peel_discard(in.clip.xy, in.clip.z);
-    if (u_ground.mode == 2u) {
+    if (MODE == 2u) {
         let shadow = shadow_at(in.world);
         alpha = alpha * u_ground.shadow_darkness * pow(shadow, 0.25);
         if (alpha <= 0.0) {
@@ -94,8 +97,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     if (alpha <= 0.0) {
         discard;
     }
-    var color = srgb_to_linear(rgb);
-    if (u_ground.mode == 1u) {
+    var color = srgb_to_linear(vec3f(shade));
+    if (MODE == 1u) {
         let dims = vec2i(textureDimensions(t_mirror));
         let p = vec2i(floor(in.clip.xy));
         let mirror = textureLoad(t_mirror, vec2i(dims.x - 1 - p.x, p.y), 0);
