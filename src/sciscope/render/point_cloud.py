@@ -138,11 +138,11 @@ class PointCloudRenderer(StructureRenderer):
         constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
         if not self.chunks:
-            self.draw_structure(pass_kind, rpass, frame, constants, BILLBOARD_VERTICES,
-                                pc.n_points())
+            self.draw_structure(pass_kind, rpass, frame, constants,
+                                BILLBOARD_VERTICES * pc.n_points())
             return
         self.begin_direct_draws(pass_kind, rpass, frame, constants)
         for _, count, group1, group2 in self.chunks:
             rpass.set_bind_group(1, group1)
             rpass.set_bind_group(2, group2)
-            rpass.draw(BILLBOARD_VERTICES, count)
+            rpass.draw(BILLBOARD_VERTICES * count)

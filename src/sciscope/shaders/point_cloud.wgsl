@@ -4,8 +4,10 @@
 //              2 quantity (values per point).
 // Clouds bigger than one storage binding are drawn in chunks (render/point_cloud.py): the
 // buffers of groups 1 and 2 are then windows starting at point u_chunk.x, so arrays are read
-// at the local instance index and picking reports u_chunk.x + that index.
-// Each instance is one point; one triangle circumscribing its silhouette is its billboard:
+// at the local point index and picking reports u_chunk.x + that index.
+// Every three vertices are one point (one draw without instancing: lavapipe runs its vertex
+// pipeline once per instance, so three-vertex instances cost far more than their work);
+// one triangle circumscribing the point's silhouette is its billboard:
 // half the vertices and triangles of a square, which is what bounds huge clouds on a CPU
 // rasterizer, for 30% more (discarded) fragments.
 #include "snippets/camera.wgsl"
@@ -36,7 +38,9 @@ struct VertexOut {
 };
 
 @vertex
-fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) point: u32) -> VertexOut {
+fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
+    let point = vertex / 3u;
+    let vi = vertex - 3u * point;
     let p = vec3f(b_positions[3u * point], b_positions[3u * point + 1u],
                   b_positions[3u * point + 2u]);
     let world = u_structure.model * vec4f(p, 1.0);
