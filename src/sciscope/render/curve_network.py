@@ -146,12 +146,13 @@ class CurveNetworkRenderer(StructureRenderer):
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
         constants["NODE_RADII"], constants["EDGE_RADII"] = self._has_radii
         constants["LINE_MODE"] = line
-        # Edges: a quad (6 vertices) each; node spheres: one triangle around the disc.
+        # Edges: a quad (6 vertices) each; node spheres: one triangle around the disc. No
+        # instancing: the vertex index tells the element (see curve_network.wgsl).
         if cn.n_edges():
-            self.draw_structure(pass_kind, rpass, frame, constants, 6, cn.n_edges())
+            self.draw_structure(pass_kind, rpass, frame, constants, 6 * cn.n_edges())
         if not line and cn.n_nodes():
-            self.draw_structure(pass_kind, rpass, frame, constants, 3, cn.n_nodes(),
-                                first_instance=cn.n_edges())
+            self.draw_structure(pass_kind, rpass, frame, constants, 3 * cn.n_nodes(),
+                                first_vertex=6 * cn.n_edges())
 
     def release(self) -> None:
         for buf in self.buffers.values():

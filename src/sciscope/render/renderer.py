@@ -197,16 +197,16 @@ class StructureRenderer:
                        vertices: int, instances: int = 1, cull_mode: str = "none",
                        index_buffer: wgpu.GPUBuffer | None = None,
                        first_instance: int = 0, vertex_input: VertexInput | None = None,
-                       vertex_buffers: tuple = ()) -> None:
+                       vertex_buffers: tuple = (), first_vertex: int = 0) -> None:
         """Record a draw of this structure: its pipeline variant for the pass, the camera,
-        structure and quantity bind groups, then ``vertices`` x ``instances`` from instance
-        ``first_instance`` (with ``index_buffer``: that many uint32 indices;
-        ``vertex_buffers`` feed ``vertex_input``'s attributes, in order)."""
+        structure and quantity bind groups, then ``vertices`` x ``instances`` from vertex
+        ``first_vertex`` and instance ``first_instance`` (with ``index_buffer``: that many
+        uint32 indices; ``vertex_buffers`` feed ``vertex_input``'s attributes, in order)."""
         pipeline = self.structure_pipeline(pass_kind, frame, constants, cull_mode,
                                            vertex_input)
         groups = (frame.camera_bind_group, self.bind_group, self.quantity.bind_group)
-        item = (pipeline, *groups, vertices, instances, first_instance, index_buffer,
-                tuple(vertex_buffers))
+        item = (pipeline, *groups, vertices, instances, first_vertex, first_instance,
+                index_buffer, tuple(vertex_buffers))
         if isinstance(rpass, BatchedPass):
             rpass.add(item)
             return
@@ -231,8 +231,8 @@ class StructureRenderer:
 
 def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.GPURenderBundle:
     """A render bundle of draw items (pipeline, 3 bind groups, vertices, instances, first
-    instance, index buffer or None, vertex buffers), setting the pipeline, bind groups and
-    buffers only where they change."""
+    vertex, first instance, index buffer or None, vertex buffers), setting the pipeline,
+    bind groups and buffers only where they change."""
     from .frame import DEPTH_FORMAT, HDR_FORMAT
     from .pick import PICK_FORMAT
 
@@ -241,7 +241,8 @@ def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.G
         color_formats=[PICK_FORMAT if pass_kind == "pick" else HDR_FORMAT],
         depth_stencil_format=DEPTH_FORMAT)
     bound: list = [None] * 6  # pipeline, groups 0-2, index buffer, vertex buffers
-    for pipeline, *groups, vertices, instances, first_instance, index_buffer, vbufs in items:
+    for (pipeline, *groups, vertices, instances, first_vertex, first_instance, index_buffer,
+         vbufs) in items:
         if pipeline is not bound[0]:
             enc.set_pipeline(pipeline)
             bound[0] = pipeline
@@ -254,7 +255,7 @@ def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.G
                 enc.set_vertex_buffer(slot, buf)
             bound[5] = vbufs
         if index_buffer is None:
-            enc.draw(vertices, instances, 0, first_instance)
+            enc.draw(vertices, instances, first_vertex, first_instance)
         else:
             if index_buffer is not bound[4]:
                 enc.set_index_buffer(index_buffer, "uint32")

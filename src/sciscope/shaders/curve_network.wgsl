@@ -3,9 +3,10 @@
 // Snippets: camera, color, matcap, quantity.
 // Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_edges,
 //              b_node_radii, b_edge_radii, b_node_values); 2 quantity (per node or per edge).
-// Tube mode draws instances 0..E-1 as one quad per edge and, in a second draw,
-// instances E..E+N-1 as one triangle per node (instance_index counts from E there):
-// instances below u_structure.element_count (= E) are edges, the rest nodes. Each
+// Tube mode draws vertices 0..6E-1 as one quad per edge and, in a second draw from vertex
+// 6E, one triangle per node (E = u_structure.element_count); elements 0..E-1 are edges,
+// E..E+N-1 nodes. One draw without instancing: lavapipe runs its vertex pipeline once per
+// instance, and instances of three or six vertices cost far more than their work. Each
 // billboard is built in the vertex shader, in a view-space plane, around the projection
 // of its tube or sphere; the fragment shader casts the pixel's ray and writes the depth.
 #include "snippets/camera.wgsl"
@@ -106,8 +107,15 @@ fn culled() -> VertexOut {
 }
 
 @vertex
-fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) inst: u32) -> VertexOut {
+fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let n_edges = u_structure.element_count;
+    var inst = vertex / 6u;
+    var vi = vertex - 6u * inst;
+    if (vertex >= 6u * n_edges) {
+        let node = (vertex - 6u * n_edges) / 3u;
+        inst = n_edges + node;
+        vi = vertex - 6u * n_edges - 3u * node;
+    }
     var ids: vec4u;
     var radii: vec2f;
     if (inst < n_edges) {
