@@ -303,3 +303,46 @@ def test_pretty_peels_a_drawn_slice_plane_in_depth_order(offscreen_128, plane_in
         assert b > r + 20, (r, b)
     else:
         assert r > b + 20, (r, b)
+
+
+# --- adaptive peeling ----------------------------------------------------------------------
+def _all_passes_shot(peel) -> np.ndarray:
+    """The frame with every pass drawn (the layer count forgotten first)."""
+    peel.layers_found = None
+    img = _shot()
+    assert peel.passes_drawn == ps.get_transparency_render_passes()
+    return img
+
+
+def test_peeling_stops_after_the_first_empty_layer_with_the_same_picture(offscreen_128):
+    from sciscope.render.engine import get_engine
+
+    peel = get_engine().frame_graph.peel
+    _front_view()
+    ps.set_transparency_mode("pretty")
+    big = ps.register_surface_mesh("big", *_sphere_arrays(0.8), transparency=0.5,
+                                   color=(1, 0, 0))
+    full = _all_passes_shot(peel)
+    assert peel.layers_found == 2  # the sphere's front and back
+    again = _shot()
+    assert peel.passes_drawn == 3  # two layers and the check that the third is empty
+    np.testing.assert_array_equal(again, full)
+    # A sphere inside adds two layers: the short frame finds its third layer full, so the
+    # frame is drawn again with every pass, and shows both spheres.
+    ps.register_surface_mesh("small", *_sphere_arrays(0.4), transparency=0.5, color=(0, 0, 1))
+    grown = _shot()
+    assert peel.passes_drawn == 8 and peel.layers_found == 4
+    np.testing.assert_array_equal(grown, _all_passes_shot(peel))
+    center, before = grown[64, 64], full[64, 64]
+    assert center[2] - center[0] > before[2] - before[0] + 40  # bluer: the small one shows
+    big.set_enabled(False)
+    fewer = _shot()  # fewer layers than the last frame: no second drawing
+    assert peel.passes_drawn == 5 and peel.layers_found == 2
+    np.testing.assert_array_equal(fewer, _all_passes_shot(peel))
+
+
+def _sphere_arrays(radius: float):
+    import trimesh
+
+    m = trimesh.creation.icosphere(subdivisions=3, radius=radius)
+    return np.asarray(m.vertices), np.asarray(m.faces)

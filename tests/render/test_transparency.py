@@ -143,7 +143,7 @@ def test_pretty_covers_every_structure_type(offscreen_128):
             s.set_transparency(0.4)
         ps.set_transparency_mode(mode)
         shown[mode] = ps.screenshot_to_buffer(transparent_bg=False)[..., :3].astype(float)
-    assert get_engine().frame_graph.peel.passes_drawn == 8
+    assert get_engine().frame_graph.peel.layers_found >= 1
     for row, col in ((64, 30), (64, 64), (40, 64)):  # curve, vector, grid
         opaque, peeled = shown["none"][row, col], shown["pretty"][row, col]
         assert opaque.min() < 200  # something is drawn there

@@ -195,45 +195,52 @@ class FrameGraph:
             (r for r in shown if translucent(r)),
             key=lambda r: -float(np.linalg.norm(np.mean(r.structure.bounding_box(), 0) - eye)),
         )
-        encoder = self.device.create_command_encoder(label="frame")
-        self.gpu_timer.begin(encoder)
         draw_ground = draw_scene and scene.options.ground_plane_mode != "none" and \
             len(scene.registry)
-        if draw_ground:  # mirror / shadow passes, only in the modes that need them
-            self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
         # 'pretty': the ground, translucent render images and drawn slice planes are peeled
         # with the structures.
         peel = mode == "pretty" and (bool(transparent) or (
             draw_scene and self.render_images.any_translucent(scene)))
-        rpass = begin_cleared_pass(encoder, color, depth)
-        draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
-        if draw_scene:
-            self.render_images.draw(rpass, frame, "opaque")
-        if draw_ground and not peel:
-            self.ground.draw(rpass, frame)
-        if draw_scene and not peel:  # after the ground, which writes no depth
-            self.render_images.draw(rpass, frame, "translucent")
-        if draw_scene:
-            self.slice_plane_widgets.draw(handles, rpass, frame)
-        if draw_scene and not peel:
-            self.slice_plane_renderer.draw(rpass, frame)
-        for r in [] if peel else transparent:  # 'simple': sorted back to front
-            r.draw_with_drawers("transparent", rpass, frame)
-        rpass.end()
-        if peel:
-            layers = ([self.render_images, self.slice_plane_renderer] if draw_scene else []) + \
-                ([self.ground] if draw_ground else [])
-            self.peel.encode(encoder, frame, transparent,
-                             int(scene.options.transparency_render_passes), color, depth,
-                             self.camera_uniform, self.slice_plane_array.buffer, layers)
-        occlusion = None
-        if draw_scene and scene.options.ssao_enabled:
-            occlusion = self.ssao.encode(encoder, frame, depth)
-        self.composite.encode(
-            encoder, color, target, target_format, scene, ssaa, transparent_bg, occlusion
-        )
-        self.gpu_timer.end(encoder)
-        if ui is not None:
-            ui.encode(encoder, target, target_format, width, height)
-        self.device.queue.submit([encoder.finish()])
+
+        def encode_and_submit() -> None:
+            encoder = self.device.create_command_encoder(label="frame")
+            self.gpu_timer.begin(encoder)
+            if draw_ground:  # mirror / shadow passes, only in the modes that need them
+                self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
+            rpass = begin_cleared_pass(encoder, color, depth)
+            draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
+            if draw_scene:
+                self.render_images.draw(rpass, frame, "opaque")
+            if draw_ground and not peel:
+                self.ground.draw(rpass, frame)
+            if draw_scene and not peel:  # after the ground, which writes no depth
+                self.render_images.draw(rpass, frame, "translucent")
+            if draw_scene:
+                self.slice_plane_widgets.draw(handles, rpass, frame)
+            if draw_scene and not peel:
+                self.slice_plane_renderer.draw(rpass, frame)
+            for r in [] if peel else transparent:  # 'simple': sorted back to front
+                r.draw_with_drawers("transparent", rpass, frame)
+            rpass.end()
+            if peel:
+                layers = ([self.render_images, self.slice_plane_renderer] if draw_scene else []) + \
+                    ([self.ground] if draw_ground else [])
+                self.peel.encode(encoder, frame, transparent,
+                                 int(scene.options.transparency_render_passes), color, depth,
+                                 self.camera_uniform, self.slice_plane_array.buffer, layers)
+            occlusion = None
+            if draw_scene and scene.options.ssao_enabled:
+                occlusion = self.ssao.encode(encoder, frame, depth)
+            self.composite.encode(
+                encoder, color, target, target_format, scene, ssaa, transparent_bg, occlusion
+            )
+            self.gpu_timer.end(encoder)
+            if ui is not None:
+                ui.encode(encoder, target, target_format, width, height)
+            self.device.queue.submit([encoder.finish()])
+
+        encode_and_submit()
+        if peel and not self.peel.settle():  # more layers than the last frame had
+            encode_and_submit()
+            self.peel.settle()
         self.frames_rendered += 1

@@ -9,6 +9,13 @@ Layers come out premultiplied and are composited front to back, each under the o
 before it; the sum goes over the opaque scene at the end. The order structures are drawn
 in does not matter.
 
+Each layer's pass counts its samples with an occlusion query. Once a layer comes out empty,
+every later one is empty too (each takes the nearest fragment behind the last), so a
+frame draws the layers the previous frame found plus one that must come out empty; when
+it does not, :meth:`PeelPass.settle` says so and the frame graph draws the frame again
+with every pass. The picture is the one all passes give, for a fraction of the passes
+(three layers and the empty check of a closed mesh over the ground: 4 of 8).
+
 Depths are kept in ``depth32float`` textures read with ``textureLoad``: no
 'float32-filterable' or 'float32-blendable' feature is needed (lavapipe has neither
 guaranteed), so there is no half-float fallback to fall back to.
@@ -18,9 +25,10 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import wgpu
 
-from .resources import SS, TU
+from .resources import BU, SS, TU
 from .shader import shader_module
 
 LAYER_FORMAT = "rgba16float"
@@ -49,6 +57,10 @@ class PeelPass:
         self._pipelines: dict[str, wgpu.GPURenderPipeline] = {}
         self._size: tuple[int, int] | None = None
         self.passes_drawn = 0  # of the last frame (for tests)
+        #: non-empty layers the last settled frame found (None: unknown, draw every pass)
+        self.layers_found: int | None = None
+        self._queries: tuple[int, wgpu.GPUQuerySet, wgpu.GPUBuffer] | None = None
+        self._pending: tuple[int, int] | None = None  # (passes drawn, passes asked for)
 
     def _pipeline(self, mode: str, color_format: str) -> wgpu.GPURenderPipeline:
         if mode not in self._pipelines:
@@ -89,13 +101,27 @@ class PeelPass:
             {"binding": 0, "resource": self.accum.create_view()}])
         self._size = size
 
+    def _query_set(self, count: int) -> tuple[wgpu.GPUQuerySet, wgpu.GPUBuffer]:
+        if self._queries is None or self._queries[0] < count:
+            qs = self.device.create_query_set(label="peel layers", type="occlusion",
+                                              count=count)
+            buf = self.device.create_buffer(label="peel layer samples", size=8 * count,
+                                            usage=BU.QUERY_RESOLVE | BU.COPY_SRC)
+            self._queries = (count, qs, buf)
+        return self._queries[1], self._queries[2]
+
     def encode(self, encoder, frame, renderers: list, passes: int,
                scene_color: wgpu.GPUTexture, scene_depth: wgpu.GPUTexture,
                camera_uniform, slice_buffer, layers: tuple = ()) -> None:
-        """Peel ``passes`` layers of ``renderers`` and blend them over ``scene_color``.
+        """Peel up to ``passes`` layers of ``renderers`` and blend them over
+        ``scene_color``; call :meth:`settle` once the encoder is submitted.
 
         ``layers``: more things peeled with them, each with ``draw_layer(rpass, frame)``.
         """
+        asked = passes
+        if self.layers_found is not None:
+            passes = min(asked, self.layers_found + 1)
+        query_set, samples = self._query_set(passes)
         self._targets(frame, camera_uniform, slice_buffer)
         w, h = frame.width, frame.height
         # "No previous layer": depth 0 in depths[0], which the first pass reads.
@@ -116,15 +142,38 @@ class PeelPass:
                                     "store_op": "store", "clear_value": (0, 0, 0, 0)}],
                 depth_stencil_attachment={"view": self.depths[write].create_view(),
                                           "depth_load_op": "load", "depth_store_op": "store"},
+                occlusion_query_set=query_set,
             )
+            rpass.begin_occlusion_query(i)
             for r in renderers:
                 r.draw_with_drawers("transparent", rpass, sub)
             for layer in layers:
                 layer.draw_layer(rpass, sub)
+            rpass.end_occlusion_query()
             rpass.end()
             self._blit(encoder, ("under", self.layer_group), self.accum, "load")
         self._blit(encoder, ("over", self.accum_group), scene_color, "load")
+        encoder.resolve_query_set(query_set, 0, passes, samples, 0)
         self.passes_drawn = passes
+        self._pending = (passes, asked)
+
+    def settle(self) -> bool:
+        """After the frame is submitted: read its layers' sample counts and remember how
+        many layers there were. False when the last pass drawn still found a layer and
+        passes were left out: the frame must be drawn again (it then draws every pass)."""
+        if self._pending is None:
+            return True
+        drawn, asked = self._pending
+        self._pending = None
+        counts = np.frombuffer(self.device.queue.read_buffer(self._queries[2], 0, 8 * drawn),
+                               np.uint64)
+        empty = np.flatnonzero(counts == 0)
+        found = int(empty[0]) if empty.size else drawn
+        if found == drawn and drawn < asked:
+            self.layers_found = None
+            return False
+        self.layers_found = found
+        return True
 
     def _blit(self, encoder, what, target: wgpu.GPUTexture, load_op: str) -> None:
         rpass = encoder.begin_render_pass(color_attachments=[{
