@@ -69,3 +69,46 @@ def test_material_errors():
     with pytest.raises(ValueError, match="'mat'"):
         pc.set_material("nonsense")
     assert pc.get_material() == "clay"
+
+
+def test_builtin_materials_are_separable_and_mixed_images_are_not(tmp_path):
+    from sciscope.core.materials import BUILTIN_MATERIALS, is_separable
+
+    assert all(is_separable(m) for m in BUILTIN_MATERIALS)
+    # A red image with some green in it: the green channel then depends on the red one.
+    colors = [(255, 60, 0), (0, 255, 0), (0, 0, 255), (0, 0, 0)]
+    for channel, rgb in zip("rgbk", colors, strict=True):
+        Image.fromarray(np.full((16, 16, 3), rgb, np.uint8)).save(tmp_path / f"x_{channel}.png")
+    ps.load_blendable_material("mixed", filename_base=str(tmp_path / "x"), filename_ext=".png")
+    assert not is_separable("mixed")
+
+
+def _lit_mesh_image() -> np.ndarray:
+    import trimesh
+
+    m = trimesh.creation.icosphere(subdivisions=3)
+    verts = np.asarray(m.vertices)
+    ps.set_ground_plane_mode("none")
+    mesh = ps.register_surface_mesh("s", verts, np.asarray(m.faces), material="wax")
+    mesh.add_scalar_quantity("x", verts[:, 0], enabled=True, cmap="turbo")
+    ps.look_at((0, 0, 3), (0, 0, 0))
+    return ps.screenshot_to_buffer().astype(int)
+
+
+def test_separable_two_layer_lighting_matches_the_four_layer_blend(offscreen_128, monkeypatch):
+    """Per-pixel colors (a scalar quantity) lit by two layers, E and K, give the picture of
+    the four-layer blend up to half-float rounding."""
+    from sciscope.core import materials
+    from sciscope.render import resources
+    from sciscope.render.engine import get_engine
+
+    two = _lit_mesh_image()
+    monkeypatch.setattr(materials, "is_separable", lambda name: False)
+    monkeypatch.setattr(resources, "is_separable", lambda name: False)
+    get_engine().shared._matcaps.clear()
+    four = _lit_mesh_image()
+    covered = four[..., 3] > 0
+    assert covered.sum() > 3000
+    assert np.abs(two - four)[covered].max() <= 1
+    assert len({tuple(px) for px in four[covered][:, :3]}) > 500  # really many colors
+    get_engine().shared._matcaps.clear()

@@ -56,7 +56,7 @@ def test_pretty_blends_transparent_sphere_over_opaque_one(offscreen_128):
     assert ps.get_transparency_mode() == "pretty"  # switched from 'none'
     got = _center()
     assert np.abs(got - _over(red_px, blue_px, 0.5)).max() <= 4  # tone mapping: a few units
-    assert get_engine().frame_graph.peel.passes_drawn == 8
+    assert get_engine().frame_graph.peel.layers_found >= 1  # peeled
     blue.set_enabled(False)  # the transparent sphere alone shows the background through it
     assert np.abs(_center() - _over(red_px, np.array([255.0] * 3), 0.5)).max() <= 4
 

@@ -33,6 +33,12 @@ def check_material(arg: str, name) -> str:
     return name
 
 
+def material_constants(name: str) -> dict[str, bool]:
+    """The matcap override constants of ``light_surface`` (snippets/matcap.wgsl) for a
+    material: flat (no lighting) and separable (two images instead of four)."""
+    return {"MATERIAL_FLAT": is_flat(name), "MATCAP_SEPARABLE": is_separable(name)}
+
+
 def is_flat(name: str) -> bool:
     """The flat material ignores lighting (the base color is shown as is)."""
     return name == "flat"
@@ -62,6 +68,23 @@ def _builtin_key(name: str) -> tuple:
     from . import matcap
 
     return (name, np.__version__, Path(matcap.__file__).read_bytes())
+
+
+def is_separable(name: str) -> bool:
+    """Whether each color channel of the material responds to that channel of the base
+    color alone: the red image equals the black one in green and blue, and so on. Then
+    ``light_surface`` needs two images, ``E = (R.r, G.g, B.b) - K`` and ``K``
+    (``c * E + K`` is the four-image blend exactly). All built-in materials are."""
+    return _separable(name, _user_version if name in _user_materials else -1)
+
+
+@functools.lru_cache(maxsize=64)
+def _separable(name: str, version: int) -> bool:
+    codes = material_srgb_u8(name)
+    red, green, blue, black = (codes[i] for i in range(4))
+    return bool(np.array_equal(red[..., 1:], black[..., 1:])
+                and np.array_equal(green[..., ::2], black[..., ::2])
+                and np.array_equal(blue[..., :2], black[..., :2]))
 
 
 def material_srgb_u8(name: str) -> np.ndarray:

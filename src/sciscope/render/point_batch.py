@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from ..core.materials import is_flat
+from ..core.materials import material_constants
 from .point_cloud import BILLBOARD_VERTICES, PointCloudRenderer
 from .renderer import build_pipeline
 from .resources import (
@@ -180,7 +180,7 @@ class PointBatch:
         if pass_kind != "opaque" or not self.points:
             return
         constants = {
-            "MATERIAL_FLAT": is_flat(self.material),
+            **material_constants(self.material),
             "ORTHO": frame.scene.camera.projection_mode == "orthographic",
         }
         pipeline = build_pipeline(frame, "point_batch.wgsl",

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from ..core.materials import is_flat
+from ..core.materials import material_constants
 from ..quantities.image import floating_images
 from .layout import RENDER_IMAGE
 from .renderer import build_pipeline
@@ -122,7 +122,7 @@ class RenderImagePass:
                 continue
             pipeline = build_pipeline(
                 frame, SHADER, [self.shared.camera_layout, self.layout],
-                {"MATERIAL_FLAT": is_flat(q.options.material)}, transparent=transparent,
+                material_constants(q.options.material), transparent=transparent,
             )
             rpass.set_pipeline(pipeline)
             rpass.set_bind_group(0, frame.camera_bind_group)

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import wgpu
 
-from ..core.materials import is_flat
+from ..core.materials import material_constants
 from ..core.slice_plane import ignore_mask
 from ..structures.structure import Structure
 from .class_table import ClassTable
@@ -109,7 +109,7 @@ class StructureRenderer:
         return {
             **quantity_constants(self.shown_quantity()),
             "ALPHA_LOCATION": self.alpha_location(),
-            "MATERIAL_FLAT": is_flat(self.structure.options.material),
+            **material_constants(self.structure.options.material),
         }
 
     def slice_ignore_mask(self, frame: FrameContext) -> int:
@@ -322,8 +322,8 @@ def _same_key(a: tuple, b: tuple | None) -> bool:
 
 
 #: overrides only fragment shaders read (the vertex stage must not be given them)
-FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "PEEL", "SLICED", "WIREFRAME", "SMOOTH",
-                      "BACK_POLICY")
+FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "MATCAP_SEPARABLE", "PEEL", "SLICED",
+                      "WIREFRAME", "SMOOTH", "BACK_POLICY")
 
 
 @dataclass(frozen=True)

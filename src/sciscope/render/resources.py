@@ -8,7 +8,7 @@ import numpy as np
 import wgpu
 
 from ..core.colormaps import colormap_table
-from ..core.materials import is_flat, material_srgb_u8, material_version
+from ..core.materials import is_flat, is_separable, material_srgb_u8, material_version
 from .layout import CAMERA, QUANTITY, UniformLayout
 
 BU = wgpu.BufferUsage
@@ -246,23 +246,35 @@ class SharedResources:
 
     # --- textures -------------------------------------------------------------------
     def matcap_view(self, name: str) -> wgpu.GPUTextureView:
-        """4-layer sRGB texture array of a material, rebuilt if user materials changed."""
+        """The texture array ``light_surface`` blends for a material (rebuilt if user
+        materials changed): for separable materials (``MATCAP_SEPARABLE``) two linear
+        half-float layers ``E`` and ``K``, two samples a pixel instead of four (an eighth
+        off a lit mesh frame on lavapipe); otherwise the four sRGB layers R, G, B, K."""
         version = material_version()
         cached = self._matcaps.get(name)
         if cached is not None and cached[0] == version:
             return cached[1]
-        imgs = material_srgb_u8(name)
-        layers, h, w, _ = imgs.shape
-        rgba = np.empty((layers, h, w, 4), np.uint8)
-        rgba[..., :3] = imgs
-        rgba[..., 3] = 255
+        codes = material_srgb_u8(name)
+        _, h, w, _ = codes.shape
+        if is_separable(name):
+            lin = _srgb_u8_to_linear(codes)
+            black = lin[3]
+            tint = np.stack([lin[c, ..., c] for c in range(3)], axis=-1) - black
+            rgba = np.ones((2, h, w, 4), np.float16)
+            rgba[0, ..., :3], rgba[1, ..., :3] = tint, black
+            fmt, texel = "rgba16float", 8
+        else:
+            rgba = np.full((4, h, w, 4), 255, np.uint8)
+            rgba[..., :3] = codes
+            fmt, texel = "rgba8unorm-srgb", 4
+        layers = rgba.shape[0]
         tex = self.device.create_texture(
-            label=f"matcap {name}", size=(w, h, layers), format="rgba8unorm-srgb",
+            label=f"matcap {name}", size=(w, h, layers), format=fmt,
             usage=TU.TEXTURE_BINDING | TU.COPY_DST,
         )
         self.device.queue.write_texture(
             {"texture": tex, "origin": (0, 0, 0), "mip_level": 0}, rgba,
-            {"offset": 0, "bytes_per_row": w * 4, "rows_per_image": h}, (w, h, layers),
+            {"offset": 0, "bytes_per_row": w * texel, "rows_per_image": h}, (w, h, layers),
         )
         view = tex.create_view(dimension="2d-array")
         self._matcaps[name] = (version, view)

@@ -12,7 +12,7 @@ import numpy as np
 import wgpu
 
 from ..core.bounds import column_min_max
-from ..core.materials import is_flat
+from ..core.materials import material_constants
 from ..quantities import VectorQuantity
 from .device import get_device
 from .drawer import QuantityDrawer, register_drawer
@@ -157,7 +157,7 @@ class VectorDrawer(QuantityDrawer):
         q: VectorQuantity = self.quantity
         pipeline = build_pipeline(
             frame, self.shader, [self.shared.camera_layout, self.group_layout],
-            {"MATERIAL_FLAT": is_flat(q.options.material), "MATCAP_BAKED": self._baked},
+            {**material_constants(q.options.material), "MATCAP_BAKED": self._baked},
             transparent=pass_kind == "transparent",
         )
         rpass.set_pipeline(pipeline)
