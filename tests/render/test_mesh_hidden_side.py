@@ -7,10 +7,17 @@ import pytest
 import trimesh
 
 import sciscope as ps
+from sciscope.render import surface_mesh
 from sciscope.render.engine import get_engine
 from sciscope.render.hidden_side import is_closed, orientation
 
 pytestmark = pytest.mark.render
+
+
+@pytest.fixture(autouse=True)
+def cull_small_meshes(monkeypatch):
+    """The test meshes are small: analyze them as big ones are."""
+    monkeypatch.setattr(surface_mesh, "CULL_MIN_TRIANGLES", 0)
 
 
 def _sphere():
@@ -26,7 +33,10 @@ def _culls(mesh) -> int:
 def _shot_and_reference(mesh):
     """A frame (culled when the view allows), then the same frame with a slice plane that
     cuts nothing, which turns culling off."""
-    img = ps.screenshot_to_buffer()  # the mesh's first frame: a new renderer
+    first = ps.screenshot_to_buffer()  # a new renderer: drawn whole, analyzed next frame
+    assert _culls(mesh) == 0
+    img = ps.screenshot_to_buffer()
+    _assert_same_picture(img, first)
     culled = _culls(mesh)
     plane = ps.add_slice_plane("far away")
     plane.set_pose((0, 0, -100), (0, 0, 1))
@@ -65,7 +75,8 @@ def test_no_culling_from_inside_or_for_open_meshes(offscreen_128):
     verts, faces = _sphere()
     mesh = ps.register_surface_mesh("sphere", verts, faces, back_face_policy="different")
     ps.look_at((0.1, 0.1, 0.2), (0, 0, -1))  # inside the sphere: only back faces show
-    img = ps.screenshot_to_buffer()
+    ps.screenshot_to_buffer()
+    img = ps.screenshot_to_buffer()  # analyzed by now
     assert _culls(mesh) == 0 and (img[..., 3] > 0).all()
     ps.look_at((0.0, 0.0, 1.0005), (0, 0, 0))  # the near plane cuts the front cap open
     ps.screenshot_to_buffer()
@@ -108,6 +119,17 @@ def test_a_mesh_with_one_inside_out_piece_is_not_culled(offscreen_128):
     img, ref, culled = _shot_and_reference(mesh)
     assert culled == 1
     _assert_same_picture(img, ref)
+
+
+def test_small_meshes_are_not_analyzed(offscreen_128, monkeypatch):
+    monkeypatch.setattr(surface_mesh, "CULL_MIN_TRIANGLES", 20_000)
+    verts, faces = _sphere()
+    mesh = ps.register_surface_mesh("sphere", verts, faces)
+    ps.look_at((0.5, 0.8, 3.0), (0, 0, 0))
+    for _ in range(2):
+        ps.screenshot_to_buffer()
+    r = next(r for r in get_engine().frame_graph.renderers.values() if r.structure is mesh)
+    assert _culls(mesh) == 0 and r._closed is None
 
 
 def test_closed_and_orientation_tests():

@@ -27,6 +27,8 @@ from .resources import (
 LOCATION_CODES = {"vertices": 0, "faces": 1, "corners": 2, "edges": 3, "halfedges": 4}
 BACK_POLICY_CODES = {"identical": 0, "different": 1, "custom": 2, "cull": 0}
 TOPOLOGY_BUFFERS = ("tri_vertices", "tri_corners", "tri_face", "tri_edges", "tri_halfedges")
+#: smaller meshes are not analyzed for hidden-side culling: they draw fast either way
+CULL_MIN_TRIANGLES = 20_000
 #: indexed draws read position and packed normal as vertex attributes (surface_mesh.wgsl)
 INDEXED_INPUT = VertexInput("vs_indexed", ("float32x3", "uint32"))
 
@@ -171,10 +173,17 @@ class SurfaceMeshRenderer(StructureRenderer):
         of this mesh (see hidden_side.py), else 'none'."""
         mesh: SurfaceMesh = self.structure
         src = self._index_source
-        if src is None or frame.scene.slice_planes.active_planes():
+        if src is None or src.shape[0] < CULL_MIN_TRIANGLES or \
+                frame.scene.slice_planes.active_planes():
             return "none"
         if self._closed is None or self._closed[0] is not src:
-            self._closed, self._shape_key = (src, is_closed(src)), None
+            # The first frame of new topology is drawn whole: the closedness and
+            # orientation checks (~0.2 s for a million triangles) wait for the next one,
+            # so the first picture is not held up by them.
+            self._closed, self._shape_key = (src, None), None
+            return "none"
+        if self._closed[1] is None:
+            self._closed = (src, is_closed(src))
         m = mesh.options.transform
         key = (mesh.data_version, m.tobytes())
         if self._shape_key is None or self._shape_key[0] != key:
