@@ -80,9 +80,17 @@ def cell_sizes(cells: np.ndarray) -> np.ndarray:
 
 def cell_centroids(vertices: np.ndarray, cells: np.ndarray) -> np.ndarray:
     """(C, 3) float32 mean of each cell's vertices."""
-    valid = cells >= 0
-    pts = vertices[np.where(valid, cells, 0)].astype(np.float64) * valid[:, :, None]
-    return (pts.sum(axis=1) / np.maximum(valid.sum(axis=1), 1)[:, None]).astype(np.float32)
+    p = np.asarray(vertices, np.float64)
+    total = np.zeros((cells.shape[0], 3))
+    count = np.zeros(cells.shape[0])
+    for k in range(cells.shape[1]):  # slot by slot: numpy is slow on (C, 8, 3) reductions
+        column = cells[:, k]
+        valid = column >= 0
+        if not valid.any():
+            break  # padding is trailing: later slots are empty too
+        total += p[np.where(valid, column, 0)] * valid[:, None]
+        count += valid
+    return (total / np.maximum(count, 1)[:, None]).astype(np.float32)
 
 
 def all_faces(cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -93,12 +101,19 @@ def all_faces(cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ids = np.nonzero(sizes == size)[0]
         if ids.size == 0:
             continue
-        local = cells[ids][:, np.where(stencil >= 0, stencil, 0)]  # (n, k, 4)
-        local[:, stencil < 0] = PAD
+        of_type = cells[ids]
+        # (n, k, 4) gathered column by column, as (n, 4) blocks per local face
+        local = np.full((ids.size, stencil.shape[0], 4), PAD, np.int64)
+        for f, row in enumerate(stencil):
+            for slot, corner in enumerate(row):
+                if corner >= 0:
+                    local[:, f, slot] = of_type[:, corner]
         faces.append(local.reshape(-1, 4))
         owners.append(np.repeat(ids, stencil.shape[0]))
     if not faces:
         return np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
+    if len(faces) == 1:  # one cell type: already grouped by cell, in stencil order
+        return faces[0], owners[0]
     face, owner = np.concatenate(faces), np.concatenate(owners)
     order = np.argsort(owner, kind="stable")  # faces grouped by cell, in stencil order
     return face[order], owner[order]
@@ -112,9 +127,7 @@ def exterior_faces(vertices: np.ndarray, cells: np.ndarray) -> tuple[Polygons, n
     """
     face, owner = all_faces(cells)
     if face.shape[0]:
-        key = np.sort(face, axis=1)
-        _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-        once = counts[inverse.reshape(-1)] == 1
+        once = _used_once(face)
         face, owner = face[once], owner[once]
     face = _orient_outward(vertices, cells, face, owner)
     valid = face >= 0
@@ -123,6 +136,26 @@ def exterior_faces(vertices: np.ndarray, cells: np.ndarray) -> tuple[Polygons, n
     np.cumsum(degrees, out=face_start[1:])
     poly = Polygons(face[valid].astype(np.uint32), face_start)
     return poly, owner.astype(np.uint32)
+
+
+def _used_once(face: np.ndarray) -> np.ndarray:
+    """(N,) whether each face's vertex set (4 ids, -1 padding) occurs in no other row.
+
+    Each row's sorted ids are packed into two int64 keys and sorted with lexsort: about
+    ten times faster than ``np.unique(axis=0)`` on a million faces."""
+    cols = [face[:, k].astype(np.int64) + 1 for k in range(4)]  # padding -> 0
+    for i, j in ((0, 1), (2, 3), (0, 2), (1, 3), (1, 2)):  # a sorting network of 4
+        cols[i], cols[j] = np.minimum(cols[i], cols[j]), np.maximum(cols[i], cols[j])
+    hi = (cols[0] << 32) | cols[1]
+    lo = (cols[2] << 32) | cols[3]
+    order = np.lexsort((lo, hi))
+    hi, lo = hi[order], lo[order]
+    starts = np.ones(face.shape[0], bool)
+    starts[1:] = (hi[1:] != hi[:-1]) | (lo[1:] != lo[:-1])
+    group = np.cumsum(starts) - 1
+    once = np.empty(face.shape[0], bool)
+    once[order] = np.bincount(group)[group] == 1
+    return once
 
 
 def _orient_outward(vertices: np.ndarray, cells: np.ndarray, face: np.ndarray,
