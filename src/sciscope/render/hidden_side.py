@@ -16,32 +16,19 @@ from ..core.bounds import column_min_max
 
 def is_closed(triangles: np.ndarray) -> bool:
     """Whether ``triangles`` ((T, 3) vertex ids) close a consistently oriented surface:
-    every directed edge appears once and its reverse once (no boundary, no non-manifold
-    edge, no flipped triangle)."""
+    every directed edge has its reverse as often as itself (no boundary, no flipped
+    triangle; sheets may meet along an edge, which leaves the depth argument intact).
+
+    Tested in linear time: with h(a, b) = -h(b, a), the sum of h over the directed edges is
+    zero when they pair up. With h(a, b) = r[a] r[b] (r[b] - r[a]) for random 64-bit r
+    (exact arithmetic modulo 2^64), edges that do not pair give a nonzero sum but with odds
+    of about 2^-63. (An exact sort of the edges took six times as long.)"""
     t = np.asarray(triangles)
     if t.shape[0] == 0:
         return False
     n = int(t.max()) + 1
-    if not _directed_edges_may_pair(t, n):
-        return False
-    t = t.astype(np.intp)
-    a, b = t.reshape(-1), t[:, [1, 2, 0]].reshape(-1)
-    # Undirected edge key, doubled, plus 1 where it runs upward: sorted, a closed oriented
-    # surface gives exact pairs (2u, 2u + 1), one per edge (one sort instead of two).
-    key = (np.minimum(a, b) * n + np.maximum(a, b)) * 2 + (a < b)
-    key.sort()
-    even, odd = key[0::2], key[1::2]
-    return bool(key.size % 2 == 0 and np.all(odd == even + 1) and np.all(even % 2 == 0)
-                and np.all(even[1:] > odd[:-1]))
-
-
-def _directed_edges_may_pair(triangles: np.ndarray, n: int) -> bool:
-    """A linear-time rejection before the sort: when every directed edge (a, b) has its
-    reverse, the sum over edges of h(a, b) with h(a, b) = -h(b, a) is zero. With
-    h(a, b) = r[a] r[b] (r[b] - r[a]) for random 64-bit r (exact arithmetic modulo 2^64), a
-    surface with a boundary or a flipped triangle gives a nonzero sum but with odds ~2^-64."""
     r = np.random.default_rng(0x51C5C09E).integers(0, 2**63, size=n, dtype=np.uint64)
-    r0, r1, r2 = r[triangles[:, 0]], r[triangles[:, 1]], r[triangles[:, 2]]
+    r0, r1, r2 = (r[np.ascontiguousarray(t[:, c])] for c in range(3))
     with np.errstate(over="ignore"):
         total = (np.sum(r0 * r1 * (r1 - r0), dtype=np.uint64)
                  + np.sum(r1 * r2 * (r2 - r1), dtype=np.uint64)
@@ -68,9 +55,10 @@ def orientation(triangles: np.ndarray, positions: np.ndarray) -> int:
     volume = (x0 * (ay * bz - az * by)).astype(np.float64) + y0 * (az * bx - ax * bz) \
         + z0 * (ax * by - ay * bx)
     # Two sides per triangle connect its three corners.
-    piece = connected_pieces(p.shape[0], np.concatenate([i, j]), np.concatenate([j, k]))[i]
-    _, piece = np.unique(piece, return_inverse=True)
-    volumes = np.bincount(piece, weights=volume)
+    n = p.shape[0]
+    piece = connected_pieces(n, np.concatenate([i, j]), np.concatenate([j, k]))[i]
+    volumes = np.bincount(piece, weights=volume, minlength=n)
+    volumes = volumes[np.bincount(piece, minlength=n) > 0]  # one entry per piece
     low, high = column_min_max(p)
     tiny = 1e-6 * float(np.prod(high - low))
     signs = np.sign(np.where(np.abs(volumes) <= tiny, 0.0, volumes))
