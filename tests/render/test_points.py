@@ -126,3 +126,31 @@ def test_many_points_render(offscreen_128):
     ps.register_point_cloud("cloud", pts)
     mask = alpha_mask(ps.screenshot_to_buffer())
     assert mask.sum() > 500
+
+
+def test_early_depth_test_keeps_the_picture(offscreen_128, monkeypatch):
+    """Billboards rasterized at the spheres' nearest depth, with early_depth_test where the
+    device has it, give the picture of plain late depth testing: intersecting spheres, in
+    a cloud and in a batch of small clouds, cut by a plane."""
+    from sciscope.render import shader
+    from sciscope.render.engine import get_engine, reset_engine
+
+    if shader.EARLY_DEPTH_FEATURE not in get_engine().device.features:
+        pytest.skip("the adapter has no early-depth-test feature")
+    rng = np.random.default_rng(3)
+    ps.set_ground_plane_mode("none")
+    ps.register_point_cloud("big", rng.normal(size=(300, 3)), radius=0.04)
+    for i in range(3):  # small clouds go to one batched draw
+        ps.register_point_cloud(f"small {i}", rng.normal(size=(20, 3)), radius=0.06)
+    ps.register_surface_mesh("plane", np.array([[-3, -3, 0], [3, -3, 0], [3, 3, 0],
+                                                [-3, 3, 0.5]], float),
+                             np.array([[0, 1, 2], [0, 2, 3]]))
+    ps.look_at((0.3, 0.2, 5), (0, 0, 0))
+    with_test = ps.screenshot_to_buffer()
+    monkeypatch.setattr(shader, "EARLY_DEPTH_FEATURE", "no such feature")
+    reset_engine()
+    without = ps.screenshot_to_buffer()
+    monkeypatch.undo()
+    reset_engine()
+    np.testing.assert_array_equal(with_test, without)
+    assert (without[..., 3] > 0).mean() > 0.3

@@ -10,7 +10,7 @@ import pytest
 import sciscope as ps
 from sciscope.core.materials import BUILTIN_MATERIALS
 from sciscope.render.engine import get_engine
-from sciscope.render.shader import compose
+from sciscope.render.shader import EARLY_DEPTH_FEATURE, compose
 
 pytestmark = pytest.mark.render
 
@@ -18,10 +18,15 @@ ENTRIES = ["point_cloud.wgsl", "surface_mesh.wgsl", "curve_network.wgsl", "groun
            "composite.wgsl", "volume_grid.wgsl", "render_image.wgsl"]
 
 
-@pytest.mark.parametrize("entry", ENTRIES)
-def test_entry_composes_without_directives_left(entry):
-    code = compose(entry)
-    assert "#include" not in code and "#struct" not in code
+@pytest.mark.parametrize("entry", [*ENTRIES, "point_batch.wgsl"])
+@pytest.mark.parametrize("early_depth", [False, True])
+def test_entry_composes_without_directives_left(entry, early_depth):
+    code = compose(entry, early_depth)
+    assert "#include" not in code and "#struct" not in code and "#early" not in code
+    if entry in ("point_cloud.wgsl", "point_batch.wgsl"):
+        assert ("@early_depth_test(greater_equal)" in code) == early_depth
+    if early_depth and EARLY_DEPTH_FEATURE not in get_engine().device.features:
+        return  # the device cannot compile the attribute
     # Each shared struct is declared once.
     assert code.count("struct CameraUniforms") <= 1
     get_engine().device.create_shader_module(code=code)

@@ -15,7 +15,8 @@ NO_ADAPTER_HELP = (
     "Set SCISCOPE_ADAPTER to a part of an adapter's name to pick one explicitly."
 )
 
-OPTIONAL_FEATURES = ("float32-blendable", "timestamp-query", "float32-filterable")
+OPTIONAL_FEATURES = ("float32-blendable", "timestamp-query", "float32-filterable",
+                     "shader-early-depth-test")
 
 
 @dataclass

@@ -2,7 +2,9 @@
 
 ``#include "snippets/x.wgsl"`` pastes a snippet once per module; ``#struct Name`` is
 replaced by the WGSL declaration of the Python-side layout of that name (layout.py), so
-each struct is written exactly once, in Python.
+each struct is written exactly once, in Python. ``#early_depth_test(mode)`` before a
+fragment entry point becomes naga's ``@early_depth_test(mode)`` where the device has the
+'shader-early-depth-test' feature, and nothing elsewhere.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from .layout import ALL_LAYOUTS
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.MULTILINE)
 _STRUCT = re.compile(r"^\s*#struct\s+(\w+)\s*$", re.MULTILINE)
+_EARLY_DEPTH = re.compile(r"^\s*#early_depth_test\((\w+)\)\s*$", re.MULTILINE)
+EARLY_DEPTH_FEATURE = "shader-early-depth-test"
 _LAYOUTS = {layout.name: layout for layout in ALL_LAYOUTS}
 
 
@@ -23,8 +27,9 @@ def read_source(path: str) -> str:
     return resources.files("sciscope.shaders").joinpath(path).read_text()
 
 
-def compose(entry: str) -> str:
-    """Resolve includes and struct directives of a shader file into one WGSL text."""
+def compose(entry: str, early_depth: bool = False) -> str:
+    """Resolve the directives of a shader file into one WGSL text (``early_depth``: the
+    device has the early-depth-test feature)."""
     seen_includes: set[str] = set()
     seen_structs: set[str] = set()
 
@@ -48,7 +53,8 @@ def compose(entry: str) -> str:
         text = _INCLUDE.sub(include, text)
         return _STRUCT.sub(struct, text)
 
-    return expand(read_source(entry))
+    return _EARLY_DEPTH.sub(lambda m: f"@early_depth_test({m.group(1)})" if early_depth else "",
+                            expand(read_source(entry)))
 
 
 _modules: dict[tuple[int, str], wgpu.GPUShaderModule] = {}
@@ -59,6 +65,7 @@ def shader_module(device: wgpu.GPUDevice, entry: str) -> wgpu.GPUShaderModule:
     key = (id(device), entry)
     module = _modules.get(key)
     if module is None:
-        module = device.create_shader_module(label=entry, code=compose(entry))
+        early = EARLY_DEPTH_FEATURE in device.features
+        module = device.create_shader_module(label=entry, code=compose(entry, early))
         _modules[key] = module
     return module

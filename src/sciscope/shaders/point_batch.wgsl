@@ -38,6 +38,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let pos = billboard_corner(center, radius, BILLBOARD_CORNERS[vi], !ORTHO);
     var out: VertexOut;
     out.clip = view_to_clip(pos);
+    out.clip.z = sphere_front_depth(center, radius) * out.clip.w;  // see point_cloud.wgsl
     out.view_pos = pos;
     out.center = center;
     out.radius = radius;
@@ -51,6 +52,7 @@ struct FragmentOut {
 };
 
 @fragment
+#early_depth_test(greater_equal)
 fn fs_main(in: VertexOut) -> FragmentOut {
     let rec = CLOUD_VEC4 * b_slots[in.point];
     let misc = b_clouds[rec + 1u];

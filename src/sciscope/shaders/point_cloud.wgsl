@@ -58,6 +58,10 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let pos = billboard_corner(center, radius, corner, !(QUAD_MODE || ORTHO));
     var out: VertexOut;
     out.clip = view_to_clip(pos);
+    // The rasterized depth is the sphere's nearest, a bound below every depth fs_main
+    // writes: with early_depth_test(greater_equal) (a native feature, where the adapter
+    // has it) the GPU may then drop fragments behind the scene before shading them.
+    out.clip.z = sphere_front_depth(center, radius) * out.clip.w;
     out.view_pos = pos;
     out.center = center;
     out.radius = radius;
@@ -103,7 +107,9 @@ fn fs_pick(in: VertexOut) -> PickOut {
     return pick_out(u_chunk.x + in.index, 0u, hit.xyz);
 }
 
+// Every depth written is at or behind the rasterized one (see vs_main).
 @fragment
+#early_depth_test(greater_equal)
 fn fs_main(in: VertexOut) -> FragmentOut {
     let sphere = sphere_hit(in);
     if (sphere.w == 0.0) {

@@ -6,6 +6,9 @@
 //       a view-aligned plane of the sphere's radius.
 //   fn ray_sphere_hit(view_pos, center, radius) -> vec4f
 //       the front hit of the view ray through view_pos (w: 0 on a miss).
+//   fn sphere_front_depth(center, radius) -> f32
+//       the depth of the sphere's nearest view-space z, clamped to [0, 1]: at or before
+//       every hit, so a billboard rasterized at it may use early_depth_test(greater_equal).
 // Includes snippets/camera.wgsl.
 #include "snippets/camera.wgsl"
 
@@ -39,4 +42,10 @@ fn ray_sphere_hit(view_pos: vec3f, center: vec3f, radius: f32) -> vec4f {
         return vec4f(0.0);
     }
     return vec4f(origin + (-b - sqrt(h)) * dir, 1.0);
+}
+
+fn sphere_front_depth(center: vec3f, radius: f32) -> f32 {
+    // Slightly nearer than the cap (rounding); never at or behind the eye (w <= 0).
+    let z = min(center.z + radius * 1.0001, -1e-30);
+    return clamp(depth_of_view_point(vec3f(center.xy, z)), 0.0, 1.0);
 }
