@@ -3,29 +3,38 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from sciscope import _cache
-from sciscope.core import materials
+from sciscope.core import colormaps, materials
 from sciscope.core.matcap import render_matcap
 
+MEMOIZED = (materials._builtin_images, materials._builtin_srgb, colormaps.colormap_table)
 
-def test_matcap_cache_round_trip_and_corrupt_entry(tmp_path, monkeypatch):
+
+@pytest.fixture
+def cache_dir(tmp_path, monkeypatch):
+    """An empty user cache, with the in-process memos of cached tables cleared around."""
     monkeypatch.setenv("SCISCOPE_CACHE_DIR", str(tmp_path))
+    for memo in MEMOIZED:
+        memo.cache_clear()
+    yield tmp_path
+    for memo in MEMOIZED:
+        memo.cache_clear()
+
+
+def test_matcap_cache_round_trip_and_corrupt_entry(cache_dir):
+    first = materials._builtin_images("wax")
+    (entry,) = cache_dir.glob("matcap-*.npy")
     materials._builtin_images.cache_clear()
-    try:
-        first = materials._builtin_images("wax")
-        (entry,) = tmp_path.glob("matcap-*.npy")
-        materials._builtin_images.cache_clear()
-        again = materials._builtin_images("wax")
-        assert np.array_equal(first, again) and not again.flags.writeable
-        assert np.array_equal(again, render_matcap("wax").astype(np.float32))
-        entry.write_bytes(b"\x93NUMPY broken")
-        materials._builtin_images.cache_clear()
-        rebuilt = materials._builtin_images("wax")
-        assert np.array_equal(rebuilt, first)
-        assert np.load(entry).shape == first.shape  # rewritten
-    finally:
-        materials._builtin_images.cache_clear()
+    again = materials._builtin_images("wax")
+    assert np.array_equal(first, again) and not again.flags.writeable
+    assert np.array_equal(again, render_matcap("wax").astype(np.float32))
+    entry.write_bytes(b"\x93NUMPY broken")
+    materials._builtin_images.cache_clear()
+    rebuilt = materials._builtin_images("wax")
+    assert np.array_equal(rebuilt, first)
+    assert np.load(entry).shape == first.shape  # rewritten
 
 
 def test_unwritable_cache_folder_is_ignored(tmp_path, monkeypatch):
@@ -45,21 +54,14 @@ def test_keys_differ_by_every_part(tmp_path, monkeypatch):
     assert _cache.cache_path("k", "ab", "c") != _cache.cache_path("k", "a", "bc")
 
 
-def test_srgb_matcap_entry_matches_conversion(tmp_path, monkeypatch):
-    monkeypatch.setenv("SCISCOPE_CACHE_DIR", str(tmp_path))
-    materials._builtin_images.cache_clear()
+def test_srgb_matcap_entry_matches_conversion(cache_dir):
+    codes = materials.material_srgb_u8("clay")
+    assert codes.dtype == np.uint8 and not codes.flags.writeable
+    assert len(list(cache_dir.glob("matcap-srgb8-*.npy"))) == 1
+    expected = materials.linear_to_srgb_u8(render_matcap("clay").astype(np.float32))
+    assert np.array_equal(codes, expected)
     materials._builtin_srgb.cache_clear()
-    try:
-        codes = materials.material_srgb_u8("clay")
-        assert codes.dtype == np.uint8 and not codes.flags.writeable
-        assert len(list(tmp_path.glob("matcap-srgb8-*.npy"))) == 1
-        expected = materials.linear_to_srgb_u8(render_matcap("clay").astype(np.float32))
-        assert np.array_equal(codes, expected)
-        materials._builtin_srgb.cache_clear()
-        assert np.array_equal(materials.material_srgb_u8("clay"), expected)  # from the file
-    finally:
-        materials._builtin_images.cache_clear()
-        materials._builtin_srgb.cache_clear()
+    assert np.array_equal(materials.material_srgb_u8("clay"), expected)  # from the file
 
 
 def test_linear_to_srgb_codes():
@@ -67,24 +69,17 @@ def test_linear_to_srgb_codes():
     assert codes.tolist() == [0, 0, 10, 118, 255, 255]
 
 
-def test_colormap_tables_come_back_from_the_cache(tmp_path, monkeypatch):
+def test_colormap_tables_come_back_from_the_cache(cache_dir):
     from cmap import Colormap
 
-    from sciscope.core import colormaps
-
-    monkeypatch.setenv("SCISCOPE_CACHE_DIR", str(tmp_path))
+    first = colormaps.colormap_table("viridis")
+    (entry,) = cache_dir.glob("colormap-*.npy")
+    expected = np.asarray(Colormap("bids:viridis").lut(colormaps.LUT_SIZE), np.float32)
+    assert np.array_equal(first, expected) and not first.flags.writeable
+    entry.write_bytes(b"not an array")
     colormaps.colormap_table.cache_clear()
-    try:
-        first = colormaps.colormap_table("viridis")
-        (entry,) = tmp_path.glob("colormap-*.npy")
-        expected = np.asarray(Colormap("bids:viridis").lut(colormaps.LUT_SIZE), np.float32)
-        assert np.array_equal(first, expected) and not first.flags.writeable
-        entry.write_bytes(b"not an array")
-        colormaps.colormap_table.cache_clear()
-        assert np.array_equal(colormaps.colormap_table("viridis"), expected)  # rebuilt
-        colormaps.colormap_table.cache_clear()
-        other = colormaps.colormap_table("cmocean:thermal")  # not a polyscope name
-        assert other.shape == (colormaps.LUT_SIZE, 4)
-        assert len(list(tmp_path.glob("colormap-*.npy"))) == 1
-    finally:
-        colormaps.colormap_table.cache_clear()
+    assert np.array_equal(colormaps.colormap_table("viridis"), expected)  # rebuilt
+    colormaps.colormap_table.cache_clear()
+    other = colormaps.colormap_table("cmocean:thermal")  # not a polyscope name
+    assert other.shape == (colormaps.LUT_SIZE, 4)
+    assert len(list(cache_dir.glob("colormap-*.npy"))) == 1
