@@ -2,21 +2,26 @@
 
 Entries are keyed by a digest of everything they depend on, written atomically, and
 optional: an unreadable or unwritable folder only means the work is done again.
+hashlib, tempfile and pathlib are imported on first use: at ``import sciscope`` they were
+about a third of sciscope's own import time.
 """
 
 from __future__ import annotations
 
-import hashlib
 import io
 import os
-import tempfile
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 
 def cache_folder() -> Path:
     """$SCISCOPE_CACHE_DIR, else $XDG_CACHE_HOME/sciscope (~/.cache/sciscope)."""
+    from pathlib import Path
+
     explicit = os.environ.get("SCISCOPE_CACHE_DIR")
     if explicit:
         return Path(explicit)
@@ -26,6 +31,8 @@ def cache_folder() -> Path:
 
 def cache_path(kind: str, *parts: bytes | str, suffix: str = "") -> Path:
     """The cache file of ``kind`` for the given key parts."""
+    import hashlib
+
     digest = hashlib.sha256()
     for part in parts:
         digest.update(part.encode() if isinstance(part, str) else part)
@@ -42,6 +49,8 @@ def read_cached(path: Path) -> bytes | None:
 
 def write_cached(path: Path, data: bytes) -> None:
     """Write ``data`` to ``path`` atomically; failures are ignored (no cache this time)."""
+    import tempfile
+
     tmp = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)

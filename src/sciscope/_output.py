@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 
 import numpy as np
 
@@ -105,6 +104,8 @@ def screenshot(filename: str | os.PathLike | None = None, transparent_bg: bool =
 
 def save_image(img: np.ndarray, path: str, fmt: str = "PNG") -> None:
     """Write an RGBA uint8 image atomically (temporary file, then rename)."""
+    import tempfile
+
     from PIL import Image
 
     pil = Image.fromarray(img, "RGBA")
