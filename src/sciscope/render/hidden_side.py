@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.bounds import column_min_max
+from ..structures.polygons import triangle_cross
 
 
 def is_closed(triangles: np.ndarray) -> bool:
@@ -44,16 +45,10 @@ def orientation(triangles: np.ndarray, positions: np.ndarray) -> int:
     Pieces are judged one by one: with one inside-out piece among others, culling by the
     sign of the total volume would remove the faces of whichever pieces it outweighs.
     """
-    t = np.asarray(triangles).astype(np.intp)
     p = np.asarray(positions, np.float32)
-    x, y, z = (np.ascontiguousarray(p[:, k]) for k in range(3))
-    i, j, k = (np.ascontiguousarray(t[:, c]) for c in range(3))
-    x0, y0, z0 = x[i], y[i], z[i]
-    ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
-    bx, by, bz = x[k] - x0, y[k] - y0, z[k] - z0
+    (i, j, k), (x0, y0, z0), (cx, cy, cz) = triangle_cross(p, triangles)
     # Six times the enclosed volume, per triangle: p0 . ((p1 - p0) x (p2 - p0)).
-    volume = (x0 * (ay * bz - az * by)).astype(np.float64) + y0 * (az * bx - ax * bz) \
-        + z0 * (ax * by - ay * bx)
+    volume = (x0 * cx).astype(np.float64) + y0 * cy + z0 * cz
     # Two sides per triangle connect its three corners.
     n = p.shape[0]
     piece = connected_pieces(n, np.concatenate([i, j]), np.concatenate([j, k]))[i]

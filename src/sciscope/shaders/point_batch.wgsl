@@ -37,8 +37,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let radius = max(p.w, 0.0);
     let pos = billboard_corner(center, radius, BILLBOARD_CORNERS[vi], !ORTHO);
     var out: VertexOut;
-    out.clip = view_to_clip(pos);
-    out.clip.z = sphere_front_depth(center, radius) * out.clip.w;  // see point_cloud.wgsl
+    out.clip = billboard_clip(pos, center, radius);  // at the sphere's nearest depth
     out.view_pos = pos;
     out.center = center;
     out.radius = radius;
@@ -46,14 +45,9 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     return out;
 }
 
-struct FragmentOut {
-    @location(0) color: vec4f,
-    @builtin(frag_depth) depth: f32,
-};
-
 @fragment
 #early_depth_test(greater_equal)
-fn fs_main(in: VertexOut) -> FragmentOut {
+fn fs_main(in: VertexOut) -> ImpostorOut {
     let rec = CLOUD_VEC4 * b_slots[in.point];
     let misc = b_clouds[rec + 1u];
     if (in.radius <= 0.0 || slice_discard_view(in.center, bitcast<u32>(misc.x))) {
@@ -66,7 +60,7 @@ fn fs_main(in: VertexOut) -> FragmentOut {
     let hit = sphere.xyz;
     let normal = (hit - in.center) / in.radius;
     let color = b_clouds[rec];
-    var out: FragmentOut;
+    var out: ImpostorOut;
     out.color = vec4f(light_surface(srgb_to_linear(color.rgb), normal), 1.0);
     out.depth = depth_of_view_point(hit);
     return out;

@@ -57,11 +57,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let corner = BILLBOARD_CORNERS[vi];
     let pos = billboard_corner(center, radius, corner, !(QUAD_MODE || ORTHO));
     var out: VertexOut;
-    out.clip = view_to_clip(pos);
-    // The rasterized depth is the sphere's nearest, a bound below every depth fs_main
-    // writes: with early_depth_test(greater_equal) (a native feature, where the adapter
-    // has it) the GPU may then drop fragments behind the scene before shading them.
-    out.clip.z = sphere_front_depth(center, radius) * out.clip.w;
+    out.clip = billboard_clip(pos, center, radius);  // at the sphere's nearest depth
     out.view_pos = pos;
     out.center = center;
     out.radius = radius;
@@ -69,11 +65,6 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     out.local = corner;
     return out;
 }
-
-struct FragmentOut {
-    @location(0) color: vec4f,
-    @builtin(frag_depth) depth: f32,
-};
 
 fn point_color(index: u32) -> vec4f {
     if (QUANTITY_KIND == 1u) {
@@ -110,7 +101,7 @@ fn fs_pick(in: VertexOut) -> PickOut {
 // Every depth written is at or behind the rasterized one (see vs_main).
 @fragment
 #early_depth_test(greater_equal)
-fn fs_main(in: VertexOut) -> FragmentOut {
+fn fs_main(in: VertexOut) -> ImpostorOut {
     let sphere = sphere_hit(in);
     if (sphere.w == 0.0) {
         discard;
@@ -121,7 +112,7 @@ fn fs_main(in: VertexOut) -> FragmentOut {
         normal = (hit - in.center) / in.radius;
     }
     let base = point_color(in.index);
-    var out: FragmentOut;
+    var out: ImpostorOut;
     out.color = vec4f(light_surface(base.rgb, normal), base.a * u_structure.alpha * element_alpha(in.index));
     out.depth = depth_of_view_point(hit);
     peel_discard(in.clip.xy, out.depth);

@@ -148,23 +148,29 @@ def edges_from_halfedges(tail: np.ndarray, tip: np.ndarray) -> tuple[np.ndarray,
     return edges.astype(np.uint32), edge_of_halfedge
 
 
-def vertex_normals(positions: np.ndarray, tri_vertices: np.ndarray) -> np.ndarray:
-    """Area-weighted vertex normals, (V, 3) float32 (zero-area neighborhoods get +z).
+def triangle_cross(positions: np.ndarray, triangles: np.ndarray) -> tuple:
+    """Per triangle, in float32 coordinate columns: the corner ids ``(i, j, k)``, the first
+    corner ``(x0, y0, z0)`` and ``(p1 - p0) x (p2 - p0)`` (twice the area-weighted normal).
 
-    Face normals in float32 (the precision of the drawn positions), sums in float64.
-    Computed on contiguous coordinate columns: numpy is several times slower on the
-    short rows of (N, 3) arrays.
-    """
+    Columns, not (T, 3) rows: numpy is several times slower on the short rows."""
     p = np.asarray(positions, dtype=np.float32)
-    t = np.asarray(tri_vertices).astype(np.intp, copy=False)
+    t = np.asarray(triangles).astype(np.intp, copy=False)
     i, j, k = (np.ascontiguousarray(t[:, c]) for c in range(3))
     x, y, z = (np.ascontiguousarray(p[:, c]) for c in range(3))
     x0, y0, z0 = x[i], y[i], z[i]
     ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
     bx, by, bz = x[k] - x0, y[k] - y0, z[k] - z0
-    face_normal = (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
+    return (i, j, k), (x0, y0, z0), (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
+
+
+def vertex_normals(positions: np.ndarray, tri_vertices: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals, (V, 3) float32 (zero-area neighborhoods get +z).
+
+    Face normals in float32 (the precision of the drawn positions), sums in float64.
+    """
+    (i, j, k), _, face_normal = triangle_cross(positions, tri_vertices)
     corner_vertex = np.concatenate([i, j, k])  # every triangle's first corners, then ...
-    nv = p.shape[0]
+    nv = np.shape(positions)[0]
     n = [np.bincount(corner_vertex, weights=np.concatenate([c, c, c]), minlength=nv)
          for c in face_normal]
     length = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])

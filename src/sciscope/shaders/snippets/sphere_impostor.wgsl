@@ -6,9 +6,12 @@
 //       a view-aligned plane of the sphere's radius.
 //   fn ray_sphere_hit(view_pos, center, radius) -> vec4f
 //       the front hit of the view ray through view_pos (w: 0 on a miss).
-//   fn sphere_front_depth(center, radius) -> f32
-//       the depth of the sphere's nearest view-space z, clamped to [0, 1]: at or before
-//       every hit, so a billboard rasterized at it may use early_depth_test(greater_equal).
+//   fn billboard_clip(pos, center, radius) -> vec4f
+//       the clip position of billboard point pos, its depth that of the sphere's nearest
+//       view-space z (clamped to [0, 1]): at or before every hit the fragment stage writes,
+//       so with early_depth_test(greater_equal) (a native feature, where the adapter has
+//       it) the GPU may drop fragments behind the scene before shading them.
+//   struct ImpostorOut: the fragment outputs, color and the hit's depth.
 // Includes snippets/camera.wgsl.
 #include "snippets/camera.wgsl"
 
@@ -44,8 +47,15 @@ fn ray_sphere_hit(view_pos: vec3f, center: vec3f, radius: f32) -> vec4f {
     return vec4f(origin + (-b - sqrt(h)) * dir, 1.0);
 }
 
-fn sphere_front_depth(center: vec3f, radius: f32) -> f32 {
+fn billboard_clip(pos: vec3f, center: vec3f, radius: f32) -> vec4f {
     // Slightly nearer than the cap (rounding); never at or behind the eye (w <= 0).
     let z = min(center.z + radius * 1.0001, -1e-30);
-    return clamp(depth_of_view_point(vec3f(center.xy, z)), 0.0, 1.0);
+    let front = clamp(depth_of_view_point(vec3f(center.xy, z)), 0.0, 1.0);
+    let clip = view_to_clip(pos);
+    return vec4f(clip.xy, front * clip.w, clip.w);
 }
+
+struct ImpostorOut {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+};
