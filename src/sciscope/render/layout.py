@@ -201,5 +201,17 @@ RENDER_IMAGE = UniformLayout(
     ],
 )
 
+# One splatted point cloud's compute dispatch and resolve (render/point_splat.py).
+SPLAT = UniformLayout(
+    "SplatUniforms",
+    [
+        ("width", "u32"),  # the splat targets' size in pixels (the scene pass's)
+        ("height", "u32"),
+        ("id_base", "u32"),  # the cloud's point i is splatted as id id_base + i + 1
+        ("max_side", "u32"),  # points with a wider footprint (pixels) are rasterized
+        ("row_threads", "u32"),  # threads per row of workgroups (2D dispatches)
+    ],
+)
+
 ALL_LAYOUTS = (CAMERA, SLICE_PLANE, SLICE_PLANE_DRAW, STRUCTURE, QUANTITY, GROUND, COMPOSITE,
-               SSAO, VECTOR, RENDER_IMAGE)
+               SSAO, VECTOR, RENDER_IMAGE, SPLAT)

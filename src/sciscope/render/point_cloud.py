@@ -11,9 +11,11 @@ import numpy as np
 import wgpu
 
 from ..structures.point_cloud import PointCloud
+from . import point_splat
 from .layout import STRUCTURE
 from .renderer import StructureRenderer, register_renderer
 from .resources import (
+    ALL_STAGES,
     chunk_base_entry,
     chunk_elements,
     create_storage,
@@ -40,8 +42,10 @@ class PointCloudRenderer(StructureRenderer):
         super().__init__(frame, structure)
         self.group_layout = self.shared.bind_layout(
             "point cloud",
-            [uniform_entry(0, STRUCTURE), texture_entry(1, "2d-array"), sampler_entry(2),
-             storage_entry(3), storage_entry(4), chunk_base_entry(5)],
+            # The uniform, positions and radii are also read by the splat passes.
+            [uniform_entry(0, STRUCTURE, ALL_STAGES), texture_entry(1, "2d-array"),
+             sampler_entry(2), storage_entry(3, ALL_STAGES), storage_entry(4, ALL_STAGES),
+             chunk_base_entry(5)],
         )
         self.positions: wgpu.GPUBuffer | None = None
         self.radii: wgpu.GPUBuffer | None = None
@@ -127,16 +131,29 @@ class PointCloudRenderer(StructureRenderer):
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return element, {"index": element}
 
+    def can_splat(self, frame) -> bool:
+        """Whether this (opaque) cloud may be splatted in the scene pass (point_splat.py)."""
+        pc: PointCloud = self.structure
+        return (pc.n_points() >= point_splat.SPLAT_MIN_POINTS and not self.chunks
+                and pc.options.point_render_mode == "sphere")
+
+    def splat_constants(self, frame) -> dict:
+        pc: PointCloud = self.structure
+        return {"HAS_RADII": pc.options.radius_quantity is not None,
+                # An override, not u_camera.is_ortho: see point_vertex in point_cloud.wgsl.
+                "ORTHO": frame.scene.camera.projection_mode == "orthographic"}
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         pc: PointCloud = self.structure
         if pc.n_points() == 0:
             return
-        constants = self.base_constants()
-        constants["HAS_RADII"] = pc.options.radius_quantity is not None
+        constants = {**self.base_constants(), **self.splat_constants(frame)}
         constants["QUAD_MODE"] = pc.options.point_render_mode == "quad"
-        # An override, not u_camera.is_ortho: see vs_main in point_cloud.wgsl.
-        constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
+        if pass_kind == "opaque" and frame.splats is not None and \
+                frame.splats.draws(self, frame):
+            frame.splats.draw(self, rpass, frame, constants)
+            return
         if not self.chunks:
             self.draw_structure(pass_kind, rpass, frame, constants,
                                 BILLBOARD_VERTICES * pc.n_points())

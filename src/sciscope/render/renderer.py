@@ -348,12 +348,14 @@ PULLED = VertexInput("vs_main")
 
 def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constants: dict,
                    transparent: bool, cull_mode: str = "none", pick: bool = False,
-                   vertex_input: VertexInput | None = None) -> wgpu.GPURenderPipeline:
+                   vertex_input: VertexInput | None = None,
+                   fragment_entry: str = "fs_main") -> wgpu.GPURenderPipeline:
     """A scene-pass pipeline of an entry shader, shared through the per-device cache.
 
     ``pick``: the pick-pass variant, the same vertex stage with the entry's ``fs_pick``
     writing ids into the pick target (see snippets/pick.wgsl). ``vertex_input``: a vertex
     entry point fed by vertex buffers (default: ``vs_main``, which pulls from storage).
+    ``fragment_entry``: the fragment entry point of the scene-pass variant.
     """
     from .frame import DEPTH_FORMAT, HDR_FORMAT
     from .pick import PICK_FORMAT
@@ -365,7 +367,7 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
         constants, transparent = {**constants, "PEEL": True}, False
     vertex_input = vertex_input or PULLED
     key = (entry, tuple(id(g) for g in group_layouts), tuple(sorted(constants.items())),
-           transparent, cull_mode, pick, vertex_input)
+           transparent, cull_mode, pick, vertex_input, fragment_entry)
 
     def build():
         device = frame.device
@@ -377,7 +379,7 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
                         "constants": vertex_constants, "targets": [{"format": PICK_FORMAT}]}
         else:
             fragment = {
-                "module": module, "entry_point": "fs_main", "constants": constants,
+                "module": module, "entry_point": fragment_entry, "constants": constants,
                 "targets": [{"format": HDR_FORMAT,
                              "blend": ALPHA_BLEND if transparent else OPAQUE_BLEND}],
             }

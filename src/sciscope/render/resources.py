@@ -14,6 +14,7 @@ from .layout import CAMERA, QUANTITY, UniformLayout
 BU = wgpu.BufferUsage
 TU = wgpu.TextureUsage
 SS = wgpu.ShaderStage
+ALL_STAGES = SS.VERTEX | SS.FRAGMENT | SS.COMPUTE
 
 MIN_BUFFER = 16
 
@@ -218,7 +219,9 @@ class SharedResources:
             address_mode_v="clamp-to-edge",
         )
         self.camera_layout = device.create_bind_group_layout(
-            label="camera", entries=[uniform_entry(0, CAMERA), storage_entry(1),  # 1: slice planes
+            # The uniform and the slice planes (1) are also read by compute passes.
+            label="camera", entries=[uniform_entry(0, CAMERA, ALL_STAGES),
+                                     storage_entry(1, ALL_STAGES),
                                      # 2: previous peel layer's depth (render/peel.py)
                                      texture_entry(2, sample_type="depth")],
         )

@@ -26,7 +26,7 @@
 
 override HAS_RADII: bool = false;
 override QUAD_MODE: bool = false;
-override ORTHO: bool = false;  // the camera projection (vertex stage; see vs_main)
+override ORTHO: bool = false;  // the camera projection (vertex stage; see point_vertex)
 
 struct VertexOut {
     @builtin(position) clip: vec4f,
@@ -37,23 +37,29 @@ struct VertexOut {
     @location(4) local: vec2f,  // billboard coordinates, the silhouette's radius = 1
 };
 
-@vertex
-fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
-    let point = vertex / 3u;
-    let vi = vertex - 3u * point;
+// The view-space center and the radius of a point (radius <= 0: not drawn).
+fn point_center(point: u32) -> vec3f {
     let p = vec3f(b_positions[3u * point], b_positions[3u * point + 1u],
                   b_positions[3u * point + 2u]);
-    let world = u_structure.model * vec4f(p, 1.0);
-    let center = (u_camera.view * world).xyz;
+    return (u_camera.view * (u_structure.model * vec4f(p, 1.0))).xyz;
+}
+
+fn point_radius(point: u32) -> f32 {
     var radius = u_structure.radius;
     if (HAS_RADII) {
         radius = b_radii[point];
     }
-    // Nothing in this stage depends on u_camera.is_ortho or branches on a uniform (ORTHO is
-    // an override): with them, lavapipe (mesa 22.3) recompiled the vertex shader whenever a
-    // bind group changed, i.e. for every point cloud drawn (0.7 ms a draw, measured; see
-    // benchmarks/NOTES.md). The slice test and the radius <= 0 cull are per fragment.
-    radius = max(radius, 0.0);
+    return max(radius, 0.0);
+}
+
+// Corner `vi` of point `point`'s billboard.
+// Nothing in this stage depends on u_camera.is_ortho or branches on a uniform (ORTHO is
+// an override): with them, lavapipe (mesa 22.3) recompiled the vertex shader whenever a
+// bind group changed, i.e. for every point cloud drawn (0.7 ms a draw, measured; see
+// benchmarks/NOTES.md). The slice test and the radius <= 0 cull are per fragment.
+fn point_vertex(point: u32, vi: u32) -> VertexOut {
+    let center = point_center(point);
+    let radius = point_radius(point);
     let corner = BILLBOARD_CORNERS[vi];
     let pos = billboard_corner(center, radius, corner, !(QUAD_MODE || ORTHO));
     var out: VertexOut;
@@ -66,6 +72,12 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     return out;
 }
 
+@vertex
+fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
+    let point = vertex / 3u;
+    return point_vertex(point, vertex - 3u * point);
+}
+
 fn point_color(index: u32) -> vec4f {
     if (QUANTITY_KIND == 1u) {
         return scalar_color(scalar_value(index), 0.0);
@@ -74,6 +86,13 @@ fn point_color(index: u32) -> vec4f {
         return element_rgba(index);
     }
     return vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
+}
+
+// The lit color of point `index` where its surface has view-space `normal`.
+fn shade_point(index: u32, normal: vec3f) -> vec4f {
+    let base = point_color(index);
+    return vec4f(light_surface(base.rgb, normal),
+                 base.a * u_structure.alpha * element_alpha(index));
 }
 
 // The view-space point of the fragment's ray on the sphere (w: 0 on a miss).
@@ -98,7 +117,7 @@ fn fs_pick(in: VertexOut) -> PickOut {
     return pick_out(u_chunk.x + in.index, 0u, hit.xyz);
 }
 
-// Every depth written is at or behind the rasterized one (see vs_main).
+// Every depth written is at or behind the rasterized one (see point_vertex).
 @fragment
 #early_depth_test(greater_equal)
 fn fs_main(in: VertexOut) -> ImpostorOut {
@@ -111,9 +130,8 @@ fn fs_main(in: VertexOut) -> ImpostorOut {
     if (!QUAD_MODE) {
         normal = (hit - in.center) / in.radius;
     }
-    let base = point_color(in.index);
     var out: ImpostorOut;
-    out.color = vec4f(light_surface(base.rgb, normal), base.a * u_structure.alpha * element_alpha(in.index));
+    out.color = shade_point(in.index, normal);
     out.depth = depth_of_view_point(hit);
     peel_discard(in.clip.xy, out.depth);
     return out;

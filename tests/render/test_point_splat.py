@@ -1,0 +1,149 @@
+"""Big opaque clouds splatted by compute shaders: the raster path's picture, and its depths."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sciscope as ps
+from sciscope.render import point_splat
+from sciscope.render.engine import get_engine
+
+pytestmark = pytest.mark.render
+
+#: at most this share of pixels may differ: silhouette pixels, where the two paths round a
+#: ray that grazes a sphere differently
+EDGE_SHARE = 0.004
+
+
+@pytest.fixture
+def splat_all(monkeypatch):
+    """Splat every cloud of at least one point."""
+    monkeypatch.setattr(point_splat, "SPLAT_MIN_POINTS", 1)
+
+
+def _splats():
+    return get_engine().frame_graph.point_splats
+
+
+def _cloud(name: str = "c", n: int = 3000, seed: int = 3, shift=(0.0, 0.0, 0.0)) -> ps.PointCloud:
+    rng = np.random.default_rng(seed)
+    pc = ps.register_point_cloud(name, rng.normal(size=(n, 3)) * 0.5 + shift)
+    pc.set_radius(0.03, relative=False)
+    return pc
+
+
+def _raster_and_splat(monkeypatch) -> tuple[np.ndarray, np.ndarray]:
+    monkeypatch.setattr(point_splat, "SPLAT_MIN_POINTS", 10**12)
+    raster = ps.screenshot_to_buffer(transparent_bg=False)
+    assert not _splats().active
+    monkeypatch.setattr(point_splat, "SPLAT_MIN_POINTS", 1)
+    splat = ps.screenshot_to_buffer(transparent_bg=False)
+    assert _splats().active
+    return raster, splat
+
+
+def _assert_same_picture(raster: np.ndarray, splat: np.ndarray, min_covered: int = 2000):
+    covered = (np.abs(raster.astype(int) - raster[0, 0]).max(-1) > 8).sum()
+    assert covered > min_covered  # the cloud is really in the picture
+    differ = (np.abs(raster.astype(int) - splat.astype(int)).max(-1) > 8).mean()
+    assert differ < EDGE_SHARE, f"{differ:.4%} of pixels differ"
+
+
+@pytest.mark.parametrize("case", ["plain", "scalar", "color", "radii", "ortho", "ground"])
+def test_splatted_cloud_draws_the_raster_picture(offscreen_256, monkeypatch, case):
+    pc = _cloud()
+    rng = np.random.default_rng(5)
+    ps.set_ground_plane_mode("shadow_only" if case == "ground" else "none")
+    ps.look_at((0, 0.5, 3.0), (0, 0, 0))
+    if case == "scalar":
+        pc.add_scalar_quantity("s", rng.normal(size=3000), enabled=True)
+    elif case == "color":
+        pc.add_color_quantity("rgb", rng.uniform(0, 1, (3000, 3)), enabled=True)
+    elif case == "radii":
+        pc.add_scalar_quantity("r", rng.uniform(0.01, 0.06, 3000))
+        pc.set_point_radius_quantity("r", autoscale=False)
+    elif case == "ortho":
+        ps.set_view_projection_mode("orthographic")
+    _assert_same_picture(*_raster_and_splat(monkeypatch))
+
+
+def test_wide_and_near_points_are_rasterized_from_the_list(offscreen_256, monkeypatch):
+    # Close enough that some points are wider than MAX_SIDE and some cross the near plane.
+    pc = _cloud(n=400)
+    pc.set_radius(0.08, relative=False)
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0, 1.2), (0, 0, 0))
+    raster, splat = _raster_and_splat(monkeypatch)
+    _assert_same_picture(raster, splat, min_covered=20000)
+    renderer = next(iter(get_engine().frame_graph.renderers.values()))
+    listed = _splats().cloud(renderer).listed_count()
+    assert 0 < listed < 300  # both paths drew points
+    monkeypatch.setattr(point_splat, "MAX_SIDE", 1)  # every visible point listed
+    ps.screenshot_to_buffer(transparent_bg=False)
+    assert _splats().cloud(renderer).listed_count() > listed
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(transparent_bg=False), raster)
+
+
+def test_splatted_points_meet_a_mesh_in_the_depth_buffer(offscreen_256, monkeypatch):
+    _cloud()
+    # A wall through the cloud's middle hides the points behind it, and is hidden by
+    # those in front.
+    ps.register_surface_mesh("wall", np.array([[-3, -3, 0], [3, -3, 0], [3, 3, 0], [-3, 3, 0.0]]),
+                             np.array([[0, 1, 2], [0, 2, 3]])).set_color((0.9, 0.1, 0.1))
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0, 3.0), (0, 0, 0))
+    raster, splat = _raster_and_splat(monkeypatch)
+    _assert_same_picture(raster, splat)
+    red = (splat[..., 0] > 150) & (splat[..., 1] < 80)
+    assert 0.1 < red.mean() < 0.9  # the wall shows between the points in front of it
+
+
+def test_two_splatted_clouds_keep_their_own_colors(offscreen_256, monkeypatch):
+    a = _cloud("a", seed=1, shift=(-0.3, 0, 0))
+    b = _cloud("b", seed=2, shift=(0.3, 0, 0))
+    a.set_color((1.0, 0.0, 0.0))
+    b.set_color((0.0, 0.0, 1.0))
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0, 3.0), (0, 0, 0))
+    raster, splat = _raster_and_splat(monkeypatch)
+    assert len(_splats().active) == 2
+    _assert_same_picture(raster, splat)
+
+
+def test_slice_plane_cuts_a_splatted_cloud(offscreen_256, splat_all):
+    _cloud()
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0, 3.0), (0, 0, 0))
+    whole = ps.screenshot_to_buffer()[..., 3] > 0
+    ps.add_slice_plane("cut").set_pose((0, 0, 0), (1, 0, 0))
+    cut = ps.screenshot_to_buffer()[..., 3] > 0
+    assert _splats().active
+    left, right = cut[:, :118], cut[:, 138:]
+    assert left.sum() < 0.02 * whole[:, :118].sum()  # x < 0 is cut away
+    assert right.sum() > 0.9 * whole[:, 138:].sum()
+
+
+def test_picking_a_splatted_cloud_returns_its_point(offscreen_256, splat_all):
+    pts = np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0]])
+    pc = ps.register_point_cloud("two", pts)
+    pc.set_radius(0.1, relative=False)
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0, 3.0), (0, 0, 0))
+    img = ps.screenshot_to_buffer()
+    assert _splats().active and img[128, 128, 3] > 0
+    hit = ps.pick(screen_coords=(128, 128))
+    assert hit.is_hit and hit.structure_data["index"] == 0
+
+
+def test_a_transparent_cloud_is_not_splatted(offscreen_256, splat_all):
+    pc = _cloud()
+    pc.set_transparency(0.5)
+    ps.screenshot_to_buffer()
+    assert not _splats().active
+    pc.set_transparency(1.0)
+    ps.screenshot_to_buffer()
+    assert _splats().active
+    pc.set_point_render_mode("quad")  # squares: rasterized
+    ps.screenshot_to_buffer()
+    assert not _splats().active
