@@ -131,7 +131,7 @@ def test_many_points_render(offscreen_128):
 def test_early_depth_test_keeps_the_picture(offscreen_128, monkeypatch):
     """Billboards rasterized at the spheres' nearest depth, with early_depth_test where the
     device has it, give the picture of plain late depth testing: intersecting spheres, in
-    a cloud and in a batch of small clouds, cut by a plane."""
+    a cloud, in a batch of small clouds, tubes and arrows, cut by a plane."""
     from sciscope.render import shader
     from sciscope.render.engine import get_engine, reset_engine
 
@@ -145,6 +145,11 @@ def test_early_depth_test_keeps_the_picture(offscreen_128, monkeypatch):
     ps.register_surface_mesh("plane", np.array([[-3, -3, 0], [3, -3, 0], [3, 3, 0],
                                                 [-3, 3, 0.5]], float),
                              np.array([[0, 1, 2], [0, 2, 3]]))
+    nodes = rng.normal(size=(40, 3))
+    curve = ps.register_curve_network("walk", nodes, "line")
+    curve.set_radius(0.03, relative=False)
+    curve.add_vector_quantity("v", rng.normal(size=(40, 3)) * 0.4, "nodes", "ambient",
+                              enabled=True)
     ps.look_at((0.3, 0.2, 5), (0, 0, 0))
     with_test = ps.screenshot_to_buffer()
     monkeypatch.setattr(shader, "EARLY_DEPTH_FEATURE", "no such feature")

@@ -15,7 +15,11 @@ from sciscope.render.shader import EARLY_DEPTH_FEATURE, compose
 pytestmark = pytest.mark.render
 
 ENTRIES = ["point_cloud.wgsl", "surface_mesh.wgsl", "curve_network.wgsl", "ground.wgsl",
-           "composite.wgsl", "volume_grid.wgsl", "render_image.wgsl"]
+           "composite.wgsl", "volume_grid.wgsl", "render_image.wgsl", "vectors.wgsl",
+           "point_splat.wgsl"]
+#: entries whose impostors are rasterized at their nearest depth, with early depth tests
+EARLY_DEPTH_ENTRIES = ("point_cloud.wgsl", "point_batch.wgsl", "point_splat.wgsl",
+                       "curve_network.wgsl", "vectors.wgsl")
 
 
 @pytest.mark.parametrize("entry", [*ENTRIES, "point_batch.wgsl"])
@@ -23,7 +27,7 @@ ENTRIES = ["point_cloud.wgsl", "surface_mesh.wgsl", "curve_network.wgsl", "groun
 def test_entry_composes_without_directives_left(entry, early_depth):
     code = compose(entry, early_depth)
     assert "#include" not in code and "#struct" not in code and "#early" not in code
-    if entry in ("point_cloud.wgsl", "point_batch.wgsl"):
+    if entry in EARLY_DEPTH_ENTRIES:
         assert ("@early_depth_test(greater_equal)" in code) == early_depth
     if early_depth and EARLY_DEPTH_FEATURE not in get_engine().device.features:
         return  # the device cannot compile the attribute

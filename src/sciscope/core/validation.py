@@ -122,7 +122,8 @@ def as_array(
         # Check after the cast: finite float64 values can overflow float32 to inf.
         with np.errstate(all="ignore"):
             out = np.ascontiguousarray(arr, dtype=target)
-        if finite and out.size and not np.isfinite(out).all():
+        # min and max propagate NaN and reach +-inf: one pass cheaper than isfinite().all()
+        if finite and out.size and not (math.isfinite(out.min()) and math.isfinite(out.max())):
             if np.isfinite(arr).all():
                 raise ValueError(f"'{name}' holds values too large for {target}")
             raise ValueError(f"'{name}' must hold finite values (found NaN or inf)")

@@ -22,10 +22,11 @@ from .renderer import VertexInput, build_pipeline
 from .resources import BU, SS, create_uniform, storage_entry, uniform_entry, write_if_changed
 
 #: clouds with fewer points are rasterized (tests lower it)
-SPLAT_MIN_POINTS = 200_000
+SPLAT_MIN_POINTS = 25_000
 #: the widest footprint, in pixels, a point is splatted with
 MAX_SIDE = 32
 SHADER = "point_splat.wgsl"
+STAGES = ("cs_depth", "cs_id")  # in order
 WORKGROUP = 128  # point_splat.wgsl's @workgroup_size
 MAX_GROUPS = 65535  # per dispatch dimension (WebGPU's default limit)
 LISTED = VertexInput("vs_listed")
@@ -68,7 +69,7 @@ class CloudSplat:
             buf = lambda b: {"buffer": b}  # noqa: E731
             compute = [(0, self.uniform), (1, splats.keys), (2, splats.ids), (3, self.listed),
                        (4, self.args)]
-            draw = [(0, self.uniform), (5, splats.keys), (6, splats.ids), (7, self.listed)]
+            draw = [(0, self.uniform), (6, splats.ids), (7, self.listed)]
             self.groups = tuple(
                 self.device.create_bind_group(
                     layout=layout, entries=[{"binding": i, "resource": buf(b)} for i, b in items])
@@ -98,8 +99,8 @@ class PointSplats:
             entries=[uniform_entry(0, SPLAT, SS.COMPUTE), *map(_rw_storage, range(1, 5))])
         self.draw_layout = device.create_bind_group_layout(
             label="splat draw",
-            entries=[uniform_entry(0, SPLAT), storage_entry(5, SS.FRAGMENT),
-                     storage_entry(6, SS.FRAGMENT), storage_entry(7, SS.VERTEX)])
+            entries=[uniform_entry(0, SPLAT), storage_entry(6, SS.FRAGMENT),
+                     storage_entry(7, SS.VERTEX)])
         self.initial_args = device.create_buffer_with_data(
             data=INITIAL_ARGS.tobytes(), usage=BU.COPY_SRC)
         self.size = (0, 0)
@@ -143,7 +144,7 @@ class PointSplats:
             encoder.copy_buffer_to_buffer(self.initial_args, 0, cloud.args, 0, 16)
             work.append((r, cloud))
         cpass = encoder.begin_compute_pass(label="point splats")
-        for stage in ("cs_depth", "cs_id"):
+        for stage in STAGES:
             for r, cloud in work:
                 cpass.set_pipeline(self._compute_pipeline(frame, r, stage))
                 for i, g in enumerate((frame.camera_bind_group, r.bind_group,

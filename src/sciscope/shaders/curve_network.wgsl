@@ -193,8 +193,11 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     }
     out.view_pos = vec3f(corner, zq);
     out.clip = view_to_clip(out.view_pos);
-    // Any depth inside the clip volume: the fragment shader writes the real one.
-    out.clip.z = 0.5 * out.clip.w;
+    // At the element's nearest depth (z is linear along the axis, so no point of the
+    // frustum is nearer than an end's center plus its radius): every depth fs_main writes
+    // is at or behind it, which lets early_depth_test drop hidden fragments unshaded.
+    let front = min(max(pa.z + ra, pb.z + rb), zc);
+    out.clip.z = clamp(depth_of_view_point(vec3f(0.0, 0.0, front)), 0.0, 1.0) * out.clip.w;
     return out;
 }
 
@@ -356,7 +359,9 @@ fn fs_pick(in: VertexOut) -> PickOut {
     return pick_out(element, bitcast<u32>(eh.axial), eh.view_pos);
 }
 
+// Every depth written is at or behind the rasterized one (see vs_main).
 @fragment
+#early_depth_test(greater_equal)
 fn fs_main(in: VertexOut) -> FragmentOut {
     let eh = element_hit(in);
     if (!eh.hit) {

@@ -1,24 +1,23 @@
 // point_splat: big opaque point clouds splatted by compute shaders (render/point_splat.py).
 // The point cloud shader, plus:
 //   cs_depth   one thread per point: ray-casts its sphere at every pixel of its screen
-//              footprint and keeps each pixel's nearest depth (atomicMax of an inverted
-//              key, so that the cleared buffer, 0, is the farthest); points that the splat
-//              cannot draw exactly (too wide, or crossing the near plane) are listed
+//              footprint and keeps each pixel's nearest hit (atomicMax of a key that grows
+//              toward the eye, so that the cleared buffer, 0, is the farthest); points
+//              the splat cannot draw exactly (too wide, crossing the near plane) are listed
 //   cs_id      the same rays again: where a point's key is the pixel's, its id is kept
 //   vs_listed  the listed points, rasterized as in point_cloud.wgsl (an indirect draw)
 //   vs_resolve / fs_resolve  a full-screen triangle in the scene pass shading each pixel's
-//              point, at its depth, so that it meets the other structures' depths
+//              point and writing its depth, so that it meets the other structures
 // Bind group 3 (compute): u_splat, s_keys, s_ids, s_listed, s_listed_args;
-//              (draw):    u_splat, r_keys, r_ids, r_listed.
+//              (draw):    u_splat, r_ids, r_listed.
 #include "point_cloud.wgsl"
 #struct SplatUniforms
 @group(3) @binding(0) var<uniform> u_splat: SplatUniforms;
 @group(3) @binding(1) var<storage, read_write> s_keys: array<atomic<u32>>;
 @group(3) @binding(2) var<storage, read_write> s_ids: array<atomic<u32>>;
 @group(3) @binding(3) var<storage, read_write> s_listed: array<u32>;
-// draw_indirect arguments: vertex count (3 per listed point), instances, first vertex, first instance
+// draw_indirect arguments: vertices (3 per listed point), instances, first vertex and instance
 @group(3) @binding(4) var<storage, read_write> s_listed_args: array<atomic<u32>, 4>;
-@group(3) @binding(5) var<storage, read> r_keys: array<u32>;
 @group(3) @binding(6) var<storage, read> r_ids: array<u32>;
 @group(3) @binding(7) var<storage, read> r_listed: array<u32>;
 
@@ -34,16 +33,45 @@ struct Footprint {
     hi: vec2u,
 };
 
-// The view-space point at z = -1 on the ray through a pixel (its center in framebuffer
-// coordinates, as a fragment's position): the same ray as a rasterized fragment's.
-fn pixel_view_point(pixel: vec2f) -> vec3f {
-    let ndc = vec2f(pixel.x * 2.0 * u_camera.viewport.z - 1.0,
-                    1.0 - pixel.y * 2.0 * u_camera.viewport.w);
+// Pixel (x, y)'s ray, the one a rasterized fragment at its center casts, is set by the
+// pair  pixel * scale + offset: in perspective the ray from the eye through that point of
+// the plane z = -1, in ortho the ray down -z from that point of the plane z = 0.
+struct PixelRays {
+    scale: vec2f,
+    offset: vec2f,
+};
+
+fn pixel_rays() -> PixelRays {
     let p = u_camera.proj;
-    if (u_camera.is_ortho != 0u) {
-        return vec3f((ndc.x - p[3][0]) / p[0][0], (ndc.y - p[3][1]) / p[1][1], -1.0);
+    let vp = u_camera.viewport;
+    let ndc_scale = vec2f(2.0 * vp.z, -2.0 * vp.w);
+    let ndc_offset = vec2f(vp.z - 1.0, 1.0 - vp.w);  // pixel centers
+    let shift = select(vec2f(p[2][0], p[2][1]), -vec2f(p[3][0], p[3][1]), ORTHO);
+    let inv = 1.0 / vec2f(p[0][0], p[1][1]);
+    return PixelRays(ndc_scale * inv, (ndc_offset + shift) * inv);
+}
+
+// The ray parameter of the sphere's front on ray `xy` (its view z is -t), or MISS.
+const MISS = 3.0e38;
+
+fn front_t(xy: vec2f, c: vec3f, r: f32) -> f32 {
+    if (ORTHO) {
+        let dxy = xy - c.xy;
+        let s = r * r - dot(dxy, dxy);
+        return select(-(c.z + sqrt(s)), MISS, s < 0.0);
     }
-    return vec3f((ndc.x + p[2][0]) / p[0][0], (ndc.y + p[2][1]) / p[1][1], -1.0);
+    let a = dot(xy, xy) + 1.0;
+    let dc = dot(xy, c.xy) - c.z;
+    let disc = dc * dc - a * (dot(c, c) - r * r);
+    return select((dc - sqrt(disc)) / a, MISS, disc < 0.0);
+}
+
+// The view-space point at ray parameter t.
+fn ray_point(xy: vec2f, t: f32) -> vec3f {
+    if (ORTHO) {
+        return vec3f(xy, -t);
+    }
+    return vec3f(t * xy, -t);
 }
 
 fn footprint(point: u32) -> Footprint {
@@ -104,14 +132,11 @@ fn footprint(point: u32) -> Footprint {
     return fp;
 }
 
-// The depth key of the sphere's front at pixel (x, y): larger is nearer; 0: a miss.
-fn splat_key(fp: Footprint, x: u32, y: u32) -> u32 {
-    let view_pos = pixel_view_point(vec2f(f32(x), f32(y)) + 0.5);
-    let hit = ray_sphere_hit(view_pos, fp.center, fp.radius);
-    if (hit.w == 0.0) {
-        return 0u;
-    }
-    return ~bitcast<u32>(clamp(depth_of_view_point(hit.xyz), 0.0, 1.0));
+// The depth key of a ray parameter: larger is nearer (the order of view z), never 0
+// for a hit (unsigned order of floats: flip the sign bit of positives, all bits of negatives).
+fn depth_key(t: f32) -> u32 {
+    let bits = bitcast<u32>(t);
+    return ~select(bits | 0x80000000u, ~bits, (bits & 0x80000000u) != 0u);
 }
 
 fn splat_point(gid: vec3u) -> u32 {
@@ -131,12 +156,16 @@ fn cs_depth(@builtin(global_invocation_id) gid: vec3u) {
     if (fp.kind != SPLAT_PIXELS) {
         return;
     }
+    let rays = pixel_rays();
     for (var y = fp.lo.y; y < fp.hi.y; y = y + 1u) {
+        let ray_y = f32(y) * rays.scale.y + rays.offset.y;
         for (var x = fp.lo.x; x < fp.hi.x; x = x + 1u) {
-            let key = splat_key(fp, x, y);
+            let t = front_t(vec2f(f32(x) * rays.scale.x + rays.offset.x, ray_y), fp.center,
+                            fp.radius);
+            let key = depth_key(t);
             let i = y * u_splat.width + x;
             // A plain load first: most pixels of a dense cloud are already nearer.
-            if (key > atomicLoad(&s_keys[i])) {
+            if (t != MISS && key > atomicLoad(&s_keys[i])) {
                 atomicMax(&s_keys[i], key);
             }
         }
@@ -154,11 +183,14 @@ fn cs_id(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let id = u_splat.id_base + point + 1u;
+    let rays = pixel_rays();
     for (var y = fp.lo.y; y < fp.hi.y; y = y + 1u) {
+        let ray_y = f32(y) * rays.scale.y + rays.offset.y;
         for (var x = fp.lo.x; x < fp.hi.x; x = x + 1u) {
-            let key = splat_key(fp, x, y);
+            let t = front_t(vec2f(f32(x) * rays.scale.x + rays.offset.x, ray_y), fp.center,
+                            fp.radius);
             let i = y * u_splat.width + x;
-            if (key != 0u && key == atomicLoad(&s_keys[i])) {
+            if (t != MISS && depth_key(t) == atomicLoad(&s_keys[i])) {
                 atomicMax(&s_ids[i], id);  // the largest id on equal depths: no flicker
             }
         }
@@ -188,17 +220,17 @@ fn fs_resolve(@builtin(position) frag: vec4f) -> ImpostorOut {
     let point = id - u_splat.id_base - 1u;
     let center = point_center(point);
     let radius = point_radius(point);
-    // The splat's ray again, for the normal (clamped to the silhouette, where rounding
-    // could miss by a hair).
-    let view_pos = pixel_view_point(frag.xy);
-    let origin = view_ray_origin(view_pos);
-    let dir = view_ray_dir(view_pos);
-    let oc = origin - center;
-    let b = dot(oc, dir);
-    let h = max(b * b - (dot(oc, oc) - radius * radius), 0.0);
-    let hit = origin + (-b - sqrt(h)) * dir;
+    // The splat's ray again, for the normal and the depth (clamped to the silhouette,
+    // where rounding could miss by a hair).
+    let rays = pixel_rays();
+    let xy = vec2f(pixel) * rays.scale + rays.offset;
+    var t = front_t(xy, center, radius);
+    if (t == MISS) {  // the ray's closest approach to the center
+        t = select((dot(xy, center.xy) - center.z) / (dot(xy, xy) + 1.0), -center.z, ORTHO);
+    }
+    let hit = ray_point(xy, t);
     var out: ImpostorOut;
-    out.color = shade_point(point, (hit - center) / radius);
-    out.depth = bitcast<f32>(~r_keys[i]);
+    out.color = shade_point(point, normalize(hit - center));
+    out.depth = depth_of_view_point(hit);
     return out;
 }

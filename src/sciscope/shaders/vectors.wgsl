@@ -91,8 +91,10 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     var out: VertexOut;
     out.view_pos = vec3f(end + q.y * reach * vec2f(-e.y, e.x), zq);
     out.clip = view_to_clip(out.view_pos);
-    // Any depth inside the clip volume: the fragment shader writes the real one.
-    out.clip.z = 0.5 * out.clip.w;
+    // At the nearest depth of the two end spheres, which hold the arrow: every depth
+    // fs_main writes is at or behind it, so early_depth_test may drop hidden fragments.
+    let front = min(max(pa.z, pb.z) + r, zc);
+    out.clip.z = clamp(depth_of_view_point(vec3f(0.0, 0.0, front)), 0.0, 1.0) * out.clip.w;
     out.tail = tail;
     out.tip = tip;
     out.radius = r;
@@ -167,7 +169,9 @@ struct FragmentOut {
     @builtin(frag_depth) depth: f32,
 };
 
+// Every depth written is at or behind the rasterized one (see vs_main).
 @fragment
+#early_depth_test(greater_equal)
 fn fs_main(in: VertexOut) -> FragmentOut {
     let o = view_ray_origin(in.view_pos);
     let d = view_ray_dir(in.view_pos);
