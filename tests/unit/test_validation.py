@@ -295,3 +295,22 @@ def test_check_no_extra_kwargs_names_them():
     check_no_extra_kwargs("f", {})
     with pytest.raises(TypeError, match="f\\(\\).*alpha, beta"):
         check_no_extra_kwargs("f", {"beta": 1, "alpha": 2})
+
+
+@pytest.mark.parametrize("bad_row", [0, 1234, 99_999])
+def test_as_array_casts_big_arrays_in_parts_and_checks_every_part(monkeypatch, bad_row):
+    from sciscope.core import validation
+
+    monkeypatch.setattr(validation, "PARALLEL_CAST_VALUES", 1000)  # split 100k rows
+    values = np.random.default_rng(0).normal(size=(100_000, 3))[:, ::-1]  # not contiguous
+    out = as_array("points", values, (None, 3))
+    assert out.flags["C_CONTIGUOUS"] and out.dtype == np.float32
+    np.testing.assert_array_equal(out, values.astype(np.float32))
+    values = values.copy()
+    values[bad_row, 2] = np.nan
+    with pytest.raises(ValueError, match="'points' must hold finite values"):
+        as_array("points", values, (None, 3))
+    values[bad_row, 2] = 1e39  # finite, but not as float32
+    with pytest.raises(ValueError, match="too large for float32"):
+        as_array("points", values, (None, 3))
+    assert as_array("points", values, (None, 3), finite=False)[bad_row, 2] == np.inf

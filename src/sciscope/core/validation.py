@@ -120,15 +120,46 @@ def as_array(
         if arr.dtype.kind == "b":
             raise TypeError(f"'{name}' must hold numbers, got booleans")
         # Check after the cast: finite float64 values can overflow float32 to inf.
-        with np.errstate(all="ignore"):
-            out = np.ascontiguousarray(arr, dtype=target)
-        # min and max propagate NaN and reach +-inf: one pass cheaper than isfinite().all()
-        if finite and out.size and not (math.isfinite(out.min()) and math.isfinite(out.max())):
+        out, all_finite = _cast_floats(arr, target, finite)
+        if not all_finite:
             if np.isfinite(arr).all():
                 raise ValueError(f"'{name}' holds values too large for {target}")
             raise ValueError(f"'{name}' must hold finite values (found NaN or inf)")
         return out
     return np.ascontiguousarray(arr, dtype=target)
+
+
+#: arrays of at least this many values are cast by several threads (numpy's casts release
+#: the GIL; one thread is bound by its core's memory bandwidth)
+PARALLEL_CAST_VALUES = 1 << 20
+_cast_pool = None
+
+
+def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool) -> tuple[np.ndarray, bool]:
+    """``arr`` as a C-contiguous ``target`` array, and whether all of it is finite (True
+    when ``finite`` is off)."""
+    same = arr.dtype == target and arr.flags.c_contiguous
+    out = arr if same else np.empty(arr.shape, target)
+
+    def part(rows: slice) -> bool:
+        if not same:
+            with np.errstate(all="ignore"):
+                np.copyto(out[rows], arr[rows], casting="unsafe")
+        # min and max propagate NaN and reach +-inf: cheaper than isfinite().all()
+        o = out[rows]
+        return not finite or not o.size or (math.isfinite(o.min()) and math.isfinite(o.max()))
+
+    workers = min(4, os.cpu_count() or 1)
+    if arr.ndim == 0 or arr.size < PARALLEL_CAST_VALUES or workers < 2:
+        return out, part(slice(None))
+    global _cast_pool
+    if _cast_pool is None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _cast_pool = ThreadPoolExecutor(workers, thread_name_prefix="sciscope-cast")
+    step = -(-arr.shape[0] // workers)
+    parts = [slice(i, i + step) for i in range(0, arr.shape[0], step)]
+    return out, all(list(_cast_pool.map(part, parts)))
 
 
 def check_indices(name: str, indices: np.ndarray, upper: int) -> None:
