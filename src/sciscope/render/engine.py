@@ -22,6 +22,7 @@ from . import (  # noqa: F401
 from .camera_view import CameraViewRenderer  # noqa: F401
 from .device import DeviceInfo, get_device
 from .frame import FrameGraph
+from .readback import TextureReader
 from .resources import TU, SharedResources
 
 # A plain unorm target: the composite pass encodes sRGB itself, and the UI pass then blends
@@ -38,6 +39,7 @@ class Engine:
         self.shared = SharedResources(self.device)
         self.frame_graph = FrameGraph(self.device, self.shared)
         self._offscreen: tuple[int, int, wgpu.GPUTexture] | None = None
+        self.reader = TextureReader(self.device)
 
     def _offscreen_target(self, width: int, height: int) -> wgpu.GPUTexture:
         if self._offscreen is None or self._offscreen[:2] != (width, height):
@@ -58,12 +60,7 @@ class Engine:
         tex = self._offscreen_target(w, h)
         self.frame_graph.render(scene, tex.create_view(), OFFSCREEN_FORMAT, w, h,
                                 transparent_bg, ui=ui)
-        data = self.device.queue.read_texture(
-            {"texture": tex, "origin": (0, 0, 0), "mip_level": 0},
-            {"offset": 0, "bytes_per_row": w * 4, "rows_per_image": h},
-            (w, h, 1),
-        )
-        return np.frombuffer(data, np.uint8).reshape(h, w, 4).copy()
+        return self.reader.read(tex, w, h)
 
 
 _engine: Engine | None = None

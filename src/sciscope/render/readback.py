@@ -1,0 +1,51 @@
+"""Reading a rendered texture back to numpy through one kept, mappable buffer.
+
+``queue.read_texture`` makes and drops a buffer per call and copies the pixels twice;
+a screenshot loop (benchmarks, videos, notebooks) reads the same size every frame.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from .resources import BU
+
+ROW_ALIGN = 256  # WebGPU's bytes_per_row alignment for texture-to-buffer copies
+
+
+class TextureReader:
+    """Reads whole RGBA8 textures into (H, W, 4) uint8 arrays."""
+
+    def __init__(self, device: wgpu.GPUDevice):
+        self.device = device
+        self._buffer: wgpu.GPUBuffer | None = None
+
+    def read(self, texture: wgpu.GPUTexture, width: int, height: int) -> np.ndarray:
+        """A new array holding ``texture``'s pixels (4 bytes each), rows from the top."""
+        row = -(-width * 4 // ROW_ALIGN) * ROW_ALIGN
+        size = row * height
+        if self._buffer is None or self._buffer.size < size:
+            if self._buffer is not None:
+                self._buffer.destroy()
+            self._buffer = self.device.create_buffer(
+                label="readback", size=size, usage=BU.COPY_DST | BU.MAP_READ)
+        encoder = self.device.create_command_encoder(label="readback")
+        encoder.copy_texture_to_buffer(
+            {"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
+            {"buffer": self._buffer, "offset": 0, "bytes_per_row": row,
+             "rows_per_image": height},
+            (width, height, 1))
+        self.device.queue.submit([encoder.finish()])
+        self._buffer.map_sync("read", 0, size)
+        try:
+            mapped = np.frombuffer(self._buffer.read_mapped(0, size, copy=False), np.uint8)
+            # One copy, dropping the row padding.
+            return mapped.reshape(height, row)[:, :width * 4].reshape(height, width, 4).copy()
+        finally:
+            self._buffer.unmap()
+
+    def release(self) -> None:
+        if self._buffer is not None:
+            self._buffer.destroy()
+            self._buffer = None
