@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import sciscope as ps
-from sciscope.render import point_splat
+from sciscope.render import splat as splat_module
 from sciscope.render.engine import get_engine
 
 pytestmark = pytest.mark.render
@@ -19,11 +19,11 @@ EDGE_SHARE = 0.004
 @pytest.fixture
 def splat_all(monkeypatch):
     """Splat every cloud of at least one point."""
-    monkeypatch.setattr(point_splat, "SPLAT_MIN_POINTS", 1)
+    monkeypatch.setattr(splat_module, "SPLAT_MIN_ELEMENTS", 1)
 
 
 def _splats():
-    return get_engine().frame_graph.point_splats
+    return get_engine().frame_graph.splats
 
 
 def _cloud(name: str = "c", n: int = 3000, seed: int = 3, shift=(0.0, 0.0, 0.0)) -> ps.PointCloud:
@@ -34,10 +34,10 @@ def _cloud(name: str = "c", n: int = 3000, seed: int = 3, shift=(0.0, 0.0, 0.0))
 
 
 def _raster_and_splat(monkeypatch) -> tuple[np.ndarray, np.ndarray]:
-    monkeypatch.setattr(point_splat, "SPLAT_MIN_POINTS", 10**12)
+    monkeypatch.setattr(splat_module, "SPLAT_MIN_ELEMENTS", 10**12)
     raster = ps.screenshot_to_buffer(transparent_bg=False)
     assert not _splats().active
-    monkeypatch.setattr(point_splat, "SPLAT_MIN_POINTS", 1)
+    monkeypatch.setattr(splat_module, "SPLAT_MIN_ELEMENTS", 1)
     splat = ps.screenshot_to_buffer(transparent_bg=False)
     assert _splats().active
     return raster, splat
@@ -77,11 +77,11 @@ def test_wide_and_near_points_are_rasterized_from_the_list(offscreen_256, monkey
     raster, splat = _raster_and_splat(monkeypatch)
     _assert_same_picture(raster, splat, min_covered=20000)
     renderer = next(iter(get_engine().frame_graph.renderers.values()))
-    listed = _splats().cloud(renderer).listed_count()
+    listed = _splats().state(renderer).listed_count(3)
     assert 0 < listed < 300  # both paths drew points
-    monkeypatch.setattr(point_splat, "MAX_SIDE", 1)  # every visible point listed
+    monkeypatch.setattr(splat_module, "MAX_SIDE", 1)  # every visible point listed
     ps.screenshot_to_buffer(transparent_bg=False)
-    assert _splats().cloud(renderer).listed_count() > listed
+    assert _splats().state(renderer).listed_count(3) > listed
     np.testing.assert_array_equal(ps.screenshot_to_buffer(transparent_bg=False), raster)
 
 

@@ -23,7 +23,7 @@ from .layout import CAMERA
 from .peel import PeelPass
 from .pick import PickPass, PickSample
 from .point_batch import PointBatches
-from .point_splat import PointSplats
+from .splat import Splats
 from .render_image import RenderImagePass
 from .renderer import StructureRenderer, draw_renderers, renderer_class_for
 from .resources import TU, SharedResources, begin_cleared_pass, create_uniform, write_if_changed
@@ -51,7 +51,7 @@ class FrameContext:
     #: drawn from the scene camera (False: the ground's mirror and light passes), so
     #: renderers may skip what that camera cannot see
     main_view: bool = True
-    #: this frame's splatted point clouds (point_splat.py), or None (a pick frame)
+    #: this frame's splatted structures (splat.py), or None (a pick frame)
     splats: Any = None
 
 
@@ -85,7 +85,7 @@ class FrameGraph:
         self.frames_rendered = 0
         self.bundles: dict = {}  # the opaque draws' render bundle (draw_renderers)
         self.point_batches = PointBatches(device, shared)  # small plain clouds, one draw
-        self.point_splats = PointSplats(device, shared)  # big opaque clouds, by compute
+        self.splats = Splats(device, shared)  # big opaque impostor structures
         #: GPU time of the scene and composite passes (benchmarks; off by default)
         self.gpu_timer = GpuTimer(device, device.features)
 
@@ -182,7 +182,7 @@ class FrameGraph:
         ls = scene.length_scale
         self._write_camera(scene, sw, sh, ls)
         frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls, sw, sh,
-                             splats=self.point_splats)
+                             splats=self.splats)
         draw_scene = bool(scene.options.render_scene)  # set_render_scene(False): no 3D
         shown = self._sync_renderers(frame, batch=True) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
@@ -212,7 +212,7 @@ class FrameGraph:
             self.gpu_timer.begin(encoder)
             if draw_ground:  # mirror / shadow passes, only in the modes that need them
                 self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
-            self.point_splats.encode(encoder, frame, opaque)
+            self.splats.encode(encoder, frame, opaque)
             rpass = begin_cleared_pass(encoder, color, depth)
             draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
             if draw_scene:

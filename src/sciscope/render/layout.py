@@ -201,13 +201,14 @@ RENDER_IMAGE = UniformLayout(
     ],
 )
 
-# One splatted point cloud's compute dispatch and resolve (render/point_splat.py).
+# One splatted structure's compute dispatch and resolve (render/splat.py).
 SPLAT = UniformLayout(
     "SplatUniforms",
     [
         ("width", "u32"),  # the splat targets' size in pixels (the scene pass's)
         ("height", "u32"),
-        ("id_base", "u32"),  # the cloud's point i is splatted as id id_base + i + 1
+        ("elements", "u32"),  # points, or edges then nodes
+        ("id_base", "u32"),  # the structure's element i is splatted as id id_base + i + 1
         ("max_side", "u32"),  # points with a wider footprint (pixels) are rasterized
         ("row_threads", "u32"),  # threads per row of workgroups (2D dispatches)
     ],

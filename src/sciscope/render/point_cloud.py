@@ -11,7 +11,7 @@ import numpy as np
 import wgpu
 
 from ..structures.point_cloud import PointCloud
-from . import point_splat
+from . import splat
 from .layout import STRUCTURE
 from .renderer import StructureRenderer, register_renderer
 from .resources import (
@@ -131,24 +131,31 @@ class PointCloudRenderer(StructureRenderer):
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return element, {"index": element}
 
+    splat_shader = "point_splat.wgsl"
+
+    def splat_elements(self) -> int:
+        return self.structure.n_points()
+
     def can_splat(self, frame) -> bool:
-        """Whether this (opaque) cloud may be splatted in the scene pass (point_splat.py)."""
+        """Whether this (opaque) cloud may be splatted in the scene pass (render/splat.py)."""
         pc: PointCloud = self.structure
-        return (pc.n_points() >= point_splat.SPLAT_MIN_POINTS and not self.chunks
+        return (splat.splat_wanted(pc.n_points()) and not self.chunks
                 and pc.options.point_render_mode == "sphere")
 
     def splat_constants(self, frame) -> dict:
         pc: PointCloud = self.structure
         return {"HAS_RADII": pc.options.radius_quantity is not None,
-                # An override, not u_camera.is_ortho: see point_vertex in point_cloud.wgsl.
-                "ORTHO": frame.scene.camera.projection_mode == "orthographic"}
+                "SPLAT_ORTHO": frame.scene.camera.projection_mode == "orthographic"}
 
     def draw(self, pass_kind: str, rpass, frame) -> None:
         pc: PointCloud = self.structure
         if pc.n_points() == 0:
             return
-        constants = {**self.base_constants(), **self.splat_constants(frame)}
+        constants = self.base_constants()
+        constants["HAS_RADII"] = pc.options.radius_quantity is not None
         constants["QUAD_MODE"] = pc.options.point_render_mode == "quad"
+        # An override, not u_camera.is_ortho: see point_vertex in point_cloud.wgsl.
+        constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
         if pass_kind == "opaque" and frame.splats is not None and \
                 frame.splats.draws(self, frame):

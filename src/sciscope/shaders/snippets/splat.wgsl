@@ -1,0 +1,213 @@
+// splat: opaque impostors splatted by compute shaders (render/splat.py), for the entry
+// shaders point_splat.wgsl and curve_splat.wgsl. Each element (a point, an edge, a node)
+// is one compute thread:
+//   cs_depth  finds the element's screen footprint and casts the rays of its pixels,
+//             keeping each pixel's nearest hit (atomicMax of a key that grows toward the
+//             eye, so that the cleared buffer, 0, is the farthest); elements the splat
+//             cannot draw exactly (too wide, crossing the near plane) are listed instead
+//   cs_id     the same rays again: where an element's key is the pixel's, its id is kept
+//   vs_resolve  a full-screen triangle; the entry's fs_resolve shades each pixel's element
+//             (splat_pixel_element) and writes its depth, meeting the other structures
+// The entry shader provides:
+//   const LISTED_VERTICES: u32        vertices of one listed element in its vs_listed
+//   fn splat_footprint(element: u32) -> Footprint   (kind, p0, p1, flags; then splat_rect)
+//   fn splat_front(fp: Footprint, xy: vec2f) -> f32  the hit's -z on ray xy, or SPLAT_MISS
+// Bind group 3 (compute): u_splat, s_keys, s_ids, s_listed, s_listed_args;
+//              (draw):    u_splat, r_ids, r_listed.
+// Includes snippets/camera.wgsl and snippets/sphere_impostor.wgsl.
+#include "snippets/camera.wgsl"
+#include "snippets/sphere_impostor.wgsl"
+#struct SplatUniforms
+@group(3) @binding(0) var<uniform> u_splat: SplatUniforms;
+@group(3) @binding(1) var<storage, read_write> s_keys: array<atomic<u32>>;
+@group(3) @binding(2) var<storage, read_write> s_ids: array<atomic<u32>>;
+@group(3) @binding(3) var<storage, read_write> s_listed: array<u32>;
+// draw_indirect arguments: vertices (LISTED_VERTICES per element), instances, first
+// vertex and first instance
+@group(3) @binding(4) var<storage, read_write> s_listed_args: array<atomic<u32>, 4>;
+@group(3) @binding(6) var<storage, read> r_ids: array<u32>;
+@group(3) @binding(7) var<storage, read> r_listed: array<u32>;
+
+// The camera projection, as an override (see point_vertex in point_cloud.wgsl).
+override SPLAT_ORTHO: bool = false;
+
+const SPLAT_NONE = 0u;  // culled or off screen
+const SPLAT_PIXELS = 1u;  // splatted over the pixels lo..hi (hi exclusive)
+const SPLAT_LISTED = 2u;  // rasterized
+const SPLAT_MISS = 3.0e38;
+const NO_ELEMENT = 0xffffffffu;
+
+struct Footprint {
+    kind: u32,
+    lo: vec2u,
+    hi: vec2u,
+    p0: vec4f,  // the entry's element data (e.g. a view-space center and radius)
+    p1: vec4f,
+    flags: u32,
+};
+
+// Pixel (x, y)'s ray, the one a rasterized fragment at its center casts, is set by the
+// pair  pixel * scale + offset: in perspective the ray from the eye through that point of
+// the plane z = -1, in ortho the ray down -z from that point of the plane z = 0.
+struct PixelRays {
+    scale: vec2f,
+    offset: vec2f,
+};
+
+fn pixel_rays() -> PixelRays {
+    let p = u_camera.proj;
+    let vp = u_camera.viewport;
+    let ndc_scale = vec2f(2.0 * vp.z, -2.0 * vp.w);
+    let ndc_offset = vec2f(vp.z - 1.0, 1.0 - vp.w);  // pixel centers
+    let shift = select(vec2f(p[2][0], p[2][1]), -vec2f(p[3][0], p[3][1]), SPLAT_ORTHO);
+    let inv = 1.0 / vec2f(p[0][0], p[1][1]);
+    return PixelRays(ndc_scale * inv, (ndc_offset + shift) * inv);
+}
+
+// A view-space point on ray xy, as the rasterized fragments' view_pos (view_ray_origin
+// and view_ray_dir give the ray back).
+fn ray_view_pos(xy: vec2f) -> vec3f {
+    return vec3f(xy, -1.0);
+}
+
+// The screen rectangle of view-space points, in pixels (far: a point at or behind the eye).
+struct Rect {
+    lo: vec2f,
+    hi: vec2f,
+    behind: bool,
+};
+
+fn empty_rect() -> Rect {
+    return Rect(vec2f(1e30), vec2f(-1e30), false);
+}
+
+fn rect_add(r: Rect, p_view: vec3f) -> Rect {
+    let clip = view_to_clip(p_view);
+    if (clip.w <= 0.0) {
+        return Rect(r.lo, r.hi, true);
+    }
+    let size = vec2f(f32(u_splat.width), f32(u_splat.height));
+    let px = vec2f(clip.x / clip.w + 1.0, 1.0 - clip.y / clip.w) * 0.5 * size;
+    return Rect(min(r.lo, px), max(r.hi, px), r.behind);
+}
+
+// The rectangle with a sphere's billboard square, which holds its silhouette.
+fn rect_add_sphere(r: Rect, center: vec3f, radius: f32) -> Rect {
+    var out = r;
+    for (var i = 0u; i < 4u; i = i + 1u) {
+        let corner = vec2f(select(-1.0, 1.0, (i & 1u) != 0u), select(-1.0, 1.0, (i & 2u) != 0u));
+        out = rect_add(out, billboard_corner(center, radius, corner, !SPLAT_ORTHO));
+    }
+    return out;
+}
+
+// `fp` splatted over the pixels whose centers lie in `r` (clamped to the target): or
+// listed, when a corner is behind the eye or a side is wider than u_splat.max_side; or
+// none, off screen.
+fn splat_rect(fp: Footprint, r: Rect) -> Footprint {
+    var out = fp;
+    if (r.behind) {
+        out.kind = SPLAT_LISTED;
+        return out;
+    }
+    let size = vec2f(f32(u_splat.width), f32(u_splat.height));
+    let first = vec2i(ceil(clamp(r.lo - 0.5, vec2f(-1.0), size + 1.0)));
+    let last = vec2i(floor(clamp(r.hi - 0.5, vec2f(-1.0), size + 1.0))) + 1;
+    let a = max(first, vec2i(0));
+    let b = min(last, vec2i(size));
+    out.kind = SPLAT_NONE;
+    if (any(b <= a)) {
+        return out;
+    }
+    let side = b - a;
+    out.kind = select(SPLAT_PIXELS, SPLAT_LISTED, u32(max(side.x, side.y)) > u_splat.max_side);
+    out.lo = vec2u(a);
+    out.hi = vec2u(b);
+    return out;
+}
+
+// The depth key of a hit's -z: larger is nearer, never 0 for a hit (the unsigned order
+// of floats: flip the sign bit of positives, all bits of negatives).
+fn depth_key(minus_z: f32) -> u32 {
+    let bits = bitcast<u32>(minus_z);
+    return ~select(bits | 0x80000000u, ~bits, (bits & 0x80000000u) != 0u);
+}
+
+fn splat_element(gid: vec3u) -> u32 {
+    return gid.y * u_splat.row_threads + gid.x;
+}
+
+@compute @workgroup_size(128)
+fn cs_depth(@builtin(global_invocation_id) gid: vec3u) {
+    let element = splat_element(gid);
+    if (element >= u_splat.elements) {
+        return;
+    }
+    let fp = splat_footprint(element);
+    if (fp.kind == SPLAT_LISTED) {
+        s_listed[atomicAdd(&s_listed_args[0], LISTED_VERTICES) / LISTED_VERTICES] = element;
+    }
+    if (fp.kind != SPLAT_PIXELS) {
+        return;
+    }
+    let rays = pixel_rays();
+    for (var y = fp.lo.y; y < fp.hi.y; y = y + 1u) {
+        let ray_y = f32(y) * rays.scale.y + rays.offset.y;
+        for (var x = fp.lo.x; x < fp.hi.x; x = x + 1u) {
+            let minus_z = splat_front(fp, vec2f(f32(x) * rays.scale.x + rays.offset.x, ray_y));
+            let key = depth_key(minus_z);
+            let i = y * u_splat.width + x;
+            // A plain load first: most pixels of a dense cloud are already nearer.
+            if (minus_z != SPLAT_MISS && key > atomicLoad(&s_keys[i])) {
+                atomicMax(&s_keys[i], key);
+            }
+        }
+    }
+}
+
+@compute @workgroup_size(128)
+fn cs_id(@builtin(global_invocation_id) gid: vec3u) {
+    let element = splat_element(gid);
+    if (element >= u_splat.elements) {
+        return;
+    }
+    let fp = splat_footprint(element);
+    if (fp.kind != SPLAT_PIXELS) {
+        return;
+    }
+    let id = u_splat.id_base + element + 1u;
+    let rays = pixel_rays();
+    for (var y = fp.lo.y; y < fp.hi.y; y = y + 1u) {
+        let ray_y = f32(y) * rays.scale.y + rays.offset.y;
+        for (var x = fp.lo.x; x < fp.hi.x; x = x + 1u) {
+            let minus_z = splat_front(fp, vec2f(f32(x) * rays.scale.x + rays.offset.x, ray_y));
+            let i = y * u_splat.width + x;
+            if (minus_z != SPLAT_MISS && depth_key(minus_z) == atomicLoad(&s_keys[i])) {
+                atomicMax(&s_ids[i], id);  // the largest id on equal depths: no flicker
+            }
+        }
+    }
+}
+
+@vertex
+fn vs_resolve(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4f {
+    let uv = vec2f(f32((vertex << 1u) & 2u), f32(vertex & 2u));  // (0,0) (2,0) (0,2)
+    return vec4f(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+// This draw's element at a fragment of the resolve triangle, or NO_ELEMENT (another
+// structure's pixel, or none).
+fn splat_pixel_element(frag: vec4f) -> u32 {
+    let pixel = vec2u(frag.xy);
+    let id = r_ids[pixel.y * u_splat.width + pixel.x];
+    if (id <= u_splat.id_base || id > u_splat.id_base + u_splat.elements) {
+        return NO_ELEMENT;
+    }
+    return id - u_splat.id_base - 1u;
+}
+
+// The ray of a resolve fragment, as in the compute passes.
+fn splat_pixel_ray(frag: vec4f) -> vec2f {
+    let rays = pixel_rays();
+    return vec2f(vec2u(frag.xy)) * rays.scale + rays.offset;
+}
