@@ -23,12 +23,12 @@ from .layout import CAMERA
 from .peel import PeelPass
 from .pick import PickPass, PickSample
 from .point_batch import PointBatches
-from .splat import Splats
 from .render_image import RenderImagePass
 from .renderer import StructureRenderer, draw_renderers, renderer_class_for
 from .resources import TU, SharedResources, begin_cleared_pass, create_uniform, write_if_changed
 from .slice_plane import SlicePlaneArray, SlicePlaneRenderer
 from .slice_plane_widget import SlicePlaneWidgets
+from .splat import Splats
 from .ssao import SSAOPass
 
 HDR_FORMAT = "rgba16float"
