@@ -11,10 +11,12 @@ import numpy as np
 import wgpu
 
 from ..structures.curve_network import CurveNetwork, incident_mean
+from . import splat
 from .layout import STRUCTURE
 from .pick import curve_pick
 from .renderer import StructureRenderer, register_renderer
 from .resources import (
+    ALL_STAGES,
     create_storage,
     sampler_entry,
     storage_entry,
@@ -50,8 +52,10 @@ class CurveNetworkRenderer(StructureRenderer):
         super().__init__(frame, structure)
         self.group_layout = self.shared.bind_layout(
             "curve network",
-            [uniform_entry(0, STRUCTURE), texture_entry(1, "2d-array"), sampler_entry(2)]
-            + [storage_entry(b) for b in range(3, 3 + len(BUFFERS))],
+            # The uniform and the buffers are also read by the splat passes.
+            [uniform_entry(0, STRUCTURE, ALL_STAGES), texture_entry(1, "2d-array"),
+             sampler_entry(2)]
+            + [storage_entry(b, ALL_STAGES) for b in range(3, 3 + len(BUFFERS))],
         )
         empty = np.zeros(4, np.float32)
         self.buffers: dict[str, wgpu.GPUBuffer] = {
@@ -136,6 +140,21 @@ class CurveNetworkRenderer(StructureRenderer):
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return curve_pick(self.structure, element, sub)
 
+    splat_shader = "curve_splat.wgsl"
+
+    def splat_elements(self) -> int:
+        return self.structure.n_edges() + self.structure.n_nodes()
+
+    def can_splat(self, frame) -> bool:
+        """Whether these (opaque) tubes may be splatted in the scene pass (render/splat.py)."""
+        return (self.structure.options.render_mode != "line"
+                and splat.splat_wanted(self.splat_elements()))
+
+    def splat_constants(self, frame) -> dict:
+        node, edge = self._has_radii
+        return {"NODE_RADII": node, "EDGE_RADII": edge,
+                "SPLAT_ORTHO": frame.scene.camera.projection_mode == "orthographic"}
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         cn: CurveNetwork = self.structure
         line = cn.options.render_mode == "line"
@@ -146,6 +165,10 @@ class CurveNetworkRenderer(StructureRenderer):
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
         constants["NODE_RADII"], constants["EDGE_RADII"] = self._has_radii
         constants["LINE_MODE"] = line
+        if pass_kind == "opaque" and frame.splats is not None and \
+                frame.splats.draws(self, frame):
+            frame.splats.draw(self, rpass, frame, constants)
+            return
         # Edges: a quad (6 vertices) each; node spheres: one triangle around the disc. No
         # instancing: the vertex index tells the element (see curve_network.wgsl).
         if cn.n_edges():

@@ -106,6 +106,23 @@ fn culled() -> VertexOut {
     return out;
 }
 
+// Element `inst` (edges 0..E-1, then the nodes): element, first node, second node, 1 for a
+// node sphere; and its radii at the two nodes.
+struct Element {
+    ids: vec4u,
+    radii: vec2f,
+};
+
+fn element_of(inst: u32) -> Element {
+    let n_edges = u_structure.element_count;
+    if (inst < n_edges) {
+        let ids = vec4u(inst, b_edges[2u * inst], b_edges[2u * inst + 1u], 0u);
+        return Element(ids, edge_radii(inst, ids.y, ids.z));
+    }
+    let node = inst - n_edges;
+    return Element(vec4u(node, node, node, 1u), vec2f(node_radius(node)));
+}
+
 @vertex
 fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let n_edges = u_structure.element_count;
@@ -116,16 +133,14 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
         inst = n_edges + node;
         vi = vertex - 6u * n_edges - 3u * node;
     }
-    var ids: vec4u;
-    var radii: vec2f;
-    if (inst < n_edges) {
-        ids = vec4u(inst, b_edges[2u * inst], b_edges[2u * inst + 1u], 0u);
-        radii = edge_radii(inst, ids.y, ids.z);
-    } else {
-        let node = inst - n_edges;
-        ids = vec4u(node, node, node, 1u);
-        radii = vec2f(node_radius(node));
-    }
+    return element_vertex(inst, vi);
+}
+
+// Vertex `vi` of element `inst`'s billboard (0..5 for an edge, 0..2 for a node).
+fn element_vertex(inst: u32, vi: u32) -> VertexOut {
+    let element = element_of(inst);
+    let ids = element.ids;
+    let radii = element.radii;
     let a = node_view(ids.y);
     let b = node_view(ids.z);
     // Cut the segment at the near plane, so nothing behind the eye is projected.
@@ -359,10 +374,15 @@ fn fs_pick(in: VertexOut) -> PickOut {
     return pick_out(element, bitcast<u32>(eh.axial), eh.view_pos);
 }
 
-// Every depth written is at or behind the rasterized one (see vs_main).
+// Every depth written is at or behind the rasterized one (see element_vertex).
 @fragment
 #early_depth_test(greater_equal)
 fn fs_main(in: VertexOut) -> FragmentOut {
+    return shade_element(in);
+}
+
+// The lit fragment of `in`'s element where its ray hits it (discarded on a miss).
+fn shade_element(in: VertexOut) -> FragmentOut {
     let eh = element_hit(in);
     if (!eh.hit) {
         discard;
