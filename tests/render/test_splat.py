@@ -1,4 +1,5 @@
-"""Big opaque clouds splatted by compute shaders: the raster path's picture, and its depths."""
+"""Big opaque point clouds and tube networks splatted by compute shaders: the raster path's
+picture, its depths, its listed elements."""
 
 from __future__ import annotations
 
@@ -147,3 +148,66 @@ def test_a_transparent_cloud_is_not_splatted(offscreen_256, splat_all):
     pc.set_point_render_mode("quad")  # squares: rasterized
     ps.screenshot_to_buffer()
     assert not _splats().active
+
+
+def _walk(n_edges: int = 1500, seed: int = 0) -> ps.CurveNetwork:
+    rng = np.random.default_rng(seed)
+    nodes = np.cumsum(rng.normal(size=(n_edges + 1, 3)) * 0.05, axis=0)
+    nodes -= nodes.mean(axis=0)
+    ids = np.arange(n_edges)
+    cn = ps.register_curve_network("walk", nodes, np.stack([ids, ids + 1], axis=1))
+    cn.set_radius(0.012, relative=False)
+    return cn
+
+
+@pytest.mark.parametrize("case", ["plain", "node scalar", "edge color", "node radii", "ortho"])
+def test_splatted_tubes_draw_the_raster_picture(offscreen_256, monkeypatch, case):
+    cn = _walk()
+    rng = np.random.default_rng(6)
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0.3, 2.0), (0, 0, 0))
+    if case == "node scalar":
+        cn.add_scalar_quantity("s", rng.normal(size=cn.n_nodes()), enabled=True)
+    elif case == "edge color":
+        cn.add_color_quantity("rgb", rng.uniform(0, 1, (cn.n_edges(), 3)), defined_on="edges",
+                              enabled=True)
+    elif case == "node radii":
+        cn.add_scalar_quantity("r", rng.uniform(0.005, 0.02, cn.n_nodes()))
+        cn.set_node_radius_quantity("r", autoscale=False)
+    elif case == "ortho":
+        ps.set_view_projection_mode("orthographic")
+    raster, splat = _raster_and_splat(monkeypatch)
+    _assert_same_picture(raster, splat, min_covered=500)
+
+
+def test_tubes_near_the_eye_are_rasterized_from_the_list(offscreen_256, monkeypatch):
+    cn = _walk(400)
+    cn.set_radius(0.03, relative=False)
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0, 0.6), (0, 0, 0))
+    raster, splat = _raster_and_splat(monkeypatch)
+    _assert_same_picture(raster, splat, min_covered=20000)
+    renderer = next(iter(get_engine().frame_graph.renderers.values()))
+    listed = _splats().state(renderer).listed_count(6)
+    assert 0 < listed < cn.n_edges() + cn.n_nodes()  # both paths drew elements
+    monkeypatch.setattr(splat_module, "MAX_SIDE", 1)
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(transparent_bg=False), raster)
+
+
+def test_line_mode_curves_are_not_splatted(offscreen_256, splat_all):
+    cn = _walk()
+    ps.screenshot_to_buffer()
+    assert _splats().active
+    cn.set_render_mode("line")
+    ps.screenshot_to_buffer()
+    assert not _splats().active
+
+
+def test_a_cloud_and_tubes_splatted_together_keep_their_depths(offscreen_256, monkeypatch):
+    _walk()
+    _cloud(n=2000).set_color((1.0, 0.2, 0.2))
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0.3, 2.5), (0, 0, 0))
+    raster, splat = _raster_and_splat(monkeypatch)
+    assert len(_splats().active) == 2
+    _assert_same_picture(raster, splat)
