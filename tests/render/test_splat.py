@@ -191,7 +191,9 @@ def test_tubes_near_the_eye_are_rasterized_from_the_list(offscreen_256, monkeypa
     listed = _splats().state(renderer).listed_count(6)
     assert 0 < listed < cn.n_edges() + cn.n_nodes()  # both paths drew elements
     monkeypatch.setattr(splat_module, "MAX_SIDE", 1)
-    np.testing.assert_array_equal(ps.screenshot_to_buffer(transparent_bg=False), raster)
+    # Listed elements are drawn in the order the first pass listed them, which varies, and
+    # a tube and its node sphere meet at equal depths: compare as the splatted pictures.
+    _assert_same_picture(raster, ps.screenshot_to_buffer(transparent_bg=False), 20000)
 
 
 def test_line_mode_curves_are_not_splatted(offscreen_256, splat_all):
