@@ -213,3 +213,25 @@ def test_a_cloud_and_tubes_splatted_together_keep_their_depths(offscreen_256, mo
     raster, splat = _raster_and_splat(monkeypatch)
     assert len(_splats().active) == 2
     _assert_same_picture(raster, splat)
+
+
+@pytest.mark.parametrize("case", ["cloud", "curve edges", "ortho"])
+def test_splatted_arrows_draw_the_raster_picture(offscreen_256, monkeypatch, case):
+    rng = np.random.default_rng(7)
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0.4, 2.5), (0, 0, 0))
+    if case == "curve edges":
+        cn = _walk(600)
+        cn.add_vector_quantity("v", rng.normal(size=(600, 3)) * 0.05, "edges", enabled=True)
+    else:
+        pc = ps.register_point_cloud("anchors", rng.normal(size=(1500, 3)) * 0.4)
+        pc.set_radius(0.004, relative=False)
+        pc.add_vector_quantity("v", rng.normal(size=(1500, 3)) * 0.08, enabled=True,
+                               radius=0.01, length=0.1)
+    if case == "ortho":
+        ps.set_view_projection_mode("orthographic")
+    raster, splat = _raster_and_splat(monkeypatch)
+    drawers = [d for r in get_engine().frame_graph.renderers.values()
+               for d in r.drawers.values()]
+    assert any(id(d) in _splats().active for d in drawers)
+    _assert_same_picture(raster, splat, min_covered=500 if case == "ortho" else 2000)

@@ -102,6 +102,15 @@ class StructureRenderer:
         return bool(getattr(q, "has_alpha", False))
 
     # --- shared helpers -------------------------------------------------------------------
+    @property
+    def splat_name(self) -> str:
+        return self.structure.name
+
+    def splat_groups(self) -> list[tuple]:
+        """(layout, bind group) of groups 1 and 2 (render/splat.py)."""
+        return [(self.group_layout, self.bind_group),
+                (self.shared.quantity_layout, self.quantity.bind_group)]
+
     def shown_quantity(self):
         return self.structure.dominant_quantity()
 

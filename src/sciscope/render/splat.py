@@ -11,9 +11,9 @@ in the depth buffer. The picture is the raster path's: the same rays hit the sam
 Elements with a footprint wider than :data:`MAX_SIDE` pixels, or crossing the near plane,
 are listed by the first pass and rasterized from an indirect draw.
 
-A renderer takes part through ``splat_shader`` (its entry shader), ``splat_elements()``,
-``can_splat(frame)`` and ``splat_constants(frame)``, and its ``bind_group``,
-``group_layout`` and ``quantity`` (groups 1 and 2, as in its raster draws).
+A renderer (or a self-drawing quantity's drawer) takes part through ``splat_shader`` (its
+entry shader), ``splat_elements()``, ``can_splat(frame)``, ``splat_constants(frame)`` and
+``splat_groups()``: the layouts and bind groups of groups 1 and 2, as in its raster draws.
 """
 
 from __future__ import annotations
@@ -135,7 +135,8 @@ class Splats:
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, opaque: list) -> None:
         """Splat this frame's eligible renderers of ``opaque``; before the scene pass."""
-        chosen = [r for r in opaque if getattr(r, "can_splat", None) and r.can_splat(frame)]
+        candidates = [c for r in opaque for c in (r, *getattr(r, "drawers", {}).values())]
+        chosen = [r for r in candidates if getattr(r, "can_splat", None) and r.can_splat(frame)]
         self.active = {id(r) for r in chosen}
         for key in [k for k in self._structures if k not in self.active]:
             self._structures.pop(key)[1].release()
@@ -149,8 +150,7 @@ class Splats:
         for r in chosen:
             entry = self._structures.get(id(r))
             if entry is None or entry[0] is not r:
-                entry = self._structures[id(r)] = (r, StructureSplat(self.device,
-                                                                     r.structure.name))
+                entry = self._structures[id(r)] = (r, StructureSplat(self.device, r.splat_name))
             state = entry[1]
             elements = r.splat_elements()
             state.update(self, elements, id_base)
@@ -161,8 +161,8 @@ class Splats:
         for stage in STAGES:
             for r, state in work:
                 cpass.set_pipeline(self._compute_pipeline(frame, r, stage))
-                for i, g in enumerate((frame.camera_bind_group, r.bind_group,
-                                       r.quantity.bind_group, state.groups[0])):
+                groups = [g for _, g in r.splat_groups()]
+                for i, g in enumerate((frame.camera_bind_group, *groups, state.groups[0])):
                     cpass.set_bind_group(i, g)
                 cpass.dispatch_workgroups(*state.dispatch)
         cpass.end()
@@ -179,7 +179,7 @@ class Splats:
         """The scene-pass draws of a splatted structure: its listed elements, then the
         resolve (``constants``: those of its raster pipelines)."""
         state = self.state(renderer)
-        groups = (frame.camera_bind_group, renderer.bind_group, renderer.quantity.bind_group,
+        groups = (frame.camera_bind_group, *(g for _, g in renderer.splat_groups()),
                   state.groups[1])
         layouts = self._layouts(renderer)
         constants = {**constants, **renderer.splat_constants(frame)}
@@ -195,7 +195,7 @@ class Splats:
                 rpass.draw(3)
 
     def _layouts(self, renderer, compute: bool = False) -> list:
-        return [self.shared.camera_layout, renderer.group_layout, self.shared.quantity_layout,
+        return [self.shared.camera_layout, *(layout for layout, _ in renderer.splat_groups()),
                 self.compute_layout if compute else self.draw_layout]
 
     def _compute_pipeline(self, frame, renderer, stage: str) -> wgpu.GPUComputePipeline:

@@ -14,11 +14,13 @@ import wgpu
 from ..core.bounds import column_min_max
 from ..core.materials import material_constants
 from ..quantities import VectorQuantity
+from . import splat
 from .device import get_device
 from .drawer import QuantityDrawer, register_drawer
 from .layout import VECTOR
 from .renderer import build_pipeline
 from .resources import (
+    ALL_STAGES,
     create_uniform,
     sampler_entry,
     storage_entry,
@@ -52,9 +54,9 @@ class VectorDrawer(QuantityDrawer):
         super().__init__(frame, owner, quantity)
         self.group_layout = self.shared.bind_layout(
             "vectors",
-            [uniform_entry(0, VECTOR), texture_entry(1, "2d-array"), sampler_entry(2),
-             storage_entry(3, wgpu.ShaderStage.VERTEX),
-             storage_entry(4, wgpu.ShaderStage.VERTEX)],
+            # The uniform and the arrays are also read by the splat passes and resolve.
+            [uniform_entry(0, VECTOR, ALL_STAGES), texture_entry(1, "2d-array"),
+             sampler_entry(2), storage_entry(3, ALL_STAGES), storage_entry(4, ALL_STAGES)],
         )
         self.uniform = create_uniform(self.device, VECTOR, f"{quantity.name} vectors")
         self.anchors: wgpu.GPUBuffer | None = None
@@ -151,13 +153,39 @@ class VectorDrawer(QuantityDrawer):
             self._bounds_key = key
         return self._bounds
 
+    # --- splatting (render/splat.py) ------------------------------------------------------
+    splat_shader = "vector_splat.wgsl"
+
+    @property
+    def splat_name(self) -> str:
+        return f"{self.quantity.structure.name}/{self.quantity.name}"
+
+    def splat_elements(self) -> int:
+        return int(self.quantity.arrows.shape[0] * self.quantity.arrows.shape[1])
+
+    def can_splat(self, frame) -> bool:
+        """Whether these (opaque) arrows may be splatted: many, in one binding."""
+        return len(self.bind_groups) == 1 and splat.splat_wanted(self.splat_elements())
+
+    def splat_constants(self, frame) -> dict:
+        return {"SPLAT_ORTHO": frame.scene.camera.projection_mode == "orthographic"}
+
+    def splat_groups(self) -> list[tuple]:
+        # Group 2 is unused by the arrow shaders; the owner's quantity group fills it.
+        return [(self.group_layout, self.bind_groups[0]),
+                (self.shared.quantity_layout, self.owner.quantity.bind_group)]
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         if pass_kind not in ("opaque", "transparent") or not self.bind_groups:
             return
         q: VectorQuantity = self.quantity
+        constants = {**material_constants(q.options.material), "MATCAP_BAKED": self._baked}
+        if pass_kind == "opaque" and frame.splats is not None and \
+                frame.splats.draws(self, frame):
+            frame.splats.draw(self, rpass, frame, constants)
+            return
         pipeline = build_pipeline(
-            frame, self.shader, [self.shared.camera_layout, self.group_layout],
-            {**material_constants(q.options.material), "MATCAP_BAKED": self._baked},
+            frame, self.shader, [self.shared.camera_layout, self.group_layout], constants,
             transparent=pass_kind == "transparent",
         )
         rpass.set_pipeline(pipeline)

@@ -42,10 +42,14 @@ fn culled() -> VertexOut {
     return out;
 }
 
-@vertex
-fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
-    let arrow = vi / 4u;
-    let q = QUAD[vi % 4u];
+// Arrow `arrow` in view space: its tail, tip and head radius.
+struct Arrow {
+    tail: vec3f,
+    tip: vec3f,
+    radius: f32,
+};
+
+fn arrow_of(arrow: u32) -> Arrow {
     let a3 = 3u * (arrow / u_vector.copies);
     let v3 = 3u * arrow;
     let anchor = vec3f(b_anchors[a3], b_anchors[a3 + 1u], b_anchors[a3 + 2u]);
@@ -53,7 +57,21 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     let model_view = u_camera.view * u_vector.model;
     let tail = (model_view * vec4f(anchor, 1.0)).xyz;
     let tip = tail + (model_view * vec4f(vec, 0.0)).xyz * u_vector.length_mult;
-    let r = min(u_vector.radius, HEAD_LENGTH * length(tip - tail));
+    return Arrow(tail, tip, min(u_vector.radius, HEAD_LENGTH * length(tip - tail)));
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
+    return arrow_vertex(vi / 4u, vi % 4u);
+}
+
+// Corner `corner` (0..3, QUAD) of arrow `arrow`'s quad.
+fn arrow_vertex(arrow: u32, corner: u32) -> VertexOut {
+    let q = QUAD[corner];
+    let a = arrow_of(arrow);
+    let tail = a.tail;
+    let tip = a.tip;
+    let r = a.radius;
     // Cut the axis at the near plane, so nothing behind the eye is projected.
     let zc = -near_distance();
     if (!(r > 0.0) || (tail.z > zc && tip.z > zc)) {
@@ -169,10 +187,15 @@ struct FragmentOut {
     @builtin(frag_depth) depth: f32,
 };
 
-// Every depth written is at or behind the rasterized one (see vs_main).
+// Every depth written is at or behind the rasterized one (see arrow_vertex).
 @fragment
 #early_depth_test(greater_equal)
 fn fs_main(in: VertexOut) -> FragmentOut {
+    return shade_arrow(in);
+}
+
+// The lit fragment of `in`'s arrow where its ray hits it (discarded on a miss).
+fn shade_arrow(in: VertexOut) -> FragmentOut {
     let o = view_ray_origin(in.view_pos);
     let d = view_ray_dir(in.view_pos);
     let hit = ray_arrow(o, d, in.tail, in.tip, in.radius);
