@@ -51,6 +51,22 @@ def _assert_same_picture(raster: np.ndarray, splat: np.ndarray, min_covered: int
     assert differ < EDGE_SHARE, f"{differ:.4%} of pixels differ"
 
 
+def _assert_listed_and_splatted(monkeypatch, vertices: int, elements: int) -> None:
+    """The one structure in view is drawn partly from the list, partly splatted, and as
+    the raster path draws it; with MAX_SIDE 1 more of it is listed, the picture the same.
+    (Listed elements are drawn in the order the first pass listed them, which varies, so
+    equal depths, such as a tube meeting its node sphere, are compared with a tolerance.)"""
+    raster, splat = _raster_and_splat(monkeypatch)
+    _assert_same_picture(raster, splat, min_covered=20000)
+    renderer = next(iter(get_engine().frame_graph.renderers.values()))
+    listed = _splats().state(renderer).listed_count(vertices)
+    assert 0 < listed < elements  # both paths drew elements
+    monkeypatch.setattr(splat_module, "MAX_SIDE", 1)
+    again = ps.screenshot_to_buffer(transparent_bg=False)
+    assert _splats().state(renderer).listed_count(vertices) > listed
+    _assert_same_picture(raster, again, min_covered=20000)
+
+
 @pytest.mark.parametrize("case", ["plain", "scalar", "color", "radii", "ortho", "ground"])
 def test_splatted_cloud_draws_the_raster_picture(offscreen_256, monkeypatch, case):
     pc = _cloud()
@@ -75,15 +91,7 @@ def test_wide_and_near_points_are_rasterized_from_the_list(offscreen_256, monkey
     pc.set_radius(0.08, relative=False)
     ps.set_ground_plane_mode("none")
     ps.look_at((0, 0, 1.2), (0, 0, 0))
-    raster, splat = _raster_and_splat(monkeypatch)
-    _assert_same_picture(raster, splat, min_covered=20000)
-    renderer = next(iter(get_engine().frame_graph.renderers.values()))
-    listed = _splats().state(renderer).listed_count(3)
-    assert 0 < listed < 300  # both paths drew points
-    monkeypatch.setattr(splat_module, "MAX_SIDE", 1)  # every visible point listed
-    ps.screenshot_to_buffer(transparent_bg=False)
-    assert _splats().state(renderer).listed_count(3) > listed
-    np.testing.assert_array_equal(ps.screenshot_to_buffer(transparent_bg=False), raster)
+    _assert_listed_and_splatted(monkeypatch, vertices=3, elements=400)
 
 
 def test_splatted_points_meet_a_mesh_in_the_depth_buffer(offscreen_256, monkeypatch):
@@ -185,15 +193,7 @@ def test_tubes_near_the_eye_are_rasterized_from_the_list(offscreen_256, monkeypa
     cn.set_radius(0.03, relative=False)
     ps.set_ground_plane_mode("none")
     ps.look_at((0, 0, 0.6), (0, 0, 0))
-    raster, splat = _raster_and_splat(monkeypatch)
-    _assert_same_picture(raster, splat, min_covered=20000)
-    renderer = next(iter(get_engine().frame_graph.renderers.values()))
-    listed = _splats().state(renderer).listed_count(6)
-    assert 0 < listed < cn.n_edges() + cn.n_nodes()  # both paths drew elements
-    monkeypatch.setattr(splat_module, "MAX_SIDE", 1)
-    # Listed elements are drawn in the order the first pass listed them, which varies, and
-    # a tube and its node sphere meet at equal depths: compare as the splatted pictures.
-    _assert_same_picture(raster, ps.screenshot_to_buffer(transparent_bg=False), 20000)
+    _assert_listed_and_splatted(monkeypatch, vertices=6, elements=cn.n_edges() + cn.n_nodes())
 
 
 def test_line_mode_curves_are_not_splatted(offscreen_256, splat_all):

@@ -137,41 +137,18 @@ fn splat_element(gid: vec3u) -> u32 {
     return gid.y * u_splat.row_threads + gid.x;
 }
 
-@compute @workgroup_size(128)
-fn cs_depth(@builtin(global_invocation_id) gid: vec3u) {
+// One thread of a splat pass: the depth pass (ids_pass false) keeps each pixel's nearest
+// key and lists what it cannot splat; the id pass keeps the id of the element whose key
+// is the pixel's.
+fn splat_pass(gid: vec3u, ids_pass: bool) {
     let element = splat_element(gid);
     if (element >= u_splat.elements) {
         return;
     }
     let fp = splat_footprint(element);
-    if (fp.kind == SPLAT_LISTED) {
+    if (fp.kind == SPLAT_LISTED && !ids_pass) {
         s_listed[atomicAdd(&s_listed_args[0], LISTED_VERTICES) / LISTED_VERTICES] = element;
     }
-    if (fp.kind != SPLAT_PIXELS) {
-        return;
-    }
-    let rays = pixel_rays();
-    for (var y = fp.lo.y; y < fp.hi.y; y = y + 1u) {
-        let ray_y = f32(y) * rays.scale.y + rays.offset.y;
-        for (var x = fp.lo.x; x < fp.hi.x; x = x + 1u) {
-            let minus_z = splat_front(fp, vec2f(f32(x) * rays.scale.x + rays.offset.x, ray_y));
-            let key = depth_key(minus_z);
-            let i = y * u_splat.width + x;
-            // A plain load first: most pixels of a dense cloud are already nearer.
-            if (minus_z != SPLAT_MISS && key > atomicLoad(&s_keys[i])) {
-                atomicMax(&s_keys[i], key);
-            }
-        }
-    }
-}
-
-@compute @workgroup_size(128)
-fn cs_id(@builtin(global_invocation_id) gid: vec3u) {
-    let element = splat_element(gid);
-    if (element >= u_splat.elements) {
-        return;
-    }
-    let fp = splat_footprint(element);
     if (fp.kind != SPLAT_PIXELS) {
         return;
     }
@@ -181,12 +158,31 @@ fn cs_id(@builtin(global_invocation_id) gid: vec3u) {
         let ray_y = f32(y) * rays.scale.y + rays.offset.y;
         for (var x = fp.lo.x; x < fp.hi.x; x = x + 1u) {
             let minus_z = splat_front(fp, vec2f(f32(x) * rays.scale.x + rays.offset.x, ray_y));
+            if (minus_z == SPLAT_MISS) {
+                continue;
+            }
+            let key = depth_key(minus_z);
             let i = y * u_splat.width + x;
-            if (minus_z != SPLAT_MISS && depth_key(minus_z) == atomicLoad(&s_keys[i])) {
-                atomicMax(&s_ids[i], id);  // the largest id on equal depths: no flicker
+            if (ids_pass) {
+                if (key == atomicLoad(&s_keys[i])) {
+                    atomicMax(&s_ids[i], id);  // the largest id on equal depths: no flicker
+                }
+            } else if (key > atomicLoad(&s_keys[i])) {
+                // A plain load first: most pixels of a dense cloud are already nearer.
+                atomicMax(&s_keys[i], key);
             }
         }
     }
+}
+
+@compute @workgroup_size(128)
+fn cs_depth(@builtin(global_invocation_id) gid: vec3u) {
+    splat_pass(gid, false);
+}
+
+@compute @workgroup_size(128)
+fn cs_id(@builtin(global_invocation_id) gid: vec3u) {
+    splat_pass(gid, true);
 }
 
 @vertex
