@@ -30,9 +30,14 @@ fn tonemap(c: vec3f) -> vec3f {
     return e * (mapped / lum);
 }
 
+// The sRGB curve, its power segment 1.055 c^(1/2.4) - 0.055 fitted by three square roots
+// (within 0.25 of an 8-bit step on [0, 1]): pow is an exp and a log per channel, which
+// cost a CPU rasterizer 2 ms a 1280x720 frame.
 fn linear_to_srgb(c: vec3f) -> vec3f {
     let lo = c * 12.92;
-    let hi = 1.055 * pow(c, vec3f(1.0 / 2.4)) - 0.055;
+    let s1 = sqrt(c);
+    let s2 = sqrt(s1);
+    let hi = 0.662002687 * s1 + 0.684122060 * s2 - 0.323583601 * sqrt(s2) - 0.0225411470 * c;
     return select(hi, lo, c <= vec3f(0.0031308));
 }
 

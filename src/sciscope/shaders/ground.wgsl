@@ -88,7 +88,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     peel_discard(in.clip.xy, in.clip.z);
     if (MODE == 2u) {
         let shadow = shadow_at(in.world);
-        alpha = alpha * u_ground.shadow_darkness * pow(shadow, 0.25);
+        alpha = alpha * u_ground.shadow_darkness * sqrt(sqrt(shadow));  // shadow^(1/4), without pow
         if (alpha <= 0.0) {
             discard;
         }
