@@ -149,17 +149,26 @@ def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool) -> tuple[np.nd
         o = out[rows]
         return not finite or not o.size or (math.isfinite(o.min()) and math.isfinite(o.max()))
 
-    workers = min(4, os.cpu_count() or 1)
-    if arr.ndim == 0 or arr.size < PARALLEL_CAST_VALUES or workers < 2:
+    pool, workers = _cast_threads() if arr.size >= PARALLEL_CAST_VALUES else (None, 1)
+    if arr.ndim == 0 or pool is None:
         return out, part(slice(None))
-    global _cast_pool
-    if _cast_pool is None:
-        from concurrent.futures import ThreadPoolExecutor
-
-        _cast_pool = ThreadPoolExecutor(workers, thread_name_prefix="sciscope-cast")
     step = -(-arr.shape[0] // workers)
     parts = [slice(i, i + step) for i in range(0, arr.shape[0], step)]
-    return out, all(list(_cast_pool.map(part, parts)))
+    return out, all(list(pool.map(part, parts)))
+
+
+def _cast_threads():
+    """(thread pool or None on one core, its size), made on the first big cast."""
+    global _cast_pool
+    if _cast_pool is None:
+        workers = min(4, os.cpu_count() or 1)
+        pool = None
+        if workers > 1:
+            from concurrent.futures import ThreadPoolExecutor
+
+            pool = ThreadPoolExecutor(workers, thread_name_prefix="sciscope-cast")
+        _cast_pool = (pool, workers)
+    return _cast_pool
 
 
 def check_indices(name: str, indices: np.ndarray, upper: int) -> None:
