@@ -75,9 +75,6 @@ fn vs_listed(@builtin(vertex_index) vertex: u32) -> VertexOut {
 @fragment
 fn fs_resolve(@builtin(position) frag: vec4f) -> FragmentOut {
     let inst = splat_pixel_element(frag);
-    if (inst == NO_ELEMENT) {
-        discard;
-    }
     let element = element_of(inst);
     var in: VertexOut;
     in.clip = frag;

@@ -58,9 +58,6 @@ fn vs_listed(@builtin(vertex_index) vertex: u32) -> VertexOut {
 @fragment
 fn fs_resolve(@builtin(position) frag: vec4f) -> ImpostorOut {
     let point = splat_pixel_element(frag);
-    if (point == NO_ELEMENT) {
-        discard;
-    }
     let center = point_center(point);
     let radius = point_radius(point);
     let xy = splat_pixel_ray(frag);

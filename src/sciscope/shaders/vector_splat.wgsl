@@ -53,9 +53,6 @@ fn vs_listed(@builtin(vertex_index) vertex: u32) -> VertexOut {
 @fragment
 fn fs_resolve(@builtin(position) frag: vec4f) -> FragmentOut {
     let arrow = splat_pixel_element(frag);
-    if (arrow == NO_ELEMENT) {
-        discard;
-    }
     let a = arrow_of(arrow);
     var in: VertexOut;
     in.clip = frag;

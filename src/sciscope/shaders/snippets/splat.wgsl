@@ -35,7 +35,6 @@ const SPLAT_NONE = 0u;  // culled or off screen
 const SPLAT_PIXELS = 1u;  // splatted over the pixels lo..hi (hi exclusive)
 const SPLAT_LISTED = 2u;  // rasterized
 const SPLAT_MISS = 3.0e38;
-const NO_ELEMENT = 0xffffffffu;
 
 struct Footprint {
     kind: u32,
@@ -191,13 +190,13 @@ fn vs_resolve(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4f {
     return vec4f(uv * 2.0 - 1.0, 0.0, 1.0);
 }
 
-// This draw's element at a fragment of the resolve triangle, or NO_ELEMENT (another
-// structure's pixel, or none).
+// This draw's element at a fragment of the resolve triangle; the fragment is discarded
+// where the pixel holds another structure's element, or none.
 fn splat_pixel_element(frag: vec4f) -> u32 {
     let pixel = vec2u(frag.xy);
     let id = r_ids[pixel.y * u_splat.width + pixel.x];
     if (id <= u_splat.id_base || id > u_splat.id_base + u_splat.elements) {
-        return NO_ELEMENT;
+        discard;
     }
     return id - u_splat.id_base - 1u;
 }
