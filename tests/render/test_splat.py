@@ -235,3 +235,14 @@ def test_splatted_arrows_draw_the_raster_picture(offscreen_256, monkeypatch, cas
                for d in r.drawers.values()]
     assert any(id(d) in _splats().active for d in drawers)
     _assert_same_picture(raster, splat, min_covered=500 if case == "ortho" else 2000)
+
+
+def test_a_device_with_few_storage_buffers_rasterizes(offscreen_256, monkeypatch):
+    _walk()
+    _cloud()
+    ps.set_ground_plane_mode("none")
+    raster, _ = _raster_and_splat(monkeypatch)
+    limit = get_engine().device.limits["max-storage-buffers-per-shader-stage"]
+    monkeypatch.setattr(splat_module, "SPLAT_STORAGE_BUFFERS", limit + 1)
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(transparent_bg=False), raster)
+    assert not _splats().active

@@ -29,6 +29,10 @@ from .resources import BU, SS, create_uniform, storage_entry, uniform_entry, wri
 SPLAT_MIN_ELEMENTS = 25_000
 #: the widest footprint, in pixels, an element is splatted with
 MAX_SIDE = 32
+#: storage buffers one stage of a splat pipeline may see (a tube network's compute stage:
+#: the camera's slice planes, 5 curve buffers, 4 splat buffers); devices with fewer
+#: ('max-storage-buffers-per-shader-stage', 8 in WebGPU's defaults) rasterize everything
+SPLAT_STORAGE_BUFFERS = 10
 STAGES = ("cs_depth", "cs_id")  # in order
 WORKGROUP = 128  # snippets/splat.wgsl's @workgroup_size
 MAX_GROUPS = 65535  # per dispatch dimension (WebGPU's default limit)
@@ -135,6 +139,8 @@ class Splats:
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, opaque: list) -> None:
         """Splat this frame's eligible renderers of ``opaque``; before the scene pass."""
+        if self.device.limits["max-storage-buffers-per-shader-stage"] < SPLAT_STORAGE_BUFFERS:
+            opaque = []
         candidates = [c for r in opaque for c in (r, *getattr(r, "drawers", {}).values())]
         chosen = [r for r in candidates if getattr(r, "can_splat", None) and r.can_splat(frame)]
         self.active = {id(r) for r in chosen}
