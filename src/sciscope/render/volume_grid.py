@@ -174,6 +174,7 @@ class VolumeGridRenderer(StructureRenderer):
             if q is None or not isinstance(q, VolumeGridScalarQuantity):
                 constants["QUANTITY_KIND"] = 0
             constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
+            constants["WIREFRAME"] = self.structure.options.edge_width > 0
             self.begin_direct_draws(pass_kind, rpass, frame, constants)
             rpass.set_bind_group(1, self.bind_group)
             rpass.set_bind_group(2, self.quantity.bind_group)

@@ -19,6 +19,9 @@
 
 // Where the quantity lives: 0 nodes, 1 cells.
 override QUANTITY_LOCATION: u32 = 0u;
+// edge_width > 0: a constant, since lavapipe runs both sides of a branch on a uniform,
+// and the lines' second lighting cost every cube fragment without them.
+override WIREFRAME: bool = true;
 
 struct VertexOut {
     @builtin(position) clip: vec4f,
@@ -158,7 +161,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     }
     var rgb = light_surface(color.rgb, n);
     let width = u_structure.edge_width;
-    if (width > 0.0) {
+    if (WIREFRAME && width > 0.0) {
         let px = min(in.face_uv, vec2f(1.0) - in.face_uv) / uv_width;
         let d = min(px.x, px.y);
         let wire = 1.0 - smoothstep(width * 0.5 - 0.5, width * 0.5 + 0.5, d);
