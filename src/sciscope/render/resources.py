@@ -194,12 +194,16 @@ def begin_cleared_pass(encoder, color: wgpu.GPUTexture, depth: wgpu.GPUTexture,
     )
 
 
-def _srgb_u8_to_linear(c: np.ndarray) -> np.ndarray:
-    return _srgb_to_linear(c.astype(np.float64) / 255.0)
-
-
 def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+#: the linear value of each 8-bit sRGB code (a lookup: matcaps hold millions of codes)
+_SRGB_U8_LINEAR = _srgb_to_linear(np.arange(256, dtype=np.float64) / 255.0)
+
+
+def _srgb_u8_to_linear(c: np.ndarray) -> np.ndarray:
+    return _SRGB_U8_LINEAR[c]
 
 
 #: how many (material, color) blends stay on the GPU
