@@ -246,3 +246,15 @@ def test_a_device_with_few_storage_buffers_rasterizes(offscreen_256, monkeypatch
     monkeypatch.setattr(splat_module, "SPLAT_STORAGE_BUFFERS", limit + 1)
     np.testing.assert_array_equal(ps.screenshot_to_buffer(transparent_bg=False), raster)
     assert not _splats().active
+
+
+def test_targets_over_one_storage_binding_rasterize(offscreen_256, monkeypatch):
+    from sciscope.render import resources
+
+    _cloud()
+    ps.set_ground_plane_mode("none")
+    raster, _ = _raster_and_splat(monkeypatch)
+    # 256 x 256 pixels of 4 bytes do not fit a 64 KiB binding: no per-pixel splat buffers.
+    monkeypatch.setattr(resources, "STORAGE_BINDING_LIMIT", 65536)
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(transparent_bg=False), raster)
+    assert not _splats().active

@@ -23,7 +23,15 @@ import wgpu
 
 from .layout import SPLAT
 from .renderer import VertexInput, build_pipeline
-from .resources import BU, SS, create_uniform, storage_entry, uniform_entry, write_if_changed
+from .resources import (
+    BU,
+    SS,
+    create_uniform,
+    storage_binding_limit,
+    storage_entry,
+    uniform_entry,
+    write_if_changed,
+)
 
 #: structures with fewer elements are rasterized (tests lower it)
 SPLAT_MIN_ELEMENTS = 25_000
@@ -139,10 +147,13 @@ class Splats:
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, opaque: list) -> None:
         """Splat this frame's eligible renderers of ``opaque``; before the scene pass."""
-        if self.device.limits["max-storage-buffers-per-shader-stage"] < SPLAT_STORAGE_BUFFERS:
+        limit = storage_binding_limit(self.device)
+        if self.device.limits["max-storage-buffers-per-shader-stage"] < SPLAT_STORAGE_BUFFERS \
+                or 4 * frame.width * frame.height > limit:  # the per-pixel buffers
             opaque = []
         candidates = [c for r in opaque for c in (r, *getattr(r, "drawers", {}).values())]
-        chosen = [r for r in candidates if getattr(r, "can_splat", None) and r.can_splat(frame)]
+        chosen = [r for r in candidates if getattr(r, "can_splat", None) and r.can_splat(frame)
+                  and 4 * r.splat_elements() <= limit]  # the listed elements
         self.active = {id(r) for r in chosen}
         for key in [k for k in self._structures if k not in self.active]:
             self._structures.pop(key)[1].release()
