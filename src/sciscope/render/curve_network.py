@@ -3,6 +3,7 @@
 The GPU holds the node positions and the (E, 2) edge list; every quad is built in the vertex
 shader, so nothing is expanded per edge on the CPU and a frame costs no CPU work beyond the
 uniforms. Radii and edge-quantity node means are uploaded only when their inputs change.
+Big opaque tube networks are splatted by compute shaders instead (render/splat.py).
 """
 
 from __future__ import annotations

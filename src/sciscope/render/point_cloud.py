@@ -1,4 +1,5 @@
-"""Point cloud renderer: instanced sphere impostors read from a positions storage buffer.
+"""Point cloud renderer: sphere impostors read from a positions storage buffer, one
+billboard triangle per point, or, for big opaque clouds, splatted (render/splat.py).
 
 Clouds whose per-point arrays exceed one storage binding (128 MiB on lavapipe) are drawn in
 chunks: each chunk binds aligned windows of the same buffers and a uniform holding its

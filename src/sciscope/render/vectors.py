@@ -3,7 +3,8 @@
 Anchors come from ``structure.element_positions(quantity.defined_on)`` and arrows from
 ``quantity.arrows``, so vector, tangent-vector and one-form quantities on point clouds,
 meshes and curve networks all draw here. Both arrays live in storage buffers; the vertex
-shader builds each arrow's bounding quad and the fragment shader ray-casts the arrow.
+shader builds each arrow's bounding quad and the fragment shader ray-casts the arrow;
+many opaque arrows are splatted by compute shaders instead (render/splat.py).
 """
 
 from __future__ import annotations
