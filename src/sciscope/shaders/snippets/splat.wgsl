@@ -14,9 +14,8 @@
 //   fn splat_front(fp: Footprint, xy: vec2f) -> f32  the hit's -z on ray xy, or SPLAT_MISS
 // Bind group 3 (compute): u_splat, s_keys, s_ids, s_listed, s_listed_args;
 //              (draw):    u_splat, r_ids, r_listed.
-// Includes snippets/camera.wgsl and snippets/sphere_impostor.wgsl.
+// Includes snippets/camera.wgsl.
 #include "snippets/camera.wgsl"
-#include "snippets/sphere_impostor.wgsl"
 #struct SplatUniforms
 @group(3) @binding(0) var<uniform> u_splat: SplatUniforms;
 @group(3) @binding(1) var<storage, read_write> s_keys: array<atomic<u32>>;
@@ -69,7 +68,7 @@ fn ray_view_pos(xy: vec2f) -> vec3f {
     return vec3f(xy, -1.0);
 }
 
-// The screen rectangle of view-space points, in pixels (far: a point at or behind the eye).
+// A screen rectangle in pixels (behind: it reaches the eye's plane).
 struct Rect {
     lo: vec2f,
     hi: vec2f,
@@ -80,24 +79,33 @@ fn empty_rect() -> Rect {
     return Rect(vec2f(1e30), vec2f(-1e30), false);
 }
 
-fn rect_add(r: Rect, p_view: vec3f) -> Rect {
-    let clip = view_to_clip(p_view);
-    if (clip.w <= 0.0) {
-        return Rect(r.lo, r.hi, true);
+// The rectangle with a sphere's image. In perspective, per axis, the two planes through
+// the eye tangent to the sphere: lines x = s (-z) at distance r from the center (cx, cz)
+// give  s = (-cx cz +- r sqrt(cx^2 + cz^2 - r^2)) / (cz^2 - r^2).
+fn rect_add_sphere(r: Rect, c: vec3f, radius: f32) -> Rect {
+    let p = u_camera.proj;
+    let scale = vec2f(p[0][0], p[1][1]);
+    var lo: vec2f;  // the image's corners in NDC
+    var hi: vec2f;
+    if (SPLAT_ORTHO) {
+        let shift = vec2f(p[3][0], p[3][1]);
+        lo = scale * (c.xy - radius) + shift;
+        hi = scale * (c.xy + radius) + shift;
+    } else {
+        let den = c.z * c.z - radius * radius;
+        if (c.z >= 0.0 || den <= 0.0) {  // reaches the eye's plane
+            return Rect(r.lo, r.hi, true);
+        }
+        let root = radius * sqrt(max(c.xy * c.xy + c.z * c.z - radius * radius, vec2f(0.0)));
+        let shift = vec2f(p[2][0], p[2][1]);
+        lo = scale * (-c.xy * c.z - root) / den - shift;
+        hi = scale * (-c.xy * c.z + root) / den - shift;
     }
     let size = vec2f(f32(u_splat.width), f32(u_splat.height));
-    let px = vec2f(clip.x / clip.w + 1.0, 1.0 - clip.y / clip.w) * 0.5 * size;
-    return Rect(min(r.lo, px), max(r.hi, px), r.behind);
-}
-
-// The rectangle with a sphere's billboard square, which holds its silhouette.
-fn rect_add_sphere(r: Rect, center: vec3f, radius: f32) -> Rect {
-    var out = r;
-    for (var i = 0u; i < 4u; i = i + 1u) {
-        let corner = vec2f(select(-1.0, 1.0, (i & 1u) != 0u), select(-1.0, 1.0, (i & 2u) != 0u));
-        out = rect_add(out, billboard_corner(center, radius, corner, !SPLAT_ORTHO));
-    }
-    return out;
+    // NDC y grows up, pixel rows down.
+    let px_lo = vec2f(lo.x + 1.0, 1.0 - hi.y) * 0.5 * size;
+    let px_hi = vec2f(hi.x + 1.0, 1.0 - lo.y) * 0.5 * size;
+    return Rect(min(r.lo, px_lo), max(r.hi, px_hi), r.behind);
 }
 
 // `fp` splatted over the pixels whose centers lie in `r` (clamped to the target): or
