@@ -10,7 +10,8 @@
 //             (splat_pixel_element) and writes its depth, meeting the other structures
 // The entry shader provides:
 //   const LISTED_VERTICES: u32        vertices of one listed element in its vs_listed
-//   fn splat_footprint(element: u32) -> Footprint   (kind, p0, p1, flags; then splat_rect)
+//   fn splat_footprint(element: u32) -> Footprint   (kind, p0, p1, flags; then splat_rect,
+//                                                     or sphere_footprint for a sphere)
 //   fn splat_front(fp: Footprint, xy: vec2f) -> f32  the hit's -z on ray xy, or SPLAT_MISS
 // Bind group 3 (compute): u_splat, s_keys, s_ids, s_listed, s_listed_args;
 //              (draw):    u_splat, r_ids, r_listed.
@@ -131,6 +132,55 @@ fn splat_rect(fp: Footprint, r: Rect) -> Footprint {
     out.lo = vec2u(a);
     out.hi = vec2u(b);
     return out;
+}
+
+// The sphere's front on ray xy, as -z (the ray parameter with the ray's z step -1).
+fn sphere_front(xy: vec2f, c: vec3f, r: f32) -> f32 {
+    if (SPLAT_ORTHO) {
+        let dxy = xy - c.xy;
+        let s = r * r - dot(dxy, dxy);
+        return select(-(c.z + sqrt(s)), SPLAT_MISS, s < 0.0);
+    }
+    let a = dot(xy, xy) + 1.0;
+    let dc = dot(xy, c.xy) - c.z;
+    let disc = dc * dc - a * (dot(c, c) - r * r);
+    return select((dc - sqrt(disc)) / a, SPLAT_MISS, disc < 0.0);
+}
+
+// The view-space point where a resolve fragment's ray meets a sphere (at the silhouette,
+// where rounding could miss by a hair, the ray's closest approach to the center).
+fn sphere_pixel_hit(frag: vec4f, center: vec3f, radius: f32) -> vec3f {
+    let xy = splat_pixel_ray(frag);
+    var minus_z = sphere_front(xy, center, radius);
+    if (minus_z == SPLAT_MISS) {
+        minus_z = select((dot(xy, center.xy) - center.z) / (dot(xy, xy) + 1.0), -center.z,
+                         SPLAT_ORTHO);
+    }
+    return select(minus_z * vec3f(xy, -1.0), vec3f(xy, -minus_z), SPLAT_ORTHO);
+}
+
+// The footprint of a sphere (view-space center c, radius r; p0 = (c, r)), culled where
+// `cut` (by a slice plane) or r <= 0, listed where the rasterizer would clip it.
+fn sphere_footprint(c: vec3f, r: f32, cut: bool) -> Footprint {
+    var fp: Footprint;
+    fp.kind = SPLAT_NONE;
+    fp.p0 = vec4f(c, r);
+    if (r <= 0.0 || cut) {
+        return fp;
+    }
+    if (!SPLAT_ORTHO && c.z + r >= 0.0) {  // reaches the eye's plane
+        fp.kind = select(SPLAT_LISTED, SPLAT_NONE, c.z - r >= 0.0);
+        return fp;
+    }
+    let front = depth_of_view_point(vec3f(c.xy, c.z + r));
+    if (front > 1.0) {  // wholly beyond the far plane
+        return fp;
+    }
+    if (front < 0.0) {  // crosses the near plane
+        fp.kind = SPLAT_LISTED;
+        return fp;
+    }
+    return splat_rect(fp, rect_add_sphere(empty_rect(), c, r));
 }
 
 // The depth key of a hit's -z: larger is nearer, never 0 for a hit (the unsigned order
