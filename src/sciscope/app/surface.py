@@ -44,13 +44,5 @@ def _read_texture(engine: Any, texture: Any, fmt: str) -> np.ndarray | None:
     """``texture`` (a window's surface texture in ``fmt``) as (H, W, 4) uint8 RGBA."""
     if not fmt.startswith(("rgba8", "bgra8")):
         return None
-    w, h = int(texture.size[0]), int(texture.size[1])
-    data = engine.device.queue.read_texture(
-        {"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
-        {"offset": 0, "bytes_per_row": w * 4, "rows_per_image": h},
-        (w, h, 1),
-    )
-    img = np.frombuffer(data, np.uint8).reshape(h, w, 4)
-    if fmt.startswith("bgra8"):
-        img = img[..., [2, 1, 0, 3]]
-    return np.ascontiguousarray(img)
+    img = engine.reader.read(texture, int(texture.size[0]), int(texture.size[1]))
+    return np.ascontiguousarray(img[..., [2, 1, 0, 3]]) if fmt.startswith("bgra8") else img
