@@ -42,9 +42,9 @@ class CompositePass:
         self._pipelines: dict[tuple, wgpu.GPURenderPipeline] = {}
         self._bind: tuple | None = None
 
-    def _pipeline(self, target_format: str, transparent_bg: bool,
-                  occlusion: bool) -> wgpu.GPURenderPipeline:
-        key = (target_format, transparent_bg, occlusion)
+    def _pipeline(self, target_format: str, transparent_bg: bool, occlusion: bool,
+                  ssaa: int, gamma_power: bool) -> wgpu.GPURenderPipeline:
+        key = (target_format, transparent_bg, occlusion, ssaa, gamma_power)
         if key not in self._pipelines:
             module = shader_module(self.device, "composite.wgsl")
             layout = self.device.create_pipeline_layout(bind_group_layouts=[self.layout])
@@ -56,7 +56,8 @@ class CompositePass:
                     "module": module, "entry_point": "fs_main",
                     "targets": [{"format": target_format}],
                     "constants": {"ENCODE_SRGB": encode, "TRANSPARENT_BG": transparent_bg,
-                                  "OCCLUSION": occlusion},
+                                  "OCCLUSION": occlusion, "SSAA": ssaa,
+                                  "GAMMA_POWER": gamma_power},
                 },
                 primitive={"topology": "triangle-list"},
             )
@@ -69,8 +70,6 @@ class CompositePass:
         u = COMPOSITE.new()
         u["exposure"] = scene.options.exposure
         u["white_level"] = scene.options.white_level
-        u["ssaa"] = ssaa
-        u["encode_srgb"] = int(not target_format.endswith("-srgb"))
         u["gamma_power"] = DISPLAY_GAMMA / scene.options.gamma
         write_if_changed(self.device, self.uniform, u.tobytes())
         bg = np.zeros(4, np.float32)
@@ -93,7 +92,8 @@ class CompositePass:
             "view": target, "load_op": "clear", "store_op": "store",
             "clear_value": (0.0, 0.0, 0.0, 0.0),
         }])
-        rpass.set_pipeline(self._pipeline(target_format, transparent_bg, occlusion is not None))
+        rpass.set_pipeline(self._pipeline(target_format, transparent_bg, occlusion is not None,
+                                          ssaa, bool(u["gamma_power"] != 1.0)))
         rpass.set_bind_group(0, self._bind[2])
         rpass.draw(3)
         rpass.end()

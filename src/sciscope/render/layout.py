@@ -142,8 +142,6 @@ COMPOSITE = UniformLayout(
     [
         ("exposure", "f32"),
         ("white_level", "f32"),
-        ("ssaa", "u32"),
-        ("encode_srgb", "u32"),
         ("gamma_power", "f32"),  # 2.2 / gamma: 1 at the default gamma
     ],
 )

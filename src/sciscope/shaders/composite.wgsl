@@ -12,6 +12,10 @@
 override ENCODE_SRGB: bool = false;
 override TRANSPARENT_BG: bool = false;
 override OCCLUSION: bool = false;
+// The SSAA factor and whether a gamma power applies, as constants: a CPU rasterizer runs
+// code behind a uniform's branch for every pixel, and loops on a uniform's count.
+override SSAA: u32 = 1u;
+override GAMMA_POWER: bool = false;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4f {
@@ -43,7 +47,7 @@ fn linear_to_srgb(c: vec3f) -> vec3f {
 
 @fragment
 fn fs_main(@builtin(position) frag: vec4f) -> @location(0) vec4f {
-    let n = u_composite.ssaa;
+    let n = SSAA;
     let base = vec2u(frag.xy) * n;
     var acc = vec4f(0.0);
     for (var j = 0u; j < n; j++) {
@@ -61,7 +65,7 @@ fn fs_main(@builtin(position) frag: vec4f) -> @location(0) vec4f {
     var rgb = vec3f(0.0);
     if (a > 0.0) {
         rgb = clamp(tonemap(acc.rgb / a), vec3f(0.0), vec3f(1.0));
-        if (u_composite.gamma_power != 1.0) {  // pow per pixel is dear on a CPU
+        if (GAMMA_POWER) {
             rgb = pow(rgb, vec3f(u_composite.gamma_power));
         }
     }
