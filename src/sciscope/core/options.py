@@ -8,6 +8,7 @@ compare the per-tier versions with the ones they last saw.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -59,18 +60,16 @@ class Options:
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
-        return tuple(f.name for f in dataclasses.fields(cls))
+        return tuple(_field_metadata(cls))
 
     @classmethod
     def field_info(cls, name: str) -> dict:
-        for f in dataclasses.fields(cls):
-            if f.name == name:
-                return dict(f.metadata)
-        raise KeyError(name)
+        return dict(_field_metadata(cls)[name])
 
     def set(self, name: str, value: Any, *, user: bool = True) -> None:
         """Write one option; bump its tier's version and notify listeners on change."""
-        if name not in self.field_names():
+        metadata = _field_metadata(type(self))
+        if name not in metadata:
             raise AttributeError(f"{type(self).__name__} has no option '{name}'")
         old = getattr(self, name)
         if user:
@@ -78,7 +77,7 @@ class Options:
         if _same(old, value):
             return
         setattr(self, name, value)
-        tier = self.field_info(name).get("tier", "uniform")
+        tier = metadata[name].get("tier", "uniform")
         self._versions[tier] += 1
         for listener in list(self._listeners):
             listener(self, name, value)
@@ -93,6 +92,13 @@ class Options:
 
     def add_listener(self, fn: Callable[[Options, str, Any], None]) -> None:
         self._listeners.append(fn)
+
+
+@functools.cache
+def _field_metadata(cls: type) -> dict[str, Any]:
+    """Field name -> metadata of an options class, in declaration order (asked on every
+    option write, so looked up once per class)."""
+    return {f.name: f.metadata for f in dataclasses.fields(cls)}
 
 
 def _same(a: Any, b: Any) -> bool:
