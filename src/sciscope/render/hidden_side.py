@@ -37,21 +37,31 @@ def is_closed(triangles: np.ndarray) -> bool:
     return bool(total == 0)
 
 
-def orientation(triangles: np.ndarray, positions: np.ndarray) -> int:
+def triangle_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
+    """The connected piece of each triangle, as its smallest vertex id (depends on the
+    topology only: callers keep it while positions change)."""
+    t = np.asarray(triangles).astype(np.intp, copy=False)
+    i, j, k = (np.ascontiguousarray(t[:, c]) for c in range(3))
+    # Two sides per triangle connect its three corners.
+    return connected_pieces(n_vertices, np.concatenate([i, j]), np.concatenate([j, k]))[i]
+
+
+def orientation(triangles: np.ndarray, positions: np.ndarray,
+                pieces: np.ndarray | None = None) -> int:
     """+1 when every connected piece of a closed surface is wound counter-clockwise seen
     from outside (positive enclosed volume), -1 when every piece is inside out, 0 when the
     pieces disagree or one encloses (next to) no volume.
 
     Pieces are judged one by one: with one inside-out piece among others, culling by the
     sign of the total volume would remove the faces of whichever pieces it outweighs.
+    ``pieces``: ``triangle_pieces(triangles, len(positions))``, when the caller has it.
     """
     p = np.asarray(positions, np.float32)
-    (i, j, k), (x0, y0, z0), (cx, cy, cz) = triangle_cross(p, triangles)
+    _, (x0, y0, z0), (cx, cy, cz) = triangle_cross(p, triangles)
     # Six times the enclosed volume, per triangle: p0 . ((p1 - p0) x (p2 - p0)).
     volume = (x0 * cx).astype(np.float64) + y0 * cy + z0 * cz
-    # Two sides per triangle connect its three corners.
     n = p.shape[0]
-    piece = connected_pieces(n, np.concatenate([i, j]), np.concatenate([j, k]))[i]
+    piece = triangle_pieces(triangles, n) if pieces is None else pieces
     volumes = np.bincount(piece, weights=volume, minlength=n)
     volumes = volumes[np.bincount(piece, minlength=n) > 0]  # one entry per piece
     low, high = column_min_max(p)

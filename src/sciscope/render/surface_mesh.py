@@ -10,7 +10,7 @@ import numpy as np
 import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
-from .hidden_side import box_in_front, is_closed, orientation
+from .hidden_side import box_in_front, is_closed, orientation, triangle_pieces
 from .layout import STRUCTURE
 from .pick import mesh_pick
 from .quantity import KIND_PARAM
@@ -35,14 +35,20 @@ INDEXED_INPUT = VertexInput("vs_indexed", ("float32x3", "uint32"))
 
 def octahedral_u32(normals: np.ndarray) -> np.ndarray:
     """Unit normals (N, 3) in 4 bytes each: octahedral coordinates as two snorm16 (the
-    shader's unpack2x16snorm); a third of the bytes the vertex stage reads for them."""
-    n = np.asarray(normals, np.float64)
-    p = n[:, :2] / np.maximum(np.abs(n).sum(axis=1, keepdims=True), 1e-30)
-    sign = np.where(p >= 0.0, 1.0, -1.0)
-    folded = (1.0 - np.abs(p[:, ::-1])) * sign
-    p = np.where(n[:, 2:3] < 0.0, folded, p)
-    q = np.round(np.clip(p, -1.0, 1.0) * 32767.0).astype(np.int16).view(np.uint16)
-    return q[:, 0].astype(np.uint32) | (q[:, 1].astype(np.uint32) << np.uint32(16))
+    shader's unpack2x16snorm); a third of the bytes the vertex stage reads for them.
+
+    float32 coordinate columns: numpy is several times slower on short float64 rows."""
+    n = np.asarray(normals, np.float32)
+    x, y, z = (np.ascontiguousarray(n[:, c]) for c in range(3))
+    inv = np.float32(1.0) / np.maximum(np.abs(x) + np.abs(y) + np.abs(z), np.float32(1e-30))
+    px, py = x * inv, y * inv
+    under = z < 0.0  # the lower half folds over the diagonals
+    one = np.float32(1.0)
+    qx = np.where(under, (one - np.abs(py)) * np.where(px >= 0.0, one, -one), px)
+    qy = np.where(under, (one - np.abs(px)) * np.where(py >= 0.0, one, -one), py)
+    packed = [np.round(np.clip(q, -one, one) * np.float32(32767.0)).astype(np.int16)
+              .view(np.uint16).astype(np.uint32) for q in (qx, qy)]
+    return packed[0] | (packed[1] << np.uint32(16))
 
 
 @register_renderer(SurfaceMesh)
@@ -64,7 +70,8 @@ class SurfaceMeshRenderer(StructureRenderer):
         #: that upload their own topology)
         self._index_source: np.ndarray | None = None
         self._index: tuple[np.ndarray, wgpu.GPUBuffer] | None = None
-        self._closed: tuple[np.ndarray, bool] | None = None  # (topology, closed and oriented)
+        #: (topology, closed and oriented, connected piece of each triangle)
+        self._closed: tuple | None = None
         self._shape_key: tuple | None = None  # (key, orientation sign, world bounding box)
         self.stats["indexed_draws"] = 0
         self.stats["hidden_side_culls"] = 0
@@ -180,16 +187,19 @@ class SurfaceMeshRenderer(StructureRenderer):
             # The first frame of new topology is drawn whole: the closedness and
             # orientation checks (~0.2 s for a million triangles) wait for the next one,
             # so the first picture is not held up by them.
-            self._closed, self._shape_key = (src, None), None
+            self._closed, self._shape_key = (src, None, None), None
             return "none"
         if self._closed[1] is None:
-            self._closed = (src, is_closed(src))
+            closed = is_closed(src)
+            pieces = triangle_pieces(src, mesh.vertices.shape[0]) if closed else None
+            self._closed = (src, closed, pieces)
         m = mesh.options.transform
         key = (mesh.data_version, m.tobytes())
         if self._shape_key is None or self._shape_key[0] != key:
             sign = 0
             if self._closed[1]:
-                sign = orientation(src, mesh.vertices) * int(np.sign(np.linalg.det(m[:3, :3])))
+                sign = orientation(src, mesh.vertices, self._closed[2]) * \
+                    int(np.sign(np.linalg.det(m[:3, :3])))
             self._shape_key = (key, sign, mesh.bounding_box())
         _, sign, (low, high) = self._shape_key
         cam = frame.scene.camera
