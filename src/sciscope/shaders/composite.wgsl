@@ -3,6 +3,7 @@
 // to the sRGB curve), optional SSAO factors, then the background.
 // The output target applies the sRGB encoding; ENCODE_SRGB does it here when it cannot.
 // Bind groups: 0 t_scene (rgba16float, premultiplied), u_composite (CompositeUniforms).
+#include "snippets/srgb.wgsl"
 #struct CompositeUniforms
 @group(0) @binding(0) var t_scene: texture_2d<f32>;
 @group(0) @binding(1) var<uniform> u_composite: CompositeUniforms;
@@ -32,17 +33,6 @@ fn tonemap(c: vec3f) -> vec3f {
     let w2 = u_composite.white_level * u_composite.white_level;
     let mapped = lum * (1.0 + lum / w2) / (1.0 + lum);
     return e * (mapped / lum);
-}
-
-// The sRGB curve, its power segment 1.055 c^(1/2.4) - 0.055 fitted by three square roots
-// (within 0.25 of an 8-bit step on [0, 1]): pow is an exp and a log per channel, which
-// cost a CPU rasterizer 2 ms a 1280x720 frame.
-fn linear_to_srgb(c: vec3f) -> vec3f {
-    let lo = c * 12.92;
-    let s1 = sqrt(c);
-    let s2 = sqrt(s1);
-    let hi = 0.662002687 * s1 + 0.684122060 * s2 - 0.323583601 * sqrt(s2) - 0.0225411470 * c;
-    return select(hi, lo, c <= vec3f(0.0031308));
 }
 
 @fragment

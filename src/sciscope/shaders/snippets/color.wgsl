@@ -1,17 +1,7 @@
-// color: sRGB decoding and encoding, and the inverse of the final tone map (for unlit colors).
+// color: sRGB decoding and encoding (snippets/srgb.wgsl), and the inverse of the final tone
+// map (for unlit colors).
 // Bindings: none (reads u_camera.exposure and u_camera.white_level from the camera snippet).
-
-fn srgb_to_linear(c: vec3f) -> vec3f {
-    let lo = c / 12.92;
-    let hi = pow((c + 0.055) / 1.055, vec3f(2.4));
-    return select(hi, lo, c <= vec3f(0.04045));
-}
-
-fn linear_to_srgb(c: vec3f) -> vec3f {
-    let lo = c * 12.92;
-    let hi = 1.055 * pow(max(c, vec3f(0.0)), vec3f(1.0 / 2.4)) - 0.055;
-    return select(hi, lo, c <= vec3f(0.0031308));
-}
+#include "snippets/srgb.wgsl"
 
 // The composite pass maps luminance l -> l (1 + l / w^2) / (1 + l) after exposure. An unlit
 // color must come out unchanged, so it is pre-distorted with the exact inverse.
