@@ -54,9 +54,13 @@ def test_wireframe_and_pick_use_the_per_corner_draw(offscreen_128):
     n = r.stats["indexed_draws"]
     ps.screenshot_to_buffer()
     assert r.stats["indexed_draws"] == n + 1
+    # Indexed draws read no per-triangle topology: it reaches the GPU with the first draw
+    # per corner.
+    assert "tri_vertices" not in r.buffers
     mesh.set_edge_width(1.0)
     wired = ps.screenshot_to_buffer()
     assert r.stats["indexed_draws"] == n + 1
+    assert r.buffers["tri_vertices"].size >= faces.size * 4
     mesh.set_edge_width(0.0)
     plain = ps.screenshot_to_buffer()
     assert r.stats["indexed_draws"] == n + 2

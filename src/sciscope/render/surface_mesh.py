@@ -74,24 +74,48 @@ class SurfaceMeshRenderer(StructureRenderer):
         self._closed: tuple | None = None
         self._shape_key: tuple | None = None  # (key, orientation sign, world bounding box)
         self.stats["indexed_draws"] = 0
+        self._topology_pending: dict | None = None  # arrays not uploaded yet
+        self._placeholder: wgpu.GPUBuffer | None = None
+        self._matcap = None
         self.stats["hidden_side_culls"] = 0
         self._upload_topology()
 
     def _upload_topology(self) -> None:
         mesh: SurfaceMesh = self.structure
         tri = mesh.triangulation
-        arrays = {
+        # Edge ids are built only once an edge quantity is shown (see sync).
+        self.buffers["tri_edges"] = write_storage(self.device, None, np.zeros(4, np.uint32),
+                                                  f"{mesh.name} tri_edges")
+        self._has_edge_ids = False
+        # Indexed draws read none of these: they reach the GPU with the first draw that
+        # does (see _ensure_topology), and a mesh only ever drawn indexed never uploads
+        # them (four times the triangles' bytes).
+        self._topology_pending = {
             "tri_vertices": mesh.triangle_vertices,
             "tri_corners": tri.corners,
             "tri_face": tri.face,
             "tri_halfedges": tri.halfedge,
-            # Edge ids are built only once an edge quantity is shown (see sync).
-            "tri_edges": np.zeros(4, np.uint32),
         }
-        for key, arr in arrays.items():
-            self.buffers[key] = write_storage(self.device, None, arr, f"{mesh.name} {key}")
-        self._has_edge_ids = False
         self._index_source = mesh.triangle_vertices
+
+    def _structure_buffers(self) -> list[wgpu.GPUBuffer]:
+        """Group 1's storage buffers in binding order (a placeholder for topology not
+        uploaded yet)."""
+        if self._placeholder is None:
+            self._placeholder = write_storage(self.device, None, np.zeros(4, np.uint32),
+                                              f"{self.structure.name} placeholder")
+        order = ("positions", "normals") + TOPOLOGY_BUFFERS
+        return [self.buffers.get(k, self._placeholder) for k in order]
+
+    def _ensure_topology(self) -> None:
+        """Upload the per-triangle topology for a non-indexed draw, once."""
+        if not self._topology_pending:
+            return
+        for key, arr in self._topology_pending.items():
+            self.buffers[key] = write_storage(self.device, None, arr,
+                                              f"{self.structure.name} {key}")
+        self._topology_pending = None
+        self.bind_structure_group(self._matcap, self._structure_buffers())
 
     def sync(self, frame) -> None:
         mesh: SurfaceMesh = self.structure
@@ -120,9 +144,8 @@ class SurfaceMeshRenderer(StructureRenderer):
             back_policy=BACK_POLICY_CODES[o.back_face_policy],
             element_count=mesh.n_faces(),
         )
-        matcap = self.shared.matcap_view(o.material)
-        order = ("positions", "normals") + TOPOLOGY_BUFFERS
-        self.bind_structure_group(matcap, [self.buffers[k] for k in order])
+        self._matcap = self.shared.matcap_view(o.material)
+        self.bind_structure_group(self._matcap, self._structure_buffers())
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return mesh_pick(self.structure, element, sub)
@@ -154,6 +177,8 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants["BACK_POLICY"] = BACK_POLICY_CODES[o.back_face_policy]
         index = self._index_buffer() if self._vertex_rate(pass_kind, constants) else None
         self.stats["indexed_draws"] += index is not None
+        if index is None:
+            self._ensure_topology()
         cull = "back" if o.back_face_policy == "cull" else "none"
         if cull == "none" and pass_kind == "opaque" and frame.main_view:
             cull = self._hidden_side(frame)
@@ -222,6 +247,8 @@ class SurfaceMeshRenderer(StructureRenderer):
     def release(self) -> None:
         for buf in self.buffers.values():
             buf.destroy()
+        if self._placeholder is not None:
+            self._placeholder.destroy()
         if self._index is not None:
             self._index[1].destroy()
         super().release()

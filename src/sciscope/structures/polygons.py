@@ -169,10 +169,15 @@ def vertex_normals(positions: np.ndarray, tri_vertices: np.ndarray) -> np.ndarra
     Face normals in float32 (the precision of the drawn positions), sums in float64.
     """
     (i, j, k), _, face_normal = triangle_cross(positions, tri_vertices)
-    corner_vertex = np.concatenate([i, j, k])  # every triangle's first corners, then ...
     nv = np.shape(positions)[0]
-    n = [np.bincount(corner_vertex, weights=np.concatenate([c, c, c]), minlength=nv)
-         for c in face_normal]
+    n = []
+    # One scatter per corner, not one over the concatenated corners: no 3T-long copies of
+    # ids and weights (new memory is dear: a first touch costs a page fault per 4 KiB).
+    for c in face_normal:
+        acc = np.bincount(i, weights=c, minlength=nv)
+        acc += np.bincount(j, weights=c, minlength=nv)
+        acc += np.bincount(k, weights=c, minlength=nv)
+        n.append(acc)
     length = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
     ok = length > 0
     inv = np.where(ok, 1.0 / np.where(ok, length, 1.0), 0.0)
