@@ -246,11 +246,14 @@ def run_many_structures(ps, settings: Settings) -> dict[str, list[float]]:
     metrics: dict[str, list[float]] = {}
     have = 0
     for count in MANY_COUNTS:
-        t0 = time.perf_counter()
+        clouds = []  # made before the clock starts: the generator costs more than a register
         for i in range(have, count):
             pts = random_points(MANY_POINTS, seed=SEED + i)
             pts[:, 0] += i
-            ps.register_point_cloud(f"cloud {i}", pts)
+            clouds.append((f"cloud {i}", pts))
+        t0 = time.perf_counter()
+        for name, pts in clouds:
+            ps.register_point_cloud(name, pts)
         metrics[f"register_{count}"] = [time.perf_counter() - t0]
         have = count
         for name, samples in frame_metrics(ps, settings).items():
