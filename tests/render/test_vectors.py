@@ -9,6 +9,7 @@ import textwrap
 
 import numpy as np
 import pytest
+import trimesh
 
 import sciscope as ps
 from sciscope.core.palette import reset_palette
@@ -216,18 +217,26 @@ def test_flat_material_shows_the_color_exactly(offscreen_128):
 
 
 def test_baked_matcaps_match_the_four_layer_blend(offscreen_128, monkeypatch):
-    """Arrows and plain point clouds blend their matcap once; the pixels stay the same."""
+    """Arrows, plain point clouds, tubes and meshes blend their matcap once; the pixels
+    stay the same."""
     _ortho_front()
     ps.look_at((1.0, 2.0, 4.0), (0.4, 0, 0))
     pc = ps.register_point_cloud("p", [[0, 0, 0], [0.8, 0.6, 0]], radius=0.1,
                                  color=(0.3, 0.7, 0.4))
+    cn = ps.register_curve_network("c", [[-0.4, -0.5, 0], [0.9, -0.6, 0.3]], [[0, 1]],
+                                   radius=0.06, color=(0.8, 0.3, 0.6))
+    sphere = trimesh.creation.icosphere(subdivisions=2, radius=0.3)
+    mesh = ps.register_surface_mesh("m", sphere.vertices + [-0.3, 0.5, -0.5], sphere.faces,
+                                    color=(0.2, 0.5, 0.9), back_face_policy="identical")
     pc.add_vector_quantity("v", [[1.0, 0, 0], [0, 0, 1.0]], vectortype="ambient",
                            radius=0.1, color=(0.9, 0.5, 0.2), enabled=True)
     import sciscope.render.resources as resources
 
     monkeypatch.setattr(resources, "BAKE_MIN_ELEMENTS", 0)  # bake even these two elements
     baked = ps.screenshot_to_buffer().astype(int)
-    assert pc.quantities["v"] and get_engine().frame_graph.renderers[id(pc)]._matcap_baked
+    renderers = get_engine().frame_graph.renderers
+    assert pc.quantities["v"] and renderers[id(pc)]._matcap_baked
+    assert renderers[id(cn)]._matcap_baked and renderers[id(mesh)]._matcap_baked
     unbaked = SharedResources.surface_matcap
     monkeypatch.setattr(SharedResources, "surface_matcap",
                         lambda self, material, color=None, count=0: unbaked(self, material))

@@ -58,6 +58,7 @@ class CurveNetworkRenderer(StructureRenderer):
              sampler_entry(2)]
             + [storage_entry(b, ALL_STAGES) for b in range(3, 3 + len(BUFFERS))],
         )
+        self._matcap_baked = False
         empty = np.zeros(4, np.float32)
         self.buffers: dict[str, wgpu.GPUBuffer] = {
             key: create_storage(self.device, empty, f"{structure.name} no {key}")
@@ -135,7 +136,10 @@ class CurveNetworkRenderer(StructureRenderer):
             edge_width=LINE_WIDTH_PX * max(1, frame.scene.options.ssaa_factor),
             element_count=cn.n_edges(),
         )
-        matcap = self.shared.matcap_view(cn.options.material)
+        # Without a quantity one color lights every tube: its matcap is blended once.
+        color = cn.options.color if q is None else None
+        matcap, self._matcap_baked = self.shared.surface_matcap(cn.options.material, color,
+                                                                self.splat_elements())
         self.bind_structure_group(matcap, [self.buffers[k] for k in BUFFERS])
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
@@ -166,6 +170,7 @@ class CurveNetworkRenderer(StructureRenderer):
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
         constants["NODE_RADII"], constants["EDGE_RADII"] = self._has_radii
         constants["LINE_MODE"] = line
+        constants["MATCAP_BAKED"] = self._matcap_baked
         if pass_kind == "opaque" and frame.splats is not None and \
                 frame.splats.draws(self, frame):
             frame.splats.draw(self, rpass, frame, constants)
@@ -173,10 +178,11 @@ class CurveNetworkRenderer(StructureRenderer):
         # Edges: a quad (6 vertices) each; node spheres: one triangle around the disc. No
         # instancing: the vertex index tells the element (see curve_network.wgsl).
         if cn.n_edges():
-            self.draw_structure(pass_kind, rpass, frame, constants, 6 * cn.n_edges())
+            self.draw_structure(pass_kind, rpass, frame, {**constants, "ELEMENTS": 1},
+                                6 * cn.n_edges())
         if not line and cn.n_nodes():
-            self.draw_structure(pass_kind, rpass, frame, constants, 3 * cn.n_nodes(),
-                                first_vertex=6 * cn.n_edges())
+            self.draw_structure(pass_kind, rpass, frame, {**constants, "ELEMENTS": 2},
+                                3 * cn.n_nodes(), first_vertex=6 * cn.n_edges())
 
     def release(self) -> None:
         for buf in self.buffers.values():

@@ -77,6 +77,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         self._topology_pending: dict | None = None  # arrays not uploaded yet
         self._placeholder: wgpu.GPUBuffer | None = None
         self._matcap = None
+        self._matcap_baked = False
         self.stats["hidden_side_culls"] = 0
         self._upload_topology()
 
@@ -144,7 +145,11 @@ class SurfaceMeshRenderer(StructureRenderer):
             back_policy=BACK_POLICY_CODES[o.back_face_policy],
             element_count=mesh.n_faces(),
         )
-        self._matcap = self.shared.matcap_view(o.material)
+        # One color lights every fragment (no quantity, wireframe or back-face color): its
+        # matcap is blended once.
+        one_color = q is None and o.edge_width <= 0 and BACK_POLICY_CODES[o.back_face_policy] == 0
+        self._matcap, self._matcap_baked = self.shared.surface_matcap(
+            o.material, o.color if one_color else None, self.n_triangles())
         self.bind_structure_group(self._matcap, self._structure_buffers())
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
@@ -175,6 +180,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants["WIREFRAME"] = o.edge_width > 0
         constants["SMOOTH"] = bool(o.smooth_shade)
         constants["BACK_POLICY"] = BACK_POLICY_CODES[o.back_face_policy]
+        constants["MATCAP_BAKED"] = self._matcap_baked
         index = self._index_buffer() if self._vertex_rate(pass_kind, constants) else None
         self.stats["indexed_draws"] += index is not None
         if index is None:

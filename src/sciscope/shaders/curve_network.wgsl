@@ -30,6 +30,10 @@ override QUANTITY_LOCATION: u32 = 0u;
 override NODE_RADII: bool = false;
 override EDGE_RADII: bool = false;
 override LINE_MODE: bool = false;
+// Which elements this draw holds: 0 both (the splat passes), 1 edges, 2 node spheres. The
+// tube draws hold one kind each, so their shaders carry no branch on the kind: lavapipe
+// would run both sides of it.
+override ELEMENTS: u32 = 0u;
 
 const MISS: f32 = 3.0e38;
 // Image radius used once a sphere reaches sideways past the eye: cover the whole view.
@@ -98,6 +102,13 @@ fn image_radius(c: vec3f, r: f32) -> f32 {
         return HUGE_IMAGE;
     }
     return sin_b / (cos_a * cos_ab);
+}
+
+fn is_node(ids: vec4u) -> bool {
+    if (ELEMENTS != 0u) {
+        return ELEMENTS == 2u;
+    }
+    return ids.w == 1u;
 }
 
 fn culled() -> VertexOut {
@@ -203,7 +214,7 @@ fn element_vertex(inst: u32, vi: u32) -> VertexOut {
     e = select(vec2f(1.0, 0.0), e / len, len > 1e-6 * max(ea, eb));
     let side = q.y * max(ea, eb) * vec2f(-e.y, e.x);
     var corner = select(ia - ea * e, ib + eb * e, q.x > 0.5) + side;
-    if (ids.w == 1u) {  // a node: one triangle around the sphere's image disc
+    if (is_node(ids)) {  // a node: one triangle around the sphere's image disc
         corner = ia + ea * NODE_TRIANGLE[vi];
     }
     out.view_pos = vec3f(corner, zq);
@@ -288,7 +299,7 @@ fn scalar_at(ids: vec4u, axial: f32) -> f32 {
     if (QUANTITY_LOCATION == 0u) {
         return mix(scalar_value(ids.y), scalar_value(ids.z), axial);
     }
-    if (ids.w == 1u) {
+    if (is_node(ids)) {
         return b_node_values[ids.x];
     }
     return scalar_value(ids.x);
@@ -298,7 +309,7 @@ fn rgba_at(ids: vec4u, axial: f32) -> vec4f {
     if (QUANTITY_LOCATION == 0u) {
         return mix(element_rgba(ids.y), element_rgba(ids.z), axial);
     }
-    if (ids.w == 1u) {
+    if (is_node(ids)) {
         let o = 4u * ids.x;
         let c = vec4f(b_node_values[o], b_node_values[o + 1u], b_node_values[o + 2u],
                       b_node_values[o + 3u]);
@@ -313,7 +324,7 @@ fn alpha_at(ids: vec4u, axial: f32) -> f32 {
     if (ALPHA_LOCATION == 1u) {
         return mix(element_alpha(ids.y), element_alpha(ids.z), axial);
     }
-    if (ALPHA_LOCATION == 2u && ids.w == 1u) {
+    if (ALPHA_LOCATION == 2u && is_node(ids)) {
         return element_alpha(u_structure.element_count + ids.x);
     }
     return element_alpha(ids.x);
@@ -342,7 +353,7 @@ fn element_hit(in: VertexOut) -> ElementHit {
         let t_start = dot(0.5 * (in.a + in.b) - origin, dir);
         let o = origin + t_start * dir;
         var hit: Hit;
-        if (in.ids.w == 1u) {
+        if (is_node(in.ids)) {
             hit = hit_sphere(o, dir, in.a, in.radii.x);
         } else {
             hit = hit_frustum(o, dir, in.a, in.b, in.radii.x, in.radii.y);
@@ -368,7 +379,7 @@ fn fs_pick(in: VertexOut) -> PickOut {
         discard;
     }
     var element = in.ids.x;
-    if (in.ids.w == 1u) {
+    if (is_node(in.ids)) {
         element = u_structure.element_count + in.ids.x;
     }
     return pick_out(element, bitcast<u32>(eh.axial), eh.view_pos);
