@@ -19,6 +19,9 @@ from .quantity_methods import StyledQuantityMethods
 from .slice_plane_methods import SlicePlaneMethods
 
 
+_IDENTITY = np.eye(4)
+
+
 @dataclass
 class StructureOptions(Options):
     enabled: bool = option(True, doc="drawn in the scene")
@@ -26,7 +29,8 @@ class StructureOptions(Options):
                                  range=(0.0, 1.0))
     material: str = option("clay", tier="pipeline", doc="matcap material name")
     transform: np.ndarray = field(
-        default_factory=lambda: np.eye(4), metadata={"tier": "uniform", "doc": "object to world"}
+        default_factory=_IDENTITY.copy,
+        metadata={"tier": "uniform", "doc": "object to world"}
     )
 
 
@@ -328,6 +332,8 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
 
     def _apply_kwargs(self, kwargs: dict, where: str) -> None:
         """Apply register_* keyword options through the public ``set_<name>`` setters."""
+        if not kwargs:
+            return
         from ..core.validation import check_no_extra_kwargs
 
         unknown = {}
