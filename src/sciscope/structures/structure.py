@@ -18,7 +18,6 @@ from ..quantities import ColorQuantity, Quantity, ScalarQuantity, VectorQuantity
 from .quantity_methods import StyledQuantityMethods
 from .slice_plane_methods import SlicePlaneMethods
 
-
 _IDENTITY = np.eye(4)
 
 
