@@ -184,6 +184,7 @@ def test_smooth_shading_is_continuous_across_faces(offscreen_128):
     ps.set_ground_plane_mode("none")
     ps.look_at((0, 0, 4), (0, 0, 0))
     flat = ps.screenshot_to_buffer().astype(int)
+    assert getattr(mesh, "_normals_cache", None) is None  # flat shading needs no normals
     mesh.set_smooth_shade(True)
     smooth = ps.screenshot_to_buffer().astype(int)
     inside = alpha_mask(flat.astype(np.uint8))[40:88, 40:88]

@@ -58,9 +58,11 @@ class SparseVolumeGridRenderer(VolumeMeshRenderer):
             self._shrunk_key, self._cull_key = key, None
         SurfaceMeshRenderer.sync(self, frame)
 
-    def vertex_arrays(self) -> tuple:
+    def vertex_arrays(self, normals: bool = True) -> tuple:
         if not self._shrunk():
-            return super().vertex_arrays()
+            return super().vertex_arrays(normals)
+        if not normals:
+            return self._corners, None
         corners = self._corners.reshape(-1, 8, 3)
         normals = corners - corners.mean(axis=1, keepdims=True)
         normals /= np.maximum(np.linalg.norm(normals, axis=-1, keepdims=True), 1e-12)

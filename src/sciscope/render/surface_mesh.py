@@ -66,6 +66,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         )
         self.buffers: dict[str, wgpu.GPUBuffer] = {}
         self._data_version = -1
+        self._smooth_normals = False  # whether the normals buffer holds vertex normals
         #: (T, 3) uint32 vertex ids for indexed draws; None: always non-indexed (renderers
         #: that upload their own topology)
         self._index_source: np.ndarray | None = None
@@ -120,12 +121,16 @@ class SurfaceMeshRenderer(StructureRenderer):
 
     def sync(self, frame) -> None:
         mesh: SurfaceMesh = self.structure
-        if mesh.data_version != self._data_version:
-            positions, normals = self.vertex_arrays()
-            for key, arr in (("positions", positions), ("normals", octahedral_u32(normals))):
+        smooth = bool(mesh.options.smooth_shade)
+        if mesh.data_version != self._data_version or smooth != self._smooth_normals:
+            positions, normals = self.vertex_arrays(smooth)
+            # Flat shading takes its normals from screen-space derivatives: without smooth
+            # shading no vertex normal is computed, and zeros fill the bound buffer.
+            packed = octahedral_u32(normals) if smooth else np.zeros(len(positions), np.uint32)
+            for key, arr in (("positions", positions), ("normals", packed)):
                 self.buffers[key] = write_storage(self.device, self.buffers.get(key), arr,
                                                   f"{mesh.name} {key}", usage=BU.VERTEX)
-            self._data_version = mesh.data_version
+            self._data_version, self._smooth_normals = mesh.data_version, smooth
             self.stats["data_uploads"] += 1
         q = self.shown_quantity()
         if q is not None and q.defined_on == "edges" and not self._has_edge_ids:
@@ -155,9 +160,10 @@ class SurfaceMeshRenderer(StructureRenderer):
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return mesh_pick(self.structure, element, sub)
 
-    def vertex_arrays(self) -> tuple:
-        """(positions, normals) uploaded per vertex (volume slices append their points)."""
-        return self.structure.vertices, self.structure.vertex_normals()
+    def vertex_arrays(self, normals: bool = True) -> tuple:
+        """(positions, normals or None) uploaded per vertex (volume slices append their
+        points); ``normals`` False: the draw shades flat and needs none."""
+        return self.structure.vertices, self.structure.vertex_normals() if normals else None
 
     def values_extension(self, q):
         """None, or (key, fn(q, values) -> values) extending vertex values (volume slices)."""

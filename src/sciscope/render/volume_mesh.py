@@ -110,15 +110,17 @@ class VolumeMeshRenderer(SurfaceMeshRenderer):
         inv = np.linalg.inv(model)
         return (world @ inv[:3, :3].T + inv[:3, 3]).astype(np.float32)
 
-    def vertex_arrays(self) -> tuple:
+    def vertex_arrays(self, normals: bool = True) -> tuple:
         mesh: VolumeMesh = self.structure
         if self._slice is None or self._slice_points.shape[0] == 0:
-            return super().vertex_arrays()
+            return super().vertex_arrays(normals)
         n = self._slice_points.shape[0]
         positions = np.concatenate([mesh.vertices, self._slice_points]).astype(np.float32)
-        normals = np.concatenate([mesh.vertex_normals(),
-                                  np.tile(np.float32([0, 0, 1]), (n, 1))]).astype(np.float32)
-        return positions, normals
+        if not normals:
+            return positions, None
+        vertex_normals = np.concatenate([mesh.vertex_normals(),
+                                         np.tile(np.float32([0, 0, 1]), (n, 1))])
+        return positions, vertex_normals.astype(np.float32)
 
     def values_extension(self, q):
         sp = self._slice
