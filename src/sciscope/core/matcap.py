@@ -162,7 +162,7 @@ def render_matcap(name: str, size: int = 256) -> np.ndarray:
 
     n = _normals(size)
     if name == "normal":
-        img = _srgb_to_linear(n * 0.5 + 0.5)
+        img = srgb_to_linear(np.clip(n * 0.5 + 0.5, 0.0, 1.0))
         return np.broadcast_to(img, (4, size, size, 3)).astype(np.float32)
 
     diffuse, shared = _shade(_LOOKS[name], n)
@@ -257,6 +257,9 @@ def _smoothstep(a: float, b: float, x: np.ndarray) -> np.ndarray:
     return t * t * (3.0 - 2.0 * t)
 
 
-def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
-    c = np.clip(c, 0.0, 1.0)
+def srgb_to_linear(c) -> np.ndarray:
+    """The sRGB decoding curve, on numbers in [0, 1] (float arrays keep their precision)."""
+    c = np.asarray(c)
+    if c.dtype.kind != "f":
+        c = c.astype(np.float64)
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)

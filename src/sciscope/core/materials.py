@@ -117,6 +117,8 @@ def _read_image(path) -> np.ndarray:
         raise TypeError(f"'filename' must be a path, got {type(path).__name__}")
     from PIL import Image
 
+    from .matcap import srgb_to_linear
+
     try:
         with Image.open(path) as img:
             rgb = np.asarray(img.convert("RGB"), dtype=np.float32) / 255.0
@@ -124,11 +126,7 @@ def _read_image(path) -> np.ndarray:
         raise FileNotFoundError(f"material image not found: {path}") from None
     except OSError as exc:
         raise ValueError(f"could not read material image {path}: {exc}") from None
-    return _srgb_to_linear(rgb)
-
-
-def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
-    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4).astype(np.float32)
+    return srgb_to_linear(rgb).astype(np.float32)
 
 
 def _check_new_name(mat_name: str) -> None:

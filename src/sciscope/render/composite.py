@@ -5,15 +5,10 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
+from ..core.matcap import srgb_to_linear
 from .layout import COMPOSITE
 from .resources import BU, SS, TU, create_uniform, uniform_entry, write_if_changed
 from .shader import shader_module
-
-
-def srgb_to_linear(c) -> np.ndarray:
-    c = np.asarray(c, dtype=np.float64)
-    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-
 
 #: the gamma the sRGB encoding stands for; set_gamma(g) adds a power of DISPLAY_GAMMA / g
 DISPLAY_GAMMA = 2.2
@@ -70,7 +65,8 @@ class CompositePass:
         u = COMPOSITE.new()
         u["exposure"] = scene.options.exposure
         u["white_level"] = scene.options.white_level
-        u["gamma_power"] = DISPLAY_GAMMA / scene.options.gamma
+        gamma_power = DISPLAY_GAMMA / scene.options.gamma
+        u["gamma_power"] = gamma_power
         write_if_changed(self.device, self.uniform, u.tobytes())
         bg = np.zeros(4, np.float32)
         bg[:3] = srgb_to_linear(scene.options.background_color[:3])
@@ -93,7 +89,7 @@ class CompositePass:
             "clear_value": (0.0, 0.0, 0.0, 0.0),
         }])
         rpass.set_pipeline(self._pipeline(target_format, transparent_bg, occlusion is not None,
-                                          ssaa, bool(u["gamma_power"] != 1.0)))
+                                          ssaa, gamma_power != 1.0))
         rpass.set_bind_group(0, self._bind[2])
         rpass.draw(3)
         rpass.end()

@@ -171,8 +171,7 @@ class CurveNetworkRenderer(StructureRenderer):
         constants["NODE_RADII"], constants["EDGE_RADII"] = self._has_radii
         constants["LINE_MODE"] = line
         constants["MATCAP_BAKED"] = self._matcap_baked
-        if pass_kind == "opaque" and frame.splats is not None and \
-                frame.splats.draws(self, frame):
+        if splat.splatted(self, pass_kind, frame):
             frame.splats.draw(self, rpass, frame, constants)
             return
         # Edges: a quad (6 vertices) each; node spheres: one triangle around the disc. No

@@ -158,8 +158,7 @@ class PointCloudRenderer(StructureRenderer):
         # An override, not u_camera.is_ortho: see point_vertex in point_cloud.wgsl.
         constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
-        if pass_kind == "opaque" and frame.splats is not None and \
-                frame.splats.draws(self, frame):
+        if splat.splatted(self, pass_kind, frame):
             frame.splats.draw(self, rpass, frame, constants)
             return
         if not self.chunks:

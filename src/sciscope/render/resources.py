@@ -8,6 +8,7 @@ import numpy as np
 import wgpu
 
 from ..core.colormaps import colormap_table
+from ..core.matcap import srgb_to_linear
 from ..core.materials import is_flat, is_separable, material_srgb_u8, material_version
 from .layout import CAMERA, QUANTITY, UniformLayout
 
@@ -194,12 +195,8 @@ def begin_cleared_pass(encoder, color: wgpu.GPUTexture, depth: wgpu.GPUTexture,
     )
 
 
-def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
-    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-
-
 #: the linear value of each 8-bit sRGB code (a lookup: matcaps hold millions of codes)
-_SRGB_U8_LINEAR = _srgb_to_linear(np.arange(256, dtype=np.float64) / 255.0)
+_SRGB_U8_LINEAR = srgb_to_linear(np.arange(256, dtype=np.float64) / 255.0)
 
 
 def _srgb_u8_to_linear(c: np.ndarray) -> np.ndarray:
@@ -313,7 +310,7 @@ class SharedResources:
         if view is not None:
             return view
         layers = _srgb_u8_to_linear(material_srgb_u8(name))
-        c = np.clip(_srgb_to_linear(np.asarray(color, np.float64)), 0.0, 1.0)
+        c = np.clip(srgb_to_linear(color), 0.0, 1.0)
         weights = np.array([c[0], c[1], c[2], 1.0 - c.sum()])
         blend = np.tensordot(weights, layers, axes=1)
         h, w, _ = blend.shape

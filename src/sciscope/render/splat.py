@@ -54,6 +54,13 @@ def _rw_storage(binding: int) -> dict:
     return {"binding": binding, "visibility": SS.COMPUTE, "buffer": {"type": "storage"}}
 
 
+def splatted(renderer, pass_kind: str, frame) -> bool:
+    """Whether ``renderer``'s draw for ``pass_kind`` is this frame's splat (opaque, scene
+    view, chosen by :meth:`Splats.encode`); its ``draw`` then calls ``frame.splats.draw``."""
+    return pass_kind == "opaque" and frame.splats is not None and \
+        frame.splats.draws(renderer, frame)
+
+
 def splat_wanted(elements: int) -> bool:
     """Whether a structure of ``elements`` impostors is big enough to splat."""
     return elements >= SPLAT_MIN_ELEMENTS

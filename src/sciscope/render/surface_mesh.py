@@ -76,7 +76,9 @@ class SurfaceMeshRenderer(StructureRenderer):
         self._shape_key: tuple | None = None  # (key, orientation sign, world bounding box)
         self.stats["indexed_draws"] = 0
         self._topology_pending: dict | None = None  # arrays not uploaded yet
-        self._placeholder: wgpu.GPUBuffer | None = None
+        #: bound in place of topology not uploaded (see _structure_buffers)
+        self._placeholder = write_storage(self.device, None, np.zeros(4, np.uint32),
+                                          f"{structure.name} placeholder")
         self._matcap = None
         self._matcap_baked = False
         self.stats["hidden_side_culls"] = 0
@@ -86,8 +88,6 @@ class SurfaceMeshRenderer(StructureRenderer):
         mesh: SurfaceMesh = self.structure
         tri = mesh.triangulation
         # Edge ids are built only once an edge quantity is shown (see sync).
-        self.buffers["tri_edges"] = write_storage(self.device, None, np.zeros(4, np.uint32),
-                                                  f"{mesh.name} tri_edges")
         self._has_edge_ids = False
         # Indexed draws read none of these: they reach the GPU with the first draw that
         # does (see _ensure_topology), and a mesh only ever drawn indexed never uploads
@@ -101,11 +101,8 @@ class SurfaceMeshRenderer(StructureRenderer):
         self._index_source = mesh.triangle_vertices
 
     def _structure_buffers(self) -> list[wgpu.GPUBuffer]:
-        """Group 1's storage buffers in binding order (a placeholder for topology not
+        """Group 1's storage buffers in binding order (the placeholder for topology not
         uploaded yet)."""
-        if self._placeholder is None:
-            self._placeholder = write_storage(self.device, None, np.zeros(4, np.uint32),
-                                              f"{self.structure.name} placeholder")
         order = ("positions", "normals") + TOPOLOGY_BUFFERS
         return [self.buffers.get(k, self._placeholder) for k in order]
 
@@ -259,8 +256,6 @@ class SurfaceMeshRenderer(StructureRenderer):
     def release(self) -> None:
         for buf in self.buffers.values():
             buf.destroy()
-        if self._placeholder is not None:
-            self._placeholder.destroy()
         if self._index is not None:
             self._index[1].destroy()
         super().release()

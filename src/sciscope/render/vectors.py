@@ -181,8 +181,7 @@ class VectorDrawer(QuantityDrawer):
             return
         q: VectorQuantity = self.quantity
         constants = {**material_constants(q.options.material), "MATCAP_BAKED": self._baked}
-        if pass_kind == "opaque" and frame.splats is not None and \
-                frame.splats.draws(self, frame):
+        if splat.splatted(self, pass_kind, frame):
             frame.splats.draw(self, rpass, frame, constants)
             return
         pipeline = build_pipeline(
