@@ -213,6 +213,10 @@ class FrameGraph:
             if draw_ground:  # mirror / shadow passes, only in the modes that need them
                 self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
             self.splats.encode(encoder, frame, opaque)
+            for r in opaque:  # compute work a renderer does before its scene-pass draws
+                encode_compute = getattr(r, "encode_compute", None)
+                if encode_compute is not None:
+                    encode_compute(encoder, frame)
             rpass = begin_cleared_pass(encoder, color, depth)
             draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
             if draw_scene:

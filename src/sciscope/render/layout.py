@@ -212,5 +212,18 @@ SPLAT = UniformLayout(
     ],
 )
 
+TRIANGLE_CULL = UniformLayout(
+    "TriangleCullUniforms",
+    [
+        ("clip_from_model", "mat4x4f"),  # proj * view * model
+        ("viewport", "vec2f"),  # the scene target's size in pixels
+        ("margin", "f32"),  # pixels each vertex may be off by (rasterizer snapping, rounding)
+        ("vertices", "u32"),
+        ("triangles", "u32"),
+        ("row_threads", "u32"),  # threads per row of workgroups (2D dispatches)
+        ("cull_sign", "i32"),  # +1 drop back faces, -1 front faces, 0 neither
+    ],
+)
+
 ALL_LAYOUTS = (CAMERA, SLICE_PLANE, SLICE_PLANE_DRAW, STRUCTURE, QUANTITY, GROUND, COMPOSITE,
-               SSAO, VECTOR, RENDER_IMAGE, SPLAT)
+               SSAO, VECTOR, RENDER_IMAGE, SPLAT, TRIANGLE_CULL)

@@ -23,6 +23,7 @@ from .resources import (
     uniform_entry,
     write_storage,
 )
+from .triangle_cull import TriangleCull
 
 LOCATION_CODES = {"vertices": 0, "faces": 1, "corners": 2, "edges": 3, "halfedges": 4}
 BACK_POLICY_CODES = {"identical": 0, "different": 1, "custom": 2, "cull": 0}
@@ -82,6 +83,10 @@ class SurfaceMeshRenderer(StructureRenderer):
         self._matcap = None
         self._matcap_baked = False
         self.stats["hidden_side_culls"] = 0
+        self.stats["culled_list_draws"] = 0
+        self._triangle_cull: TriangleCull | None = None
+        #: (frame, cull mode, whether the list is drawn) of the last encode_compute
+        self._culled_frame: tuple | None = None
         self._upload_topology()
 
     def _upload_topology(self) -> None:
@@ -170,28 +175,72 @@ class SurfaceMeshRenderer(StructureRenderer):
         """Triangles drawn (volume meshes draw fewer when slice planes cull cells)."""
         return self.structure.triangulation.corners.shape[0]
 
-    def draw(self, pass_kind: str, rpass, frame) -> None:
-        mesh: SurfaceMesh = self.structure
-        n_tri = self.n_triangles()
-        if n_tri == 0:
-            return
+    def draw_constants(self, pass_kind: str, frame) -> dict:
+        """The override constants of this mesh's pipelines for ``pass_kind``."""
         constants = self.base_constants()
         q = self.shown_quantity()
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.sample_location, 0) if q else 0
         constants["SLICED"] = bool(frame.scene.slice_planes.active_planes())
-        o = mesh.options
+        o = self.structure.options
         constants["WIREFRAME"] = o.edge_width > 0
         constants["SMOOTH"] = bool(o.smooth_shade)
         constants["BACK_POLICY"] = BACK_POLICY_CODES[o.back_face_policy]
         constants["MATCAP_BAKED"] = self._matcap_baked
+        return constants
+
+    def _cull_mode(self, pass_kind: str, frame) -> str:
+        """The side this draw culls: 'back' or 'front', or 'none'."""
+        if self.structure.options.back_face_policy == "cull":
+            return "back"
+        if pass_kind == "opaque" and frame.main_view:
+            cull = self._hidden_side(frame)
+            self.stats["hidden_side_culls"] += cull != "none"
+            return cull
+        return "none"
+
+    def encode_compute(self, encoder, frame) -> None:
+        """Before the scene pass: a big mesh drawn indexed culls its triangles that cover
+        no pixel center (render/triangle_cull.py)."""
+        n_tri = self.n_triangles()
+        src = self._index_source
+        if src is None or not TriangleCull.fits(self.device, self.structure.n_vertices(),
+                                                n_tri) \
+                or not self._vertex_rate("opaque", self.draw_constants("opaque", frame)):
+            return
+        if self._triangle_cull is None:
+            self._triangle_cull = TriangleCull(self.device, self.shared, self.structure.name)
+        cull = self._cull_mode("opaque", frame)
+        listed = self._triangle_cull.encode(
+            encoder, frame, self.buffers["positions"], self._index_buffer(),
+            self.structure.n_vertices(), n_tri, self.structure.options.transform, cull,
+            self.structure.data_version)
+        self._culled_frame = (frame, cull, listed)
+
+    def draw(self, pass_kind: str, rpass, frame) -> None:
+        n_tri = self.n_triangles()
+        if n_tri == 0:
+            return
+        constants = self.draw_constants(pass_kind, frame)
+        culled = self._culled_frame
+        this_frame = pass_kind == "opaque" and culled is not None and culled[0] is frame
+        if this_frame and culled[2]:
+            # The triangle list culled for this frame (encode_compute), with its cull mode.
+            self.stats["indexed_draws"] += 1
+            self.stats["culled_list_draws"] += 1
+            rpass.set_pipeline(self.structure_pipeline(pass_kind, frame, constants, culled[1],
+                                                       INDEXED_INPUT))
+            for i, g in enumerate((frame.camera_bind_group, self.bind_group,
+                                   self.quantity.bind_group)):
+                rpass.set_bind_group(i, g)
+            rpass.set_vertex_buffer(0, self.buffers["positions"])
+            rpass.set_vertex_buffer(1, self.buffers["normals"])
+            self._triangle_cull.draw(rpass)
+            return
         index = self._index_buffer() if self._vertex_rate(pass_kind, constants) else None
         self.stats["indexed_draws"] += index is not None
         if index is None:
             self._ensure_topology()
-        cull = "back" if o.back_face_policy == "cull" else "none"
-        if cull == "none" and pass_kind == "opaque" and frame.main_view:
-            cull = self._hidden_side(frame)
-            self.stats["hidden_side_culls"] += cull != "none"
+        cull = culled[1] if this_frame else self._cull_mode(pass_kind, frame)
         if index is None:
             self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull)
         else:
@@ -248,7 +297,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             data = np.ascontiguousarray(src, np.uint32)
             buf = self.device.create_buffer(label=f"{self.structure.name} indices",
                                             size=max(16, data.nbytes),
-                                            usage=BU.INDEX | BU.COPY_DST)
+                                            usage=BU.INDEX | BU.STORAGE | BU.COPY_DST)
             self.device.queue.write_buffer(buf, 0, data)
             self._index = (src, buf)
         return self._index[1]
@@ -258,4 +307,6 @@ class SurfaceMeshRenderer(StructureRenderer):
             buf.destroy()
         if self._index is not None:
             self._index[1].destroy()
+        if self._triangle_cull is not None:
+            self._triangle_cull.release()
         super().release()

@@ -1,0 +1,175 @@
+"""Big meshes drawn without their triangles that cover no pixel center.
+
+A mesh of millions of triangles seen whole has most of them smaller than a pixel: at
+1280x720 about one in seventeen of a 5M-face height field covers a pixel center, yet each
+costs the rasterizer its setup (on lavapipe ~90 ns, on a GPU a quad of fragment threads).
+Before the scene pass, two compute passes (shaders/triangle_cull.wgsl) project the
+vertices and append the triangles that may cover a center (and face the camera when the
+draw culls a side) to a list, which the scene pass draws indirectly. The tests err toward
+keeping, so the picture is the full draw's.
+
+The list depends only on the camera, the target size, the mesh's transform and its
+positions: a frame that changes none of them draws the last one again.
+
+When the draw culls a side (a closed mesh seen from outside, see hidden_side.py), half
+the triangles already cost the rasterizer little, and on lavapipe the cull passes cost
+more than they save (1.3M-face sphere: 148-163 ms a frame drawn whole, 193 ms culled
+afresh). Such a mesh is culled once the view has stayed the same for a frame, for the
+frames that then draw the same list again.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from .layout import TRIANGLE_CULL
+from .resources import (
+    BU,
+    SS,
+    create_uniform,
+    storage_binding_limit,
+    uniform_entry,
+    write_if_changed,
+)
+
+#: meshes with fewer triangles are drawn whole (tests lower it)
+CULL_MIN_TRIANGLES = 1_000_000
+WORKGROUP = 128  # triangle_cull.wgsl's @workgroup_size
+MAX_GROUPS = 65535  # per dispatch dimension (WebGPU's default limit)
+#: draw_indexed_indirect's arguments before the cull: no indices, one instance
+INITIAL_ARGS = np.array([0, 1, 0, 0, 0, 0, 0, 0], np.uint32)
+#: pixels each projected vertex may be off by: the rasterizer snaps to 1/256 pixel, and
+#: the vertex stage projects in its own order of float operations
+MARGIN = 1.0 / 128.0
+CULL_SIGNS = {"none": 0, "back": 1, "front": -1}
+
+
+ROW_THREADS = MAX_GROUPS * WORKGROUP
+
+
+def _dispatch(n: int) -> tuple[int, int]:
+    """Workgroups (x, y) for ``n`` threads; rows of ROW_THREADS when one row is not enough."""
+    groups = -(-n // WORKGROUP)
+    gx = max(min(groups, MAX_GROUPS), 1)
+    return gx, -(-groups // gx)
+
+
+def _layout_entries() -> list[dict]:
+    storage = [{"binding": b, "visibility": SS.COMPUTE,
+                "buffer": {"type": "read-only-storage" if b < 3 else "storage"}}
+               for b in range(1, 6)]
+    return [uniform_entry(0, TRIANGLE_CULL, SS.COMPUTE), *storage]
+
+
+class TriangleCull:
+    """One mesh's culled triangle list: its buffers, bind group and the inputs of the
+    list now held."""
+
+    def __init__(self, device: wgpu.GPUDevice, shared, name: str):
+        self.device = device
+        self.shared = shared
+        self.name = name
+        self.layout = shared.bind_layout("triangle cull", _layout_entries())
+        self.uniform = create_uniform(device, TRIANGLE_CULL, f"{name} triangle cull")
+        self.args = device.create_buffer(label=f"{name} kept args", size=INITIAL_ARGS.nbytes,
+                                         usage=BU.STORAGE | BU.INDIRECT | BU.COPY_DST |
+                                         BU.COPY_SRC)
+        self.screen: wgpu.GPUBuffer | None = None
+        self.kept: wgpu.GPUBuffer | None = None
+        self._group: wgpu.GPUBindGroup | None = None
+        self._group_key: tuple | None = None
+        self._list_key: tuple | None = None  # the inputs of the list the buffers hold
+        self._last_key: tuple | None = None  # the inputs the last frame asked for
+        self.runs = 0  # cull passes encoded (a frame that reuses the list runs none)
+
+    @staticmethod
+    def fits(device: wgpu.GPUDevice, vertices: int, triangles: int) -> bool:
+        """Whether a mesh this big is culled: enough triangles, each buffer within one
+        storage binding."""
+        return triangles >= CULL_MIN_TRIANGLES and \
+            12 * max(vertices, triangles) <= storage_binding_limit(device)
+
+    def encode(self, encoder: wgpu.GPUCommandEncoder, frame, positions: wgpu.GPUBuffer,
+               indices: wgpu.GPUBuffer, vertices: int, triangles: int, model: np.ndarray,
+               cull_mode: str, data_version: int) -> bool:
+        """Cull for this frame's scene view (before the scene pass), unless the list held
+        was made from the same inputs. Returns whether the scene pass draws the list
+        (False: a side-culled mesh whose view changed since the last frame)."""
+        cam = frame.scene.camera
+        clip = cam.projection(frame.length_scale) @ cam.view @ np.asarray(model, np.float64)
+        u = TRIANGLE_CULL.new()
+        u["clip_from_model"] = clip.T
+        u["viewport"] = (frame.width, frame.height)
+        u["margin"] = MARGIN
+        u["vertices"], u["triangles"] = vertices, triangles
+        u["row_threads"] = ROW_THREADS
+        u["cull_sign"] = CULL_SIGNS[cull_mode]
+        self._bind(positions, indices, vertices, triangles)
+        key = (u.tobytes(), data_version)
+        repeated, self._last_key = key == self._last_key, key
+        if key == self._list_key:
+            return True
+        if cull_mode != "none" and not repeated:
+            return False
+        write_if_changed(self.device, self.uniform, key[0])
+        self.device.queue.write_buffer(self.args, 0, INITIAL_ARGS)
+        cpass = encoder.begin_compute_pass(label=f"{self.name} triangle cull")
+        cpass.set_bind_group(0, self._group)
+        for stage, n in (("cs_project", vertices), ("cs_cull", triangles)):
+            cpass.set_pipeline(self._pipeline(stage))
+            cpass.dispatch_workgroups(*_dispatch(n))
+        cpass.end()
+        self._list_key = key
+        self.runs += 1
+        return True
+
+    def draw(self, rpass) -> None:
+        """The indirect draw of the kept triangles (pipeline, bind groups and vertex
+        buffers set by the caller)."""
+        rpass.set_index_buffer(self.kept, "uint32")
+        rpass.draw_indexed_indirect(self.args, 0)
+
+    def kept_triangles(self) -> int:
+        """Triangles in the list now held (reads the GPU back)."""
+        return int(np.frombuffer(self.device.queue.read_buffer(self.args), np.uint32)[0]) // 3
+
+    def _pipeline(self, stage: str) -> wgpu.GPUComputePipeline:
+        def build():
+            from .shader import shader_module
+
+            layout = self.device.create_pipeline_layout(bind_group_layouts=[self.layout])
+            return self.device.create_compute_pipeline(
+                label=f"triangle cull {stage}", layout=layout,
+                compute={"module": shader_module(self.device, "triangle_cull.wgsl"),
+                         "entry_point": stage})
+
+        return self.shared.pipeline(("triangle_cull.wgsl", stage, id(self.layout)), build)
+
+    def _bind(self, positions, indices, vertices: int, triangles: int) -> None:
+        if self.screen is None or self.screen.size < 8 * vertices:
+            if self.screen is not None:
+                self.screen.destroy()
+            self.screen = self.device.create_buffer(label=f"{self.name} screen positions",
+                                                    size=max(8 * vertices, 16),
+                                                    usage=BU.STORAGE)
+        if self.kept is None or self.kept.size < 12 * triangles:
+            if self.kept is not None:
+                self.kept.destroy()
+            self.kept = self.device.create_buffer(label=f"{self.name} kept triangles",
+                                                  size=max(12 * triangles, 16),
+                                                  usage=BU.STORAGE | BU.INDEX)
+        key = (positions, indices, self.screen, self.kept)
+        if key != self._group_key:
+            buffers = (self.uniform, positions, indices, self.screen, self.kept, self.args)
+            self._group = self.device.create_bind_group(
+                layout=self.layout,
+                entries=[{"binding": i, "resource": {"buffer": b}}
+                         for i, b in enumerate(buffers)])
+            self._group_key = key
+            self._list_key = None
+
+    def release(self) -> None:
+        for b in (self.uniform, self.args, self.screen, self.kept):
+            if b is not None:
+                b.destroy()

@@ -1,0 +1,100 @@
+// triangle_cull: keeps the triangles of a big indexed mesh that may cover a pixel center of
+// the scene target, for an indirect indexed draw (render/triangle_cull.py).
+// Bind group 0: u_cull, b_positions (x, y, z per vertex), b_indices (3 per triangle),
+//               b_screen (each vertex's pixel position), b_kept (the kept triangles'
+//               indices), b_args (draw_indexed_indirect arguments; [0] counts indices).
+// A triangle that covers no pixel center makes no fragment, so the picture is the same.
+// The tests only ever err toward keeping: each comparison allows every vertex to be off by
+// u_cull.margin pixels in x and y (the rasterizer snaps vertices to 1/256 pixel).
+#struct TriangleCullUniforms
+@group(0) @binding(0) var<uniform> u_cull: TriangleCullUniforms;
+@group(0) @binding(1) var<storage, read> b_positions: array<f32>;
+@group(0) @binding(2) var<storage, read> b_indices: array<u32>;
+@group(0) @binding(3) var<storage, read_write> b_screen: array<vec2f>;
+@group(0) @binding(4) var<storage, read_write> b_kept: array<u32>;
+@group(0) @binding(5) var<storage, read_write> b_args: array<atomic<u32>>;
+
+fn thread_index(gid: vec3u) -> u32 {
+    return gid.y * u_cull.row_threads + gid.x;
+}
+
+// Pass 1, one thread a vertex: its pixel position (y up), or, for a vertex outside the
+// view volume's sides, x = -1 and y = its outcode (1 left, 2 right, 4 below, 8 above).
+@compute @workgroup_size(128)
+fn cs_project(@builtin(global_invocation_id) gid: vec3u) {
+    let i = thread_index(gid);
+    if (i >= u_cull.vertices) {
+        return;
+    }
+    let p = vec3f(b_positions[3u * i], b_positions[3u * i + 1u], b_positions[3u * i + 2u]);
+    let clip = u_cull.clip_from_model * vec4f(p, 1.0);
+    // Outcodes hold for any w (the planes are half-spaces of clip space); a vertex behind
+    // the eye is outside at least one of them.
+    let code = select(0u, 1u, clip.x < -clip.w) | select(0u, 2u, clip.x > clip.w)
+        | select(0u, 4u, clip.y < -clip.w) | select(0u, 8u, clip.y > clip.w);
+    if (code != 0u || clip.w <= 0.0) {
+        b_screen[i] = vec2f(-1.0, f32(code));
+        return;
+    }
+    b_screen[i] = (clip.xy / clip.w * 0.5 + 0.5) * u_cull.viewport;
+}
+
+fn l1(v: vec2f) -> f32 {
+    return abs(v.x) + abs(v.y);
+}
+
+fn cross2(a: vec2f, b: vec2f) -> f32 {
+    return a.x * b.y - a.y * b.x;
+}
+
+// Whether the triangle's edge a -> b may have pixel center p on its inner side (sign: the
+// winding's), allowing for each end being off by the margin in x and y.
+fn inside_edge(a: vec2f, b: vec2f, p: vec2f, sign: f32) -> bool {
+    let m = u_cull.margin;
+    return sign * cross2(b - a, p - a) >= -(m * (l1(p - a) + l1(p - b)) + 2.0 * m * m);
+}
+
+fn kept(a: vec2f, b: vec2f, c: vec2f) -> bool {
+    let outside = vec3<bool>(a.x < 0.0, b.x < 0.0, c.x < 0.0);
+    if (any(outside)) {
+        // Off the view on one side (every vertex out past the same plane), or clipped.
+        return !all(outside) || (u32(a.y) & u32(b.y) & u32(c.y) & 15u) == 0u;
+    }
+    let m = u_cull.margin;
+    let area = cross2(b - a, c - a);  // > 0: counter-clockwise, a front face
+    let area_error = 2.0 * m * (l1(b - a) + l1(c - b) + l1(a - c)) + 4.0 * m * m;
+    if (f32(u_cull.cull_sign) * area < -area_error) {
+        return false;  // the draw culls its side
+    }
+    // The pixel centers (k + 0.5) within the bounding box, grown by the margin.
+    let first = ceil(min(min(a, b), c) - m - 0.5);
+    let last = floor(max(max(a, b), c) + m - 0.5);
+    if (any(first > last)) {
+        return false;
+    }
+    if (any(first < last) || abs(area) <= area_error) {
+        return true;  // several centers to test, or a sliver whose winding is unsure
+    }
+    let p = first + 0.5;
+    let sign = select(-1.0, 1.0, area > 0.0);
+    return inside_edge(a, b, p, sign) && inside_edge(b, c, p, sign) &&
+        inside_edge(c, a, p, sign);
+}
+
+// Pass 2, one thread a triangle: appended to b_kept when it may cover a pixel center.
+@compute @workgroup_size(128)
+fn cs_cull(@builtin(global_invocation_id) gid: vec3u) {
+    let t = thread_index(gid);
+    if (t >= u_cull.triangles) {
+        return;
+    }
+    let i0 = b_indices[3u * t];
+    let i1 = b_indices[3u * t + 1u];
+    let i2 = b_indices[3u * t + 2u];
+    if (kept(b_screen[i0], b_screen[i1], b_screen[i2])) {
+        let k = atomicAdd(&b_args[0], 3u);
+        b_kept[k] = i0;
+        b_kept[k + 1u] = i1;
+        b_kept[k + 2u] = i2;
+    }
+}

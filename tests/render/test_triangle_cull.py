@@ -1,0 +1,157 @@
+"""Big meshes drawn from a list of the triangles that may cover a pixel center: the same
+picture as the whole mesh, with far fewer triangles."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+import sciscope as ps
+from sciscope.render import surface_mesh, triangle_cull
+from sciscope.render.engine import get_engine
+
+pytestmark = pytest.mark.render
+
+
+@pytest.fixture(autouse=True)
+def cull_small_meshes(monkeypatch):
+    """The test meshes are small next to the threshold: cull them as big ones are."""
+    monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 0)
+    monkeypatch.setattr(surface_mesh, "CULL_MIN_TRIANGLES", 0)  # hidden-side analysis too
+
+
+def _height_field(side: int = 160):
+    """A wavy ``side`` x ``side`` grid: 2 (side - 1)^2 triangles, most of them smaller
+    than a pixel at 128x128."""
+    t = np.linspace(-1.0, 1.0, side)
+    x, y = np.meshgrid(t, t)
+    z = 0.15 * np.sin(5.0 * x) * np.cos(4.0 * y)
+    verts = np.stack([x.ravel(), y.ravel(), z.ravel()], 1)
+    ids = np.arange(side * side).reshape(side, side)
+    a, b, c, d = ids[:-1, :-1], ids[:-1, 1:], ids[1:, :-1], ids[1:, 1:]
+    faces = np.concatenate([np.stack([a, b, d], -1).reshape(-1, 3),
+                            np.stack([a, d, c], -1).reshape(-1, 3)])
+    return verts, faces
+
+
+def _renderer(mesh):
+    return next(r for r in get_engine().frame_graph.renderers.values() if r.structure is mesh)
+
+
+def _whole_draw(monkeypatch):
+    """The same frame drawn from every triangle."""
+    with monkeypatch.context() as m:
+        m.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 10**12)
+        return ps.screenshot_to_buffer()
+
+
+def _assert_culled_picture(mesh, monkeypatch, most_culled: bool = True):
+    r = _renderer(mesh)
+    draws = r.stats["culled_list_draws"]
+    img = ps.screenshot_to_buffer()
+    assert r.stats["culled_list_draws"] == draws + 1
+    kept = r._triangle_cull.kept_triangles()
+    assert 0 < kept < mesh.n_faces()
+    if most_culled:
+        assert kept < 0.5 * mesh.n_faces(), kept
+    ref = _whole_draw(monkeypatch)
+    assert (ref[..., 3] > 0).sum() > 2000  # the mesh is in view
+    np.testing.assert_array_equal(img, ref)
+    return kept
+
+
+@pytest.mark.parametrize("view", ["whole", "straddling", "from_within", "orthographic",
+                                  "transformed"])
+def test_culled_height_field_is_the_whole_picture(offscreen_128, monkeypatch, view):
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    most = True
+    if view == "whole":
+        ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    elif view == "straddling":  # the grid runs off every side of the view
+        ps.look_at((0.2, -0.9, 0.9), (0, 0, 0))
+        most = False
+    elif view == "from_within":  # grazing, with vertices behind the eye
+        ps.look_at((0.0, 0.0, 0.3), (0.5, 0.5, 0.0))
+        most = False
+    elif view == "orthographic":
+        ps.set_view_projection_mode("orthographic")
+        ps.look_at((0.0, -2.0, 2.0), (0, 0, 0))
+    else:
+        mesh.set_transform(np.array([[0.0, -1.5, 0.0, 0.3], [1.5, 0.0, 0.0, 0.0],
+                                     [0.0, 0.0, 1.5, 0.0], [0.0, 0.0, 0.0, 1.0]]))
+        ps.look_at((0.0, -3.0, 3.0), (0.3, 0, 0))
+    ps.screenshot_to_buffer()
+    _assert_culled_picture(mesh, monkeypatch, most)
+
+
+def test_supersampled_frame_culls_at_the_target_size(offscreen_128, monkeypatch):
+    verts, faces = _height_field(220)
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    ps.set_SSAA_factor(2)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    kept = _assert_culled_picture(mesh, monkeypatch, most_culled=False)
+    ps.set_SSAA_factor(1)
+    assert _assert_culled_picture(mesh, monkeypatch) < kept  # more pixel centers at 2x
+
+
+def test_the_list_is_culled_again_only_when_its_inputs_change(offscreen_128, monkeypatch):
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    cull = _renderer(mesh)._triangle_cull
+    runs = cull.runs
+    ps.screenshot_to_buffer()
+    mesh.add_scalar_quantity("x", verts[:, 0], enabled=True)  # colors only
+    ps.screenshot_to_buffer()
+    assert cull.runs == runs
+    ps.look_at((0.5, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    assert cull.runs == runs + 1
+    moved = verts + [0.0, 0.0, 0.4]
+    mesh.update_vertex_positions(moved)
+    _assert_culled_picture(mesh, monkeypatch)
+    assert cull.runs == runs + 2
+
+
+def test_closed_mesh_is_culled_once_the_view_holds_still(offscreen_128, monkeypatch):
+    """A sphere whose far side the draw culls: frames of a moving view draw it whole; a
+    view that stays culls a list without the far side for the frames after."""
+    m = trimesh.creation.icosphere(subdivisions=6)
+    mesh = ps.register_surface_mesh("sphere", np.asarray(m.vertices), np.asarray(m.faces))
+    ps.look_at((0.5, 0.8, 4.0), (0, 0, 0))
+    for _ in range(2):  # the hidden-side analysis comes with the second frame
+        ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    assert r.stats["hidden_side_culls"] > 0
+    ps.look_at((0.6, 0.8, 4.0), (0, 0, 0))
+    draws = r.stats["culled_list_draws"]
+    ps.screenshot_to_buffer()  # a new view: drawn whole
+    assert r.stats["culled_list_draws"] == draws
+    kept = _assert_culled_picture(mesh, monkeypatch)
+    assert kept < 0.25 * mesh.n_faces()  # the far half went too
+
+
+def test_ground_reflection_and_picking_use_the_whole_mesh(offscreen_128, monkeypatch):
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts[:, [0, 2, 1]] + [0, 0.6, 0], faces)
+    ps.set_ground_plane_mode("tile_reflection")
+    ps.look_at((0.3, 1.4, 3.0), (0, 0.3, 0))
+    ps.screenshot_to_buffer()
+    _assert_culled_picture(mesh, monkeypatch, most_culled=False)
+    hit = ps.pick(screen_coords=(64, 64))
+    assert hit.is_hit and hit.structure_name == "field"
+
+
+def test_draws_that_need_triangles_are_not_culled(offscreen_128):
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces, edge_width=1.0)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    for _ in range(2):
+        ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    assert r.stats["culled_list_draws"] == 0 and r._triangle_cull is None
