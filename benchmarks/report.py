@@ -14,7 +14,7 @@ TABLE_METRICS = {
     "cold_start": ("wall", "import", "init", "register", "screenshot"),
     "many_structures": ("register_200", "frame_200", "gpu_frame_200", "register_1000",
                         "frame_1000", "gpu_frame_1000"),
-    "default": ("register", "first_frame", "frame", "gpu_frame", "update_frame"),
+    "default": ("register", "first_frame", "frame", "orbit_frame", "gpu_frame", "update_frame"),
 }
 
 

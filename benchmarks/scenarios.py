@@ -197,7 +197,26 @@ def run_surface(ps, verts: np.ndarray, faces: np.ndarray, settings: Settings,
 
     metrics = {"register": [timed(register)]}
     metrics.update(frame_metrics(ps, settings))
+    metrics["orbit_frame"] = sample(orbit(ps, verts), settings)
     return metrics
+
+
+def orbit(ps, verts: np.ndarray) -> Callable[[], object]:
+    """A frame from the next view of a swing around the data's bounding box (10 degrees a
+    frame, within 30 degrees of +z): what a user turning the view waits for, where the
+    steady frames keep one view."""
+    low, high = verts.min(0), verts.max(0)
+    center, radius = (low + high) / 2, float(np.linalg.norm(high - low)) / 2
+    angles = np.radians([-30, -20, -10, 0, 10, 20, 30, 20, 10, 0, -10, -20])
+    step = iter(range(10**9))
+
+    def frame():
+        a = angles[next(step) % len(angles)]
+        eye = center + radius * np.array([2.2 * np.sin(a), 0.8, 2.2 * np.cos(a)])
+        ps.look_at(tuple(eye), tuple(center))
+        ps.screenshot_to_buffer(transparent_bg=False)
+
+    return frame
 
 
 def run_mesh(ps, settings: Settings) -> dict[str, list[float]]:
