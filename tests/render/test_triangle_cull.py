@@ -87,6 +87,16 @@ def test_culled_height_field_is_the_whole_picture(offscreen_128, monkeypatch, vi
     _assert_culled_picture(mesh, monkeypatch, most)
 
 
+def test_rows_of_workgroups_cover_every_triangle(offscreen_128, monkeypatch):
+    """Meshes past one row of workgroups (8.4M triangles) dispatch several rows."""
+    monkeypatch.setattr(triangle_cull, "MAX_GROUPS", 7)
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    _assert_culled_picture(mesh, monkeypatch)
+
+
 def test_supersampled_frame_culls_at_the_target_size(offscreen_128, monkeypatch):
     verts, faces = _height_field(220)
     mesh = ps.register_surface_mesh("field", verts, faces)

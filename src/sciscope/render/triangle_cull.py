@@ -45,11 +45,9 @@ MARGIN = 1.0 / 128.0
 CULL_SIGNS = {"none": 0, "back": 1, "front": -1}
 
 
-ROW_THREADS = MAX_GROUPS * WORKGROUP
-
-
 def _dispatch(n: int) -> tuple[int, int]:
-    """Workgroups (x, y) for ``n`` threads; rows of ROW_THREADS when one row is not enough."""
+    """Workgroups (x, y) for ``n`` threads; rows of MAX_GROUPS workgroups when one row is
+    not enough (the shader's ``row_threads``)."""
     groups = -(-n // WORKGROUP)
     gx = max(min(groups, MAX_GROUPS), 1)
     return gx, -(-groups // gx)
@@ -103,7 +101,7 @@ class TriangleCull:
         u["viewport"] = (frame.width, frame.height)
         u["margin"] = MARGIN
         u["vertices"], u["triangles"] = vertices, triangles
-        u["row_threads"] = ROW_THREADS
+        u["row_threads"] = MAX_GROUPS * WORKGROUP
         u["cull_sign"] = CULL_SIGNS[cull_mode]
         self._bind(positions, indices, vertices, triangles)
         key = (u.tobytes(), data_version)
