@@ -140,21 +140,48 @@ def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool) -> tuple[np.nd
     when ``finite`` is off)."""
     same = arr.dtype == target and arr.flags.c_contiguous
     out = arr if same else np.empty(arr.shape, target)
-
-    def part(rows: slice) -> bool:
-        if not same:
-            with np.errstate(all="ignore"):
-                np.copyto(out[rows], arr[rows], casting="unsafe")
-        # min and max propagate NaN and reach +-inf: cheaper than isfinite().all()
-        o = out[rows]
-        return not finite or not o.size or (math.isfinite(o.min()) and math.isfinite(o.max()))
-
     pool, workers = _cast_threads() if arr.size >= PARALLEL_CAST_VALUES else (None, 1)
     if arr.ndim == 0 or pool is None:
-        return out, part(slice(None))
+        return out, _cast_part(arr, out, same, finite)
     step = -(-arr.shape[0] // workers)
     parts = [slice(i, i + step) for i in range(0, arr.shape[0], step)]
-    return out, all(list(pool.map(part, parts)))
+    return out, all(list(pool.map(lambda rows: _cast_part(arr[rows], out[rows], same, finite),
+                                  parts)))
+
+
+#: arrays up to this many values are checked in one pass (isfinite, or the largest
+#: magnitude before a narrowing cast); bigger ones by min and max, which allocate nothing
+SMALL_CHECK_VALUES = 1 << 16
+
+
+def _cast_part(src: np.ndarray, out: np.ndarray, same: bool, finite: bool) -> bool:
+    """Cast ``src`` into ``out`` (unless ``same``); whether ``out`` is all finite.
+
+    For a small structure this check is most of its registration: the branches below
+    spare it the error-state context and the second reduction."""
+    if not out.size:
+        return True
+    small = out.size <= SMALL_CHECK_VALUES
+    if not same:
+        if src.dtype.kind in "iu" and out.dtype.itemsize >= 4:
+            np.copyto(out, src, casting="unsafe")
+            return True  # every integer casts to a finite float32
+        narrowing = src.dtype.kind == "f" and src.dtype.itemsize > out.dtype.itemsize
+        if narrowing and finite and small and \
+                np.abs(src).max() <= np.finfo(out.dtype).max:  # False for NaN too
+            np.copyto(out, src, casting="unsafe")
+            return True  # finite values in range: the cast cannot overflow
+        if narrowing:
+            with np.errstate(over="ignore"):  # too-large values become inf, reported after
+                np.copyto(out, src, casting="unsafe")
+        else:
+            np.copyto(out, src, casting="unsafe")
+    if not finite:
+        return True
+    if small:
+        return bool(np.isfinite(out).all())
+    # min and max propagate NaN and reach +-inf: cheaper than isfinite().all()
+    return math.isfinite(out.min()) and math.isfinite(out.max())
 
 
 def _cast_threads():
