@@ -157,11 +157,24 @@ def test_ground_reflection_and_picking_use_the_whole_mesh(offscreen_128, monkeyp
     assert hit.is_hit and hit.structure_name == "field"
 
 
-def test_draws_that_need_triangles_are_not_culled(offscreen_128):
+@pytest.mark.parametrize("what", ["wireframe", "face_scalar", "corner_colors"])
+def test_draws_per_corner_cull_by_corner_ids(offscreen_128, monkeypatch, what):
+    """Draws that need each fragment's triangle (wireframe, face and corner values) pull
+    their vertices per corner: their list holds corner ids, with the same picture."""
     verts, faces = _height_field()
-    mesh = ps.register_surface_mesh("field", verts, faces, edge_width=1.0)
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    if what == "wireframe":
+        mesh.set_edge_width(1.0)
+        mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    elif what == "face_scalar":
+        mesh.add_scalar_quantity("f", np.arange(len(faces)) % 7, defined_on="faces",
+                                 enabled=True)
+    else:
+        rgb = np.random.default_rng(3).random((3 * len(faces), 3))
+        mesh.add_color_quantity("c", rgb, defined_on="corners", enabled=True)
     ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
-    for _ in range(2):
-        ps.screenshot_to_buffer()
+    ps.screenshot_to_buffer()
     r = _renderer(mesh)
-    assert r.stats["culled_list_draws"] == 0 and r._triangle_cull is None
+    indexed = r.stats["indexed_draws"]
+    _assert_culled_picture(mesh, monkeypatch)
+    assert r.stats["indexed_draws"] == indexed  # drawn per corner

@@ -222,6 +222,7 @@ TRIANGLE_CULL = UniformLayout(
         ("triangles", "u32"),
         ("row_threads", "u32"),  # threads per row of workgroups (2D dispatches)
         ("cull_sign", "i32"),  # +1 drop back faces, -1 front faces, 0 neither
+        ("emit_corners", "u32"),  # 1: the list holds corner ids 3t + k, 0: vertex ids
     ],
 )
 

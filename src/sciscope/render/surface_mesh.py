@@ -85,7 +85,8 @@ class SurfaceMeshRenderer(StructureRenderer):
         self.stats["hidden_side_culls"] = 0
         self.stats["culled_list_draws"] = 0
         self._triangle_cull: TriangleCull | None = None
-        #: (frame, cull mode, whether the list is drawn) of the last encode_compute
+        #: (frame, cull mode, whether the list is drawn, whether indexed) of the last
+        #: encode_compute
         self._culled_frame: tuple | None = None
         self._upload_topology()
 
@@ -199,22 +200,23 @@ class SurfaceMeshRenderer(StructureRenderer):
         return "none"
 
     def encode_compute(self, encoder, frame) -> None:
-        """Before the scene pass: a big mesh drawn indexed culls its triangles that cover
-        no pixel center (render/triangle_cull.py)."""
+        """Before the scene pass: a big mesh culls its triangles that cover no pixel center
+        (render/triangle_cull.py), for its indexed draw or its per-corner one."""
         n_tri = self.n_triangles()
-        src = self._index_source
-        if src is None or not TriangleCull.fits(self.device, self.structure.n_vertices(),
-                                                n_tri) \
-                or not self._vertex_rate("opaque", self.draw_constants("opaque", frame)):
+        if self._index_source is None or \
+                not TriangleCull.fits(self.device, self.structure.n_vertices(), n_tri):
             return
+        indexed = self._vertex_rate("opaque", self.draw_constants("opaque", frame))
+        if not indexed:
+            self._ensure_topology()
         if self._triangle_cull is None:
             self._triangle_cull = TriangleCull(self.device, self.shared, self.structure.name)
         cull = self._cull_mode("opaque", frame)
         listed = self._triangle_cull.encode(
             encoder, frame, self.buffers["positions"], self._index_buffer(),
             self.structure.n_vertices(), n_tri, self.structure.options.transform, cull,
-            self.structure.data_version)
-        self._culled_frame = (frame, cull, listed)
+            self.structure.data_version, corners=not indexed)
+        self._culled_frame = (frame, cull, listed, indexed)
 
     def draw(self, pass_kind: str, rpass, frame) -> None:
         n_tri = self.n_triangles()
@@ -225,15 +227,17 @@ class SurfaceMeshRenderer(StructureRenderer):
         this_frame = pass_kind == "opaque" and culled is not None and culled[0] is frame
         if this_frame and culled[2]:
             # The triangle list culled for this frame (encode_compute), with its cull mode.
-            self.stats["indexed_draws"] += 1
+            _, cull, _, indexed = culled
+            self.stats["indexed_draws"] += indexed
             self.stats["culled_list_draws"] += 1
-            rpass.set_pipeline(self.structure_pipeline(pass_kind, frame, constants, culled[1],
-                                                       INDEXED_INPUT))
+            rpass.set_pipeline(self.structure_pipeline(
+                pass_kind, frame, constants, cull, INDEXED_INPUT if indexed else None))
             for i, g in enumerate((frame.camera_bind_group, self.bind_group,
                                    self.quantity.bind_group)):
                 rpass.set_bind_group(i, g)
-            rpass.set_vertex_buffer(0, self.buffers["positions"])
-            rpass.set_vertex_buffer(1, self.buffers["normals"])
+            if indexed:
+                rpass.set_vertex_buffer(0, self.buffers["positions"])
+                rpass.set_vertex_buffer(1, self.buffers["normals"])
             self._triangle_cull.draw(rpass)
             return
         index = self._index_buffer() if self._vertex_rate(pass_kind, constants) else None

@@ -90,10 +90,11 @@ class TriangleCull:
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, positions: wgpu.GPUBuffer,
                indices: wgpu.GPUBuffer, vertices: int, triangles: int, model: np.ndarray,
-               cull_mode: str, data_version: int) -> bool:
+               cull_mode: str, data_version: int, corners: bool = False) -> bool:
         """Cull for this frame's scene view (before the scene pass), unless the list held
-        was made from the same inputs. Returns whether the scene pass draws the list
-        (False: a side-culled mesh whose view changed since the last frame)."""
+        was made from the same inputs. ``corners``: list corner ids (3t + k) for a draw
+        that pulls its vertices, not vertex ids. Returns whether the scene pass draws the
+        list (False: a side-culled mesh whose view changed since the last frame)."""
         cam = frame.scene.camera
         clip = cam.projection(frame.length_scale) @ cam.view @ np.asarray(model, np.float64)
         u = TRIANGLE_CULL.new()
@@ -103,6 +104,7 @@ class TriangleCull:
         u["vertices"], u["triangles"] = vertices, triangles
         u["row_threads"] = MAX_GROUPS * WORKGROUP
         u["cull_sign"] = CULL_SIGNS[cull_mode]
+        u["emit_corners"] = int(corners)
         self._bind(positions, indices, vertices, triangles)
         key = (u.tobytes(), data_version)
         repeated, self._last_key = key == self._last_key, key

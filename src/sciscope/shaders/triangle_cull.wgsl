@@ -81,7 +81,9 @@ fn kept(a: vec2f, b: vec2f, c: vec2f) -> bool {
         inside_edge(c, a, p, sign);
 }
 
-// Pass 2, one thread a triangle: appended to b_kept when it may cover a pixel center.
+// Pass 2, one thread a triangle: appended to b_kept when it may cover a pixel center, as
+// its vertex ids (an indexed draw) or as its corner ids 3t + k (a draw whose vertex stage
+// pulls triangle t and corner k from the vertex index).
 @compute @workgroup_size(128)
 fn cs_cull(@builtin(global_invocation_id) gid: vec3u) {
     let t = thread_index(gid);
@@ -93,8 +95,14 @@ fn cs_cull(@builtin(global_invocation_id) gid: vec3u) {
     let i2 = b_indices[3u * t + 2u];
     if (kept(b_screen[i0], b_screen[i1], b_screen[i2])) {
         let k = atomicAdd(&b_args[0], 3u);
-        b_kept[k] = i0;
-        b_kept[k + 1u] = i1;
-        b_kept[k + 2u] = i2;
+        if (u_cull.emit_corners != 0u) {
+            b_kept[k] = 3u * t;
+            b_kept[k + 1u] = 3u * t + 1u;
+            b_kept[k + 2u] = 3u * t + 2u;
+        } else {
+            b_kept[k] = i0;
+            b_kept[k + 1u] = i1;
+            b_kept[k + 2u] = i2;
+        }
     }
 }
