@@ -1,12 +1,13 @@
 """Big meshes drawn without their triangles that cover no pixel center.
 
 A mesh of millions of triangles seen whole has most of them smaller than a pixel: at
-1280x720 about one in seventeen of a 5M-face height field covers a pixel center, yet each
-costs the rasterizer its setup (on lavapipe ~90 ns, on a GPU a quad of fragment threads).
-Before the scene pass, two compute passes (shaders/triangle_cull.wgsl) project the
-vertices and append the triangles that may cover a center (and face the camera when the
-draw culls a side) to a list, which the scene pass draws indirectly. The tests err toward
-keeping, so the picture is the full draw's.
+1280x720 about one in twenty-five of a 5M-face height field covers a pixel center, yet
+each costs the rasterizer its setup (on lavapipe ~90 ns, on a GPU a quad of fragment
+threads). Before the scene pass, two compute dispatches (shaders/triangle_cull.wgsl)
+project the vertices and append the triangles that may cover a center (and face the
+camera when the draw culls a side) to a list, which the scene pass draws indirectly: as
+vertex ids for the indexed draw, as corner ids for the draw that pulls each corner. The
+tests err toward keeping, so the picture is the full draw's.
 
 The list depends only on the camera, the target size, the mesh's transform and its
 positions: a frame that changes none of them draws the last one again.
