@@ -18,6 +18,7 @@ pytestmark = pytest.mark.render
 def cull_small_meshes(monkeypatch):
     """The test meshes are small next to the threshold: cull them as big ones are."""
     monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 0)
+    monkeypatch.setattr(triangle_cull, "CULL_STILL_MIN_TRIANGLES", 0)
     monkeypatch.setattr(surface_mesh, "CULL_MIN_TRIANGLES", 0)  # hidden-side analysis too
 
 
@@ -43,6 +44,7 @@ def _whole_draw(monkeypatch):
     """The same frame drawn from every triangle."""
     with monkeypatch.context() as m:
         m.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 10**12)
+        m.setattr(triangle_cull, "CULL_STILL_MIN_TRIANGLES", 10**12)
         return ps.screenshot_to_buffer()
 
 
@@ -144,6 +146,22 @@ def test_closed_mesh_is_culled_once_the_view_holds_still(offscreen_128, monkeypa
     assert r.stats["culled_list_draws"] == draws
     kept = _assert_culled_picture(mesh, monkeypatch)
     assert kept < 0.25 * mesh.n_faces()  # the far half went too
+
+
+def test_a_smaller_mesh_is_culled_once_its_view_holds_still(offscreen_128, monkeypatch):
+    monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 10**9)
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    ps.look_at((0.5, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()  # a new view: drawn whole
+    assert r.stats["culled_list_draws"] == 0
+    _assert_culled_picture(mesh, monkeypatch)  # the same view again: culled
+    monkeypatch.setattr(triangle_cull, "CULL_STILL_MIN_TRIANGLES", mesh.n_faces() + 1)
+    ps.screenshot_to_buffer()
+    assert r.stats["culled_list_draws"] == 1  # too small now: drawn whole
 
 
 def test_ground_reflection_and_picking_use_the_whole_mesh(offscreen_128, monkeypatch):

@@ -15,8 +15,8 @@ positions: a frame that changes none of them draws the last one again.
 When the draw culls a side (a closed mesh seen from outside, see hidden_side.py), half
 the triangles already cost the rasterizer little, and on lavapipe the cull passes cost
 more than they save (1.3M-face sphere: 148-163 ms a frame drawn whole, 193 ms culled
-afresh). Such a mesh is culled once the view has stayed the same for a frame, for the
-frames that then draw the same list again.
+afresh). Such a mesh, and a mesh under CULL_MIN_TRIANGLES, is culled once the view has
+stayed the same for a frame, for the frames that then draw the same list again.
 """
 
 from __future__ import annotations
@@ -34,8 +34,12 @@ from .resources import (
     write_if_changed,
 )
 
-#: meshes with fewer triangles are drawn whole (tests lower it)
+#: meshes with at least this many triangles are culled for every new view (tests lower it)
 CULL_MIN_TRIANGLES = 1_000_000
+#: smaller meshes from this size on are culled once their view holds still: a cull pass
+#: then costs no more than one whole draw, and the frames after draw fewer triangles
+#: (327k-face sphere, steady frames: 80-97 -> 75-89 ms)
+CULL_STILL_MIN_TRIANGLES = 200_000
 WORKGROUP = 128  # triangle_cull.wgsl's @workgroup_size
 MAX_GROUPS = 65535  # per dispatch dimension (WebGPU's default limit)
 #: draw_indexed_indirect's arguments before the cull: no indices, one instance
@@ -86,7 +90,7 @@ class TriangleCull:
     def fits(device: wgpu.GPUDevice, vertices: int, triangles: int) -> bool:
         """Whether a mesh this big is culled: enough triangles, each buffer within one
         storage binding."""
-        return triangles >= CULL_MIN_TRIANGLES and \
+        return triangles >= min(CULL_MIN_TRIANGLES, CULL_STILL_MIN_TRIANGLES) and \
             12 * max(vertices, triangles) <= storage_binding_limit(device)
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, positions: wgpu.GPUBuffer,
@@ -111,7 +115,8 @@ class TriangleCull:
         repeated, self._last_key = key == self._last_key, key
         if key == self._list_key:
             return True
-        if cull_mode != "none" and not repeated:
+        every_view = cull_mode == "none" and triangles >= CULL_MIN_TRIANGLES
+        if not (every_view or repeated):
             return False
         write_if_changed(self.device, self.uniform, key[0])
         self.device.queue.write_buffer(self.args, 0, INITIAL_ARGS)
