@@ -206,16 +206,19 @@ class StructureRenderer:
                        vertices: int, instances: int = 1, cull_mode: str = "none",
                        index_buffer: wgpu.GPUBuffer | None = None,
                        first_instance: int = 0, vertex_input: VertexInput | None = None,
-                       vertex_buffers: tuple = (), first_vertex: int = 0) -> None:
+                       vertex_buffers: tuple = (), first_vertex: int = 0,
+                       indirect: wgpu.GPUBuffer | None = None) -> None:
         """Record a draw of this structure: its pipeline variant for the pass, the camera,
         structure and quantity bind groups, then ``vertices`` x ``instances`` from vertex
         ``first_vertex`` and instance ``first_instance`` (with ``index_buffer``: that many
-        uint32 indices; ``vertex_buffers`` feed ``vertex_input``'s attributes, in order)."""
+        uint32 indices; ``vertex_buffers`` feed ``vertex_input``'s attributes, in order).
+        ``indirect``: the counts come from this buffer's draw_indexed_indirect arguments
+        instead (with ``index_buffer``)."""
         pipeline = self.structure_pipeline(pass_kind, frame, constants, cull_mode,
                                            vertex_input)
         groups = (frame.camera_bind_group, self.bind_group, self.quantity.bind_group)
         item = (pipeline, *groups, vertices, instances, first_vertex, first_instance,
-                index_buffer, tuple(vertex_buffers))
+                index_buffer, tuple(vertex_buffers), indirect)
         if isinstance(rpass, BatchedPass):
             rpass.add(item)
             return
@@ -240,8 +243,8 @@ class StructureRenderer:
 
 def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.GPURenderBundle:
     """A render bundle of draw items (pipeline, 3 bind groups, vertices, instances, first
-    vertex, first instance, index buffer or None, vertex buffers), setting the pipeline,
-    bind groups and buffers only where they change."""
+    vertex, first instance, index buffer or None, vertex buffers, indirect arguments or
+    None), setting the pipeline, bind groups and buffers only where they change."""
     from .frame import DEPTH_FORMAT, HDR_FORMAT
     from .pick import PICK_FORMAT
 
@@ -251,7 +254,7 @@ def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.G
         depth_stencil_format=DEPTH_FORMAT)
     bound: list = [None] * 6  # pipeline, groups 0-2, index buffer, vertex buffers
     for (pipeline, *groups, vertices, instances, first_vertex, first_instance, index_buffer,
-         vbufs) in items:
+         vbufs, indirect) in items:
         if pipeline is not bound[0]:
             enc.set_pipeline(pipeline)
             bound[0] = pipeline
@@ -269,7 +272,10 @@ def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.G
             if index_buffer is not bound[4]:
                 enc.set_index_buffer(index_buffer, "uint32")
                 bound[4] = index_buffer
-            enc.draw_indexed(vertices, instances, 0, 0, first_instance)
+            if indirect is None:
+                enc.draw_indexed(vertices, instances, 0, 0, first_instance)
+            else:
+                enc.draw_indexed_indirect(indirect, 0)
     return enc.finish()
 
 

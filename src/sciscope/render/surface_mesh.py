@@ -224,34 +224,24 @@ class SurfaceMeshRenderer(StructureRenderer):
             return
         constants = self.draw_constants(pass_kind, frame)
         culled = self._culled_frame
-        this_frame = pass_kind == "opaque" and culled is not None and culled[0] is frame
-        if this_frame and culled[2]:
-            # The triangle list culled for this frame (encode_compute), with its cull mode.
-            _, cull, _, indexed = culled
-            self.stats["indexed_draws"] += indexed
-            self.stats["culled_list_draws"] += 1
-            rpass.set_pipeline(self.structure_pipeline(
-                pass_kind, frame, constants, cull, INDEXED_INPUT if indexed else None))
-            for i, g in enumerate((frame.camera_bind_group, self.bind_group,
-                                   self.quantity.bind_group)):
-                rpass.set_bind_group(i, g)
-            if indexed:
-                rpass.set_vertex_buffer(0, self.buffers["positions"])
-                rpass.set_vertex_buffer(1, self.buffers["normals"])
-            self._triangle_cull.draw(rpass)
-            return
-        index = self._index_buffer() if self._vertex_rate(pass_kind, constants) else None
-        self.stats["indexed_draws"] += index is not None
-        if index is None:
-            self._ensure_topology()
-        cull = culled[1] if this_frame else self._cull_mode(pass_kind, frame)
-        if index is None:
-            self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull)
+        if pass_kind == "opaque" and culled is not None and culled[0] is frame:
+            _, cull, listed, indexed = culled  # as encode_compute chose for this frame
         else:
-            self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
-                                index_buffer=index, vertex_input=INDEXED_INPUT,
-                                vertex_buffers=(self.buffers["positions"],
-                                                self.buffers["normals"]))
+            cull, listed = self._cull_mode(pass_kind, frame), False
+            indexed = self._vertex_rate(pass_kind, constants)
+        self.stats["indexed_draws"] += indexed
+        if not indexed:
+            self._ensure_topology()
+        if listed:  # the triangles culled for this frame: their vertex or corner ids
+            self.stats["culled_list_draws"] += 1
+            index, indirect = self._triangle_cull.kept, self._triangle_cull.args
+        else:
+            index, indirect = (self._index_buffer() if indexed else None), None
+        vertex_rate = {"vertex_input": INDEXED_INPUT,
+                       "vertex_buffers": (self.buffers["positions"], self.buffers["normals"])}
+        self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
+                            index_buffer=index, indirect=indirect,
+                            **(vertex_rate if indexed else {}))
 
     def _vertex_rate(self, pass_kind: str, constants: dict) -> bool:
         """Whether this draw's fragments need nothing per triangle or corner: no picking

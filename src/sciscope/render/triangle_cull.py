@@ -79,6 +79,7 @@ class TriangleCull:
                                          usage=BU.STORAGE | BU.INDIRECT | BU.COPY_DST |
                                          BU.COPY_SRC)
         self.screen: wgpu.GPUBuffer | None = None
+        #: the kept triangles' ids, drawn with draw_indexed_indirect from ``args``
         self.kept: wgpu.GPUBuffer | None = None
         self._group: wgpu.GPUBindGroup | None = None
         self._group_key: tuple | None = None
@@ -129,12 +130,6 @@ class TriangleCull:
         self._list_key = key
         self.runs += 1
         return True
-
-    def draw(self, rpass) -> None:
-        """The indirect draw of the kept triangles (pipeline, bind groups and vertex
-        buffers set by the caller)."""
-        rpass.set_index_buffer(self.kept, "uint32")
-        rpass.draw_indexed_indirect(self.args, 0)
 
     def kept_triangles(self) -> int:
         """Triangles in the list now held (reads the GPU back)."""
