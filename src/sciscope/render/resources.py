@@ -110,6 +110,20 @@ def storage_window(buf: wgpu.GPUBuffer, start: int, count: int, stride: int) -> 
     return {"buffer": buf, "offset": offset, "size": min(count * stride, buf.size - offset)}
 
 
+#: workgroups per dispatch dimension (WebGPU's default limit)
+MAX_DISPATCH_GROUPS = 65535
+
+
+def dispatch_groups(threads: int, workgroup: int,
+                    max_groups: int = MAX_DISPATCH_GROUPS) -> tuple[int, int]:
+    """Workgroups (x, y) of a 1D job of ``threads`` threads: one row when it fits in
+    ``max_groups`` workgroups, else rows of that many (the shader finds its thread as
+    ``gid.y * x * workgroup + gid.x``)."""
+    groups = -(-threads // workgroup)
+    gx = max(min(groups, max_groups), 1)
+    return gx, -(-groups // gx)
+
+
 def create_uniform(device: wgpu.GPUDevice, layout: UniformLayout, label: str) -> wgpu.GPUBuffer:
     return device.create_buffer(label=label, size=layout.size, usage=BU.UNIFORM | BU.COPY_DST)
 

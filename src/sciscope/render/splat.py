@@ -27,6 +27,7 @@ from .resources import (
     BU,
     SS,
     create_uniform,
+    dispatch_groups,
     storage_binding_limit,
     storage_entry,
     uniform_entry,
@@ -43,7 +44,6 @@ MAX_SIDE = 32
 SPLAT_STORAGE_BUFFERS = 10
 STAGES = ("cs_depth", "cs_id")  # in order
 WORKGROUP = 128  # snippets/splat.wgsl's @workgroup_size
-MAX_GROUPS = 65535  # per dispatch dimension (WebGPU's default limit)
 LISTED = VertexInput("vs_listed")
 RESOLVE = VertexInput("vs_resolve")
 #: the indirect arguments at the start of a frame: no vertices, one instance
@@ -87,9 +87,8 @@ class StructureSplat:
             self.listed = self.device.create_buffer(label="listed elements",
                                                     size=max(4 * elements, 16),
                                                     usage=BU.STORAGE)
-        groups = -(-elements // WORKGROUP)
-        gx = max(min(groups, MAX_GROUPS), 1)
-        self.dispatch = (gx, -(-groups // gx))
+        self.dispatch = dispatch_groups(elements, WORKGROUP)
+        gx = self.dispatch[0]
         u = SPLAT.new()
         u["width"], u["height"] = splats.size
         u["elements"], u["id_base"], u["max_side"] = elements, id_base, MAX_SIDE

@@ -27,8 +27,10 @@ import wgpu
 from .layout import TRIANGLE_CULL
 from .resources import (
     BU,
+    MAX_DISPATCH_GROUPS,
     SS,
     create_uniform,
+    dispatch_groups,
     storage_binding_limit,
     uniform_entry,
     write_if_changed,
@@ -41,21 +43,13 @@ CULL_MIN_TRIANGLES = 1_000_000
 #: (327k-face sphere, steady frames: 80-97 -> 75-89 ms)
 CULL_STILL_MIN_TRIANGLES = 200_000
 WORKGROUP = 128  # triangle_cull.wgsl's @workgroup_size
-MAX_GROUPS = 65535  # per dispatch dimension (WebGPU's default limit)
+MAX_GROUPS = MAX_DISPATCH_GROUPS  # workgroups a dispatch row (tests lower it)
 #: draw_indexed_indirect's arguments before the cull: no indices, one instance
 INITIAL_ARGS = np.array([0, 1, 0, 0, 0, 0, 0, 0], np.uint32)
 #: pixels each projected vertex may be off by: the rasterizer snaps to 1/256 pixel, and
 #: the vertex stage projects in its own order of float operations
 MARGIN = 1.0 / 128.0
 CULL_SIGNS = {"none": 0, "back": 1, "front": -1}
-
-
-def _dispatch(n: int) -> tuple[int, int]:
-    """Workgroups (x, y) for ``n`` threads; rows of MAX_GROUPS workgroups when one row is
-    not enough (the shader's ``row_threads``)."""
-    groups = -(-n // WORKGROUP)
-    gx = max(min(groups, MAX_GROUPS), 1)
-    return gx, -(-groups // gx)
 
 
 def _layout_entries() -> list[dict]:
@@ -125,7 +119,7 @@ class TriangleCull:
         cpass.set_bind_group(0, self._group)
         for stage, n in (("cs_project", vertices), ("cs_cull", triangles)):
             cpass.set_pipeline(self._pipeline(stage))
-            cpass.dispatch_workgroups(*_dispatch(n))
+            cpass.dispatch_workgroups(*dispatch_groups(n, WORKGROUP, MAX_GROUPS))
         cpass.end()
         self._list_key = key
         self.runs += 1
