@@ -130,6 +130,30 @@ def test_the_list_is_culled_again_only_when_its_inputs_change(offscreen_128, mon
     assert cull.runs == runs + 2
 
 
+def test_a_view_that_holds_still_tests_each_center_of_small_boxes(offscreen_128, monkeypatch):
+    """A new view keeps every triangle whose box holds several pixel centers; once the view
+    holds, a mesh culled only for such views has boxes of two or four centers tested each:
+    fewer triangles, the same picture. A mesh culled for every view keeps its quick list."""
+    verts, faces = _height_field(100)
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()  # culled for this new view
+    cull = _renderer(mesh)._triangle_cull
+    quick, runs = cull.kept_triangles(), cull.runs
+    _assert_culled_picture(mesh, monkeypatch)  # the view holds: the same list
+    assert (cull.runs, cull.kept_triangles()) == (runs, quick)
+    monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 10**9)  # culled once still
+    ps.look_at((0.4, -2.2, 2.3), (0, 0, 0))
+    ps.screenshot_to_buffer()  # a new view: drawn whole
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()  # the first view again, from its quick list
+    assert cull.runs == runs
+    kept = _assert_culled_picture(mesh, monkeypatch)  # held: culled again
+    assert cull.runs == runs + 1
+    assert kept < 0.95 * quick, (kept, quick)
+
+
 def test_closed_mesh_is_culled_once_the_view_holds_still(offscreen_128, monkeypatch):
     """A sphere whose far side the draw culls: frames of a moving view draw it whole; a
     view that stays culls a list without the far side for the frames after."""

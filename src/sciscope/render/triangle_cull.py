@@ -10,7 +10,10 @@ vertex ids for the indexed draw, as corner ids for the draw that pulls each corn
 tests err toward keeping, so the picture is the full draw's.
 
 The list depends only on the camera, the target size, the mesh's transform and its
-positions: a frame that changes none of them draws the last one again.
+positions: a frame that changes none of them draws the last one again. A list made for a
+view that held still also tests each pixel center of boxes that hold two or four (a
+new view keeps such triangles untested): on a 1.3M-face sphere 264k triangles are drawn
+instead of 325k.
 
 When the draw culls a side (a closed mesh seen from outside, see hidden_side.py), half
 the triangles already cost the rasterizer little, and on lavapipe the cull passes cost
@@ -108,9 +111,13 @@ class TriangleCull:
         self._bind(positions, indices, vertices, triangles)
         key = (u.tobytes(), data_version)
         repeated, self._last_key = key == self._last_key, key
-        if key == self._list_key:
-            return True
         every_view = cull_mode == "none" and triangles >= CULL_MIN_TRIANGLES
+        # A view that holds still gets a list that tested each center of small boxes (see
+        # SEVERAL_CENTERS), a longer pass for a list drawn again and again; a mesh culled
+        # for every view keeps the list its last new view made.
+        held = self._list_key
+        if held is not None and held[0] == key and (held[1] or every_view or not repeated):
+            return True
         if not (every_view or repeated):
             return False
         write_if_changed(self.device, self.uniform, key[0])
@@ -118,10 +125,10 @@ class TriangleCull:
         cpass = encoder.begin_compute_pass(label=f"{self.name} triangle cull")
         cpass.set_bind_group(0, self._group)
         for stage, n in (("cs_project", vertices), ("cs_cull", triangles)):
-            cpass.set_pipeline(self._pipeline(stage))
+            cpass.set_pipeline(self._pipeline(stage, repeated))
             cpass.dispatch_workgroups(*dispatch_groups(n, WORKGROUP, MAX_GROUPS))
         cpass.end()
-        self._list_key = key
+        self._list_key = (key, repeated)
         self.runs += 1
         return True
 
@@ -129,7 +136,9 @@ class TriangleCull:
         """Triangles in the list now held (reads the GPU back)."""
         return int(np.frombuffer(self.device.queue.read_buffer(self.args), np.uint32)[0]) // 3
 
-    def _pipeline(self, stage: str) -> wgpu.GPUComputePipeline:
+    def _pipeline(self, stage: str, several_centers: bool) -> wgpu.GPUComputePipeline:
+        constants = {"SEVERAL_CENTERS": several_centers} if stage == "cs_cull" else {}
+
         def build():
             from .shader import shader_module
 
@@ -137,9 +146,10 @@ class TriangleCull:
             return self.device.create_compute_pipeline(
                 label=f"triangle cull {stage}", layout=layout,
                 compute={"module": shader_module(self.device, "triangle_cull.wgsl"),
-                         "entry_point": stage})
+                         "entry_point": stage, "constants": constants})
 
-        return self.shared.pipeline(("triangle_cull.wgsl", stage, id(self.layout)), build)
+        key = ("triangle_cull.wgsl", stage, id(self.layout), *constants.items())
+        return self.shared.pipeline(key, build)
 
     def _bind(self, positions, indices, vertices: int, triangles: int) -> None:
         if self.screen is None or self.screen.size < 8 * vertices:

@@ -4,6 +4,8 @@
 //               b_screen (each vertex's pixel position), b_kept (the kept triangles'
 //               indices), b_args (draw_indexed_indirect arguments; [0] counts indices).
 // A triangle that covers no pixel center makes no fragment, so the picture is the same.
+// A triangle whose bounding box holds one pixel center is kept when the center passes its
+// three edge tests; two or four centers are tested with SEVERAL_CENTERS; more, it is kept.
 // The tests only ever err toward keeping: each comparison allows every vertex to be off by
 // u_cull.margin pixels in x and y (the rasterizer snaps vertices to 1/256 pixel).
 #struct TriangleCullUniforms
@@ -13,6 +15,10 @@
 @group(0) @binding(3) var<storage, read_write> b_screen: array<vec2f>;
 @group(0) @binding(4) var<storage, read_write> b_kept: array<u32>;
 @group(0) @binding(5) var<storage, read_write> b_args: array<atomic<u32>>;
+
+// Whether a box of two or four pixel centers has each tested (else the triangle is kept):
+// a longer pass, worth it for a list drawn again while the view holds still.
+override SEVERAL_CENTERS: bool = true;
 
 fn thread_index(gid: vec3u) -> u32 {
     return gid.y * u_cull.row_threads + gid.x;
@@ -54,6 +60,12 @@ fn inside_edge(a: vec2f, b: vec2f, p: vec2f, sign: f32) -> bool {
     return sign * cross2(b - a, p - a) >= -(m * (l1(p - a) + l1(p - b)) + 2.0 * m * m);
 }
 
+// Whether pixel center p may lie inside the triangle (sign: its winding's).
+fn covers(a: vec2f, b: vec2f, c: vec2f, p: vec2f, sign: f32) -> bool {
+    return inside_edge(a, b, p, sign) && inside_edge(b, c, p, sign) &&
+        inside_edge(c, a, p, sign);
+}
+
 fn kept(a: vec2f, b: vec2f, c: vec2f) -> bool {
     let outside = vec3<bool>(a.x < 0.0, b.x < 0.0, c.x < 0.0);
     if (any(outside)) {
@@ -72,13 +84,21 @@ fn kept(a: vec2f, b: vec2f, c: vec2f) -> bool {
     if (any(first > last)) {
         return false;
     }
-    if (any(first < last) || abs(area) <= area_error) {
-        return true;  // several centers to test, or a sliver whose winding is unsure
+    if (abs(area) <= area_error) {
+        return true;  // a sliver whose winding is unsure
     }
-    let p = first + 0.5;
     let sign = select(-1.0, 1.0, area > 0.0);
-    return inside_edge(a, b, p, sign) && inside_edge(b, c, p, sign) &&
-        inside_edge(c, a, p, sign);
+    let p0 = first + 0.5;
+    if (all(first == last)) {
+        return covers(a, b, c, p0, sign);
+    }
+    if (!SEVERAL_CENTERS || any(last - first > vec2f(1.0))) {
+        return true;
+    }
+    // Two or four centers (along an axis with one, p1 repeats p0's coordinate).
+    let p1 = last + 0.5;
+    return covers(a, b, c, p0, sign) || covers(a, b, c, vec2f(p1.x, p0.y), sign) ||
+        covers(a, b, c, vec2f(p0.x, p1.y), sign) || covers(a, b, c, p1, sign);
 }
 
 // Pass 2, one thread a triangle: appended to b_kept when it may cover a pixel center, as
