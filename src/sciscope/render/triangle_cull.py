@@ -11,9 +11,9 @@ tests err toward keeping, so the picture is the full draw's.
 
 The list depends only on the camera, the target size, the mesh's transform and its
 positions: a frame that changes none of them draws the last one again. A list made for a
-view that held still also tests each pixel center of boxes that hold two or four (a
-new view keeps such triangles untested): on a 1.3M-face sphere 264k triangles are drawn
-instead of 325k.
+view that held still also tests each pixel center of boxes that hold up to 3 x 3 (a new
+view keeps such triangles untested): a 1.3M-face sphere draws 264k triangles instead of
+325k, a 327k-face one 95k instead of 106k.
 
 When the draw culls a side (a closed mesh seen from outside, see hidden_side.py), half
 the triangles already cost the rasterizer little, and on lavapipe the cull passes cost

@@ -5,7 +5,7 @@
 //               indices), b_args (draw_indexed_indirect arguments; [0] counts indices).
 // A triangle that covers no pixel center makes no fragment, so the picture is the same.
 // A triangle whose bounding box holds one pixel center is kept when the center passes its
-// three edge tests; two or four centers are tested with SEVERAL_CENTERS; more, it is kept.
+// three edge tests; a few centers are each tested with SEVERAL_CENTERS; more, it is kept.
 // The tests only ever err toward keeping: each comparison allows every vertex to be off by
 // u_cull.margin pixels in x and y (the rasterizer snaps vertices to 1/256 pixel).
 #struct TriangleCullUniforms
@@ -16,9 +16,10 @@
 @group(0) @binding(4) var<storage, read_write> b_kept: array<u32>;
 @group(0) @binding(5) var<storage, read_write> b_args: array<atomic<u32>>;
 
-// Whether a box of two or four pixel centers has each tested (else the triangle is kept):
-// a longer pass, worth it for a list drawn again while the view holds still.
+// Whether a box of several pixel centers, up to 3 x 3, has each tested (else the triangle
+// is kept): a longer pass, worth it for a list drawn again while the view holds still.
 override SEVERAL_CENTERS: bool = true;
+const MAX_SPAN = 2.0;  // the most centers a side, minus one, SEVERAL_CENTERS tests
 
 fn thread_index(gid: vec3u) -> u32 {
     return gid.y * u_cull.row_threads + gid.x;
@@ -92,13 +93,18 @@ fn kept(a: vec2f, b: vec2f, c: vec2f) -> bool {
     if (all(first == last)) {
         return covers(a, b, c, p0, sign);
     }
-    if (!SEVERAL_CENTERS || any(last - first > vec2f(1.0))) {
+    let span = last - first;
+    if (!SEVERAL_CENTERS || any(span > vec2f(MAX_SPAN))) {
         return true;
     }
-    // Two or four centers (along an axis with one, p1 repeats p0's coordinate).
-    let p1 = last + 0.5;
-    return covers(a, b, c, p0, sign) || covers(a, b, c, vec2f(p1.x, p0.y), sign) ||
-        covers(a, b, c, vec2f(p0.x, p1.y), sign) || covers(a, b, c, p1, sign);
+    for (var j = 0.0; j <= span.y; j += 1.0) {
+        for (var i = 0.0; i <= span.x; i += 1.0) {
+            if (covers(a, b, c, p0 + vec2f(i, j), sign)) {
+                return true;
+            }
+        }
+    }
+    return false;
 }
 
 // Pass 2, one thread a triangle: appended to b_kept when it may cover a pixel center, as
