@@ -199,6 +199,26 @@ def test_extents_follow_point_updates():
     np.testing.assert_array_equal(ps.get_bounding_box()[1], [2, 4, 6])
 
 
+def test_structure_extents_are_kept_until_the_positions_change(monkeypatch):
+    from sciscope.structures import structure
+
+    pts = np.random.default_rng(0).normal(size=(1000, 3))
+    pc = ps.register_point_cloud("a", pts)
+    ls, (low, high) = ps.get_length_scale(), ps.get_bounding_box()
+    passes = []
+    real = structure.column_min_max
+    monkeypatch.setattr(structure, "column_min_max", lambda a: passes.append(1) or real(a))
+    pc.add_scalar_quantity("x", pts[:, 0])  # re-frames the scene, same positions
+    assert ps.get_length_scale() == ls
+    np.testing.assert_array_equal(ps.get_bounding_box()[1], high)
+    assert passes == []
+    pc.update_point_positions(pts * 3.0)
+    ps.reset_camera_to_home_view()
+    assert ps.get_length_scale() == pytest.approx(3.0 * ls, rel=1e-6)
+    np.testing.assert_allclose(ps.get_bounding_box()[0], 3.0 * low, rtol=1e-6)
+    assert passes == [1]
+
+
 def test_extents_after_removal():
     ps.register_point_cloud("a", TWO_POINTS)
     big = ps.register_point_cloud("b", TWO_POINTS * 10.0)

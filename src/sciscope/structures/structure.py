@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -302,13 +303,32 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
         self.set_transform(scale @ self.get_transform())
 
     # --- extents ----------------------------------------------------------------------------
-    def bounding_box(self) -> tuple[np.ndarray, np.ndarray]:
-        """World-space (low, high) corners, NaN-free positions assumed."""
+    def _object_extent(self) -> tuple[np.ndarray, np.ndarray, float] | None:
+        """Object-space (low, high) and the largest distance from the box center, or None
+        without positions. Kept while the positions array stays the same object (each
+        structure's arrays are read-only and replaced on update): adding a quantity to a
+        1e6-point cloud re-frames the scene without another pass over the points."""
         pos = self.object_positions()
         if pos.shape[0] == 0:
+            return None
+        cached = getattr(self, "_extent_cache", None)
+        if cached is None or cached[0]() is not pos:
+            low, high = (b.astype(np.float64) for b in column_min_max(pos))
+            center = 0.5 * (low + high)
+            # Column by column: reductions over the short rows of (N, 3) are slow in numpy.
+            dist2 = sum((pos[:, k] - center[k]) ** 2 for k in range(pos.shape[1]))
+            # A weak reference: a replaced array is not kept alive by the cache.
+            cached = (weakref.ref(pos), low, high, float(np.sqrt(dist2.max())))
+            self._extent_cache = cached
+        return cached[1:]
+
+    def bounding_box(self) -> tuple[np.ndarray, np.ndarray]:
+        """World-space (low, high) corners, NaN-free positions assumed."""
+        extent = self._object_extent()
+        if extent is None:
             origin = self.options.transform[:3, 3]
             return origin.copy(), origin.copy()
-        low, high = (b.astype(np.float64) for b in column_min_max(pos))
+        low, high, _ = extent
         corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
                             for z in (low[2], high[2])])
         mat = self.options.transform
@@ -318,14 +338,10 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     def length_scale(self) -> float:
         """Twice the largest distance of a point from its bounding-box center (object
         space), scaled by the transform's volume factor, as polyscope measures it."""
-        pos = self.object_positions()
-        if pos.shape[0] == 0:
+        extent = self._object_extent()
+        if extent is None:
             return 0.0
-        low, high = column_min_max(pos)
-        center = 0.5 * (low.astype(np.float64) + high)
-        # Column by column: reductions over the short rows of (N, 3) are slow in numpy.
-        dist2 = sum((pos[:, k] - center[k]) ** 2 for k in range(pos.shape[1]))
-        radius = float(np.sqrt(dist2.max()))
+        radius = extent[2]
         scale = abs(np.linalg.det(self.options.transform[:3, :3])) ** (1.0 / 3.0)
         return 2.0 * radius * scale
 
