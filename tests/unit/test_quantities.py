@@ -162,6 +162,16 @@ def test_vminmax_and_cmap_override(pc):
     assert q.get_vminmax() == (1.0, 2.0)
 
 
+def test_data_range_follows_replaced_values(pc):
+    q = pc.add_scalar_quantity("s", np.arange(5.0))
+    assert q.data_range() == (0.0, 4.0)
+    assert q.effective_isoline_period() == pytest.approx(0.08)
+    q.update_values(np.arange(5.0) * 3.0)
+    assert q.data_range() == (0.0, 12.0)  # the color range stays; the data range moves
+    assert q.get_vminmax() == (0.0, 4.0)
+    assert q.effective_isoline_period() == pytest.approx(0.24)
+
+
 def test_user_cmap_survives_datatype_default(pc):
     q = pc.add_scalar_quantity("s", np.arange(5.0), datatype="symmetric", cmap="viridis")
     assert q.get_cmap() == "viridis"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from typing import Any
 
@@ -80,7 +81,17 @@ class ScalarQuantity(Quantity):
         Min/max of the finite values (no finite value: (-1, 1)); a range that is tiny
         relative to the magnitude is widened to mid +- 1e-5 * magnitude; symmetric data
         maps [-m, m] with m the largest magnitude, magnitude data maps [0, max].
+        Kept until the values are replaced (frames ask for it, through the isoline
+        period: a pass over 2.5M values cost 6 ms a frame).
         """
+        cached = getattr(self, "_range_cache", None)
+        if cached is not None and cached[0]() is self.values:
+            return cached[1]
+        result = self._compute_range()
+        self._range_cache = (weakref.ref(self.values), result)
+        return result
+
+    def _compute_range(self) -> tuple[float, float]:
         finite = self.values[np.isfinite(self.values)]
         if finite.size == 0:
             lo, hi = -1.0, 1.0
