@@ -1,6 +1,7 @@
 """What a big point cloud's GPU time depends on: GPU time (timestamp queries, min of 8
 frames) for 1e7 points at the default radius and at other radii, sizes and counts, and
-rasterized instead of splatted; then the parts of a 1e6-point update.
+rasterized instead of splatted; then the parts of an update of a tenth of the points
+(medians).
 
     python benchmarks/splat_breakdown.py [--size 1920x1080] [--points 1e7]
 
@@ -11,9 +12,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
 
 import numpy as np
+from frame_breakdown import median_ms  # this folder is on sys.path when run as a script
 
 
 def main() -> None:
@@ -54,16 +55,6 @@ def main() -> None:
             encode()
             times.append(graph.gpu_timer.read_ms())
         return round(min(t for t in times if t is not None), 3)
-
-    def wall_ms(fn, repeats: int = 8) -> float:
-        for _ in range(2):
-            fn()
-        times = []
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            fn()
-            times.append(time.perf_counter() - t0)
-        return round(1e3 * min(times), 3)
 
     points = np.random.default_rng(0).normal(size=(n, 3))
     cloud = ps.register_point_cloud("points", points)
@@ -106,10 +97,10 @@ def main() -> None:
         cloud.update_point_positions(targets[0])
 
     update_parts = {
-        "as_positions": wall_ms(lambda: as_positions("points", targets[0])),
-        "write_buffer": wall_ms(lambda: device.queue.write_buffer(upload, 0, as_float32)),
-        "update_point_positions": wall_ms(update),
-        "update, encode, wait": wall_ms(lambda: (update(), encode(),
+        "as_positions": median_ms(lambda: as_positions("points", targets[0])),
+        "write_buffer": median_ms(lambda: device.queue.write_buffer(upload, 0, as_float32)),
+        "update_point_positions": median_ms(update),
+        "update, encode, wait": median_ms(lambda: (update(), encode(),
                                                  device.queue.read_buffer(fence, 0, 16))),
         "gpu": gpu_ms(),
     }
