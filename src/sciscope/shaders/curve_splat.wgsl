@@ -32,6 +32,7 @@ fn splat_footprint(inst: u32) -> Footprint {
     if (depth_of_view_point(vec3f(0.0, 0.0, nearest)) > 1.0) {  // beyond the far plane
         return fp;
     }
+    fp.near = -nearest;
     // A frustum lies in the hull of its end spheres.
     var rect = rect_add_sphere(empty_rect(), a, r.x);
     if (element.ids.w == 0u) {

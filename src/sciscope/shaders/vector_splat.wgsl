@@ -28,6 +28,7 @@ fn splat_footprint(arrow: u32) -> Footprint {
     if (depth_of_view_point(vec3f(0.0, 0.0, nearest)) > 1.0) {  // beyond the far plane
         return fp;
     }
+    fp.near = -nearest;
     let rect = rect_add_sphere(rect_add_sphere(empty_rect(), a.tail, a.radius), a.tip,
                                a.radius);
     return splat_rect(fp, rect);

@@ -43,6 +43,9 @@ struct Footprint {
     p0: vec4f,  // the entry's element data (e.g. a view-space center and radius)
     p1: vec4f,
     flags: u32,
+    // The smallest -z of any hit (0, the default, skips nothing): a pixel already holding
+    // a nearer key is passed over without casting its ray.
+    near: f32,
 };
 
 // Pixel (x, y)'s ray, the one a rasterized fragment at its center casts, is set by the
@@ -180,6 +183,7 @@ fn sphere_footprint(c: vec3f, r: f32, cut: bool) -> Footprint {
         fp.kind = SPLAT_LISTED;
         return fp;
     }
+    fp.near = -(c.z + r);
     return splat_rect(fp, rect_add_sphere(empty_rect(), c, r));
 }
 
@@ -210,22 +214,30 @@ fn splat_pass(gid: vec3u, ids_pass: bool) {
         return;
     }
     let id = u_splat.id_base + element + 1u;
+    // No hit of the element has a larger key. The margin covers the rounding of the hits:
+    // a small sphere's front comes from a difference of near-equal squares, good to about
+    // 4e-4 of its distance (0.1% is allowed).
+    let bound = depth_key(fp.near - 1e-3 * abs(fp.near));
     let rays = pixel_rays();
     for (var y = fp.lo.y; y < fp.hi.y; y = y + 1u) {
         let ray_y = f32(y) * rays.scale.y + rays.offset.y;
         for (var x = fp.lo.x; x < fp.hi.x; x = x + 1u) {
+            let i = y * u_splat.width + x;
+            // A plain load first: most pixels of a dense cloud already hold a nearer hit.
+            let held = atomicLoad(&s_keys[i]);
+            if (held > bound) {
+                continue;
+            }
             let minus_z = splat_front(fp, vec2f(f32(x) * rays.scale.x + rays.offset.x, ray_y));
             if (minus_z == SPLAT_MISS) {
                 continue;
             }
             let key = depth_key(minus_z);
-            let i = y * u_splat.width + x;
             if (ids_pass) {
-                if (key == atomicLoad(&s_keys[i])) {
+                if (key == held) {
                     atomicMax(&s_ids[i], id);  // the largest id on equal depths: no flicker
                 }
-            } else if (key > atomicLoad(&s_keys[i])) {
-                // A plain load first: most pixels of a dense cloud are already nearer.
+            } else if (key > held) {
                 atomicMax(&s_keys[i], key);
             }
         }
