@@ -258,3 +258,29 @@ def test_targets_over_one_storage_binding_rasterize(offscreen_256, monkeypatch):
     monkeypatch.setattr(resources, "STORAGE_BINDING_LIMIT", 65536)
     np.testing.assert_array_equal(ps.screenshot_to_buffer(transparent_bg=False), raster)
     assert not _splats().active
+
+
+@pytest.mark.parametrize("kind", ["points", "tubes", "arrows"])
+def test_every_pixel_a_splat_hits_keeps_the_element_hit(offscreen_256, splat_all, kind):
+    """The id pass skips pixels that hold a hit nearer than its element can be; rounding
+    must never make it skip the element's own hit (a pixel with a depth but no element)."""
+    rng = np.random.default_rng(5)
+    pts = rng.normal(size=(60_000, 3)) * 0.3
+    if kind == "tubes":
+        ps.register_curve_network("dense", pts, "segments", radius=0.002)
+    else:
+        pc = ps.register_point_cloud("dense", pts, radius=0.0)
+        pc.set_radius(0.004, relative=False)
+        if kind == "arrows":
+            pc.set_radius(0.0, relative=False)
+            pc.add_vector_quantity("v", rng.normal(size=pts.shape) * 0.05, enabled=True,
+                                   vectortype="ambient")
+    ps.look_at((0.0, 0.0, 6.0), (0.0, 0.0, 0.0))
+    ps.screenshot_to_buffer()
+    splats = _splats()
+    assert splats.active
+    device = get_engine().device
+    keys = np.frombuffer(device.queue.read_buffer(splats.keys), np.uint32)
+    ids = np.frombuffer(device.queue.read_buffer(splats.ids), np.uint32)
+    assert (keys != 0).sum() > 2000
+    np.testing.assert_array_equal(keys != 0, ids != 0)

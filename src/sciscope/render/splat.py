@@ -147,7 +147,7 @@ class Splats:
             nbytes = max(4 * width * height, 16)
             self.keys, self.ids = (
                 self.device.create_buffer(label=f"splat {what}", size=nbytes,
-                                          usage=BU.STORAGE | BU.COPY_DST)
+                                          usage=BU.STORAGE | BU.COPY_DST | BU.COPY_SRC)
                 for what in ("depth keys", "ids"))
             self.size = (width, height)
 

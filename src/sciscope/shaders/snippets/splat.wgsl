@@ -216,8 +216,8 @@ fn splat_pass(gid: vec3u, ids_pass: bool) {
     let id = u_splat.id_base + element + 1u;
     // No hit of the element has a larger key. The margin covers the rounding of the hits:
     // a small sphere's front comes from a difference of near-equal squares, good to about
-    // 4e-4 of its distance (0.1% is allowed).
-    let bound = depth_key(fp.near - 1e-3 * abs(fp.near));
+    // 4e-4 of its distance (0.2% is allowed).
+    let bound = depth_key(fp.near - 2e-3 * abs(fp.near));
     let rays = pixel_rays();
     for (var y = fp.lo.y; y < fp.hi.y; y = y + 1u) {
         let ray_y = f32(y) * rays.scale.y + rays.offset.y;
