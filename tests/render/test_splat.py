@@ -260,7 +260,7 @@ def test_targets_over_one_storage_binding_rasterize(offscreen_256, monkeypatch):
     assert not _splats().active
 
 
-@pytest.mark.parametrize("kind", ["points", "tubes", "arrows"])
+@pytest.mark.parametrize("kind", ["points", "points_ortho", "tubes", "arrows"])
 def test_every_pixel_a_splat_hits_keeps_the_element_hit(offscreen_256, splat_all, kind):
     """The id pass skips pixels that hold a hit nearer than its element can be; rounding
     must never make it skip the element's own hit (a pixel with a depth but no element)."""
@@ -276,6 +276,8 @@ def test_every_pixel_a_splat_hits_keeps_the_element_hit(offscreen_256, splat_all
             pc.add_vector_quantity("v", rng.normal(size=pts.shape) * 0.05, enabled=True,
                                    vectortype="ambient")
     ps.look_at((0.0, 0.0, 6.0), (0.0, 0.0, 0.0))
+    if kind == "points_ortho":
+        ps.set_view_projection_mode("orthographic")
     ps.screenshot_to_buffer()
     splats = _splats()
     assert splats.active
