@@ -241,3 +241,22 @@ def test_option_setters_validate(pc):
     assert not pc.is_enabled()
     pc.set_enabled()
     assert pc.is_enabled()
+
+
+@pytest.mark.parametrize("bad, match", [(np.nan, "finite"), (np.inf, "finite"),
+                                        (1e39, "too large")])
+def test_small_float64_positions_take_a_short_path_with_the_same_results(bad, match):
+    from sciscope.core.validation import as_array
+    from sciscope.structures.point_cloud import as_positions
+
+    pts = np.asfortranarray(np.random.default_rng(0).normal(size=(50, 3)))
+    fast = as_positions("points", pts)
+    np.testing.assert_array_equal(fast, as_array("points", pts, (None, (2, 3)), np.float32))
+    assert fast.dtype == np.float32 and fast.flags.c_contiguous
+    assert not np.shares_memory(fast, pts)
+    with pytest.raises(ValueError, match="49 entries"):
+        as_positions("new_positions", pts, count=49)
+    pts[7, 1] = bad
+    with pytest.raises(ValueError, match=f"'points'.*{match}"):
+        ps.register_point_cloud("c", pts)
+    assert not ps.has_point_cloud("c")
