@@ -36,6 +36,7 @@ def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray
             values.shape[1] == 3 and 0 < values.size <= SHORT_PATH_VALUES and \
             (count is None or values.shape[0] == count) and \
             np.abs(values).max() <= _FLOAT32_MAX:
+        check_gpu_buffer_bytes(name, values.shape[0] * 12)
         return values.astype(np.float32, order="C")
     if isinstance(values, np.ndarray) and values.ndim == 2:  # before converting anything
         check_gpu_buffer_bytes(name, values.shape[0] * 12)
