@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ..core.array_cache import derived
 from ..core.colormaps import DEFAULT_CMAP, check_colormap
 from ..core.options import Options, option
 from ..core.typing import ScalarDataType
@@ -84,15 +84,10 @@ class ScalarQuantity(Quantity):
         Kept until the values are replaced (frames ask for it, through the isoline
         period: a pass over 2.5M values cost 6 ms a frame).
         """
-        cached = getattr(self, "_range_cache", None)
-        if cached is not None and cached[0]() is self.values:
-            return cached[1]
-        result = self._compute_range()
-        self._range_cache = (weakref.ref(self.values), result)
-        return result
+        return derived(self, "_range_cache", self.values, self._range_of)
 
-    def _compute_range(self) -> tuple[float, float]:
-        finite = self.values[np.isfinite(self.values)]
+    def _range_of(self, values: np.ndarray) -> tuple[float, float]:
+        finite = values[np.isfinite(values)]
         if finite.size == 0:
             lo, hi = -1.0, 1.0
         else:

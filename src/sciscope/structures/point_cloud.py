@@ -23,21 +23,8 @@ from .structure import Structure, StructureOptions
 DEFAULT_POINT_RADIUS = 0.005
 
 
-#: float64 (n, 3) arrays of up to this many values take the short path: one magnitude check
-#: (which NaN and inf fail) and one cast, without as_array's general checks (100 points:
-#: 17.5 -> 6.3 us); anything else, or any bad value, goes through as_array and its errors
-SHORT_PATH_VALUES = 1 << 16
-_FLOAT32_MAX = float(np.finfo(np.float32).max)
-
-
 def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray:
     """(n, 3) or (n, 2) finite numbers -> (n, 3) float32 (2D gets z = 0)."""
-    if type(values) is np.ndarray and values.dtype == np.float64 and values.ndim == 2 and \
-            values.shape[1] == 3 and 0 < values.size <= SHORT_PATH_VALUES and \
-            (count is None or values.shape[0] == count) and \
-            np.abs(values).max() <= _FLOAT32_MAX:
-        check_gpu_buffer_bytes(name, values.shape[0] * 12)
-        return values.astype(np.float32, order="C")
     if isinstance(values, np.ndarray) and values.ndim == 2:  # before converting anything
         check_gpu_buffer_bytes(name, values.shape[0] * 12)
     arr = as_array(name, values, (None, (2, 3)), np.float32, count=count)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -10,6 +9,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from ..core.array_cache import derived
 from ..core.bounds import column_min_max
 from ..core.materials import check_material
 from ..core.options import Options, option
@@ -35,6 +35,15 @@ class StructureOptions(Options):
 
 
 _NOT_OPTIONS = ("transform", "position")
+
+
+def _extent_of(pos: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """(low, high) of (N, 3) positions and the largest distance from the box center."""
+    low, high = (b.astype(np.float64) for b in column_min_max(pos))
+    center = 0.5 * (low + high)
+    # Column by column: reductions over the short rows of (N, 3) are slow in numpy.
+    dist2 = sum((pos[:, k] - center[k]) ** 2 for k in range(pos.shape[1]))
+    return low, high, float(np.sqrt(dist2.max()))
 
 
 class Structure(StyledQuantityMethods, SlicePlaneMethods):
@@ -305,22 +314,12 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     # --- extents ----------------------------------------------------------------------------
     def _object_extent(self) -> tuple[np.ndarray, np.ndarray, float] | None:
         """Object-space (low, high) and the largest distance from the box center, or None
-        without positions. Kept while the positions array stays the same object (each
-        structure's arrays are read-only and replaced on update): adding a quantity to a
-        1e6-point cloud re-frames the scene without another pass over the points."""
+        without positions; kept while the positions array stays the same object (adding a
+        quantity to a 1e6-point cloud re-frames the scene without a pass over the points)."""
         pos = self.object_positions()
         if pos.shape[0] == 0:
             return None
-        cached = getattr(self, "_extent_cache", None)
-        if cached is None or cached[0]() is not pos:
-            low, high = (b.astype(np.float64) for b in column_min_max(pos))
-            center = 0.5 * (low + high)
-            # Column by column: reductions over the short rows of (N, 3) are slow in numpy.
-            dist2 = sum((pos[:, k] - center[k]) ** 2 for k in range(pos.shape[1]))
-            # A weak reference: a replaced array is not kept alive by the cache.
-            cached = (weakref.ref(pos), low, high, float(np.sqrt(dist2.max())))
-            self._extent_cache = cached
-        return cached[1:]
+        return derived(self, "_extent_cache", pos, _extent_of)
 
     def bounding_box(self) -> tuple[np.ndarray, np.ndarray]:
         """World-space (low, high) corners, NaN-free positions assumed."""

@@ -1,0 +1,26 @@
+"""Results derived from a read-only array, kept until the array object is replaced.
+
+Structures and quantities hold their data in read-only arrays that updates replace, so
+the identity of the array says whether a result derived from it still holds. The cache
+keeps a weak reference: a replaced array is not kept alive by it.
+"""
+
+from __future__ import annotations
+
+import weakref
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import numpy as np
+
+T = TypeVar("T")
+
+
+def derived(owner: Any, slot: str, array: np.ndarray, compute: Callable[[np.ndarray], T]) -> T:
+    """``compute(array)``, kept in ``owner``'s attribute ``slot`` while ``array`` is the
+    same object."""
+    cached = getattr(owner, slot, None)
+    if cached is None or cached[0]() is not array:
+        cached = (weakref.ref(array), compute(array))
+        setattr(owner, slot, cached)
+    return cached[1]
