@@ -10,13 +10,18 @@ import pytest
 import sciscope as ps
 from sciscope.core.materials import BUILTIN_MATERIALS
 from sciscope.render.engine import get_engine
-from sciscope.render.shader import EARLY_DEPTH_FEATURE, compose
+from sciscope.render.shader import EARLY_DEPTH_FEATURE, compose, variant
 
 pytestmark = pytest.mark.render
 
 ENTRIES = ["point_cloud.wgsl", "surface_mesh.wgsl", "curve_network.wgsl", "ground.wgsl",
            "composite.wgsl", "volume_grid.wgsl", "render_image.wgsl", "vectors.wgsl",
-           "point_splat.wgsl"]
+           "point_splat.wgsl", "curve_splat.wgsl", "vector_splat.wgsl"]
+#: the splat entries' variants (render/splat.py)
+SPLAT_VARIANTS = [variant(entry, *defines)
+                  for entry in ("point_splat.wgsl", "curve_splat.wgsl", "vector_splat.wgsl")
+                  for defines in ((), ("PACKED_HITS",), ("SPLAT_TOGETHER",),
+                                  ("PACKED_HITS", "SPLAT_TOGETHER"))]
 #: entries whose impostors are rasterized at their nearest depth, with early depth tests
 EARLY_DEPTH_ENTRIES = ("point_cloud.wgsl", "point_batch.wgsl", "point_splat.wgsl",
                        "curve_network.wgsl", "vectors.wgsl")
@@ -27,6 +32,7 @@ EARLY_DEPTH_ENTRIES = ("point_cloud.wgsl", "point_batch.wgsl", "point_splat.wgsl
 def test_entry_composes_without_directives_left(entry, early_depth):
     code = compose(entry, early_depth)
     assert "#include" not in code and "#struct" not in code and "#early" not in code
+    assert "#if" not in code and "#else" not in code and "#endif" not in code
     if entry in EARLY_DEPTH_ENTRIES:
         assert ("@early_depth_test(greater_equal)" in code) == early_depth
     if early_depth and EARLY_DEPTH_FEATURE not in get_engine().device.features:
@@ -34,6 +40,33 @@ def test_entry_composes_without_directives_left(entry, early_depth):
     # Each shared struct is declared once.
     assert code.count("struct CameraUniforms") <= 1
     get_engine().device.create_shader_module(code=code)
+
+
+@pytest.mark.parametrize("entry", SPLAT_VARIANTS)
+def test_splat_variants_compose_and_compile(entry):
+    code = compose(entry)
+    packed = "PACKED_HITS" in entry
+    assert ("atomic<u64>" in code) == packed
+    assert ("fn cs_id" in code) != packed  # one pass with packed hits
+    assert ("var<workgroup>" in code) == ("SPLAT_TOGETHER" in entry)
+    if packed and not {"shader-int64", "shader-int64-atomic-all-ops"} <= \
+            get_engine().device.features:
+        return
+    get_engine().device.create_shader_module(code=code)
+
+
+def test_conditional_lines_follow_the_defines(monkeypatch):
+    from sciscope.render import shader
+
+    text = "a\n#if X\nb\n#if !Y\nc\n#else\nd\n#endif\n#else\ne\n#endif\nf"
+    monkeypatch.setattr(shader, "read_source", lambda path: text)
+    assert compose("t.wgsl").split() == ["a", "e", "f"]
+    assert compose(variant("t.wgsl", "X")).split() == ["a", "b", "c", "f"]
+    assert compose(variant("t.wgsl", "X", "Y")).split() == ["a", "b", "d", "f"]
+    for broken in ("#if X\na", "a\n#endif", "#else"):
+        monkeypatch.setattr(shader, "read_source", lambda path, text=broken: text)
+        with pytest.raises(ValueError, match="#"):
+            compose("t.wgsl")
 
 
 def test_point_cloud_variants_render(offscreen_128):

@@ -17,6 +17,19 @@ pytestmark = pytest.mark.render
 EDGE_SHARE = 0.004
 
 
+@pytest.fixture(autouse=True, params=[
+    "one pass", "two passes", "workgroups, one pass", "workgroups, two passes"])
+def splat_mode(request, monkeypatch):
+    """Each test runs with the packed 64-bit hits (where the device has them) and with
+    the two-pass keys and ids, with a thread per element (as on CPU renderers) and with
+    workgroups that splat their elements' pixels together (as on GPUs)."""
+    one_pass = request.param.endswith("one pass")
+    monkeypatch.setattr(splat_module, "PACK_HITS", one_pass)
+    monkeypatch.setattr(splat_module, "SPLAT_TOGETHER", request.param.startswith("workgroups"))
+    if one_pass and not splat_module.PACKED_FEATURES <= get_engine().device.features:
+        pytest.skip("the device has no 64-bit atomics")
+
+
 @pytest.fixture
 def splat_all(monkeypatch):
     """Splat every cloud of at least one point."""
@@ -281,8 +294,7 @@ def test_every_pixel_a_splat_hits_keeps_the_element_hit(offscreen_256, splat_all
     ps.screenshot_to_buffer()
     splats = _splats()
     assert splats.active
-    device = get_engine().device
-    keys = np.frombuffer(device.queue.read_buffer(splats.keys), np.uint32)
-    ids = np.frombuffer(device.queue.read_buffer(splats.ids), np.uint32)
+    assert splats.packed == splat_module.PACK_HITS
+    keys, ids = splats.pixel_hits()
     assert (keys != 0).sum() > 2000
     np.testing.assert_array_equal(keys != 0, ids != 0)

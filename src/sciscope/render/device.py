@@ -16,7 +16,7 @@ NO_ADAPTER_HELP = (
 )
 
 OPTIONAL_FEATURES = ("float32-blendable", "timestamp-query", "float32-filterable",
-                     "shader-early-depth-test")
+                     "shader-early-depth-test", "shader-int64", "shader-int64-atomic-all-ops")
 
 
 @dataclass

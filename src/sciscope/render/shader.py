@@ -4,7 +4,9 @@
 replaced by the WGSL declaration of the Python-side layout of that name (layout.py), so
 each struct is written exactly once, in Python. ``#early_depth_test(mode)`` before a
 fragment entry point becomes naga's ``@early_depth_test(mode)`` where the device has the
-'shader-early-depth-test' feature, and nothing elsewhere.
+'shader-early-depth-test' feature, and nothing elsewhere. ``#if NAME`` (or ``#if !NAME``),
+``#else`` and ``#endif`` keep the lines of a variant: an entry named
+``"file.wgsl?NAME,OTHER"`` (see :func:`variant`) is composed with those names defined.
 """
 
 from __future__ import annotations
@@ -20,7 +22,35 @@ _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.MULTILINE)
 _STRUCT = re.compile(r"^\s*#struct\s+(\w+)\s*$", re.MULTILINE)
 _EARLY_DEPTH = re.compile(r"^\s*#early_depth_test\((\w+)\)\s*$", re.MULTILINE)
 EARLY_DEPTH_FEATURE = "shader-early-depth-test"
+_CONDITION = re.compile(r"^\s*#(if|else|endif)\b\s*(!?)(\w*)\s*$")
 _LAYOUTS = {layout.name: layout for layout in ALL_LAYOUTS}
+
+
+def variant(entry: str, *defines: str) -> str:
+    """The name of ``entry`` composed with ``defines`` (the entry itself for none)."""
+    return f"{entry}?{','.join(sorted(defines))}" if defines else entry
+
+
+def _select_lines(text: str, defines: frozenset[str]) -> str:
+    kept, stack = [], []
+    for line in text.splitlines():
+        match = _CONDITION.match(line)
+        if match is None:
+            if all(stack):
+                kept.append(line)
+            continue
+        word, negated, name = match.groups()
+        if word == "if":
+            stack.append((name in defines) != bool(negated))
+        elif not stack:
+            raise ValueError(f"shader #{word} without #if")
+        elif word == "else":
+            stack[-1] = not stack[-1]
+        else:
+            stack.pop()
+    if stack:
+        raise ValueError("shader #if without #endif")
+    return "\n".join(kept)
 
 
 def read_source(path: str) -> str:
@@ -28,8 +58,10 @@ def read_source(path: str) -> str:
 
 
 def compose(entry: str, early_depth: bool = False) -> str:
-    """Resolve the directives of a shader file into one WGSL text (``early_depth``: the
-    device has the early-depth-test feature)."""
+    """Resolve the directives of a shader file (or :func:`variant`) into one WGSL text
+    (``early_depth``: the device has the early-depth-test feature)."""
+    entry, _, names = entry.partition("?")
+    defines = frozenset(filter(None, names.split(",")))
     seen_includes: set[str] = set()
     seen_structs: set[str] = set()
 
@@ -53,8 +85,9 @@ def compose(entry: str, early_depth: bool = False) -> str:
         text = _INCLUDE.sub(include, text)
         return _STRUCT.sub(struct, text)
 
+    text = _select_lines(expand(read_source(entry)), defines)
     return _EARLY_DEPTH.sub(lambda m: f"@early_depth_test({m.group(1)})" if early_depth else "",
-                            expand(read_source(entry)))
+                            text)
 
 
 _modules: dict[tuple[int, str], wgpu.GPUShaderModule] = {}

@@ -3,10 +3,13 @@
 A GPU built for compute runs vertex and pixel work on a few of its cores (an H100 or H200
 on 2 of its TPCs) and compute work on all of them, and a rasterized structure of millions
 of spheres or tubes is bound by the rasterizer. A splatted structure is drawn in three
-steps (shaders/snippets/splat.wgsl): a compute pass keeps each pixel's nearest hit, a
-second one the id of the element hit there, and in the scene pass a full-screen triangle
-shades each pixel's element and writes its depth, so that it meets the other structures
-in the depth buffer. The picture is the raster path's: the same rays hit the same shapes.
+steps (shaders/snippets/splat.wgsl): a compute pass keeps each pixel's nearest hit and
+the id of the element hit there (in one 64-bit word where the device has 64-bit atomics,
+else in a second pass), and in the scene pass a full-screen triangle shades each pixel's
+element and writes its depth, so that it meets the other structures in the depth buffer.
+The picture is the raster path's: the same rays hit the same shapes. On a GPU the threads
+of a workgroup take the pixels of its elements' footprints together; on a CPU renderer
+each thread takes one element.
 
 Elements with a footprint wider than :data:`MAX_SIDE` pixels, or crossing the near plane,
 are listed by the first pass and rasterized from an indirect draw.
@@ -33,6 +36,7 @@ from .resources import (
     uniform_entry,
     write_if_changed,
 )
+from .shader import variant
 
 #: structures with fewer elements are rasterized (tests lower it)
 SPLAT_MIN_ELEMENTS = 25_000
@@ -42,7 +46,12 @@ MAX_SIDE = 32
 #: the camera's slice planes, 5 curve buffers, 4 splat buffers); devices with fewer
 #: ('max-storage-buffers-per-shader-stage', 8 in WebGPU's defaults) rasterize everything
 SPLAT_STORAGE_BUFFERS = 10
-STAGES = ("cs_depth", "cs_id")  # in order
+#: the device features of the one-pass splat, whose hits are 64-bit words
+PACKED_FEATURES = frozenset({"shader-int64", "shader-int64-atomic-all-ops"})
+#: whether the one-pass splat is used where the device can (tests turn it off)
+PACK_HITS = True
+#: whether a workgroup splats its elements' pixels together (None: on GPUs, not on CPUs)
+SPLAT_TOGETHER: bool | None = None
 WORKGROUP = 128  # snippets/splat.wgsl's @workgroup_size
 LISTED = VertexInput("vs_listed")
 RESOLVE = VertexInput("vs_resolve")
@@ -94,16 +103,16 @@ class StructureSplat:
         u["elements"], u["id_base"], u["max_side"] = elements, id_base, MAX_SIDE
         u["row_threads"] = gx * WORKGROUP
         write_if_changed(self.device, self.uniform, u.tobytes())
-        key = (splats.keys, self.listed)
+        key = (splats.targets, self.listed)
         if key != self._key:
-            compute = [(0, self.uniform), (1, splats.keys), (2, splats.ids), (3, self.listed),
-                       (4, self.args)]
-            draw = [(0, self.uniform), (6, splats.ids), (7, self.listed)]
+            targets = list(enumerate(splats.targets, start=1))  # hits, or keys and ids
+            compute = [(0, self.uniform), *targets, (3, self.listed), (4, self.args)]
+            draw = [(0, self.uniform), (6, splats.targets[-1]), (7, self.listed)]
             self.groups = tuple(
                 self.device.create_bind_group(
                     layout=layout,
                     entries=[{"binding": i, "resource": {"buffer": b}} for i, b in items])
-                for layout, items in ((splats.compute_layout, compute),
+                for layout, items in ((splats.compute_layout(), compute),
                                       (splats.draw_layout, draw)))
             self._key = key
 
@@ -124,9 +133,7 @@ class Splats:
     def __init__(self, device: wgpu.GPUDevice, shared):
         self.device = device
         self.shared = shared
-        self.compute_layout = device.create_bind_group_layout(
-            label="splat compute",
-            entries=[uniform_entry(0, SPLAT, SS.COMPUTE), *map(_rw_storage, range(1, 5))])
+        self._compute_layouts: dict[bool, wgpu.GPUBindGroupLayout] = {}
         self.draw_layout = device.create_bind_group_layout(
             label="splat draw",
             entries=[uniform_entry(0, SPLAT), storage_entry(6, SS.FRAGMENT),
@@ -134,29 +141,52 @@ class Splats:
         self.initial_args = device.create_buffer_with_data(
             data=INITIAL_ARGS.tobytes(), usage=BU.COPY_SRC)
         self.size = (0, 0)
-        self.keys: wgpu.GPUBuffer | None = None
-        self.ids: wgpu.GPUBuffer | None = None
+        self.packed = False  # this frame's hits are 64-bit words, splatted in one pass
+        #: the per-pixel buffers: the packed hits, or the depth keys and the ids
+        self.targets: tuple[wgpu.GPUBuffer, ...] = ()
         self._structures: dict[int, tuple[object, StructureSplat]] = {}
         self.active: set[int] = set()  # id() of this frame's splatted renderers
 
-    def _targets(self, width: int, height: int) -> None:
-        if self.size != (width, height) or self.keys is None:
-            for b in (self.keys, self.ids):
-                if b is not None:
-                    b.destroy()
-            nbytes = max(4 * width * height, 16)
-            self.keys, self.ids = (
-                self.device.create_buffer(label=f"splat {what}", size=nbytes,
+    def compute_layout(self) -> wgpu.GPUBindGroupLayout:
+        """The compute passes' group 3 layout in this frame's mode."""
+        layout = self._compute_layouts.get(self.packed)
+        if layout is None:
+            targets = (1,) if self.packed else (1, 2)
+            layout = self._compute_layouts[self.packed] = self.device.create_bind_group_layout(
+                label="splat compute",
+                entries=[uniform_entry(0, SPLAT, SS.COMPUTE),
+                         *map(_rw_storage, (*targets, 3, 4))])
+        return layout
+
+    def _targets(self, width: int, height: int, packed: bool) -> None:
+        if self.size != (width, height) or self.packed != packed or not self.targets:
+            for b in self.targets:
+                b.destroy()
+            word = 8 if packed else 4
+            whats = ("hits",) if packed else ("depth keys", "ids")
+            self.targets = tuple(
+                self.device.create_buffer(label=f"splat {what}",
+                                          size=max(word * width * height, 16),
                                           usage=BU.STORAGE | BU.COPY_DST | BU.COPY_SRC)
-                for what in ("depth keys", "ids"))
-            self.size = (width, height)
+                for what in whats)
+            self.size, self.packed = (width, height), packed
+
+    def pixel_hits(self) -> tuple[np.ndarray, np.ndarray]:
+        """The last frame's depth key and element id of each pixel (reads the GPU back)."""
+        read = self.device.queue.read_buffer
+        if self.packed:
+            words = np.frombuffer(read(self.targets[0]), np.uint32).reshape(-1, 2)
+            return words[:, 1], words[:, 0]
+        return tuple(np.frombuffer(read(b), np.uint32) for b in self.targets)
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, opaque: list) -> None:
         """Splat this frame's eligible renderers of ``opaque``; before the scene pass."""
         limit = storage_binding_limit(self.device)
+        pixels = frame.width * frame.height
         if self.device.limits["max-storage-buffers-per-shader-stage"] < SPLAT_STORAGE_BUFFERS \
-                or 4 * frame.width * frame.height > limit:  # the per-pixel buffers
+                or 4 * pixels > limit:  # the per-pixel buffers
             opaque = []
+        packed = PACK_HITS and PACKED_FEATURES <= self.device.features and 8 * pixels <= limit
         candidates = [c for r in opaque for c in (r, *getattr(r, "drawers", {}).values())]
         chosen = [r for r in candidates if getattr(r, "can_splat", None) and r.can_splat(frame)
                   and 4 * r.splat_elements() <= limit]  # the listed elements
@@ -165,9 +195,9 @@ class Splats:
             self._structures.pop(key)[1].release()
         if not chosen:
             return
-        self._targets(frame.width, frame.height)
-        encoder.clear_buffer(self.keys)
-        encoder.clear_buffer(self.ids)
+        self._targets(frame.width, frame.height, packed)
+        for target in self.targets:
+            encoder.clear_buffer(target)
         work = []
         id_base = 0
         for r in chosen:
@@ -181,7 +211,7 @@ class Splats:
             encoder.copy_buffer_to_buffer(self.initial_args, 0, state.args, 0, 16)
             work.append((r, state))
         cpass = encoder.begin_compute_pass(label="splats")
-        for stage in STAGES:
+        for stage in ("cs_depth",) if packed else ("cs_depth", "cs_id"):
             for r, state in work:
                 cpass.set_pipeline(self._compute_pipeline(frame, r, stage))
                 groups = [g for _, g in r.splat_groups()]
@@ -207,7 +237,7 @@ class Splats:
         layouts = self._layouts(renderer)
         constants = {**constants, **renderer.splat_constants(frame)}
         for vertex_input, fragment in ((LISTED, "fs_main"), (RESOLVE, "fs_resolve")):
-            rpass.set_pipeline(build_pipeline(frame, renderer.splat_shader, layouts, constants,
+            rpass.set_pipeline(build_pipeline(frame, self._shader(renderer), layouts, constants,
                                               False, vertex_input=vertex_input,
                                               fragment_entry=fragment))
             for i, g in enumerate(groups):
@@ -219,12 +249,21 @@ class Splats:
 
     def _layouts(self, renderer, compute: bool = False) -> list:
         return [self.shared.camera_layout, *(layout for layout, _ in renderer.splat_groups()),
-                self.compute_layout if compute else self.draw_layout]
+                self.compute_layout() if compute else self.draw_layout]
+
+    def _shader(self, renderer) -> str:
+        defines = ("PACKED_HITS",) if self.packed else ()
+        together = SPLAT_TOGETHER
+        if together is None:
+            together = self.device.adapter_info.get("adapter_type") != "CPU"
+        if together:
+            defines += ("SPLAT_TOGETHER",)
+        return variant(renderer.splat_shader, *defines)
 
     def _compute_pipeline(self, frame, renderer, stage: str) -> wgpu.GPUComputePipeline:
         constants = renderer.splat_constants(frame)
         layouts = self._layouts(renderer, compute=True)
-        shader = renderer.splat_shader
+        shader = self._shader(renderer)
         key = (shader, stage, tuple(id(g) for g in layouts), tuple(sorted(constants.items())))
 
         def build():

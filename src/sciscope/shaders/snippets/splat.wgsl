@@ -1,11 +1,14 @@
 // splat: opaque impostors splatted by compute shaders (render/splat.py), for the entry
-// shaders point_splat.wgsl and curve_splat.wgsl. Each element (a point, an edge, a node)
-// is one compute thread:
-//   cs_depth  finds the element's screen footprint and casts the rays of its pixels,
-//             keeping each pixel's nearest hit (atomicMax of a key that grows toward the
+// shaders point_splat.wgsl, curve_splat.wgsl and vector_splat.wgsl. Each element (a
+// point, an edge, a node, an arrow) has a screen footprint, whose pixels' rays a
+// workgroup casts together:
+//   cs_depth  keeps each pixel's nearest hit (atomicMax of a key that grows toward the
 //             eye, so that the cleared buffer, 0, is the farthest); elements the splat
-//             cannot draw exactly (too wide, crossing the near plane) are listed instead
-//   cs_id     the same rays again: where an element's key is the pixel's, its id is kept
+//             cannot draw exactly (too wide, crossing the near plane) are listed instead.
+//             With PACKED_HITS (64-bit atomics) the key and the element's id are one word
+//             and this is the only pass
+//   cs_id     otherwise, the same rays again: where an element's key is the pixel's, its
+//             id is kept
 //   vs_resolve  a full-screen triangle; the entry's fs_resolve shades each pixel's element
 //             (splat_pixel_element) and writes its depth, meeting the other structures
 // The entry shader provides:
@@ -13,19 +16,29 @@
 //   fn splat_footprint(element: u32) -> Footprint   (kind, p0, p1, flags; then splat_rect,
 //                                                     or sphere_footprint for a sphere)
 //   fn splat_front(fp: Footprint, xy: vec2f) -> f32  the hit's -z on ray xy, or SPLAT_MISS
-// Bind group 3 (compute): u_splat, s_keys, s_ids, s_listed, s_listed_args;
-//              (draw):    u_splat, r_ids, r_listed.
+// Bind group 3 (compute): u_splat, s_hits or s_keys and s_ids, s_listed, s_listed_args;
+//              (draw):    u_splat, r_hits or r_ids, r_listed.
 // Includes snippets/camera.wgsl.
 #include "snippets/camera.wgsl"
 #struct SplatUniforms
 @group(3) @binding(0) var<uniform> u_splat: SplatUniforms;
+#if PACKED_HITS
+// Each pixel's nearest hit as one 64-bit word, its depth key above its id, so that one
+// atomicMax keeps both (and the largest id on equal depths: no flicker).
+@group(3) @binding(1) var<storage, read_write> s_hits: array<atomic<u64>>;
+#else
 @group(3) @binding(1) var<storage, read_write> s_keys: array<atomic<u32>>;
 @group(3) @binding(2) var<storage, read_write> s_ids: array<atomic<u32>>;
+#endif
 @group(3) @binding(3) var<storage, read_write> s_listed: array<u32>;
 // draw_indirect arguments: vertices (LISTED_VERTICES per element), instances, first
 // vertex and first instance
 @group(3) @binding(4) var<storage, read_write> s_listed_args: array<atomic<u32>, 4>;
+#if PACKED_HITS
+@group(3) @binding(6) var<storage, read> r_hits: array<vec2u>;  // (id, depth key)
+#else
 @group(3) @binding(6) var<storage, read> r_ids: array<u32>;
+#endif
 @group(3) @binding(7) var<storage, read> r_listed: array<u32>;
 
 // The camera projection, as an override (see point_vertex in point_cloud.wgsl).
@@ -194,65 +207,148 @@ fn depth_key(minus_z: f32) -> u32 {
     return ~select(bits | 0x80000000u, ~bits, (bits & 0x80000000u) != 0u);
 }
 
-fn splat_element(gid: vec3u) -> u32 {
-    return gid.y * u_splat.row_threads + gid.x;
+// What a splat pass needs of one element at each pixel.
+struct SplatWork {
+    p0: vec4f,
+    p1: vec4f,
+    lo: vec2u,
+    width: u32,
+    flags: u32,
+    bound: u32,  // the largest key of any of the element's hits
+    id: u32,
+};
+
+fn held_key(i: u32) -> u32 {
+#if PACKED_HITS
+    return u32(atomicLoad(&s_hits[i]) >> 32u);
+#else
+    return atomicLoad(&s_keys[i]);
+#endif
 }
 
-// One thread of a splat pass: the depth pass (ids_pass false) keeps each pixel's nearest
-// key and lists what it cannot splat; the id pass keeps the id of the element whose key
-// is the pixel's.
-fn splat_pass(gid: vec3u, ids_pass: bool) {
-    let element = splat_element(gid);
-    if (element >= u_splat.elements) {
+// One pixel of an element: its ray's hit kept where it is the nearest (with the element's
+// id, or in the id pass the id alone where its key is the pixel's).
+fn splat_pixel(work: SplatWork, pixel: vec2u, rays: PixelRays, ids_pass: bool) {
+    let i = pixel.y * u_splat.width + pixel.x;
+    // A plain load first: most pixels of a dense cloud already hold a nearer hit.
+    let held = held_key(i);
+    if (held > work.bound) {
         return;
+    }
+    var fp: Footprint;
+    fp.p0 = work.p0;
+    fp.p1 = work.p1;
+    fp.flags = work.flags;
+    let minus_z = splat_front(fp, vec2f(pixel) * rays.scale + rays.offset);
+    if (minus_z == SPLAT_MISS) {
+        return;
+    }
+    let key = depth_key(minus_z);
+#if PACKED_HITS
+    if (key >= held) {
+        atomicMax(&s_hits[i], (u64(key) << 32u) | u64(work.id));
+    }
+#else
+    if (ids_pass) {
+        if (key == held) {
+            atomicMax(&s_ids[i], work.id);  // the largest id on equal depths: no flicker
+        }
+    } else if (key > held) {
+        atomicMax(&s_keys[i], key);
+    }
+#endif
+}
+
+// The element's footprint and what its pixels need (none: `pixels` 0). The depth pass
+// lists what it cannot splat.
+fn splat_work(element: u32, ids_pass: bool, pixels: ptr<function, u32>) -> SplatWork {
+    var work: SplatWork;
+    *pixels = 0u;
+    if (element >= u_splat.elements) {
+        return work;
     }
     let fp = splat_footprint(element);
     if (fp.kind == SPLAT_LISTED && !ids_pass) {
         s_listed[atomicAdd(&s_listed_args[0], LISTED_VERTICES) / LISTED_VERTICES] = element;
     }
     if (fp.kind != SPLAT_PIXELS) {
-        return;
+        return work;
     }
-    let id = u_splat.id_base + element + 1u;
+    let side = fp.hi - fp.lo;
+    *pixels = side.x * side.y;
     // No hit of the element has a larger key. The margin covers the rounding of the hits:
     // a small sphere's front comes from a difference of near-equal squares, good to about
     // 4e-4 of its distance (0.2% is allowed).
     let bound = depth_key(fp.near - 2e-3 * abs(fp.near));
+    return SplatWork(fp.p0, fp.p1, fp.lo, side.x, fp.flags, bound,
+                     u_splat.id_base + element + 1u);
+}
+
+#if SPLAT_TOGETHER
+// A workgroup's elements are splatted together: their footprints' pixels are numbered one
+// element after another, row by row, and the threads take consecutive pixels, so that
+// neighbouring threads read and write neighbouring memory and none waits on a wider
+// element. (On a GPU; a CPU renderer runs a thread per element faster.)
+const SPLAT_GROUP = 128u;  // render/splat.py's WORKGROUP
+var<workgroup> w_work: array<SplatWork, SPLAT_GROUP>;
+var<workgroup> w_end: array<u32, SPLAT_GROUP>;  // pixels of the elements up to each one
+
+fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
+    var pixels: u32;
+    w_work[lid] = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass, &pixels);
+    // The running sums of the pixel counts (Hillis-Steele).
+    w_end[lid] = pixels;
+    workgroupBarrier();
+    for (var step = 1u; step < SPLAT_GROUP; step = step << 1u) {
+        let before = select(0u, w_end[max(lid, step) - step], lid >= step);
+        workgroupBarrier();
+        w_end[lid] = w_end[lid] + before;
+        workgroupBarrier();
+    }
+    let total = w_end[SPLAT_GROUP - 1u];
     let rays = pixel_rays();
-    for (var y = fp.lo.y; y < fp.hi.y; y = y + 1u) {
-        let ray_y = f32(y) * rays.scale.y + rays.offset.y;
-        for (var x = fp.lo.x; x < fp.hi.x; x = x + 1u) {
-            let i = y * u_splat.width + x;
-            // A plain load first: most pixels of a dense cloud already hold a nearer hit.
-            let held = atomicLoad(&s_keys[i]);
-            if (held > bound) {
-                continue;
-            }
-            let minus_z = splat_front(fp, vec2f(f32(x) * rays.scale.x + rays.offset.x, ray_y));
-            if (minus_z == SPLAT_MISS) {
-                continue;
-            }
-            let key = depth_key(minus_z);
-            if (ids_pass) {
-                if (key == held) {
-                    atomicMax(&s_ids[i], id);  // the largest id on equal depths: no flicker
-                }
-            } else if (key > held) {
-                atomicMax(&s_keys[i], key);
-            }
+    var slot = 0u;
+    for (var k = lid; k < total; k = k + SPLAT_GROUP) {
+        while (w_end[slot] <= k) {
+            slot = slot + 1u;
+        }
+        let work = w_work[slot];
+        let local = k - select(0u, w_end[max(slot, 1u) - 1u], slot > 0u);
+        let row = local / work.width;
+        splat_pixel(work, work.lo + vec2u(local - row * work.width, row), rays, ids_pass);
+    }
+}
+#else
+// One thread per element, over its footprint's pixels.
+fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
+    var pixels: u32;
+    let work = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass, &pixels);
+    if (pixels == 0u) {
+        return;
+    }
+    let rays = pixel_rays();
+    let hi = work.lo + vec2u(work.width, pixels / work.width);
+    for (var y = work.lo.y; y < hi.y; y = y + 1u) {
+        for (var x = work.lo.x; x < hi.x; x = x + 1u) {
+            splat_pixel(work, vec2u(x, y), rays, ids_pass);
         }
     }
 }
+#endif
 
 @compute @workgroup_size(128)
-fn cs_depth(@builtin(global_invocation_id) gid: vec3u) {
-    splat_pass(gid, false);
+fn cs_depth(@builtin(global_invocation_id) gid: vec3u,
+            @builtin(local_invocation_index) lid: u32) {
+    splat_pass(gid, lid, false);
 }
 
+#if !PACKED_HITS
 @compute @workgroup_size(128)
-fn cs_id(@builtin(global_invocation_id) gid: vec3u) {
-    splat_pass(gid, true);
+fn cs_id(@builtin(global_invocation_id) gid: vec3u,
+         @builtin(local_invocation_index) lid: u32) {
+    splat_pass(gid, lid, true);
 }
+#endif
 
 @vertex
 fn vs_resolve(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4f {
@@ -264,7 +360,11 @@ fn vs_resolve(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4f {
 // where the pixel holds another structure's element, or none.
 fn splat_pixel_element(frag: vec4f) -> u32 {
     let pixel = vec2u(frag.xy);
+#if PACKED_HITS
+    let id = r_hits[pixel.y * u_splat.width + pixel.x].x;
+#else
     let id = r_ids[pixel.y * u_splat.width + pixel.x];
+#endif
     if (id <= u_splat.id_base || id > u_splat.id_base + u_splat.elements) {
         discard;
     }
