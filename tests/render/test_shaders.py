@@ -48,7 +48,7 @@ def test_splat_variants_compose_and_compile(entry):
     packed = "PACKED_HITS" in entry
     assert ("atomic<u64>" in code) == packed
     assert ("fn cs_id" in code) != packed  # one pass with packed hits
-    assert ("var<workgroup>" in code) == ("SPLAT_TOGETHER" in entry)
+    assert ("var<workgroup> w_work" in code) == ("SPLAT_TOGETHER" in entry)
     if packed and not {"shader-int64", "shader-int64-atomic-all-ops"} <= \
             get_engine().device.features:
         return

@@ -298,3 +298,28 @@ def test_every_pixel_a_splat_hits_keeps_the_element_hit(offscreen_256, splat_all
     keys, ids = splats.pixel_hits()
     assert (keys != 0).sum() > 2000
     np.testing.assert_array_equal(keys != 0, ids != 0)
+
+
+def test_the_resolve_covers_just_the_splatted_pixels(offscreen_256, splat_all):
+    """The depth pass keeps the bounds of the splatted footprints; the resolve draws that
+    rectangle, which holds every hit pixel and little else."""
+    rng = np.random.default_rng(2)
+    pc = ps.register_point_cloud("left", rng.normal(size=(4000, 3)) * 0.2 + (-1.0, 0.3, 0.0))
+    pc.set_radius(0.01, relative=False)
+    ps.look_at((0.0, 0.0, 5.0), (0.0, 0.0, 0.0))
+    ps.set_ground_plane_mode("none")
+    image = ps.screenshot_to_buffer(transparent_bg=False)
+    splats = _splats()
+    renderer = next(iter(get_engine().frame_graph.renderers.values()))
+    args = np.frombuffer(get_engine().device.queue.read_buffer(splats.state(renderer).args),
+                         np.uint32)
+    lo, hi = args[4:6], args[6:8]
+    _, ids = splats.pixel_hits()
+    rows, cols = np.nonzero(ids.reshape(256, 256))
+    assert cols.min() >= lo[0] and rows.min() >= lo[1]
+    assert cols.max() < hi[0] and rows.max() < hi[1]
+    # A point's footprint reaches at most a few pixels past its hits.
+    assert cols.min() - lo[0] <= 3 and hi[0] - cols.max() <= 4
+    assert hi[0] < 160  # the cloud is left of the middle: most of the picture is not drawn
+    drawn = np.abs(image.astype(int) - image[0, 0]).max(-1) > 8
+    assert drawn[:, hi[0]:].sum() == 0 and drawn.sum() > 1000

@@ -55,8 +55,9 @@ SPLAT_TOGETHER: bool | None = None
 WORKGROUP = 128  # snippets/splat.wgsl's @workgroup_size
 LISTED = VertexInput("vs_listed")
 RESOLVE = VertexInput("vs_resolve")
-#: the indirect arguments at the start of a frame: no vertices, one instance
-INITIAL_ARGS = np.array([0, 1, 0, 0], np.uint32)
+#: the listed elements' indirect draw arguments at the start of a frame (no vertices, one
+#: instance), then the splatted pixels' bounds (empty)
+INITIAL_ARGS = np.array([0, 1, 0, 0, 2**32 - 1, 2**32 - 1, 0, 0], np.uint32)
 
 
 def _rw_storage(binding: int) -> dict:
@@ -82,7 +83,7 @@ class StructureSplat:
         self.device = device
         self.uniform = create_uniform(device, SPLAT, f"{name} splat")
         self.args = device.create_buffer(
-            label=f"{name} listed args", size=16,
+            label=f"{name} listed args", size=INITIAL_ARGS.nbytes,
             usage=BU.STORAGE | BU.INDIRECT | BU.COPY_DST | BU.COPY_SRC)
         self.listed: wgpu.GPUBuffer | None = None
         self.groups: tuple | None = None  # (compute group, draw group)
@@ -107,7 +108,8 @@ class StructureSplat:
         if key != self._key:
             targets = list(enumerate(splats.targets, start=1))  # hits, or keys and ids
             compute = [(0, self.uniform), *targets, (3, self.listed), (4, self.args)]
-            draw = [(0, self.uniform), (6, splats.targets[-1]), (7, self.listed)]
+            draw = [(0, self.uniform), (6, splats.targets[-1]), (7, self.listed),
+                    (8, self.args)]
             self.groups = tuple(
                 self.device.create_bind_group(
                     layout=layout,
@@ -137,7 +139,7 @@ class Splats:
         self.draw_layout = device.create_bind_group_layout(
             label="splat draw",
             entries=[uniform_entry(0, SPLAT), storage_entry(6, SS.FRAGMENT),
-                     storage_entry(7, SS.VERTEX)])
+                     storage_entry(7, SS.VERTEX), storage_entry(8, SS.VERTEX)])
         self.initial_args = device.create_buffer_with_data(
             data=INITIAL_ARGS.tobytes(), usage=BU.COPY_SRC)
         self.size = (0, 0)
@@ -208,7 +210,8 @@ class Splats:
             elements = r.splat_elements()
             state.update(self, elements, id_base)
             id_base += elements
-            encoder.copy_buffer_to_buffer(self.initial_args, 0, state.args, 0, 16)
+            encoder.copy_buffer_to_buffer(self.initial_args, 0, state.args, 0,
+                                          INITIAL_ARGS.nbytes)
             work.append((r, state))
         cpass = encoder.begin_compute_pass(label="splats")
         for stage in ("cs_depth",) if packed else ("cs_depth", "cs_id"):
@@ -245,7 +248,7 @@ class Splats:
             if vertex_input is LISTED:
                 rpass.draw_indirect(state.args, 0)
             else:
-                rpass.draw(3)
+                rpass.draw(6)
 
     def _layouts(self, renderer, compute: bool = False) -> list:
         return [self.shared.camera_layout, *(layout for layout, _ in renderer.splat_groups()),

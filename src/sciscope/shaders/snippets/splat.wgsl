@@ -9,7 +9,7 @@
 //             and this is the only pass
 //   cs_id     otherwise, the same rays again: where an element's key is the pixel's, its
 //             id is kept
-//   vs_resolve  a full-screen triangle; the entry's fs_resolve shades each pixel's element
+//   vs_resolve  the splatted pixels' rectangle; the entry's fs_resolve shades each pixel's element
 //             (splat_pixel_element) and writes its depth, meeting the other structures
 // The entry shader provides:
 //   const LISTED_VERTICES: u32        vertices of one listed element in its vs_listed
@@ -17,7 +17,7 @@
 //                                                     or sphere_footprint for a sphere)
 //   fn splat_front(fp: Footprint, xy: vec2f) -> f32  the hit's -z on ray xy, or SPLAT_MISS
 // Bind group 3 (compute): u_splat, s_hits or s_keys and s_ids, s_listed, s_listed_args;
-//              (draw):    u_splat, r_hits or r_ids, r_listed.
+//              (draw):    u_splat, r_hits or r_ids, r_listed, r_listed_args.
 // Includes snippets/camera.wgsl.
 #include "snippets/camera.wgsl"
 #struct SplatUniforms
@@ -32,14 +32,16 @@
 #endif
 @group(3) @binding(3) var<storage, read_write> s_listed: array<u32>;
 // draw_indirect arguments: vertices (LISTED_VERTICES per element), instances, first
-// vertex and first instance
-@group(3) @binding(4) var<storage, read_write> s_listed_args: array<atomic<u32>, 4>;
+// vertex and first instance; then the bounds of the splatted pixels, for the resolve:
+// the first column and row, and the last ones + 1
+@group(3) @binding(4) var<storage, read_write> s_listed_args: array<atomic<u32>, 8>;
 #if PACKED_HITS
 @group(3) @binding(6) var<storage, read> r_hits: array<vec2u>;  // (id, depth key)
 #else
 @group(3) @binding(6) var<storage, read> r_ids: array<u32>;
 #endif
 @group(3) @binding(7) var<storage, read> r_listed: array<u32>;
+@group(3) @binding(8) var<storage, read> r_listed_args: array<u32, 8>;
 
 // The camera projection, as an override (see point_vertex in point_cloud.wgsl).
 override SPLAT_ORTHO: bool = false;
@@ -284,6 +286,35 @@ fn splat_work(element: u32, ids_pass: bool, pixels: ptr<function, u32>) -> Splat
                      u_splat.id_base + element + 1u);
 }
 
+// The workgroup's share of the splatted pixels' bounds (lo.x, lo.y, hi.x, hi.y), kept
+// by the depth pass: each workgroup adds its own, so that few threads meet on one word.
+var<workgroup> w_bounds: array<atomic<u32>, 4>;
+
+fn add_bounds(lid: u32, work: SplatWork, pixels: u32, ids_pass: bool) {
+    if (ids_pass) {
+        return;
+    }
+    if (lid == 0u) {
+        atomicStore(&w_bounds[0], 0xffffffffu);
+        atomicStore(&w_bounds[1], 0xffffffffu);
+    }
+    workgroupBarrier();
+    if (pixels != 0u) {
+        let hi = work.lo + vec2u(work.width, pixels / work.width);
+        atomicMin(&w_bounds[0], work.lo.x);
+        atomicMin(&w_bounds[1], work.lo.y);
+        atomicMax(&w_bounds[2], hi.x);
+        atomicMax(&w_bounds[3], hi.y);
+    }
+    workgroupBarrier();
+    if (lid == 0u && atomicLoad(&w_bounds[2]) != 0u) {
+        atomicMin(&s_listed_args[4], atomicLoad(&w_bounds[0]));
+        atomicMin(&s_listed_args[5], atomicLoad(&w_bounds[1]));
+        atomicMax(&s_listed_args[6], atomicLoad(&w_bounds[2]));
+        atomicMax(&s_listed_args[7], atomicLoad(&w_bounds[3]));
+    }
+}
+
 #if SPLAT_TOGETHER
 // A workgroup's elements are splatted together: their footprints' pixels are numbered one
 // element after another, row by row, and the threads take consecutive pixels, so that
@@ -295,7 +326,9 @@ var<workgroup> w_end: array<u32, SPLAT_GROUP>;  // pixels of the elements up to 
 
 fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
     var pixels: u32;
-    w_work[lid] = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass, &pixels);
+    let mine = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass, &pixels);
+    add_bounds(lid, mine, pixels, ids_pass);
+    w_work[lid] = mine;
     // The running sums of the pixel counts (Hillis-Steele).
     w_end[lid] = pixels;
     workgroupBarrier();
@@ -323,6 +356,7 @@ fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
 fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
     var pixels: u32;
     let work = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass, &pixels);
+    add_bounds(lid, work, pixels, ids_pass);
     if (pixels == 0u) {
         return;
     }
@@ -350,10 +384,17 @@ fn cs_id(@builtin(global_invocation_id) gid: vec3u,
 }
 #endif
 
+// The resolve's two triangles: the rectangle of the splatted pixels (nothing where none
+// was splatted).
 @vertex
 fn vs_resolve(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4f {
-    let uv = vec2f(f32((vertex << 1u) & 2u), f32(vertex & 2u));  // (0,0) (2,0) (0,2)
-    return vec4f(uv * 2.0 - 1.0, 0.0, 1.0);
+    let lo = vec2f(f32(r_listed_args[4]), f32(r_listed_args[5]));
+    let hi = vec2f(f32(r_listed_args[6]), f32(r_listed_args[7]));
+    let corner = vec2f(f32((0x32u >> vertex) & 1u), f32((0x2cu >> vertex) & 1u));
+    let pixel = select(lo, hi, corner == vec2f(1.0));
+    let size = vec2f(f32(u_splat.width), f32(u_splat.height));
+    let ndc = vec2f(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);
+    return select(vec4f(ndc, 0.0, 1.0), vec4f(2.0, 2.0, 0.0, 1.0), any(hi <= lo));
 }
 
 // This draw's element at a fragment of the resolve triangle; the fragment is discarded
