@@ -294,9 +294,11 @@ fn add_bounds(lid: u32, work: SplatWork, pixels: u32, ids_pass: bool) {
     if (ids_pass) {
         return;
     }
-    if (lid == 0u) {
+    if (lid == 0u) {  // (workgroup memory is not always cleared between workgroups)
         atomicStore(&w_bounds[0], 0xffffffffu);
         atomicStore(&w_bounds[1], 0xffffffffu);
+        atomicStore(&w_bounds[2], 0u);
+        atomicStore(&w_bounds[3], 0u);
     }
     workgroupBarrier();
     if (pixels != 0u) {
