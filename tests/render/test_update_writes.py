@@ -85,3 +85,25 @@ def test_unchanged_frame_issues_no_queue_writes(offscreen_64, queue_writes):
     pc.update_point_positions(rng.random((100, 3)))
     ps.screenshot_to_buffer()
     assert [b.label for b in queue_writes if id(b) in owned] == ["p"]  # only the positions
+
+
+@pytest.mark.parametrize("values", [4096, 4099, 3 * 1001])
+def test_big_writes_split_over_threads_arrive_whole(offscreen_64, monkeypatch, values):
+    """A write over PARALLEL_WRITE_BYTES goes in parts from the cast threads; the buffer
+    then holds exactly the array, whatever the part boundaries."""
+    from sciscope.render import resources
+
+    monkeypatch.setattr(resources, "PARALLEL_WRITE_BYTES", 64)
+    device = get_engine().device
+    data = np.random.default_rng(values).random(values).astype(np.float32)
+    buf = device.create_buffer(size=data.nbytes,
+                               usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST |
+                               wgpu.BufferUsage.COPY_SRC)
+    calls = []
+    real = device.queue.write_buffer
+    monkeypatch.setattr(device.queue, "write_buffer",
+                        lambda *args: calls.append(args[1]) or real(*args))
+    resources.write_buffer(device, buf, data)
+    pool, workers = resources.cast_threads()
+    assert len(calls) == (workers if pool is not None else 1)
+    np.testing.assert_array_equal(np.frombuffer(device.queue.read_buffer(buf), np.float32), data)

@@ -167,7 +167,7 @@ def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool) -> tuple[np.nd
     when ``finite`` is off)."""
     same = arr.dtype == target and arr.flags.c_contiguous
     out = arr if same else np.empty(arr.shape, target)
-    pool, workers = _cast_threads() if arr.size >= PARALLEL_CAST_VALUES else (None, 1)
+    pool, workers = cast_threads() if arr.size >= PARALLEL_CAST_VALUES else (None, 1)
     if arr.ndim == 0 or pool is None:
         return out, _cast_part(arr, out, same, finite)
     step = -(-arr.shape[0] // workers)
@@ -206,7 +206,7 @@ def _cast_part(src: np.ndarray, out: np.ndarray, same: bool, finite: bool) -> bo
     return math.isfinite(out.min()) and math.isfinite(out.max())
 
 
-def _cast_threads():
+def cast_threads():
     """(thread pool or None on one core, its size), made on the first big cast."""
     global _cast_pool
     if _cast_pool is None:

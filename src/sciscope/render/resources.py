@@ -10,6 +10,7 @@ import wgpu
 from ..core.colormaps import colormap_table
 from ..core.matcap import srgb_to_linear
 from ..core.materials import is_flat, is_separable, material_srgb_u8, material_version
+from ..core.validation import cast_threads
 from .layout import CAMERA, QUANTITY, UniformLayout
 
 BU = wgpu.BufferUsage
@@ -58,9 +59,26 @@ def write_storage(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer | None, data: np.n
     raw = np.ascontiguousarray(data)
     if buf is not None and buf.size == max(MIN_BUFFER, (raw.nbytes + 3) // 4 * 4):
         if raw.nbytes:
-            device.queue.write_buffer(buf, 0, raw)
+            write_buffer(device, buf, raw)
         return buf
     return create_storage(device, raw, label, usage)
+
+
+#: writes of at least this many bytes are split over the cast threads (copying into the
+#: queue's staging memory is bound by one core's memory bandwidth)
+PARALLEL_WRITE_BYTES = 4 << 20
+
+
+def write_buffer(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer, raw: np.ndarray) -> None:
+    """Write the C-contiguous ``raw`` at the start of ``buf``, big ones in parallel parts."""
+    pool, workers = cast_threads() if raw.nbytes >= PARALLEL_WRITE_BYTES else (None, 1)
+    if pool is None:
+        device.queue.write_buffer(buf, 0, raw)
+        return
+    data = raw.reshape(-1).view(np.uint8)
+    step = (-(-data.nbytes // workers) + 3) // 4 * 4  # whole words
+    list(pool.map(lambda start: device.queue.write_buffer(buf, start, data[start:start + step]),
+                  range(0, data.nbytes, step)))
 
 
 #: a smaller storage-binding ceiling than the device's, in bytes (a multiple of 4), for
