@@ -7,9 +7,9 @@ steps (shaders/snippets/splat.wgsl): a compute pass keeps each pixel's nearest h
 the id of the element hit there (in one 64-bit word where the device has 64-bit atomics,
 else in a second pass), and in the scene pass a full-screen triangle shades each pixel's
 element and writes its depth, so that it meets the other structures in the depth buffer.
-The picture is the raster path's: the same rays hit the same shapes. On a GPU the threads
-of a workgroup take the pixels of its elements' footprints together; on a CPU renderer
-each thread takes one element.
+The picture is the raster path's: the same rays hit the same shapes. Each thread takes
+one element's footprint; with :data:`SPLAT_TOGETHER` the threads of a workgroup take the
+pixels of its elements' footprints together instead.
 
 Elements with a footprint wider than :data:`MAX_SIDE` pixels, or crossing the near plane,
 are listed by the first pass and rasterized from an indirect draw.
@@ -50,8 +50,9 @@ SPLAT_STORAGE_BUFFERS = 10
 PACKED_FEATURES = frozenset({"shader-int64", "shader-int64-atomic-all-ops"})
 #: whether the one-pass splat is used where the device can (tests turn it off)
 PACK_HITS = True
-#: whether a workgroup splats its elements' pixels together (None: on GPUs, not on CPUs)
-SPLAT_TOGETHER: bool | None = None
+#: whether a workgroup splats its elements' pixels together instead of a thread per element
+#: (7x slower on lavapipe; meant for GPUs, where it is not yet measured, so off)
+SPLAT_TOGETHER = False
 WORKGROUP = 128  # snippets/splat.wgsl's @workgroup_size
 LISTED = VertexInput("vs_listed")
 RESOLVE = VertexInput("vs_resolve")
@@ -256,10 +257,7 @@ class Splats:
 
     def _shader(self, renderer) -> str:
         defines = ("PACKED_HITS",) if self.packed else ()
-        together = SPLAT_TOGETHER
-        if together is None:
-            together = self.device.adapter_info.get("adapter_type") != "CPU"
-        if together:
+        if SPLAT_TOGETHER:
             defines += ("SPLAT_TOGETHER",)
         return variant(renderer.splat_shader, *defines)
 
