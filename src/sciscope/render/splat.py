@@ -5,8 +5,9 @@ on 2 of its TPCs) and compute work on all of them, and a rasterized structure of
 of spheres or tubes is bound by the rasterizer. A splatted structure is drawn in three
 steps (shaders/snippets/splat.wgsl): a compute pass keeps each pixel's nearest hit and
 the id of the element hit there (in one 64-bit word where the device has 64-bit atomics,
-else in a second pass), and in the scene pass a full-screen triangle shades each pixel's
-element and writes its depth, so that it meets the other structures in the depth buffer.
+else in a second pass), and in the scene pass the rectangle of the splatted pixels shades
+each pixel's element and writes its depth, so that it meets the other structures in the
+depth buffer.
 The picture is the raster path's: the same rays hit the same shapes. Each thread takes
 one element's footprint; with :data:`SPLAT_TOGETHER` the threads of a workgroup take the
 pixels of its elements' footprints together instead.

@@ -1,7 +1,7 @@
 // splat: opaque impostors splatted by compute shaders (render/splat.py), for the entry
 // shaders point_splat.wgsl, curve_splat.wgsl and vector_splat.wgsl. Each element (a
-// point, an edge, a node, an arrow) has a screen footprint, whose pixels' rays a
-// workgroup casts together:
+// point, an edge, a node, an arrow) has a screen footprint, whose pixels' rays are cast
+// by the element's thread (or, with SPLAT_TOGETHER, by its workgroup's threads together):
 //   cs_depth  keeps each pixel's nearest hit (atomicMax of a key that grows toward the
 //             eye, so that the cleared buffer, 0, is the farthest); elements the splat
 //             cannot draw exactly (too wide, crossing the near plane) are listed instead.
@@ -9,8 +9,9 @@
 //             and this is the only pass
 //   cs_id     otherwise, the same rays again: where an element's key is the pixel's, its
 //             id is kept
-//   vs_resolve  the splatted pixels' rectangle; the entry's fs_resolve shades each pixel's element
-//             (splat_pixel_element) and writes its depth, meeting the other structures
+//   vs_resolve  the splatted pixels' rectangle; the entry's fs_resolve shades each
+//             pixel's element (splat_pixel_element) and writes its depth, meeting the
+//             other structures
 // The entry shader provides:
 //   const LISTED_VERTICES: u32        vertices of one listed element in its vs_listed
 //   fn splat_footprint(element: u32) -> Footprint   (kind, p0, p1, flags; then splat_rect,
@@ -209,12 +210,12 @@ fn depth_key(minus_z: f32) -> u32 {
     return ~select(bits | 0x80000000u, ~bits, (bits & 0x80000000u) != 0u);
 }
 
-// What a splat pass needs of one element at each pixel.
+// What a splat pass needs of one element at each pixel (no pixels: lo == hi).
 struct SplatWork {
     p0: vec4f,
     p1: vec4f,
     lo: vec2u,
-    width: u32,
+    hi: vec2u,  // exclusive
     flags: u32,
     bound: u32,  // the largest key of any of the element's hits
     id: u32,
@@ -261,11 +262,15 @@ fn splat_pixel(work: SplatWork, pixel: vec2u, rays: PixelRays, ids_pass: bool) {
 #endif
 }
 
-// The element's footprint and what its pixels need (none: `pixels` 0). The depth pass
-// lists what it cannot splat.
-fn splat_work(element: u32, ids_pass: bool, pixels: ptr<function, u32>) -> SplatWork {
+fn work_pixels(work: SplatWork) -> u32 {
+    let side = work.hi - work.lo;
+    return side.x * side.y;
+}
+
+// The element's footprint and what its pixels need. The depth pass lists what it cannot
+// splat.
+fn splat_work(element: u32, ids_pass: bool) -> SplatWork {
     var work: SplatWork;
-    *pixels = 0u;
     if (element >= u_splat.elements) {
         return work;
     }
@@ -276,13 +281,11 @@ fn splat_work(element: u32, ids_pass: bool, pixels: ptr<function, u32>) -> Splat
     if (fp.kind != SPLAT_PIXELS) {
         return work;
     }
-    let side = fp.hi - fp.lo;
-    *pixels = side.x * side.y;
     // No hit of the element has a larger key. The margin covers the rounding of the hits:
     // a small sphere's front comes from a difference of near-equal squares, good to about
     // 4e-4 of its distance (0.2% is allowed).
     let bound = depth_key(fp.near - 2e-3 * abs(fp.near));
-    return SplatWork(fp.p0, fp.p1, fp.lo, side.x, fp.flags, bound,
+    return SplatWork(fp.p0, fp.p1, fp.lo, fp.hi, fp.flags, bound,
                      u_splat.id_base + element + 1u);
 }
 
@@ -290,7 +293,7 @@ fn splat_work(element: u32, ids_pass: bool, pixels: ptr<function, u32>) -> Splat
 // by the depth pass: each workgroup adds its own, so that few threads meet on one word.
 var<workgroup> w_bounds: array<atomic<u32>, 4>;
 
-fn add_bounds(lid: u32, work: SplatWork, pixels: u32, ids_pass: bool) {
+fn add_bounds(lid: u32, work: SplatWork, ids_pass: bool) {
     if (ids_pass) {
         return;
     }
@@ -301,12 +304,11 @@ fn add_bounds(lid: u32, work: SplatWork, pixels: u32, ids_pass: bool) {
         atomicStore(&w_bounds[3], 0u);
     }
     workgroupBarrier();
-    if (pixels != 0u) {
-        let hi = work.lo + vec2u(work.width, pixels / work.width);
+    if (work_pixels(work) != 0u) {
         atomicMin(&w_bounds[0], work.lo.x);
         atomicMin(&w_bounds[1], work.lo.y);
-        atomicMax(&w_bounds[2], hi.x);
-        atomicMax(&w_bounds[3], hi.y);
+        atomicMax(&w_bounds[2], work.hi.x);
+        atomicMax(&w_bounds[3], work.hi.y);
     }
     workgroupBarrier();
     if (lid == 0u && atomicLoad(&w_bounds[2]) != 0u) {
@@ -327,12 +329,11 @@ var<workgroup> w_work: array<SplatWork, SPLAT_GROUP>;
 var<workgroup> w_end: array<u32, SPLAT_GROUP>;  // pixels of the elements up to each one
 
 fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
-    var pixels: u32;
-    let mine = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass, &pixels);
-    add_bounds(lid, mine, pixels, ids_pass);
+    let mine = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass);
+    add_bounds(lid, mine, ids_pass);
     w_work[lid] = mine;
     // The running sums of the pixel counts (Hillis-Steele).
-    w_end[lid] = pixels;
+    w_end[lid] = work_pixels(mine);
     workgroupBarrier();
     for (var step = 1u; step < SPLAT_GROUP; step = step << 1u) {
         let before = select(0u, w_end[max(lid, step) - step], lid >= step);
@@ -349,23 +350,19 @@ fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
         }
         let work = w_work[slot];
         let local = k - select(0u, w_end[max(slot, 1u) - 1u], slot > 0u);
-        let row = local / work.width;
-        splat_pixel(work, work.lo + vec2u(local - row * work.width, row), rays, ids_pass);
+        let width = work.hi.x - work.lo.x;
+        let row = local / width;
+        splat_pixel(work, work.lo + vec2u(local - row * width, row), rays, ids_pass);
     }
 }
 #else
 // One thread per element, over its footprint's pixels.
 fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
-    var pixels: u32;
-    let work = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass, &pixels);
-    add_bounds(lid, work, pixels, ids_pass);
-    if (pixels == 0u) {
-        return;
-    }
+    let work = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass);
+    add_bounds(lid, work, ids_pass);
     let rays = pixel_rays();
-    let hi = work.lo + vec2u(work.width, pixels / work.width);
-    for (var y = work.lo.y; y < hi.y; y = y + 1u) {
-        for (var x = work.lo.x; x < hi.x; x = x + 1u) {
+    for (var y = work.lo.y; y < work.hi.y; y = y + 1u) {
+        for (var x = work.lo.x; x < work.hi.x; x = x + 1u) {
             splat_pixel(work, vec2u(x, y), rays, ids_pass);
         }
     }
