@@ -206,8 +206,8 @@ def test_structure_extents_are_kept_until_the_positions_change(monkeypatch):
     pc = ps.register_point_cloud("a", pts)
     ls, (low, high) = ps.get_length_scale(), ps.get_bounding_box()
     passes = []
-    real = structure.column_min_max
-    monkeypatch.setattr(structure, "column_min_max", lambda a: passes.append(1) or real(a))
+    real = structure._extent_of
+    monkeypatch.setattr(structure, "_extent_of", lambda a: passes.append(1) or real(a))
     pc.add_scalar_quantity("x", pts[:, 0])  # re-frames the scene, same positions
     assert ps.get_length_scale() == ls
     np.testing.assert_array_equal(ps.get_bounding_box()[1], high)
@@ -316,3 +316,30 @@ def test_user_length_scale_and_bbox():
     assert ps.get_length_scale() == 5.0
     ps.set_automatically_compute_scene_extents(True)
     assert ps.get_length_scale() == pytest.approx(math.sqrt(14.0))
+
+
+def test_scene_extents_of_many_transformed_structures_match_their_points():
+    """The scene box holds every transformed point and is the union of the structure
+    boxes; the length scale is the largest structure's: twice its object-space radius
+    about its box center, times the transform's volume factor."""
+    rng = np.random.default_rng(3)
+    world, scales = [], []
+    for i in range(40):
+        pts = rng.normal(size=(int(rng.integers(1, 300)), 3))
+        pc = ps.register_point_cloud(f"c{i}", pts)
+        q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        m = np.eye(4)
+        m[:3, :3] = q * rng.uniform(0.5, 2.0)
+        m[:3, 3] = rng.normal(size=3) * 5
+        pc.set_transform(m)
+        world.append(pts @ m[:3, :3].T + m[:3, 3])
+        radius = np.linalg.norm(pts - (pts.min(0) + pts.max(0)) / 2, axis=1).max()
+        scales.append(2 * radius * abs(np.linalg.det(m[:3, :3])) ** (1 / 3))
+    ps.register_point_cloud("empty", np.zeros((0, 3))).set_position((100.0, 0.0, 0.0))
+    low, high = ps.get_bounding_box()
+    pts = np.concatenate(world)
+    assert np.all(pts >= low - 1e-9) and np.all(pts <= high + 1e-9)
+    assert high[0] == pytest.approx(100.0)  # the empty cloud sits at its origin
+    lows = [s.bounding_box()[0] for s in ps.get_all_structures()]
+    np.testing.assert_array_equal(low, np.min(lows, axis=0))
+    assert ps.get_length_scale() == pytest.approx(max(scales), rel=1e-6)  # float32 points

@@ -7,6 +7,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .bounds import world_extents
+
 if TYPE_CHECKING:
     from ..structures.structure import Structure
 
@@ -81,15 +83,16 @@ class Registry:
         """
         shown = visible or (lambda s: bool(s.options.enabled))
         structures = [s for s in self if shown(s)]
-        boxes = [s.bounding_box() for s in structures]
-        boxes = [b for b in boxes if np.all(np.isfinite(b[0])) and np.all(np.isfinite(b[1]))]
-        if not boxes:
+        if structures:  # one numpy pass for all of them: scenes may hold thousands
+            lows, highs, lengths = world_extents([s.object_extent() for s in structures],
+                                                 [s.options.transform for s in structures])
+            finite = np.isfinite(lows).all(axis=1) & np.isfinite(highs).all(axis=1)
+        if not structures or not finite.any():
             return -np.ones(3), np.ones(3), 2.0 * np.sqrt(3.0)
-        low = np.min([b[0] for b in boxes], axis=0)
-        high = np.max([b[1] for b in boxes], axis=0)
+        low, high = lows[finite].min(axis=0), highs[finite].max(axis=0)
         if np.all(low == high):
             low, high = low - 5e-4, high + 5e-4
-        length = max((s.length_scale() for s in structures), default=0.0)
-        if not np.isfinite(length) or length <= 0.0:
+        length = float(np.max(lengths[np.isfinite(lengths)], initial=0.0))
+        if length <= 0.0:
             length = float(np.linalg.norm(high - low))
         return low, high, length

@@ -13,6 +13,10 @@ from .registry import Registry
 from .slice_plane import SlicePlaneSet
 
 
+def _enabled(structure) -> bool:
+    return structure.options.enabled
+
+
 @dataclass
 class SceneOptions(Options):
     background_color: tuple[float, float, float, float] = option(
@@ -64,11 +68,16 @@ class Scene:
         """Drawn, picked and framed: enabled, and every group above it enabled."""
         return structure_visible(structure, self.groups)
 
+    def visibility_rule(self):
+        """``is_visible`` as a function for loops over every structure of a frame: without
+        groups, the enabled flag alone (no group lookups per structure)."""
+        return self.is_visible if len(self.groups) else _enabled
+
     def extents(self) -> tuple[np.ndarray, np.ndarray, float]:
         """(bbox_low, bbox_high, length_scale), recomputed when structures changed."""
         if self.automatically_compute_scene_extents and \
                 self._extents_version != self.registry.version:
-            self._extents = self.registry.extents(self.is_visible)
+            self._extents = self.registry.extents(self.visibility_rule())
             self._extents_version = self.registry.version
         low, high, ls = self._extents
         if self._user_bbox is not None:

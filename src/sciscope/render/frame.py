@@ -117,7 +117,8 @@ class FrameGraph:
             if key not in live or live[key] is not r:
                 r.release()
         self.renderers = live
-        shown = [r for r in live.values() if frame.scene.is_visible(r.structure)]
+        visible = frame.scene.visibility_rule()
+        shown = [r for r in live.values() if visible(r.structure)]
         self.pick_table = {}
         for r in shown:
             r.pick_id = 0

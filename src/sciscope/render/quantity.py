@@ -8,6 +8,8 @@ fragment shader evaluates colormaps and patterns from the raw values.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import wgpu
 
@@ -211,7 +213,6 @@ class QuantityBinding:
         self.device = device
         self.shared = shared
         self.label = label
-        self.uniform = create_uniform(device, QUANTITY, f"{label} quantity uniform")
         self.values_buf: wgpu.GPUBuffer | None = None
         self.alpha_buf: wgpu.GPUBuffer | None = None
         self._alpha_seen: object = _UNSET
@@ -224,6 +225,11 @@ class QuantityBinding:
         self._cmap = "viridis"
         # Bumped when a buffer or texture is replaced (ids of dropped objects get reused).
         self._resource_gen = 0
+
+    @functools.cached_property
+    def uniform(self) -> wgpu.GPUBuffer:
+        """The quantity uniform, made on first use (see StructureRenderer.uniform)."""
+        return create_uniform(self.device, QUANTITY, f"{self.label} quantity uniform")
 
     def sync(self, q: Quantity | None, length_scale: float = 1.0,
              alpha: TransparencyQuantity | None = None, extend=None) -> None:

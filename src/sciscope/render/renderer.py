@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -57,7 +58,6 @@ class StructureRenderer:
         self.device: wgpu.GPUDevice = frame.device
         self.shared = frame.shared
         self.structure = structure
-        self.uniform = create_uniform(self.device, STRUCTURE, f"{structure.name} uniform")
         self.quantity = QuantityBinding(self.device, self.shared, structure.name)
         self.stats = {"data_uploads": 0, "pipeline_builds": 0, "uniform_writes": 0}
         self.drawers: dict = {}  # self-drawing quantities (see drawer.py)
@@ -68,6 +68,12 @@ class StructureRenderer:
         self._uniform_key: tuple | None = None
         self._pipelines: dict[tuple, wgpu.GPURenderPipeline] = {}
         self._bundles: dict[tuple, wgpu.GPURenderBundle] = {}
+
+    @functools.cached_property
+    def uniform(self) -> wgpu.GPUBuffer:
+        """The structure uniform, made on first use: a cloud drawn in a batch never needs
+        one (a scene of a thousand clouds made two thousand buffers on its first frame)."""
+        return create_uniform(self.device, STRUCTURE, f"{self.structure.name} uniform")
 
     # --- protocol -----------------------------------------------------------------------
     def sync(self, frame: FrameContext) -> None:

@@ -10,7 +10,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..core.array_cache import derived
-from ..core.bounds import column_min_max
+from ..core.bounds import column_min_max, world_extents
 from ..core.materials import check_material
 from ..core.options import Options, option
 from ..core.palette import next_unique_color
@@ -37,8 +37,18 @@ class StructureOptions(Options):
 _NOT_OPTIONS = ("transform", "position")
 
 
+#: up to this many rows, extents are taken from a transposed float64 copy (twice as fast
+#: for small arrays, where the per-column reductions are mostly call overhead)
+_SMALL_EXTENT_ROWS = 16_384
+
+
 def _extent_of(pos: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     """(low, high) of (N, 3) positions and the largest distance from the box center."""
+    if pos.shape[0] <= _SMALL_EXTENT_ROWS:
+        cols = np.ascontiguousarray(pos.T, np.float64)
+        low, high = cols.min(axis=1), cols.max(axis=1)
+        offset = cols - (0.5 * (low + high))[:, None]
+        return low, high, float(np.sqrt((offset * offset).sum(axis=0).max()))
     low, high = (b.astype(np.float64) for b in column_min_max(pos))
     center = 0.5 * (low + high)
     # Column by column: reductions over the short rows of (N, 3) are slow in numpy.
@@ -312,7 +322,7 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
         self.set_transform(scale @ self.get_transform())
 
     # --- extents ----------------------------------------------------------------------------
-    def _object_extent(self) -> tuple[np.ndarray, np.ndarray, float] | None:
+    def object_extent(self) -> tuple[np.ndarray, np.ndarray, float] | None:
         """Object-space (low, high) and the largest distance from the box center, or None
         without positions; kept while the positions array stays the same object (adding a
         quantity to a 1e6-point cloud re-frames the scene without a pass over the points)."""
@@ -323,26 +333,13 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
 
     def bounding_box(self) -> tuple[np.ndarray, np.ndarray]:
         """World-space (low, high) corners, NaN-free positions assumed."""
-        extent = self._object_extent()
-        if extent is None:
-            origin = self.options.transform[:3, 3]
-            return origin.copy(), origin.copy()
-        low, high, _ = extent
-        corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
-                            for z in (low[2], high[2])])
-        mat = self.options.transform
-        world = corners @ mat[:3, :3].T + mat[:3, 3]
-        return world.min(axis=0), world.max(axis=0)
+        lows, highs, _ = world_extents([self.object_extent()], [self.options.transform])
+        return lows[0], highs[0]
 
     def length_scale(self) -> float:
         """Twice the largest distance of a point from its bounding-box center (object
         space), scaled by the transform's volume factor, as polyscope measures it."""
-        extent = self._object_extent()
-        if extent is None:
-            return 0.0
-        radius = extent[2]
-        scale = abs(np.linalg.det(self.options.transform[:3, :3])) ** (1.0 / 3.0)
-        return 2.0 * radius * scale
+        return float(world_extents([self.object_extent()], [self.options.transform])[2][0])
 
     def _apply_kwargs(self, kwargs: dict, where: str) -> None:
         """Apply register_* keyword options through the public ``set_<name>`` setters."""
