@@ -11,8 +11,9 @@ fragment entry point becomes naga's ``@early_depth_test(mode)`` where the device
 
 from __future__ import annotations
 
+import functools
 import re
-from importlib import resources
+from pathlib import Path
 
 import wgpu
 
@@ -53,8 +54,14 @@ def _select_lines(text: str, defines: frozenset[str]) -> str:
     return "\n".join(kept)
 
 
+_SHADER_DIR = Path(__file__).resolve().parent.parent / "shaders"
+
+
+@functools.cache
 def read_source(path: str) -> str:
-    return resources.files("sciscope.shaders").joinpath(path).read_text()
+    """The text of a file under sciscope/shaders (read once: snippets are included by many
+    entries, and a package-resources lookup lists the folder on every call)."""
+    return (_SHADER_DIR / path).read_text()
 
 
 def compose(entry: str, early_depth: bool = False) -> str:
