@@ -293,9 +293,9 @@ class SharedResources:
         codes = material_srgb_u8(name)
         _, h, w, _ = codes.shape
         if is_separable(name):
-            lin = _srgb_u8_to_linear(codes)
-            black = lin[3]
-            tint = np.stack([lin[c, ..., c] for c in range(3)], axis=-1) - black
+            lut = _SRGB_U8_LINEAR  # only the channels used: a first frame waits on this
+            black = lut[codes[3]]
+            tint = np.stack([lut[codes[c, ..., c]] for c in range(3)], axis=-1) - black
             rgba = np.ones((2, h, w, 4), np.float16)
             rgba[0, ..., :3], rgba[1, ..., :3] = tint, black
             fmt, texel = "rgba16float", 8
