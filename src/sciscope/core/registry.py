@@ -13,6 +13,11 @@ if TYPE_CHECKING:
     from ..structures.structure import Structure
 
 
+def is_enabled(structure: Structure) -> bool:
+    """The default visibility rule: the structure's own enabled flag."""
+    return structure.options.enabled
+
+
 class Registry:
     """Structures by type name, then by name. Registering a used name replaces it."""
 
@@ -81,13 +86,14 @@ class Registry:
         largest structure length scale; an empty scene gives [-1, 1]^3 and 2*sqrt(3); a
         degenerate box is padded by 5e-4 on each side.
         """
-        shown = visible or (lambda s: bool(s.options.enabled))
+        shown = visible or is_enabled
         structures = [s for s in self if shown(s)]
+        finite = np.zeros(0, bool)
         if structures:  # one numpy pass for all of them: scenes may hold thousands
             lows, highs, lengths = world_extents([s.object_extent() for s in structures],
                                                  [s.options.transform for s in structures])
             finite = np.isfinite(lows).all(axis=1) & np.isfinite(highs).all(axis=1)
-        if not structures or not finite.any():
+        if not finite.any():
             return -np.ones(3), np.ones(3), 2.0 * np.sqrt(3.0)
         low, high = lows[finite].min(axis=0), highs[finite].max(axis=0)
         if np.all(low == high):

@@ -9,12 +9,8 @@ import numpy as np
 from .camera import Camera
 from .groups import GroupRegistry, structure_visible
 from .options import Options, option
-from .registry import Registry
+from .registry import Registry, is_enabled
 from .slice_plane import SlicePlaneSet
-
-
-def _enabled(structure) -> bool:
-    return structure.options.enabled
 
 
 @dataclass
@@ -71,7 +67,7 @@ class Scene:
     def visibility_rule(self):
         """``is_visible`` as a function for loops over every structure of a frame: without
         groups, the enabled flag alone (no group lookups per structure)."""
-        return self.is_visible if len(self.groups) else _enabled
+        return self.is_visible if len(self.groups) else is_enabled
 
     def extents(self) -> tuple[np.ndarray, np.ndarray, float]:
         """(bbox_low, bbox_high, length_scale), recomputed when structures changed."""
