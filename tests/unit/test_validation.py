@@ -314,3 +314,22 @@ def test_as_array_casts_big_arrays_in_parts_and_checks_every_part(monkeypatch, b
     with pytest.raises(ValueError, match="too large for float32"):
         as_array("points", values, (None, 3))
     assert as_array("points", values, (None, 3), finite=False)[bad_row, 2] == np.inf
+
+
+@pytest.mark.parametrize("shape", [(100, 3), (1000,), (65_536,)])
+def test_small_float64_arrays_are_checked_against_float32s_range(shape):
+    values = np.random.default_rng(1).normal(size=shape)
+    flat = values.reshape(-1)
+    spec = (None,) * len(shape) if len(shape) == 1 else (None, 3)
+    f32_max = float(np.finfo(np.float32).max)
+    flat[7] = f32_max  # the largest float32 itself passes
+    assert as_array("v", values, spec)[np.unravel_index(7, shape)] == np.float32(f32_max)
+    flat[:] = 1e19  # large, in range: squares sum past float32's range, not float64's
+    np.testing.assert_array_equal(as_array("v", values, spec), np.float32(1e19))
+    for bad, message in [(np.nan, "finite values"), (-np.inf, "finite values"),
+                         (np.nextafter(f32_max, np.inf) * 1.0001, "too large for float32"),
+                         (-1e300, "too large for float32")]:
+        flat[3] = bad
+        with pytest.raises(ValueError, match=message):
+            as_array("v", values, spec)
+        flat[3] = 1.0

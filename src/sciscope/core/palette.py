@@ -11,12 +11,8 @@ _counter = {"i": 0}
 
 
 def _van_der_corput(i: int) -> float:
-    out, denom = 0.0, 1.0
-    while i:
-        denom *= 2.0
-        out += (i & 1) / denom
-        i >>= 1
-    return out
+    """The bits of ``i`` mirrored about the binary point: 6 = 0b110 -> 0b0.011 = 3/8."""
+    return int(f"{i:b}"[::-1], 2) / (1 << i.bit_length())
 
 
 def next_unique_color() -> tuple[float, float, float]:

@@ -136,6 +136,8 @@ def as_array(
 #: magnitude before a narrowing cast); bigger ones by min and max, which allocate nothing
 SMALL_CHECK_VALUES = 1 << 16
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
+_FLOAT32_MAX_SQUARED = _FLOAT32_MAX * _FLOAT32_MAX
+_FLOAT32, _FLOAT64 = np.dtype(np.float32), np.dtype(np.float64)
 
 
 def _short_float_cast(values: Any, shape: Sequence, target: np.dtype, finite: bool,
@@ -143,17 +145,34 @@ def _short_float_cast(values: Any, shape: Sequence, target: np.dtype, finite: bo
     """A small float64 array cast to float32 when it passes every check of as_array, else
     None (as_array then runs its checks and raises what they find). The common input of a
     small structure, spared the general checks (100 points: 15.6 -> 5.2 us)."""
-    if type(values) is not np.ndarray or values.dtype != np.float64 or \
-            target != np.float32 or not finite or values.ndim != len(shape) or \
+    if type(values) is not np.ndarray or values.dtype is not _FLOAT64 or \
+            target is not _FLOAT32 or not finite or values.ndim != len(shape) or \
             not 0 < values.size <= SMALL_CHECK_VALUES or \
             (count is not None and values.shape[0] != count):
         return None
     for have, want in zip(values.shape, shape, strict=True):
-        if want is not None and have not in (want if isinstance(want, tuple) else (want,)):
+        if want is not None and have != want and not (type(want) is tuple and have in want):
             return None
-    if not np.abs(values).max() <= _FLOAT32_MAX:  # NaN and inf fail it too
+    if not _fits_float32(values):
         return None
-    return values.astype(np.float32, order="C")
+    return values.astype(_FLOAT32, order="C")
+
+
+def _fits(src: np.ndarray, target: np.dtype) -> bool:
+    """Whether a float array is finite and within the range of a narrower ``target``."""
+    if src.dtype is _FLOAT64 and target is _FLOAT32:
+        return _fits_float32(src)
+    return bool(np.abs(src).max() <= np.finfo(target).max)  # False for NaN too
+
+
+def _fits_float32(values: np.ndarray) -> bool:
+    """Whether every value of a float64 array is finite and within float32's range.
+
+    By the sum of squares: one BLAS pass with no temporary, three times as fast as
+    ``abs(values).max()`` for 300 values. NaN and inf make the sum fail the test, and a
+    sum within range bounds every square. A sum beyond it (coordinates beyond ~1e19)
+    answers False, and the caller's exact checks decide."""
+    return bool(np.vdot(values, values) <= _FLOAT32_MAX_SQUARED)
 
 
 #: arrays of at least this many values are cast by several threads (numpy's casts release
@@ -189,8 +208,7 @@ def _cast_part(src: np.ndarray, out: np.ndarray, same: bool, finite: bool) -> bo
             np.copyto(out, src, casting="unsafe")
             return True  # every integer casts to a finite float32
         narrowing = src.dtype.kind == "f" and src.dtype.itemsize > out.dtype.itemsize
-        if narrowing and finite and small and \
-                np.abs(src).max() <= np.finfo(out.dtype).max:  # False for NaN too
+        if narrowing and finite and small and _fits(src, out.dtype):
             np.copyto(out, src, casting="unsafe")
             return True  # finite values in range: the cast cannot overflow
         if narrowing:
@@ -237,6 +255,8 @@ def check_enum(name: str, value: Any, alias: Any) -> str:
 
 
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
+_FLOAT32_MAX_SQUARED = _FLOAT32_MAX * _FLOAT32_MAX
+_FLOAT32, _FLOAT64 = np.dtype(np.float32), np.dtype(np.float64)
 
 
 def check_number(
