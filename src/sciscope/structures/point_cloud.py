@@ -22,15 +22,14 @@ from .structure import Structure, StructureOptions
 
 DEFAULT_POINT_RADIUS = 0.005
 _FLOAT64 = np.dtype(np.float64)
-#: (n, 3) float64 positions of up to this many rows need no buffer-size check
-_SMALL_ROWS = 1 << 14
 
 
 def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray:
     """(n, 3) or (n, 2) finite numbers -> (n, 3) float32 (2D gets z = 0)."""
     if type(values) is np.ndarray and values.dtype is _FLOAT64 and values.ndim == 2 and \
-            values.shape[1] == 3 and values.shape[0] <= _SMALL_ROWS:
-        # Small float64 (n, 3): the cast makes the structure its own copy.
+            values.shape[1] == 3:
+        # float64 (n, 3): one size check, and the cast makes the structure its own copy.
+        check_gpu_buffer_bytes(name, values.shape[0] * 12)
         return as_array(name, values, (None, 3), np.float32, count=count)
     if isinstance(values, np.ndarray) and values.ndim == 2:  # before converting anything
         check_gpu_buffer_bytes(name, values.shape[0] * 12)
