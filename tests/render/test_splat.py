@@ -323,3 +323,47 @@ def test_the_resolve_covers_just_the_splatted_pixels(offscreen_256, splat_all):
     assert hi[0] < 160  # the cloud is left of the middle: most of the picture is not drawn
     drawn = np.abs(image.astype(int) - image[0, 0]).max(-1) > 8
     assert drawn[:, hi[0]:].sum() == 0 and drawn.sum() > 1000
+
+
+def _tiles() -> np.ndarray:
+    splats = _splats()
+    return np.frombuffer(get_engine().device.queue.read_buffer(splats.tiles), np.uint32)
+
+
+@pytest.mark.parametrize("kind", ["points", "points_ortho", "tubes", "arrows", "cloud and tubes"])
+def test_the_two_phase_depth_pass_keeps_the_same_hits(offscreen_256, splat_all, monkeypatch,
+                                                       kind):
+    """Dense structures splat every TILE_STRIDE-th element first, then pass over elements
+    hidden behind every tile they cover: the same hit and element at every pixel."""
+    rng = np.random.default_rng(8)
+    pts = rng.normal(size=(40_000, 3)) * 0.3
+    if kind in ("tubes", "cloud and tubes"):
+        ps.register_curve_network("dense", pts, "segments", radius=0.008)
+    if kind != "tubes":
+        pc = ps.register_point_cloud("cloud", pts + 0.1, radius=0.0)
+        pc.set_radius(0.0 if kind == "arrows" else 0.015, relative=False)
+        if kind == "arrows":
+            pc.add_vector_quantity("v", rng.normal(size=pts.shape) * 0.05, enabled=True,
+                                   vectortype="ambient", radius=0.01)
+    ps.look_at((0.0, 0.0, 2.5), (0.0, 0.0, 0.0))
+    ps.set_ground_plane_mode("none")
+    if kind == "points_ortho":
+        ps.set_view_projection_mode("orthographic")
+    monkeypatch.setattr(splat_module, "TILE_TEST", False)
+    one_phase = ps.screenshot_to_buffer(transparent_bg=False)
+    keys, ids = (a.copy() for a in _splats().pixel_hits())
+    monkeypatch.setattr(splat_module, "TILE_TEST", True)
+    monkeypatch.setattr(splat_module, "TILE_MIN_DENSITY", 0.0)
+    two_phases = ps.screenshot_to_buffer(transparent_bg=False)
+    tiled_keys, tiled_ids = _splats().pixel_hits()
+    assert (keys != 0).sum() > 5000
+    np.testing.assert_array_equal(tiled_keys, keys)
+    np.testing.assert_array_equal(tiled_ids, ids)
+    np.testing.assert_array_equal(two_phases, one_phase)
+    # Each tile holds the least key of its pixels after the first phase: never more than
+    # the frame's final keys there, and not 0 in many of the tiles covered in the end.
+    tile = splat_module.TILE
+    final = keys.reshape(256 // tile, tile, 256 // tile, tile).min(axis=(1, 3)).ravel()
+    tiles = _tiles()
+    assert np.all(tiles <= final)
+    assert (final != 0).sum() > 20 and (tiles[final != 0] != 0).mean() > 0.1

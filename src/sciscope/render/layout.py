@@ -209,6 +209,8 @@ SPLAT = UniformLayout(
         ("id_base", "u32"),  # the structure's element i is splatted as id id_base + i + 1
         ("max_side", "u32"),  # points with a wider footprint (pixels) are rasterized
         ("row_threads", "u32"),  # threads per row of workgroups (2D dispatches)
+        ("tiles_x", "u32"),  # occlusion tiles per row (snippets/splat.wgsl's s_tiles)
+        ("sample_stride", "u32"),  # the first phase's step through the elements
     ],
 )
 

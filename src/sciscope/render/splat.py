@@ -10,7 +10,10 @@ each pixel's element and writes its depth, so that it meets the other structures
 depth buffer.
 The picture is the raster path's: the same rays hit the same shapes. Each thread takes
 one element's footprint; with :data:`SPLAT_TOGETHER` the threads of a workgroup take the
-pixels of its elements' footprints together instead.
+pixels of its elements' footprints together instead. In a dense frame (from
+:data:`TILE_MIN_DENSITY` elements a pixel) every :data:`TILE_STRIDE`-th element is splatted
+first; then each :data:`TILE` x :data:`TILE` tile keeps its pixels' farthest hit, and the
+other elements skip their pixels where every tile they cover already holds nearer hits.
 
 Elements with a footprint wider than :data:`MAX_SIDE` pixels, or crossing the near plane,
 are listed by the first pass and rasterized from an indirect draw.
@@ -55,6 +58,16 @@ PACK_HITS = True
 #: (7x slower on lavapipe; meant for GPUs, where it is not yet measured, so off)
 SPLAT_TOGETHER = False
 WORKGROUP = 128  # snippets/splat.wgsl's @workgroup_size
+#: side of the occlusion tiles, in pixels (snippets/splat.wgsl's SPLAT_TILE)
+TILE = 8
+#: the depth pass's first phase takes every TILE_STRIDE-th element
+TILE_STRIDE = 8
+#: structures are splatted in two phases with the tile test from this many elements per
+#: pixel of the target (sparser: the first phase leaves most tiles with an empty pixel)
+TILE_MIN_DENSITY = 0.25
+#: whether the two-phase depth pass is used where the density calls for it (tests)
+TILE_TEST = True
+TILE_ALL, TILE_SAMPLE, TILE_REST = 0, 1, 2  # snippets/splat.wgsl's SPLAT_PHASE
 LISTED = VertexInput("vs_listed")
 RESOLVE = VertexInput("vs_resolve")
 #: the listed elements' indirect draw arguments at the start of a frame (no vertices, one
@@ -91,6 +104,17 @@ class StructureSplat:
         self.groups: tuple | None = None  # (compute group, draw group)
         self._key: tuple | None = None
         self.dispatch = (0, 0)
+        self.elements = 0
+
+    def phase_dispatch(self, phase: int) -> tuple[int, int]:
+        """The workgroups of one phase's dispatch (rows of the whole pass's width)."""
+        n = self.elements
+        sampled = -(-n // TILE_STRIDE)
+        threads = {TILE_ALL: n, TILE_SAMPLE: sampled, TILE_REST: n - sampled}[phase]
+        gx, gy = self.dispatch
+        if gy == 1:
+            return -(-threads // WORKGROUP), 1
+        return gx, -(-threads // (gx * WORKGROUP))
 
     def update(self, splats: Splats, elements: int, id_base: int) -> None:
         if self.listed is None or self.listed.size < 4 * elements:
@@ -100,16 +124,19 @@ class StructureSplat:
                                                     size=max(4 * elements, 16),
                                                     usage=BU.STORAGE)
         self.dispatch = dispatch_groups(elements, WORKGROUP)
+        self.elements = elements
         gx = self.dispatch[0]
         u = SPLAT.new()
         u["width"], u["height"] = splats.size
         u["elements"], u["id_base"], u["max_side"] = elements, id_base, MAX_SIDE
         u["row_threads"] = gx * WORKGROUP
+        u["tiles_x"], u["sample_stride"] = -(-splats.size[0] // TILE), TILE_STRIDE
         write_if_changed(self.device, self.uniform, u.tobytes())
-        key = (splats.targets, self.listed)
+        key = (splats.targets, splats.tiles, self.listed)
         if key != self._key:
             targets = list(enumerate(splats.targets, start=1))  # hits, or keys and ids
-            compute = [(0, self.uniform), *targets, (3, self.listed), (4, self.args)]
+            compute = [(0, self.uniform), *targets, (3, self.listed), (4, self.args),
+                       (5, splats.tiles)]
             draw = [(0, self.uniform), (6, splats.targets[-1]), (7, self.listed),
                     (8, self.args)]
             self.groups = tuple(
@@ -148,6 +175,7 @@ class Splats:
         self.packed = False  # this frame's hits are 64-bit words, splatted in one pass
         #: the per-pixel buffers: the packed hits, or the depth keys and the ids
         self.targets: tuple[wgpu.GPUBuffer, ...] = ()
+        self.tiles: wgpu.GPUBuffer | None = None  # each tile's smallest held key
         self._structures: dict[int, tuple[object, StructureSplat]] = {}
         self.active: set[int] = set()  # id() of this frame's splatted renderers
 
@@ -159,7 +187,7 @@ class Splats:
             layout = self._compute_layouts[self.packed] = self.device.create_bind_group_layout(
                 label="splat compute",
                 entries=[uniform_entry(0, SPLAT, SS.COMPUTE),
-                         *map(_rw_storage, (*targets, 3, 4))])
+                         *map(_rw_storage, (*targets, 3, 4, 5))])
         return layout
 
     def _targets(self, width: int, height: int, packed: bool) -> None:
@@ -173,6 +201,11 @@ class Splats:
                                           size=max(word * width * height, 16),
                                           usage=BU.STORAGE | BU.COPY_DST | BU.COPY_SRC)
                 for what in whats)
+            if self.tiles is not None:
+                self.tiles.destroy()
+            tiles = -(-width // TILE) * -(-height // TILE)
+            self.tiles = self.device.create_buffer(label="splat tiles", size=4 * tiles,
+                                                   usage=BU.STORAGE | BU.COPY_SRC)
             self.size, self.packed = (width, height), packed
 
     def pixel_hits(self) -> tuple[np.ndarray, np.ndarray]:
@@ -215,14 +248,31 @@ class Splats:
             encoder.copy_buffer_to_buffer(self.initial_args, 0, state.args, 0,
                                           INITIAL_ARGS.nbytes)
             work.append((r, state))
+        # Dense enough: every TILE_STRIDE-th element first, each tile's smallest held key,
+        # then the other elements, tested against the tiles (snippets/splat.wgsl).
+        elements = sum(state.elements for _, state in work)
+        tiled = TILE_TEST and elements >= TILE_MIN_DENSITY * pixels
+        tile_groups = -(-(-(-frame.width // TILE) * -(-frame.height // TILE)) // WORKGROUP)
         cpass = encoder.begin_compute_pass(label="splats")
-        for stage in ("cs_depth",) if packed else ("cs_depth", "cs_id"):
+
+        def dispatch(r, state, stage: str, phase: int = TILE_ALL) -> None:
+            cpass.set_pipeline(self._compute_pipeline(frame, r, stage, phase, tiled))
+            groups = [g for _, g in r.splat_groups()]
+            for i, g in enumerate((frame.camera_bind_group, *groups, state.groups[0])):
+                cpass.set_bind_group(i, g)
+            if stage == "cs_tiles":
+                cpass.dispatch_workgroups(tile_groups, 1)
+            else:
+                cpass.dispatch_workgroups(*state.phase_dispatch(phase))
+
+        for phase in (TILE_SAMPLE, TILE_REST) if tiled else (TILE_ALL,):
+            if phase == TILE_REST:
+                dispatch(*work[0], "cs_tiles")
             for r, state in work:
-                cpass.set_pipeline(self._compute_pipeline(frame, r, stage))
-                groups = [g for _, g in r.splat_groups()]
-                for i, g in enumerate((frame.camera_bind_group, *groups, state.groups[0])):
-                    cpass.set_bind_group(i, g)
-                cpass.dispatch_workgroups(*state.dispatch)
+                dispatch(r, state, "cs_depth", phase)
+        if not packed:
+            for r, state in work:
+                dispatch(r, state, "cs_id")
         cpass.end()
 
     def draws(self, renderer, frame) -> bool:
@@ -262,8 +312,10 @@ class Splats:
             defines += ("SPLAT_TOGETHER",)
         return variant(renderer.splat_shader, *defines)
 
-    def _compute_pipeline(self, frame, renderer, stage: str) -> wgpu.GPUComputePipeline:
-        constants = renderer.splat_constants(frame)
+    def _compute_pipeline(self, frame, renderer, stage: str, phase: int,
+                          tiled: bool) -> wgpu.GPUComputePipeline:
+        constants = {**renderer.splat_constants(frame), "SPLAT_PHASE": phase,
+                     "SPLAT_ID_TILES": tiled and stage == "cs_id"}
         layouts = self._layouts(renderer, compute=True)
         shader = self._shader(renderer)
         key = (shader, stage, tuple(id(g) for g in layouts), tuple(sorted(constants.items())))

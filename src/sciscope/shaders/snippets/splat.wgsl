@@ -9,6 +9,11 @@
 //             and this is the only pass
 //   cs_id     otherwise, the same rays again: where an element's key is the pixel's, its
 //             id is kept
+// Dense structures take the depth pass in two phases (SPLAT_PHASE): every
+// u_splat.sample_stride-th element first, then cs_tiles keeps each tile's farthest held
+// key, then the other elements, passing over an element whose nearest possible hit is
+// farther than the held key of every tile it covers (keys only grow, so it could not win
+// a pixel there). The id pass tests the tiles too.
 //   vs_resolve  the splatted pixels' rectangle; the entry's fs_resolve shades each
 //             pixel's element (splat_pixel_element) and writes its depth, meeting the
 //             other structures
@@ -17,7 +22,8 @@
 //   fn splat_footprint(element: u32) -> Footprint   (kind, p0, p1, flags; then splat_rect,
 //                                                     or sphere_footprint for a sphere)
 //   fn splat_front(fp: Footprint, xy: vec2f) -> f32  the hit's -z on ray xy, or SPLAT_MISS
-// Bind group 3 (compute): u_splat, s_hits or s_keys and s_ids, s_listed, s_listed_args;
+// Bind group 3 (compute): u_splat, s_hits or s_keys and s_ids, s_listed, s_listed_args,
+//              s_tiles;
 //              (draw):    u_splat, r_hits or r_ids, r_listed, r_listed_args.
 // Includes snippets/camera.wgsl.
 #include "snippets/camera.wgsl"
@@ -36,6 +42,9 @@
 // vertex and first instance; then the bounds of the splatted pixels, for the resolve:
 // the first column and row, and the last ones + 1
 @group(3) @binding(4) var<storage, read_write> s_listed_args: array<atomic<u32>, 8>;
+// The smallest held key of each SPLAT_TILE x SPLAT_TILE pixel tile (0: a pixel holds
+// none), rows of u_splat.tiles_x tiles; written by cs_tiles between the two phases.
+@group(3) @binding(5) var<storage, read_write> s_tiles: array<u32>;
 #if PACKED_HITS
 @group(3) @binding(6) var<storage, read> r_hits: array<vec2u>;  // (id, depth key)
 #else
@@ -46,6 +55,12 @@
 
 // The camera projection, as an override (see point_vertex in point_cloud.wgsl).
 override SPLAT_ORTHO: bool = false;
+// Which elements a splat pass takes: 0 all; 1 every sample_stride-th (from 0); 2 the
+// others, each tested against s_tiles (render/splat.py's TILE_SAMPLE, TILE_REST).
+override SPLAT_PHASE: u32 = 0u;
+// Whether the id pass tests elements against s_tiles (written this frame).
+override SPLAT_ID_TILES: bool = false;
+const SPLAT_TILE = 8u;  // render/splat.py's TILE
 
 const SPLAT_NONE = 0u;  // culled or off screen
 const SPLAT_PIXELS = 1u;  // splatted over the pixels lo..hi (hi exclusive)
@@ -267,6 +282,33 @@ fn work_pixels(work: SplatWork) -> u32 {
     return side.x * side.y;
 }
 
+// The element of a pass's thread (u_splat.elements or more: none).
+fn phase_element(thread: u32) -> u32 {
+    let stride = u_splat.sample_stride;
+    if (SPLAT_PHASE == 1u) {
+        return thread * stride;
+    }
+    if (SPLAT_PHASE == 2u) {
+        return thread + thread / (stride - 1u) + 1u;  // skips the multiples of stride
+    }
+    return thread;
+}
+
+// Whether every tile under the pixels lo..hi holds keys larger than `bound`: an element no
+// nearer than that cannot win any of its pixels, now or later in the frame.
+fn tiles_hide(lo: vec2u, hi: vec2u, bound: u32) -> bool {
+    let first = lo / SPLAT_TILE;
+    let last = (hi - 1u) / SPLAT_TILE;
+    for (var ty = first.y; ty <= last.y; ty = ty + 1u) {
+        for (var tx = first.x; tx <= last.x; tx = tx + 1u) {
+            if (s_tiles[ty * u_splat.tiles_x + tx] <= bound) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
 // The element's footprint and what its pixels need. The depth pass lists what it cannot
 // splat.
 fn splat_work(element: u32, ids_pass: bool) -> SplatWork {
@@ -285,6 +327,10 @@ fn splat_work(element: u32, ids_pass: bool) -> SplatWork {
     // a small sphere's front comes from a difference of near-equal squares, good to about
     // 4e-4 of its distance (0.2% is allowed).
     let bound = depth_key(fp.near - 2e-3 * abs(fp.near));
+    let tested = SPLAT_PHASE == 2u || (ids_pass && SPLAT_ID_TILES);
+    if (tested && tiles_hide(fp.lo, fp.hi, bound)) {
+        return work;
+    }
     return SplatWork(fp.p0, fp.p1, fp.lo, fp.hi, fp.flags, bound,
                      u_splat.id_base + element + 1u);
 }
@@ -329,7 +375,7 @@ var<workgroup> w_work: array<SplatWork, SPLAT_GROUP>;
 var<workgroup> w_end: array<u32, SPLAT_GROUP>;  // pixels of the elements up to each one
 
 fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
-    let mine = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass);
+    let mine = splat_work(phase_element(gid.y * u_splat.row_threads + gid.x), ids_pass);
     add_bounds(lid, mine, ids_pass);
     w_work[lid] = mine;
     // The running sums of the pixel counts (Hillis-Steele).
@@ -358,7 +404,7 @@ fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
 #else
 // One thread per element, over its footprint's pixels.
 fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
-    let work = splat_work(gid.y * u_splat.row_threads + gid.x, ids_pass);
+    let work = splat_work(phase_element(gid.y * u_splat.row_threads + gid.x), ids_pass);
     add_bounds(lid, work, ids_pass);
     let rays = pixel_rays();
     for (var y = work.lo.y; y < work.hi.y; y = y + 1u) {
@@ -373,6 +419,25 @@ fn splat_pass(gid: vec3u, lid: u32, ids_pass: bool) {
 fn cs_depth(@builtin(global_invocation_id) gid: vec3u,
             @builtin(local_invocation_index) lid: u32) {
     splat_pass(gid, lid, false);
+}
+
+// One thread a tile: the smallest key its pixels hold.
+@compute @workgroup_size(128)
+fn cs_tiles(@builtin(global_invocation_id) gid: vec3u) {
+    let tiles_y = (u_splat.height + SPLAT_TILE - 1u) / SPLAT_TILE;
+    if (gid.x >= u_splat.tiles_x * tiles_y) {
+        return;
+    }
+    let tile = vec2u(gid.x % u_splat.tiles_x, gid.x / u_splat.tiles_x);
+    let lo = tile * SPLAT_TILE;
+    let hi = min(lo + SPLAT_TILE, vec2u(u_splat.width, u_splat.height));
+    var least = 0xffffffffu;
+    for (var y = lo.y; y < hi.y; y = y + 1u) {
+        for (var x = lo.x; x < hi.x; x = x + 1u) {
+            least = min(least, held_key(y * u_splat.width + x));
+        }
+    }
+    s_tiles[gid.x] = least;
 }
 
 #if !PACKED_HITS
