@@ -1,10 +1,12 @@
-"""The splat's four modes side by side, in one process: packed 64-bit hits (one pass) or
-keys and ids (two passes), each with a thread per element or with workgroups that splat
-their elements' pixels together (render/splat.py). For each mode: the GPU time (timestamp
-queries, min of 8 frames), the frame without readback (median of 12) and how many pixels
-differ from the first mode's picture.
+"""The splat's modes side by side, in one process: packed 64-bit hits (one pass) or keys
+and ids (two passes), each with a thread per element or with workgroups that splat their
+elements' pixels together, each with and without the two-phase depth pass and its tile
+test (render/splat.py). For each mode: the GPU time (timestamp queries, min of 8 frames),
+the frame without readback (median of 12) and how many pixels differ from the first
+mode's picture (at all).
 
     python benchmarks/splat_modes.py [--size 1920x1080] [--count 1e7] [--kind points]
+                                     [--modes "one pass+tiles,one pass"]
 
 --kind: points (standard-normal cloud), curves (a random-walk line of --count edges) or
 vectors (a cloud with a vector each). Prints one JSON line (milliseconds).
@@ -18,8 +20,10 @@ import time
 
 import numpy as np
 
-MODES = {"one pass": (True, False), "two passes": (False, False),
-         "one pass, workgroups": (True, True), "two passes, workgroups": (False, True)}
+#: mode -> (packed hits, workgroups together, two phases with the tile test)
+MODES = {f"{passes}{workgroups}{tiles}": (passes == "one pass", bool(workgroups), bool(tiles))
+         for passes in ("one pass", "two passes") for workgroups in ("", "+workgroups")
+         for tiles in ("+tiles", "")}
 
 
 def main() -> None:
@@ -27,7 +31,14 @@ def main() -> None:
     parser.add_argument("--size", default="1920x1080")
     parser.add_argument("--count", default="1e7")
     parser.add_argument("--kind", default="points", choices=("points", "curves", "vectors"))
+    parser.add_argument("--modes", default=",".join(MODES),
+                        help="comma-separated modes, e.g. 'one pass+tiles,one pass'")
     args = parser.parse_args()
+    names = [m.strip() for m in args.modes.split(",") if m.strip()]
+    unknown = sorted(set(names) - set(MODES))
+    if unknown:
+        parser.error(f"unknown modes {unknown}; known: {list(MODES)}")
+
     width, height = (int(v) for v in args.size.split("x"))
     n = int(float(args.count))
 
@@ -58,10 +69,11 @@ def main() -> None:
         graph.render(scene, target.create_view(), OFFSCREEN_FORMAT, width, height, False)
 
     results, pictures = {}, {}
-    for mode, (packed, together) in MODES.items():
+    for mode in names:
+        packed, together, tiles = MODES[mode]
         if packed and not splat.PACKED_FEATURES <= device.features:
             continue
-        splat.PACK_HITS, splat.SPLAT_TOGETHER = packed, together
+        splat.PACK_HITS, splat.SPLAT_TOGETHER, splat.TILE_TEST = packed, together, tiles
         for _ in range(3):
             frame()
         gpu = []
@@ -80,7 +92,7 @@ def main() -> None:
         pictures[mode] = ps.screenshot_to_buffer().astype(int)
     first = next(iter(pictures.values()))
     for mode, picture in pictures.items():
-        results[mode]["pixels differing"] = int((np.abs(picture - first).max(-1) > 8).sum())
+        results[mode]["pixels differing"] = int((np.abs(picture - first).max(-1) > 0).sum())
     print(json.dumps({"kind": args.kind, "count": n, "size": args.size, **results}), flush=True)
 
 
