@@ -254,9 +254,6 @@ def check_enum(name: str, value: Any, alias: Any) -> str:
     return value
 
 
-_FLOAT32_MAX = float(np.finfo(np.float32).max)
-_FLOAT32_MAX_SQUARED = _FLOAT32_MAX * _FLOAT32_MAX
-_FLOAT32, _FLOAT64 = np.dtype(np.float32), np.dtype(np.float64)
 
 
 def check_number(

@@ -75,6 +75,11 @@ RESOLVE = VertexInput("vs_resolve")
 INITIAL_ARGS = np.array([0, 1, 0, 0, 2**32 - 1, 2**32 - 1, 0, 0], np.uint32)
 
 
+def tile_grid(width: int, height: int) -> tuple[int, int]:
+    """Occlusion tiles across and down a ``width`` x ``height`` target."""
+    return -(-width // TILE), -(-height // TILE)
+
+
 def _rw_storage(binding: int) -> dict:
     return {"binding": binding, "visibility": SS.COMPUTE, "buffer": {"type": "storage"}}
 
@@ -130,7 +135,7 @@ class StructureSplat:
         u["width"], u["height"] = splats.size
         u["elements"], u["id_base"], u["max_side"] = elements, id_base, MAX_SIDE
         u["row_threads"] = gx * WORKGROUP
-        u["tiles_x"], u["sample_stride"] = -(-splats.size[0] // TILE), TILE_STRIDE
+        u["tiles_x"], u["sample_stride"] = tile_grid(*splats.size)[0], TILE_STRIDE
         write_if_changed(self.device, self.uniform, u.tobytes())
         key = (splats.targets, splats.tiles, self.listed)
         if key != self._key:
@@ -203,8 +208,8 @@ class Splats:
                 for what in whats)
             if self.tiles is not None:
                 self.tiles.destroy()
-            tiles = -(-width // TILE) * -(-height // TILE)
-            self.tiles = self.device.create_buffer(label="splat tiles", size=4 * tiles,
+            tiles_x, tiles_y = tile_grid(width, height)
+            self.tiles = self.device.create_buffer(label="splat tiles", size=4 * tiles_x * tiles_y,
                                                    usage=BU.STORAGE | BU.COPY_SRC)
             self.size, self.packed = (width, height), packed
 
@@ -252,7 +257,8 @@ class Splats:
         # then the other elements, tested against the tiles (snippets/splat.wgsl).
         elements = sum(state.elements for _, state in work)
         tiled = TILE_TEST and elements >= TILE_MIN_DENSITY * pixels
-        tile_groups = -(-(-(-frame.width // TILE) * -(-frame.height // TILE)) // WORKGROUP)
+        tiles_x, tiles_y = tile_grid(frame.width, frame.height)
+        tile_groups = -(-tiles_x * tiles_y // WORKGROUP)
         cpass = encoder.begin_compute_pass(label="splats")
 
         def dispatch(r, state, stage: str, phase: int = TILE_ALL) -> None:
