@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 import wgpu
@@ -107,3 +109,75 @@ def test_big_writes_split_over_threads_arrive_whole(offscreen_64, monkeypatch, v
     pool, workers = resources.cast_threads()
     assert len(calls) == (workers if pool is not None else 1)
     np.testing.assert_array_equal(np.frombuffer(device.queue.read_buffer(buf), np.float32), data)
+
+
+def _copy_dst_buffer(device, nbytes: int):
+    return device.create_buffer(size=nbytes, usage=wgpu.BufferUsage.STORAGE |
+                                wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.COPY_SRC)
+
+
+def test_overlapped_writes_land_in_order_before_the_block_ends(offscreen_64, monkeypatch):
+    """Inside overlapped_writes a big write runs on; a second write to the same buffer waits
+    for it, so the later array wins; finish_writes leaves nothing pending."""
+    from sciscope.render import resources
+
+    monkeypatch.setattr(resources, "PARALLEL_WRITE_BYTES", 64)
+    device = get_engine().device
+    first, second = (np.random.default_rng(s).random(5000).astype(np.float32) for s in (1, 2))
+    buf, other = (_copy_dst_buffer(device, first.nbytes) for _ in range(2))
+    with resources.overlapped_writes():
+        resources.write_buffer(device, buf, first)
+        resources.write_buffer(device, other, first)
+        resources.write_buffer(device, buf, second)
+        resources.finish_writes()
+        assert resources._overlapped == {}
+    assert resources._overlapped is None
+    read = device.queue.read_buffer
+    np.testing.assert_array_equal(np.frombuffer(read(buf), np.float32), second)
+    np.testing.assert_array_equal(np.frombuffer(read(other), np.float32), first)
+
+
+def test_overlapped_write_errors_surface_when_the_block_ends(offscreen_64, monkeypatch):
+    from sciscope.render import resources
+
+    monkeypatch.setattr(resources, "PARALLEL_WRITE_BYTES", 64)
+    device = get_engine().device
+    data = np.zeros(5000, np.float32)
+    buf = _copy_dst_buffer(device, data.nbytes)
+
+    def failing(*args):
+        raise RuntimeError("write failed")
+
+    monkeypatch.setattr(device.queue, "write_buffer", failing)
+    with pytest.raises(RuntimeError, match="write failed"):
+        with resources.overlapped_writes():
+            resources.write_buffer(device, buf, data)
+    assert resources._overlapped is None
+
+
+def test_big_update_overlapped_with_the_frame_is_drawn(offscreen_64, monkeypatch):
+    """An update big enough to be written on the cast threads while the frame is recorded
+    is what the frame draws: the moved cloud's pixels, not the old ones."""
+    from sciscope.render import resources
+
+    monkeypatch.setattr(resources, "PARALLEL_WRITE_BYTES", 64)
+    queue = get_engine().device.queue
+    real = queue.write_buffer
+
+    def slow(*args):  # still copying while the frame is recorded
+        time.sleep(0.02)
+        return real(*args)
+
+    monkeypatch.setattr(queue, "write_buffer", slow)
+    ps.set_ground_plane_mode("none")
+    pts = np.random.default_rng(3).normal(size=(3000, 3)) * 0.3
+    pc = ps.register_point_cloud("cloud", pts)
+    ps.look_at((0, 0, 3), (0, 0, 0))
+    before = ps.screenshot_to_buffer()
+    pc.update_point_positions(pts + (100.0, 0.0, 0.0))  # out of view
+    after = ps.screenshot_to_buffer()
+    pc.update_point_positions(pts)
+    back = ps.screenshot_to_buffer()
+    assert (before[..., 3] > 0).sum() > 500  # the cloud covers the middle of the view
+    assert (after[..., 3] > 0).sum() == 0
+    np.testing.assert_array_equal(back, before)

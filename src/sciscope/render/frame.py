@@ -25,7 +25,15 @@ from .pick import PickPass, PickSample
 from .point_batch import PointBatches
 from .render_image import RenderImagePass
 from .renderer import StructureRenderer, draw_renderers, renderer_class_for
-from .resources import TU, SharedResources, begin_cleared_pass, create_uniform, write_if_changed
+from .resources import (
+    TU,
+    SharedResources,
+    begin_cleared_pass,
+    create_uniform,
+    finish_writes,
+    overlapped_writes,
+    write_if_changed,
+)
 from .slice_plane import SlicePlaneArray, SlicePlaneRenderer
 from .slice_plane_widget import SlicePlaneWidgets
 from .splat import Splats
@@ -177,6 +185,12 @@ class FrameGraph:
         """
         if ui is not None:
             ui.prepare(width, height)
+        # Big uploads of the sync below copy on the cast threads while the frame is recorded.
+        with overlapped_writes():
+            self._render(scene, target, target_format, width, height, transparent_bg, ui)
+
+    def _render(self, scene: Scene, target: wgpu.GPUTextureView, target_format: str,
+                width: int, height: int, transparent_bg: bool, ui: Any) -> None:
         scene.prepare_camera()
         ssaa = int(scene.options.ssaa_factor)
         sw, sh = width * ssaa, height * ssaa
@@ -248,7 +262,9 @@ class FrameGraph:
             self.gpu_timer.end(encoder)
             if ui is not None:
                 ui.encode(encoder, target, target_format, width, height)
-            self.device.queue.submit([encoder.finish()])
+            commands = encoder.finish()
+            finish_writes()
+            self.device.queue.submit([commands])
 
         encode_and_submit()
         if peel and not self.peel.settle():  # more layers than the last frame had

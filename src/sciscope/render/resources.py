@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import weakref
 
 import numpy as np
@@ -34,7 +35,7 @@ def create_storage(device: wgpu.GPUDevice, data: np.ndarray, label: str,
     size = max(MIN_BUFFER, (raw.nbytes + 3) // 4 * 4)
     buf = device.create_buffer(label=label, size=size, usage=BU.STORAGE | BU.COPY_DST | usage)
     if raw.nbytes:
-        device.queue.write_buffer(buf, 0, raw)
+        write_buffer(device, buf, raw)
     return buf
 
 
@@ -70,15 +71,67 @@ PARALLEL_WRITE_BYTES = 4 << 20
 
 
 def write_buffer(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer, raw: np.ndarray) -> None:
-    """Write the C-contiguous ``raw`` at the start of ``buf``, big ones in parallel parts."""
+    """Write the C-contiguous ``raw`` at the start of ``buf``, big ones in parallel parts.
+
+    Inside :func:`overlapped_writes` the parts of a big write are left running on the cast
+    threads; :func:`finish_writes` waits for them."""
     pool, workers = cast_threads() if raw.nbytes >= PARALLEL_WRITE_BYTES else (None, 1)
+    pending = _overlapped.get(buf) if _overlapped is not None else None
+    if pending is not None:  # a second write to the same buffer lands after the first
+        finish_writes()
     if pool is None:
         device.queue.write_buffer(buf, 0, raw)
         return
     data = raw.reshape(-1).view(np.uint8)
     step = (-(-data.nbytes // workers) + 3) // 4 * 4  # whole words
-    list(pool.map(lambda start: device.queue.write_buffer(buf, start, data[start:start + step]),
-                  range(0, data.nbytes, step)))
+    parts = [pool.submit(device.queue.write_buffer, buf, start, data[start:start + step])
+             for start in range(0, data.nbytes, step)]
+    if _overlapped is None:
+        _wait_all(parts)
+    else:
+        _overlapped[buf] = parts
+
+
+#: buffer -> its write's unfinished parts, inside overlapped_writes(); None outside
+_overlapped: dict | None = None
+
+
+@contextlib.contextmanager
+def overlapped_writes():
+    """A block in which big buffer writes run on while the caller encodes its commands.
+
+    The frame's copies into the queue's staging memory overlap the Python work of
+    recording the frame; call :func:`finish_writes` before submitting commands that read
+    the buffers. The block waits for whatever is left when it ends (errors too)."""
+    global _overlapped
+    if _overlapped is not None:  # nested: the outer block finishes
+        yield
+        return
+    _overlapped = {}
+    try:
+        yield
+    finally:
+        try:
+            finish_writes()
+        finally:
+            _overlapped = None
+
+
+def finish_writes() -> None:
+    """Wait for the writes left running inside :func:`overlapped_writes` (none outside)."""
+    if not _overlapped:
+        return
+    parts = [f for fs in _overlapped.values() for f in fs]
+    _overlapped.clear()
+    _wait_all(parts)
+
+
+def _wait_all(parts: list) -> None:
+    """Wait for every part, then raise the first part's error, if any."""
+    errors = [f.exception() for f in parts]
+    for error in errors:
+        if error is not None:
+            raise error
 
 
 #: a smaller storage-binding ceiling than the device's, in bytes (a multiple of 4), for
