@@ -63,11 +63,13 @@ def test_thousand_updates_reuse_the_position_buffer(offscreen_64):
     assert renderer.stats["data_uploads"] == uploads + 11  # once per frame that saw a change
 
 
-def test_update_keeps_the_callers_float32_array_its_own(offscreen_64):
-    pts = np.random.default_rng(1).random((10, 3)).astype(np.float32)
+@pytest.mark.parametrize("count", [10, 400_000])  # the big one is copied by the cast threads
+def test_update_keeps_the_callers_float32_array_its_own(offscreen_64, count):
+    pts = np.random.default_rng(1).random((count, 3)).astype(np.float32)
     pc = ps.register_point_cloud("p", pts * 0)
     pc.update_point_positions(pts)
     assert pts.flags.writeable  # not frozen by the structure
+    np.testing.assert_array_equal(pc.points, pts)
     pts[0] = 7.0
     assert not np.any(pc.points == 7.0)
 

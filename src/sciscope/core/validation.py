@@ -66,12 +66,14 @@ def as_array(
     *,
     finite: bool = True,
     count: int | None = None,
+    copy: bool = False,
 ) -> np.ndarray:
     """Convert ``values`` to a C-contiguous array of ``dtype`` and check its shape.
 
     ``shape`` lists one entry per axis: an int (exact), ``None`` (any) or a tuple of
     allowed sizes. ``count`` fixes the first axis. Integer targets reject fractional
-    and negative input; float targets reject NaN/inf when ``finite``.
+    and negative input; float targets reject NaN/inf when ``finite``. ``copy``: never
+    return the caller's own memory (big float arrays are copied by the cast threads).
     """
     target = np.dtype(dtype)
     short = _short_float_cast(values, shape, target, finite, count)
@@ -123,13 +125,14 @@ def as_array(
         if arr.dtype.kind == "b":
             raise TypeError(f"'{name}' must hold numbers, got booleans")
         # Check after the cast: finite float64 values can overflow float32 to inf.
-        out, all_finite = _cast_floats(arr, target, finite)
+        out, all_finite = _cast_floats(arr, target, finite, copy)
         if not all_finite:
             if np.isfinite(arr).all():
                 raise ValueError(f"'{name}' holds values too large for {target}")
             raise ValueError(f"'{name}' must hold finite values (found NaN or inf)")
         return out
-    return np.ascontiguousarray(arr, dtype=target)
+    return np.array(arr, dtype=target, order="C") if copy else \
+        np.ascontiguousarray(arr, dtype=target)
 
 
 #: arrays up to this many values are checked in one pass (isfinite, or the largest
@@ -181,10 +184,11 @@ PARALLEL_CAST_VALUES = 1 << 20
 _cast_pool = None
 
 
-def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool) -> tuple[np.ndarray, bool]:
-    """``arr`` as a C-contiguous ``target`` array, and whether all of it is finite (True
-    when ``finite`` is off)."""
-    same = arr.dtype == target and arr.flags.c_contiguous
+def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool,
+                 copy: bool = False) -> tuple[np.ndarray, bool]:
+    """``arr`` as a C-contiguous ``target`` array (a new one when ``copy``), and whether
+    all of it is finite (True when ``finite`` is off)."""
+    same = not copy and arr.dtype == target and arr.flags.c_contiguous
     out = arr if same else np.empty(arr.shape, target)
     pool, workers = cast_threads() if arr.size >= PARALLEL_CAST_VALUES else (None, 1)
     if arr.ndim == 0 or pool is None:

@@ -33,14 +33,12 @@ def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray
         return as_array(name, values, (None, 3), np.float32, count=count)
     if isinstance(values, np.ndarray) and values.ndim == 2:  # before converting anything
         check_gpu_buffer_bytes(name, values.shape[0] * 12)
-    arr = as_array(name, values, (None, (2, 3)), np.float32, count=count)
+    # A copy even of C-contiguous float32 input (made with the finite check, on the cast
+    # threads): the structure's read-only array is its own, the caller's stays writable.
+    arr = as_array(name, values, (None, (2, 3)), np.float32, count=count, copy=True)
     check_gpu_buffer_bytes(name, arr.shape[0] * 12)
     if arr.shape[1] == 2:
         arr = np.concatenate([arr, np.zeros((arr.shape[0], 1), np.float32)], axis=1)
-    elif isinstance(values, np.ndarray) and np.may_share_memory(arr, values):
-        # C-contiguous float32 input comes back as is: copy once, so that the structure's
-        # read-only array is its own and the caller's array stays writable.
-        arr = arr.copy()
     return arr
 
 
