@@ -260,12 +260,16 @@ class Splats:
         tiles_x, tiles_y = tile_grid(frame.width, frame.height)
         tile_groups = -(-tiles_x * tiles_y // WORKGROUP)
         cpass = encoder.begin_compute_pass(label="splats")
+        bound: list = []  # groups stay bound across pipelines of the same layouts
 
         def dispatch(r, state, stage: str, phase: int = TILE_ALL) -> None:
             cpass.set_pipeline(self._compute_pipeline(frame, r, stage, phase, tiled))
-            groups = [g for _, g in r.splat_groups()]
-            for i, g in enumerate((frame.camera_bind_group, *groups, state.groups[0])):
-                cpass.set_bind_group(i, g)
+            groups = (frame.camera_bind_group, *(g for _, g in r.splat_groups()),
+                      state.groups[0])
+            for i, g in enumerate(groups):
+                if i >= len(bound) or bound[i] is not g:
+                    cpass.set_bind_group(i, g)
+            bound[:] = groups
             if stage == "cs_tiles":
                 cpass.dispatch_workgroups(tile_groups, 1)
             else:
@@ -301,9 +305,9 @@ class Splats:
             rpass.set_pipeline(build_pipeline(frame, self._shader(renderer), layouts, constants,
                                               False, vertex_input=vertex_input,
                                               fragment_entry=fragment))
-            for i, g in enumerate(groups):
-                rpass.set_bind_group(i, g)
-            if vertex_input is LISTED:
+            if vertex_input is LISTED:  # the groups stay bound for the resolve
+                for i, g in enumerate(groups):
+                    rpass.set_bind_group(i, g)
                 rpass.draw_indirect(state.args, 0)
             else:
                 rpass.draw(6)
