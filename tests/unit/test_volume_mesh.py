@@ -205,3 +205,26 @@ def test_bad_vertices():
 def test_exterior_faces_of_no_cells():
     poly, cell = exterior_faces(TET_V.astype(np.float32), np.zeros((0, 8), np.int64))
     assert poly.n_faces == 0 and cell.shape == (0,)
+
+
+@pytest.mark.parametrize("largest, quads", [(50, False), (50, True), (3_000_000, False),
+                                            (100_000, True)])
+def test_faces_used_once_match_a_set_count(largest, quads):
+    """Faces used by one row only, whichever key packing the ids allow (one 64-bit key, or
+    two for big ids), against counting each row's sorted id set."""
+    from collections import Counter
+
+    from sciscope.structures.cells import _used_once
+
+    rng = np.random.default_rng(largest)
+    face = rng.integers(0, largest, size=(3000, 4))
+    face[:1000] = rng.permuted(face[1000:2000], axis=1)  # the same sets, in other orders
+    if quads:
+        face[rng.random(3000) < 0.5, 3] = -1
+    else:
+        face[:, 3] = -1
+    counts = Counter(tuple(sorted(row)) for row in face.tolist())
+    expected = np.array([counts[tuple(sorted(row))] == 1 for row in face.tolist()])
+    got = _used_once(face)
+    assert 0 < expected.sum() < len(face)
+    np.testing.assert_array_equal(got, expected)
