@@ -7,6 +7,7 @@ import os
 import platform
 import re
 import statistics
+import time
 from pathlib import Path
 
 # Metrics shown in the table, in order; the JSON file keeps every metric a worker reported.
@@ -82,7 +83,23 @@ def machine_info() -> dict:
         "python": platform.python_version(),
         "cpu_count": os.cpu_count(),
         "cpu_model": _cpu_model(),
+        "cast_3e6_ms": cast_probe_ms(),
     }
+
+
+def cast_probe_ms() -> float:
+    """One core casting 3e6 float64 values to float32 (median of 15, ms): the memory speed
+    the upload paths see. Machines of one kind differ by up to 3x here, and their update
+    timings with it."""
+    import numpy as np
+
+    src, out = np.random.default_rng(0).random(3_000_000), np.empty(3_000_000, np.float32)
+    samples = []
+    for _ in range(15):
+        t0 = time.perf_counter()
+        np.copyto(out, src, casting="unsafe")
+        samples.append(time.perf_counter() - t0)
+    return round(1000.0 * statistics.median(samples), 3)
 
 
 def _cpu_model() -> str:
