@@ -447,3 +447,18 @@ def test_quantity_changes_bump_the_registry_version(pc):
     v = scene.registry.version
     pc.add_scalar_quantity("a", np.arange(5.0))
     assert scene.registry.version > v
+
+
+def test_replacing_keeps_what_the_user_set_on_the_same_kind(pc):
+    a = pc.add_scalar_quantity("a", np.arange(5.0))
+    a.set_cmap("blues")
+    a.set_isolines_enabled(True)
+    b = pc.add_scalar_quantity("a", np.arange(5.0) * 10.0)
+    assert b.get_cmap() == "blues" and b.options.isolines_enabled
+    assert b.get_vminmax() == (0.0, 40.0)  # not set by the user: the new data's range
+    b.set_vminmax((1.0, 2.0))
+    c = pc.add_scalar_quantity("a", np.arange(5.0), cmap="reds")
+    assert c.get_cmap() == "reds" and c.get_vminmax() == (1.0, 2.0)
+    d = pc.add_color_quantity("a", np.zeros((5, 3)))  # another kind: nothing carried
+    e = pc.add_scalar_quantity("a", np.arange(5.0))
+    assert d is not e and e.get_cmap() == "viridis" and not e.options.isolines_enabled

@@ -376,3 +376,24 @@ def test_integer_orientations_are_accepted():
     values, orient = exact_form(m, m.vertices[:, 0].astype(float))
     q = m.add_one_form_quantity("f", values, orient.astype(np.int8))
     assert q.orientations.dtype == bool
+
+
+def test_replacing_keeps_the_color_and_what_the_user_set(pc):
+    """A vector quantity replaced under its name keeps its default color (the next one in
+    the palette is still used up) and the options the user set, unless the call passes
+    them, as polyscope's persistent options do."""
+    from sciscope.core.palette import next_unique_color
+
+    first = pc.add_vector_quantity("v", np.ones((5, 3)))
+    first.set_length(0.1)
+    first.set_radius(0.01, relative=False)
+    again = pc.add_vector_quantity("v", 2 * np.ones((5, 3)))
+    assert again.get_color() == first.get_color()
+    assert again.options.length.value == pytest.approx(0.1)
+    assert again.options.radius == first.options.radius
+    other = pc.add_vector_quantity("w", np.ones((5, 3)))  # a new name: a new color
+    assert other.get_color() not in (first.get_color(), next_unique_color())
+    third = pc.add_vector_quantity("v", np.ones((5, 3)), length=0.3, color=(1.0, 0.0, 0.0))
+    assert third.options.length.value == pytest.approx(0.3)
+    assert third.get_color() == (1.0, 0.0, 0.0)
+    assert third.options.radius == first.options.radius

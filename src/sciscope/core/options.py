@@ -87,6 +87,13 @@ class Options:
         if name not in self._user_set:
             self.set(name, value, user=False)
 
+    def adopt_user_settings(self, other: Options, skip: tuple[str, ...] = ()) -> None:
+        """Take the options the user set on ``other`` (same class) that are not set here:
+        a replaced quantity's colors, lengths and colormap carry over, as polyscope's
+        persistent options do."""
+        for name in sorted(other._user_set - self._user_set - set(skip)):
+            self.set(name, getattr(other, name))
+
     def version(self, tier: str) -> int:
         return self._versions[tier]
 

@@ -282,10 +282,7 @@ def begin_cleared_pass(encoder, color: wgpu.GPUTexture, depth: wgpu.GPUTexture,
 
 #: the linear value of each 8-bit sRGB code (a lookup: matcaps hold millions of codes)
 _SRGB_U8_LINEAR = srgb_to_linear(np.arange(256, dtype=np.float64) / 255.0)
-
-
-def _srgb_u8_to_linear(c: np.ndarray) -> np.ndarray:
-    return _SRGB_U8_LINEAR[c]
+_SRGB_U8_LINEAR_F32 = _SRGB_U8_LINEAR.astype(np.float32)
 
 
 #: how many (material, color) blends stay on the GPU
@@ -327,6 +324,7 @@ class SharedResources:
                                                       "no data texture").create_view()
         self._matcaps: dict[str, tuple[int, wgpu.GPUTextureView]] = {}
         self._baked: dict[tuple, wgpu.GPUTextureView] = {}
+        self._linear: dict[str, tuple[int, np.ndarray]] = {}
         self._quad_index: tuple[wgpu.GPUBuffer | None, int] = (None, 0)
         self._colormaps: dict[str, wgpu.GPUTextureView] = {}
         self._empty_quantity = None
@@ -394,11 +392,11 @@ class SharedResources:
         view = self._baked.get(key)
         if view is not None:
             return view
-        layers = _srgb_u8_to_linear(material_srgb_u8(name))
+        layers = self._linear_layers(name, version)
         c = np.clip(srgb_to_linear(color), 0.0, 1.0)
-        weights = np.array([c[0], c[1], c[2], 1.0 - c.sum()])
-        blend = np.tensordot(weights, layers, axes=1)
-        h, w, _ = blend.shape
+        weights = np.array([c[0], c[1], c[2], 1.0 - c.sum()], np.float32)
+        _, h, w, _ = layers.shape
+        blend = (weights @ layers.reshape(4, -1)).reshape(h, w, 3)
         rgba = np.ones((h, w, 4), np.float16)
         rgba[..., :3] = blend
         tex = self.device.create_texture(
@@ -414,6 +412,14 @@ class SharedResources:
             self._baked.pop(next(iter(self._baked)))
         self._baked[key] = view
         return view
+
+    def _linear_layers(self, name: str, version: int) -> np.ndarray:
+        """(4, H, W, 3) float32 linear layers of a material, decoded once per version: a
+        replaced vector quantity takes a new color, so bakes recur while it animates."""
+        cached = self._linear.get(name)
+        if cached is None or cached[0] != version:
+            cached = self._linear[name] = (version, _SRGB_U8_LINEAR_F32[material_srgb_u8(name)])
+        return cached[1]
 
     def colormap_view(self, name: str) -> wgpu.GPUTextureView:
         view = self._colormaps.get(name)
