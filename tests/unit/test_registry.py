@@ -65,6 +65,29 @@ def test_registering_the_same_name_replaces():
     assert ps.has_point_cloud("pc")
 
 
+def test_registering_again_keeps_the_colors_and_what_the_user_set():
+    """Registered again under its name (a script's per-frame loop), a structure keeps its
+    palette color and the options set on it, unless the call passes them."""
+    first = ps.register_point_cloud("pc", TWO_POINTS)
+    first.set_radius(0.02)
+    first.set_material("wax")
+    again = ps.register_point_cloud("pc", np.zeros((5, 3)))
+    assert again.get_color() == first.get_color()
+    assert again.options.radius == first.options.radius and again.get_material() == "wax"
+    red = ps.register_point_cloud("pc", TWO_POINTS, color=(1.0, 0.0, 0.0), material="clay")
+    assert red.get_color() == (1.0, 0.0, 0.0) and red.get_material() == "clay"
+    assert red.options.radius == first.options.radius
+    mesh = ps.register_surface_mesh("m", TRI_V, TRI_F)
+    same = ps.register_surface_mesh("m", TRI_V, TRI_F)
+    assert same.get_color() == mesh.get_color()
+    assert same.options.back_face_color == mesh.options.back_face_color
+    green = ps.register_surface_mesh("m", TRI_V, TRI_F, color=(0.0, 1.0, 0.0))
+    assert green.options.back_face_color == (1.0, 0.0, 1.0)  # derived from the new color
+    ps.remove_point_cloud("pc")
+    fresh = ps.register_point_cloud("pc", TWO_POINTS)  # nothing left to keep
+    assert fresh.get_color() != first.get_color() and fresh.get_material() == "clay"
+
+
 def test_same_name_in_two_types_coexists():
     pc = ps.register_point_cloud("x", TWO_POINTS)
     mesh = ps.register_surface_mesh("x", TRI_V, TRI_F)

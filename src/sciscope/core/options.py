@@ -87,12 +87,21 @@ class Options:
         if name not in self._user_set:
             self.set(name, value, user=False)
 
-    def adopt_user_settings(self, other: Options, skip: tuple[str, ...] = ()) -> None:
-        """Take the options the user set on ``other`` (same class) that are not set here:
-        a replaced quantity's colors, lengths and colormap carry over, as polyscope's
-        persistent options do."""
+    def is_user_set(self, name: str) -> bool:
+        """Whether the user set ``name`` (a call or a keyword, not a default)."""
+        return name in self._user_set
+
+    def adopt_user_settings(self, other: Options, skip: tuple[str, ...] = (),
+                            defaults: tuple[str, ...] = ()) -> None:
+        """Take the options the user set on ``other`` (same class) that are not set here,
+        and ``other``'s values of the ``defaults`` named (palette colors) where the user
+        set none: a replaced quantity or structure keeps its colors, lengths and colormap,
+        as polyscope's persistent options do."""
         for name in sorted(other._user_set - self._user_set - set(skip)):
             self.set(name, getattr(other, name))
+        for name in defaults:
+            if name not in other._user_set:
+                self.set_passive(name, getattr(other, name))
 
     def version(self, tier: str) -> int:
         return self._versions[tier]

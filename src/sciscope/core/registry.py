@@ -30,6 +30,8 @@ class Registry:
         old = group.get(structure.name)
         if old is not None:
             old._registry = None
+            if type(old) is type(structure):
+                structure._carry_over(old)
         group[structure.name] = structure
         structure._registry = self
         self.version += 1

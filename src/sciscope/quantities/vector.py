@@ -90,7 +90,8 @@ class VectorQuantity(Quantity):
         self.arrows = np.ascontiguousarray(arrows, dtype=np.float32)
         self.arrows.setflags(write=False)
         # Squared lengths by a product with ones (BLAS): 4x faster than einsum's short axis.
-        squares = np.square(self.arrows) @ _ONES3
+        with np.errstate(over="ignore"):  # arrows beyond ~1e19: inf, as the sum would be
+            squares = np.square(self.arrows) @ _ONES3
         self.max_length = float(np.sqrt(squares.max())) if squares.size else 0.0
         self.data_version += 1
 

@@ -200,6 +200,18 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
         q.options.set_passive("color", color if old is None else old.options.color)
         return self._attach(q, enabled)
 
+    #: default colors (palette picks and the colors derived from them) that a structure
+    #: registered again under its name keeps
+    _KEPT_DEFAULTS = ("color", "widget_color", "back_face_color", "interior_color")
+
+    def _carry_over(self, old: Structure) -> None:
+        """Registered again under ``old``'s name: keep its default colors and the options
+        its user set, unless this registration passed them (polyscope keeps both)."""
+        kept = tuple(n for n in self._KEPT_DEFAULTS if n in type(self.options).field_names())
+        if self.options.is_user_set("color"):  # the derived colors follow the new one
+            kept = ()
+        self.options.adopt_user_settings(old.options, defaults=kept)
+
     def _replaced(self, quantity: Quantity) -> Quantity | None:
         """The quantity ``quantity`` replaces if it is of the same kind and location."""
         old = self._quantities.get(quantity.name)
