@@ -16,8 +16,10 @@ pytestmark = pytest.mark.render
 
 @pytest.fixture(autouse=True)
 def cull_small_meshes(monkeypatch):
-    """The test meshes are small: analyze them as big ones are."""
+    """The test meshes are small: analyze them as big ones are (after their first frame;
+    test_the_first_frame_of_a_mid_size_mesh_is_already_culled covers the eager path)."""
     monkeypatch.setattr(surface_mesh, "CULL_MIN_TRIANGLES", 0)
+    monkeypatch.setattr(surface_mesh, "EAGER_SIDE_MAX_TRIANGLES", -1)
 
 
 def _sphere():
@@ -153,3 +155,22 @@ def test_ground_reflection_of_a_culled_mesh_is_whole(offscreen_128):
     img, ref, culled = _shot_and_reference(mesh)
     assert culled == 1
     _assert_same_picture(img, ref)
+
+
+def test_the_first_frame_of_a_mid_size_mesh_is_already_culled(offscreen_128, monkeypatch):
+    """Up to EAGER_SIDE_MAX_TRIANGLES the analysis runs before the first frame, which then
+    culls the hidden side and shows what the whole draw shows."""
+    monkeypatch.setattr(surface_mesh, "EAGER_SIDE_MAX_TRIANGLES", 10**6)
+    verts, faces = _sphere()
+    mesh = ps.register_surface_mesh("sphere", verts, faces, back_face_policy="different")
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.5, 0.8, 3.0), (0, 0, 0))
+    first = ps.screenshot_to_buffer()
+    assert _culls(mesh) == 1
+    plane = ps.add_slice_plane("far away")  # turns culling off: the reference
+    plane.set_pose((0, 0, -100), (0, 0, 1))
+    plane.set_draw_plane(False)
+    plane.set_draw_widget(False)
+    ref = ps.screenshot_to_buffer()
+    assert _culls(mesh) == 1
+    _assert_same_picture(first, ref)

@@ -27,6 +27,11 @@ class DeviceInfo:
     max_storage_binding: int
 
     @property
+    def software(self) -> bool:
+        """Whether the adapter rasterizes on the CPU (lavapipe, llvmpipe, WARP)."""
+        return str(self.adapter.info.get("adapter_type", "")).upper() == "CPU"
+
+    @property
     def adapter_name(self) -> str:
         info = self.adapter.info
         return f"{info.get('device', '?')} ({info.get('backend_type', '?')})"

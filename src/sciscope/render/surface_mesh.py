@@ -10,6 +10,7 @@ import numpy as np
 import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
+from .device import get_device
 from .hidden_side import box_in_front, is_closed, orientation, triangle_pieces
 from .layout import STRUCTURE
 from .pick import mesh_pick
@@ -30,6 +31,11 @@ BACK_POLICY_CODES = {"identical": 0, "different": 1, "custom": 2, "cull": 0}
 TOPOLOGY_BUFFERS = ("tri_vertices", "tri_corners", "tri_face", "tri_edges", "tri_halfedges")
 #: smaller meshes are not analyzed for hidden-side culling: they draw fast either way
 CULL_MIN_TRIANGLES = 20_000
+#: on a CPU rasterizer, meshes up to this size are analyzed before their first frame:
+#: drawing the hidden side once costs about what the analysis does (327k-face sphere on
+#: lavapipe: first frame the same, the second ~100 ms shorter); bigger ones, and any mesh
+#: on a GPU (where the hidden side draws fast), draw their first frame whole
+EAGER_SIDE_MAX_TRIANGLES = 500_000
 #: indexed draws read position and packed normal as vertex attributes (surface_mesh.wgsl)
 INDEXED_INPUT = VertexInput("vs_indexed", ("float32x3", "uint32"))
 
@@ -261,11 +267,12 @@ class SurfaceMeshRenderer(StructureRenderer):
                 frame.scene.slice_planes.active_planes():
             return "none"
         if self._closed is None or self._closed[0] is not src:
-            # The first frame of new topology is drawn whole: the closedness and
-            # orientation checks (~0.2 s for a million triangles) wait for the next one,
-            # so the first picture is not held up by them.
             self._closed, self._shape_key = (src, None, None), None
-            return "none"
+            if src.shape[0] > EAGER_SIDE_MAX_TRIANGLES or not get_device().software:
+                # The first frame of big new topology is drawn whole: the closedness and
+                # orientation checks (~0.2 s for a million triangles) wait for the next
+                # one, so the first picture is not held up by them.
+                return "none"
         if self._closed[1] is None:
             closed = is_closed(src)
             pieces = triangle_pieces(src, mesh.vertices.shape[0]) if closed else None
