@@ -156,12 +156,15 @@ def main(argv: list[str] | None = None) -> int:
             if result.get("error"):
                 print(f"error: {name} / {lib}: {result['error']}")
 
+    machine = report.machine_info()
+    print(f"machine: {machine['cpu_count']} x {machine['cpu_model']}, one core casts 3e6 "
+          f"float64 values in {machine['cast_3e6_ms']} ms")
     payload = {
         "created": started.isoformat(timespec="seconds"),
         "config": {"size": args.size, "repeats": args.repeats, "cold_repeats": args.cold_repeats,
                    "budget_s": args.budget, "warmup_frames": scenarios.WARMUP_FRAMES,
                    "seed": scenarios.SEED, "scenarios": args.scenarios},
-        "machine": report.machine_info(),
+        "machine": machine,
         "libraries": libraries,
         "results": results,
     }
