@@ -24,15 +24,13 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4f {
     return vec4f(uv * 2.0 - 1.0, 0.0, 1.0);
 }
 
+// Luminance l -> l (1 + l / w^2) / (1 + l), applied as one scale of the color: one
+// division a pixel (a CPU rasterizer pays each division in every fragment).
 fn tonemap(c: vec3f) -> vec3f {
     let e = c * u_composite.exposure;
-    let lum = dot(e, vec3f(0.2126, 0.7152, 0.0722));
-    if (lum <= 0.0) {
-        return e;
-    }
+    let lum = max(dot(e, vec3f(0.2126, 0.7152, 0.0722)), 0.0);
     let w2 = u_composite.white_level * u_composite.white_level;
-    let mapped = lum * (1.0 + lum / w2) / (1.0 + lum);
-    return e * (mapped / lum);
+    return e * ((w2 + lum) / (w2 + w2 * lum));
 }
 
 @fragment
@@ -54,7 +52,7 @@ fn fs_main(@builtin(position) frag: vec4f) -> @location(0) vec4f {
     let a = clamp(acc.a, 0.0, 1.0);
     var rgb = vec3f(0.0);
     if (a > 0.0) {
-        rgb = clamp(tonemap(acc.rgb / a), vec3f(0.0), vec3f(1.0));
+        rgb = clamp(tonemap(acc.rgb * (1.0 / a)), vec3f(0.0), vec3f(1.0));
         if (GAMMA_POWER) {
             rgb = pow(rgb, vec3f(u_composite.gamma_power));
         }
