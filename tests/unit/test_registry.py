@@ -71,7 +71,10 @@ def test_registering_again_keeps_the_colors_and_what_the_user_set():
     first = ps.register_point_cloud("pc", TWO_POINTS)
     first.set_radius(0.02)
     first.set_material("wax")
+    first.add_scalar_quantity("r", np.ones(2))
+    first.set_point_radius_quantity("r")
     again = ps.register_point_cloud("pc", np.zeros((5, 3)))
+    assert again.options.radius_quantity is None  # names a quantity the new one lacks
     assert again.get_color() == first.get_color()
     assert again.options.radius == first.options.radius and again.get_material() == "wax"
     red = ps.register_point_cloud("pc", TWO_POINTS, color=(1.0, 0.0, 0.0), material="clay")

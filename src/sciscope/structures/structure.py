@@ -207,10 +207,13 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     def _carry_over(self, old: Structure) -> None:
         """Registered again under ``old``'s name: keep its default colors and the options
         its user set, unless this registration passed them (polyscope keeps both)."""
-        kept = tuple(n for n in self._KEPT_DEFAULTS if n in type(self.options).field_names())
+        names = type(self.options).field_names()
+        kept = tuple(n for n in self._KEPT_DEFAULTS if n in names)
         if self.options.is_user_set("color"):  # the derived colors follow the new one
             kept = ()
-        self.options.adopt_user_settings(old.options, defaults=kept)
+        # Options naming the old structure's quantities do not carry: the new one has none.
+        quantities = tuple(n for n in names if n.endswith("_quantity"))
+        self.options.adopt_user_settings(old.options, skip=quantities, defaults=kept)
 
     def _replaced(self, quantity: Quantity) -> Quantity | None:
         """The quantity ``quantity`` replaces if it is of the same kind and location."""
