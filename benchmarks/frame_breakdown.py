@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import report
 
 
 def median_ms(fn, repeats: int = 10, warmup: int = 3) -> float:
@@ -109,8 +110,6 @@ def main() -> None:
         row["update_profile"] = text.getvalue()[-2500:]
         results[f"points_{n:.0e}"] = row
         print(json.dumps({k: v for k, v in row.items() if k != "update_profile"}), flush=True)
-    import report  # beside this script
-
     results["machine"] = report.machine_info()
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "frame_breakdown.json").write_text(json.dumps(results, indent=1))

@@ -22,6 +22,8 @@ class Quantity:
     dominant: bool = True
     #: True for quantities with geometry of their own (arrows...), drawn by a render drawer
     draws_itself: bool = False
+    #: default options (palette picks) a quantity replacing one of its kind keeps
+    kept_defaults: tuple[str, ...] = ()
 
     def __init__(self, structure: Structure, name: str, defined_on: str, options: Options):
         self.structure = structure

@@ -68,6 +68,7 @@ class VectorQuantity(Quantity):
     kind = "vector"
     dominant = False
     draws_itself = True
+    kept_defaults = ("color",)
     _KWARG_SETTERS = ("length", "radius", "color", "material")
 
     def __init__(self, structure: Structure, name: str, values: Any, defined_on: str,

@@ -76,8 +76,7 @@ def write_buffer(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer, raw: np.ndarray) -
     Inside :func:`overlapped_writes` the parts of a big write are left running on the cast
     threads; :func:`finish_writes` waits for them."""
     pool, workers = cast_threads() if raw.nbytes >= PARALLEL_WRITE_BYTES else (None, 1)
-    pending = _overlapped.get(buf) if _overlapped is not None else None
-    if pending is not None:  # a second write to the same buffer lands after the first
+    if _overlapped and buf in _overlapped:  # a second write lands after the first
         finish_writes()
     if pool is None:
         device.queue.write_buffer(buf, 0, raw)
@@ -414,8 +413,8 @@ class SharedResources:
         return view
 
     def _linear_layers(self, name: str, version: int) -> np.ndarray:
-        """(4, H, W, 3) float32 linear layers of a material, decoded once per version: a
-        replaced vector quantity takes a new color, so bakes recur while it animates."""
+        """(4, H, W, 3) float32 linear layers of a material, decoded once per version: every
+        new color (each new structure or vector quantity takes one) is a new bake."""
         cached = self._linear.get(name)
         if cached is None or cached[0] != version:
             cached = self._linear[name] = (version, _SRGB_U8_LINEAR_F32[material_srgb_u8(name)])

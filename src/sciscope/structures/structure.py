@@ -106,10 +106,11 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
         return MappingProxyType(self._quantities)
 
     def _attach(self, quantity: Quantity, enabled: bool | None) -> Quantity:
-        old = self._replaced(quantity)
-        if old is not None:  # 'enabled' follows the rule below
-            quantity.options.adopt_user_settings(old.options, skip=("enabled",))
         old = self._quantities.get(quantity.name)
+        if old is not None and type(old) is type(quantity) and \
+                old.defined_on == quantity.defined_on:  # 'enabled' follows the rule below
+            quantity.options.adopt_user_settings(old.options, skip=("enabled",),
+                                                 defaults=quantity.kept_defaults)
         was_enabled = old is not None and old.is_enabled()
         self._quantities[quantity.name] = quantity
         self.quantity_version += 1
@@ -193,11 +194,9 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     def _add_vector(self, q: VectorQuantity, options: dict, where: str) -> VectorQuantity:
         enabled = q._configure(dict(options), where)
         # Like polyscope, every vector quantity takes the next default color, but only
-        # once its options are valid, so a rejected call leaves the sequence; one that
-        # replaces a vector quantity keeps that one's color, so animated arrows keep it.
-        color = next_unique_color()
-        old = self._replaced(q)
-        q.options.set_passive("color", color if old is None else old.options.color)
+        # once its options are valid, so a rejected call leaves the sequence (one that
+        # replaces a vector quantity then keeps that one's color: kept_defaults).
+        q.options.set_passive("color", next_unique_color())
         return self._attach(q, enabled)
 
     #: default colors (palette picks and the colors derived from them) that a structure
@@ -214,14 +213,6 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
         # Options naming the old structure's quantities do not carry: the new one has none.
         quantities = tuple(n for n in names if n.endswith("_quantity"))
         self.options.adopt_user_settings(old.options, skip=quantities, defaults=kept)
-
-    def _replaced(self, quantity: Quantity) -> Quantity | None:
-        """The quantity ``quantity`` replaces if it is of the same kind and location."""
-        old = self._quantities.get(quantity.name)
-        if old is None or type(old) is not type(quantity) or \
-                old.defined_on != quantity.defined_on:
-            return None
-        return old
 
     def get_quantity(self, name: str) -> Quantity:
         try:
