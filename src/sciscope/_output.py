@@ -38,6 +38,9 @@ def init(backend: str | None = None) -> None:
     """
     if backend not in BACKENDS:
         raise ValueError(f"'backend' must be one of {[b for b in BACKENDS if b]}, got {backend!r}")
+    from .render.device import request_device_in_background
+
+    request_device_in_background()  # the driver starts while the render modules import
     from .render.engine import get_engine
 
     get_engine()

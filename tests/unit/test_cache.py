@@ -83,3 +83,30 @@ def test_colormap_tables_come_back_from_the_cache(cache_dir):
     other = colormaps.colormap_table("cmocean:thermal")  # not a polyscope name
     assert other.shape == (colormaps.LUT_SIZE, 4)
     assert len(list(cache_dir.glob("colormap-*.npy"))) == 1
+
+
+def test_derived_arrays_of_builtins_are_kept_and_of_user_materials_not(cache_dir, monkeypatch):
+    calls = []
+
+    def build():
+        calls.append(1)
+        return np.arange(6, dtype=np.float32)
+
+    first = materials.derived_array("thing", "clay", build, np.float32, b"code v1")
+    again = materials.derived_array("thing", "clay", build, np.float32, b"code v1")
+    assert np.array_equal(first, again) and len(calls) == 1
+    materials.derived_array("thing", "clay", build, np.float32, b"code v2")  # new code
+    assert len(calls) == 2 and len(list(cache_dir.glob("thing-*.npy"))) == 2
+    monkeypatch.setitem(materials._user_materials, "mine", np.zeros((4, 2, 2, 3), np.float32))
+    for _ in range(2):
+        assert materials.derived_array("thing", "mine", build, np.float32).tolist() == \
+            list(range(6))
+    assert len(calls) == 4 and len(list(cache_dir.glob("thing-*.npy"))) == 2
+
+
+def test_separability_of_builtins_comes_back_from_the_cache(cache_dir):
+    materials._separable.cache_clear()
+    assert materials.is_separable("wax") is materials._codes_separable("wax") is True
+    (entry,) = cache_dir.glob("matcap-separable-*.npy")
+    assert np.load(entry).tolist() == [True]
+    materials._separable.cache_clear()

@@ -64,6 +64,15 @@ def _builtin_images(name: str) -> np.ndarray:
                                np.float32)
 
 
+def derived_array(kind: str, name: str, build, dtype, *code: bytes) -> np.ndarray:
+    """``build()``, an array computed from a material's images. For a built-in material it
+    is kept in the user cache, keyed by its images' key and ``code`` (the source that
+    computes it), so a first frame reads it instead of computing it."""
+    if name in _user_materials:
+        return np.ascontiguousarray(build(), dtype=dtype)
+    return _cache.cached_array(kind, (*_builtin_key(name), *code), build, dtype)
+
+
 def _builtin_key(name: str) -> tuple:
     from . import matcap
 
@@ -80,6 +89,11 @@ def is_separable(name: str) -> bool:
 
 @functools.lru_cache(maxsize=64)
 def _separable(name: str, version: int) -> bool:
+    return bool(derived_array("matcap-separable", name,
+                              lambda: np.array([_codes_separable(name)]), np.bool_)[0])
+
+
+def _codes_separable(name: str) -> bool:
     codes = material_srgb_u8(name)
     red, green, blue, black = (codes[i] for i in range(4))
     return bool(np.array_equal(red[..., 1:], black[..., 1:])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import threading
 from dataclasses import dataclass
 
 import wgpu
@@ -58,15 +59,63 @@ def _pick_adapter() -> wgpu.GPUAdapter:
 
 def reset_device() -> None:
     """Forget the shared device: the next :func:`get_device` requests a new one."""
-    global _current
-    _current = None
+    global _current, _pending
+    _current = _pending = None
+
+
+class _DeviceRequest(threading.Thread):
+    """The shared device made on a thread: wgpu-native releases the GIL while it starts
+    the driver and opens the device, so the caller can go on importing meanwhile."""
+
+    def __init__(self) -> None:
+        super().__init__(name="sciscope-device", daemon=True)
+        self.info: DeviceInfo | None = None
+        self.error: BaseException | None = None
+
+    def run(self) -> None:
+        try:
+            self.info = _create_device()
+        except BaseException as exc:  # handed to the thread that asks for the device
+            self.error = exc
+
+    def result(self) -> DeviceInfo:
+        self.join()
+        if self.error is not None:
+            raise self.error
+        return self.info
+
+
+_pending: _DeviceRequest | None = None
+
+
+def request_device_in_background() -> None:
+    """Start making the shared device on a thread (see :func:`get_device`), unless it
+    exists or is being made."""
+    global _pending
+    if _current is not None or _pending is not None:
+        return
+    import_wgpu_native()
+    from ..core import validation  # noqa: F401  (imported here, not on the thread)
+
+    _pending = _DeviceRequest()
+    _pending.start()
 
 
 def get_device() -> DeviceInfo:
-    """The shared device, created on first use with the limits sciscope relies on."""
-    global _current
+    """The shared device, created on first use with the limits sciscope relies on (or
+    taken from :func:`request_device_in_background`)."""
+    global _current, _pending
     if _current is not None:
         return _current
+    if _pending is not None:
+        request, _pending = _pending, None
+        _current = request.result()
+    else:
+        _current = _create_device()
+    return _current
+
+
+def _create_device() -> DeviceInfo:
     import_wgpu_native()
     try:
         adapter = _pick_adapter()
@@ -89,10 +138,9 @@ def get_device() -> DeviceInfo:
     from ..core import validation  # registration checks arrays against this device
 
     validation.GPU_MAX_BUFFER_BYTES = int(device.limits["max-buffer-size"])
-    _current = DeviceInfo(
+    return DeviceInfo(
         device=device,
         adapter=adapter,
         features=frozenset(features),
         max_storage_binding=int(limits["max-storage-buffer-binding-size"]),
     )
-    return _current

@@ -4,13 +4,20 @@ from __future__ import annotations
 
 import contextlib
 import weakref
+from pathlib import Path
 
 import numpy as np
 import wgpu
 
 from ..core.colormaps import colormap_table
 from ..core.matcap import srgb_to_linear
-from ..core.materials import is_flat, is_separable, material_srgb_u8, material_version
+from ..core.materials import (
+    derived_array,
+    is_flat,
+    is_separable,
+    material_srgb_u8,
+    material_version,
+)
 from ..core.validation import cast_threads
 from .layout import CAMERA, QUANTITY, UniformLayout
 
@@ -282,6 +289,23 @@ def begin_cleared_pass(encoder, color: wgpu.GPUTexture, depth: wgpu.GPUTexture,
 #: the linear value of each 8-bit sRGB code (a lookup: matcaps hold millions of codes)
 _SRGB_U8_LINEAR = srgb_to_linear(np.arange(256, dtype=np.float64) / 255.0)
 _SRGB_U8_LINEAR_F32 = _SRGB_U8_LINEAR.astype(np.float32)
+_SOURCE = Path(__file__).read_bytes()  # part of the key of what the cache keeps for us
+
+
+def _matcap_texels(name: str, separable: bool) -> np.ndarray:
+    """The texture layers of :meth:`SharedResources.matcap_view`."""
+    codes = material_srgb_u8(name)
+    _, h, w, _ = codes.shape
+    if not separable:
+        rgba = np.full((4, h, w, 4), 255, np.uint8)
+        rgba[..., :3] = codes
+        return rgba
+    lut = _SRGB_U8_LINEAR  # only the channels used
+    black = lut[codes[3]]
+    tint = np.stack([lut[codes[c, ..., c]] for c in range(3)], axis=-1) - black
+    rgba = np.ones((2, h, w, 4), np.float16)
+    rgba[0, ..., :3], rgba[1, ..., :3] = tint, black
+    return rgba
 
 
 #: how many (material, color) blends stay on the GPU
@@ -340,19 +364,11 @@ class SharedResources:
         cached = self._matcaps.get(name)
         if cached is not None and cached[0] == version:
             return cached[1]
-        codes = material_srgb_u8(name)
-        _, h, w, _ = codes.shape
-        if is_separable(name):
-            lut = _SRGB_U8_LINEAR  # only the channels used: a first frame waits on this
-            black = lut[codes[3]]
-            tint = np.stack([lut[codes[c, ..., c]] for c in range(3)], axis=-1) - black
-            rgba = np.ones((2, h, w, 4), np.float16)
-            rgba[0, ..., :3], rgba[1, ..., :3] = tint, black
-            fmt, texel = "rgba16float", 8
-        else:
-            rgba = np.full((4, h, w, 4), 255, np.uint8)
-            rgba[..., :3] = codes
-            fmt, texel = "rgba8unorm-srgb", 4
+        separable = is_separable(name)
+        rgba = derived_array("matcap-texels", name, lambda: _matcap_texels(name, separable),
+                             np.float16 if separable else np.uint8, _SOURCE)
+        fmt, texel = ("rgba16float", 8) if separable else ("rgba8unorm-srgb", 4)
+        _, h, w, _ = rgba.shape
         layers = rgba.shape[0]
         tex = self.device.create_texture(
             label=f"matcap {name}", size=(w, h, layers), format=fmt,

@@ -1,0 +1,59 @@
+"""init() opens the device on a thread while the render modules import."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+pytestmark = pytest.mark.render
+
+
+def _run(code: str, **env: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)],
+                          env={**os.environ, **env}, capture_output=True, text=True,
+                          timeout=180)
+
+
+def test_init_renders_with_the_device_made_on_the_thread():
+    out = _run("""
+        import threading
+        import numpy as np
+        import sciscope as ps
+        from sciscope.render import device
+
+        made_on = []
+        create = device._create_device
+        device._create_device = lambda: (made_on.append(threading.current_thread().name),
+                                         create())[1]
+        ps.init()
+        from sciscope.render.engine import get_engine
+        assert get_engine().info is device.get_device()
+        ps.set_window_size(64, 48)
+        ps.set_ground_plane_mode("none")
+        ps.register_point_cloud("p", np.zeros((1, 3)), radius=0.3, color=(1, 0, 0))
+        img = ps.screenshot_to_buffer(transparent_bg=False)
+        print("MADE_ON", made_on, "CENTER", img[24, 32, :3].tolist())
+    """)
+    assert out.returncode == 0, out.stderr
+    assert "MADE_ON ['sciscope-device']" in out.stdout
+    red, green, blue = map(int, out.stdout.split("CENTER")[1].strip(" []\n").split(","))
+    assert red > 100 and green < 60 and blue < 60
+
+
+def test_an_error_on_the_thread_reaches_the_caller_of_init():
+    out = _run("""
+        import sciscope as ps
+        from sciscope.render import device
+        try:
+            ps.init()
+        except RuntimeError as exc:
+            print("ERROR", exc)
+        print("PENDING", device._pending, "CURRENT", device._current)
+    """, SCISCOPE_ADAPTER="no-such-adapter-anywhere")
+    assert out.returncode == 0, out.stderr
+    assert "ERROR SCISCOPE_ADAPTER='no-such-adapter-anywhere' matches no adapter" in out.stdout
+    assert "PENDING None CURRENT None" in out.stdout
