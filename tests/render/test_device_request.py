@@ -8,6 +8,7 @@ import sys
 import textwrap
 
 import pytest
+import wgpu
 
 pytestmark = pytest.mark.render
 
@@ -25,10 +26,13 @@ def test_init_renders_with_the_device_made_on_the_thread():
         import sciscope as ps
         from sciscope.render import device
 
-        made_on = []
-        create = device._create_device
+        import sciscope.render.warm_up as warm
+
+        made_on, warmed_on = [], []
+        create, warm_up = device._create_device, warm.warm_up
         device._create_device = lambda: (made_on.append(threading.current_thread().name),
                                          create())[1]
+        warm.warm_up = lambda d: (warm_up(d), warmed_on.append(threading.current_thread().name))
         ps.init()
         from sciscope.render.engine import get_engine
         assert get_engine().info is device.get_device()
@@ -36,10 +40,13 @@ def test_init_renders_with_the_device_made_on_the_thread():
         ps.set_ground_plane_mode("none")
         ps.register_point_cloud("p", np.zeros((1, 3)), radius=0.3, color=(1, 0, 0))
         img = ps.screenshot_to_buffer(transparent_bg=False)
-        print("MADE_ON", made_on, "CENTER", img[24, 32, :3].tolist())
+        for thread in threading.enumerate():
+            if thread.name == "sciscope-device":
+                thread.join()
+        print("MADE_ON", made_on, "WARMED_ON", warmed_on, "CENTER", img[24, 32, :3].tolist())
     """)
     assert out.returncode == 0, out.stderr
-    assert "MADE_ON ['sciscope-device']" in out.stdout
+    assert "MADE_ON ['sciscope-device'] WARMED_ON ['sciscope-device']" in out.stdout
     red, green, blue = map(int, out.stdout.split("CENTER")[1].strip(" []\n").split(","))
     assert red > 100 and green < 60 and blue < 60
 
@@ -57,3 +64,15 @@ def test_an_error_on_the_thread_reaches_the_caller_of_init():
     assert out.returncode == 0, out.stderr
     assert "ERROR SCISCOPE_ADAPTER='no-such-adapter-anywhere' matches no adapter" in out.stdout
     assert "PENDING None CURRENT None" in out.stdout
+
+
+def test_the_warm_up_leaves_the_device_working():
+    from sciscope.render.device import get_device
+    from sciscope.render.warm_up import warm_up
+
+    device = get_device().device
+
+    warm_up(device)  # a second time, on the tests' device: nothing left bound or mapped
+    buffer = device.create_buffer_with_data(data=b"\x01\x02\x03\x04",
+                                            usage=wgpu.BufferUsage.COPY_SRC)
+    assert bytes(device.queue.read_buffer(buffer)) == b"\x01\x02\x03\x04"

@@ -65,27 +65,40 @@ def reset_device() -> None:
 
 class _DeviceRequest(threading.Thread):
     """The shared device made on a thread: wgpu-native releases the GIL while it starts
-    the driver and opens the device, so the caller can go on importing meanwhile."""
+    the driver and opens the device, so the caller can go on importing meanwhile. The
+    thread then does the driver's one-time work (render/warm_up.py) while the caller
+    sets up the engine. It is not a daemon: an exit waits for it."""
 
     def __init__(self) -> None:
-        super().__init__(name="sciscope-device", daemon=True)
+        super().__init__(name="sciscope-device")
         self.info: DeviceInfo | None = None
         self.error: BaseException | None = None
+        self.ready = threading.Event()
 
     def run(self) -> None:
         try:
             self.info = _create_device()
         except BaseException as exc:  # handed to the thread that asks for the device
             self.error = exc
+        finally:
+            self.ready.set()
+        if self.info is None:
+            return
+        from .warm_up import warm_up
+
+        try:
+            warm_up(self.info.device)
+        except Exception:  # only a head start: the first frame does this work otherwise
+            pass
 
     def result(self) -> DeviceInfo:
-        self.join()
+        self.ready.wait()
         if self.error is not None:
             raise self.error
         return self.info
 
 
-_pending: _DeviceRequest | None = None
+_pending: _DeviceRequest | None = None  # started, not yet taken by get_device
 
 
 def request_device_in_background() -> None:

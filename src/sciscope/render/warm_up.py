@@ -1,0 +1,67 @@
+"""One-time driver work done on the device thread before the first frame needs it.
+
+A driver sets up much of itself on first use: the memory kinds behind mappable and
+device buffers and textures, its shader compiler, the first submit. On an NVIDIA
+driver the first mappable buffer took ~45 ms to create and its first map ~85 ms, the
+next ones well under 1 ms. Doing each once here, while the caller goes on, takes that
+time off the first frame.
+"""
+
+from __future__ import annotations
+
+import wgpu
+
+_SHADER = """
+@vertex fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {
+    return vec4f(f32(i & 1u), f32(i >> 1u), 0.5, 1.0);
+}
+@fragment fn fs_main() -> @location(0) vec4f { return vec4f(1.0); }
+@group(0) @binding(0) var<storage, read_write> data: array<u32>;
+@compute @workgroup_size(1) fn cs_main() { data[0] = 1u; }
+"""
+
+
+def warm_up(device: wgpu.GPUDevice) -> None:
+    """Create, use and drop one object of each kind a first frame makes."""
+    bu, tu = wgpu.BufferUsage, wgpu.TextureUsage
+    module = device.create_shader_module(label="warm-up", code=_SHADER)
+    render = device.create_render_pipeline(
+        label="warm-up", layout="auto",
+        vertex={"module": module, "entry_point": "vs_main"},
+        fragment={"module": module, "entry_point": "fs_main",
+                  "targets": [{"format": "rgba8unorm"}]},
+        primitive={"topology": "triangle-list"},
+        depth_stencil={"format": "depth32float", "depth_write_enabled": True,
+                       "depth_compare": "less"},
+    )
+    compute = device.create_compute_pipeline(
+        label="warm-up", layout="auto", compute={"module": module, "entry_point": "cs_main"})
+    storage = device.create_buffer(size=256, usage=bu.STORAGE | bu.COPY_SRC | bu.COPY_DST)
+    device.queue.write_buffer(storage, 0, bytes(256))
+    readback = device.create_buffer(size=256, usage=bu.MAP_READ | bu.COPY_DST)
+    color = device.create_texture(size=(4, 4, 1), format="rgba8unorm",
+                                  usage=tu.RENDER_ATTACHMENT | tu.COPY_SRC)
+    depth = device.create_texture(size=(4, 4, 1), format="depth32float",
+                                  usage=tu.RENDER_ATTACHMENT)
+    group = device.create_bind_group(layout=compute.get_bind_group_layout(0),
+                                     entries=[{"binding": 0, "resource": {"buffer": storage}}])
+    encoder = device.create_command_encoder(label="warm-up")
+    cpass = encoder.begin_compute_pass()
+    cpass.set_pipeline(compute)
+    cpass.set_bind_group(0, group)
+    cpass.dispatch_workgroups(1)
+    cpass.end()
+    rpass = encoder.begin_render_pass(
+        color_attachments=[{"view": color.create_view(), "load_op": "clear",
+                            "store_op": "store", "clear_value": (0, 0, 0, 0)}],
+        depth_stencil_attachment={"view": depth.create_view(), "depth_clear_value": 1.0,
+                                  "depth_load_op": "clear", "depth_store_op": "store"})
+    rpass.set_pipeline(render)
+    rpass.draw(3)
+    rpass.end()
+    encoder.copy_buffer_to_buffer(storage, 0, readback, 0, 256)
+    device.queue.submit([encoder.finish()])
+    readback.map_sync("read")
+    readback.unmap()
+    for obj in (storage, readback, color, depth):
+        obj.destroy()
