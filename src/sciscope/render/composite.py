@@ -6,6 +6,7 @@ import numpy as np
 import wgpu
 
 from ..core.matcap import srgb_to_linear
+from . import pipeline_builds
 from .layout import COMPOSITE
 from .resources import BU, SS, TU, create_uniform, uniform_entry, write_if_changed
 from .shader import shader_module
@@ -38,13 +39,14 @@ class CompositePass:
         self._bind: tuple | None = None
 
     def _pipeline(self, target_format: str, transparent_bg: bool, occlusion: bool,
-                  ssaa: int, gamma_power: bool) -> wgpu.GPURenderPipeline:
+                  ssaa: int, gamma_power: bool, soon: bool = False) -> wgpu.GPURenderPipeline:
         key = (target_format, transparent_bg, occlusion, ssaa, gamma_power)
-        if key not in self._pipelines:
+
+        def build() -> wgpu.GPURenderPipeline:
             module = shader_module(self.device, "composite.wgsl")
             layout = self.device.create_pipeline_layout(bind_group_layouts=[self.layout])
             encode = not target_format.endswith("-srgb")
-            self._pipelines[key] = self.device.create_render_pipeline(
+            return self.device.create_render_pipeline(
                 label="composite", layout=layout,
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={
@@ -56,7 +58,16 @@ class CompositePass:
                 },
                 primitive={"topology": "triangle-list"},
             )
-        return self._pipelines[key]
+
+        if soon:
+            return pipeline_builds.start(self._pipelines, key, build)
+        return pipeline_builds.made(self._pipelines, key, build)
+
+    def prefetch(self, target_format: str, scene, ssaa: int, transparent_bg: bool,
+                 occlusion: bool) -> None:
+        """Start building the pipeline :meth:`encode` will use with these arguments."""
+        self._pipeline(target_format, transparent_bg, occlusion, ssaa,
+                       DISPLAY_GAMMA / scene.options.gamma != 1.0, soon=True)
 
     def encode(self, encoder, scene_color: wgpu.GPUTexture, target: wgpu.GPUTextureView,
                target_format: str, scene, ssaa: int, transparent_bg: bool,

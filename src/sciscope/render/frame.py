@@ -199,11 +199,18 @@ class FrameGraph:
         frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls, sw, sh,
                              splats=self.splats)
         draw_scene = bool(scene.options.render_scene)  # set_render_scene(False): no 3D
+        draw_ground = draw_scene and scene.options.ground_plane_mode != "none" and \
+            len(scene.registry)
+        mode = scene.options.transparency_mode  # 'none': everything drawn opaque
+        # The frame-wide pipelines build on worker threads while the structures' own are
+        # made (a first frame's; see pipeline_builds.py).
+        self.composite.prefetch(target_format, scene, ssaa, transparent_bg,
+                                draw_scene and scene.options.ssao_enabled)
+        if draw_ground and mode != "pretty":
+            self.ground.prefetch(scene)
         shown = self._sync_renderers(frame, batch=True) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
         color, depth = self._scene_targets(sw, sh)
-
-        mode = scene.options.transparency_mode  # 'none': everything drawn opaque
 
         def translucent(r: StructureRenderer) -> bool:
             return mode != "none" and r.is_transparent()
@@ -215,8 +222,6 @@ class FrameGraph:
             (r for r in shown if translucent(r)),
             key=lambda r: -float(np.linalg.norm(np.mean(r.structure.bounding_box(), 0) - eye)),
         )
-        draw_ground = draw_scene and scene.options.ground_plane_mode != "none" and \
-            len(scene.registry)
         # 'pretty': the ground, translucent render images and drawn slice planes are peeled
         # with the structures.
         peel = mode == "pretty" and (bool(transparent) or (

@@ -12,6 +12,7 @@ import numpy as np
 import wgpu
 
 from ..core.camera import axis_vector
+from . import pipeline_builds
 from .ground_effects import GROUND_MODE_CODES, REFLECTION_WEIGHT
 from .layout import GROUND
 from .renderer import ALPHA_BLEND, OPAQUE_BLEND
@@ -32,20 +33,21 @@ class GroundRenderer:
         )
         self._pipelines: dict[tuple[bool, int], wgpu.GPURenderPipeline] = {}
 
-    def _get_pipeline(self, peel: bool, mode: int) -> wgpu.GPURenderPipeline:
+    def _get_pipeline(self, peel: bool, mode: int,
+                      soon: bool = False) -> wgpu.GPURenderPipeline:
         """The scene-pass pipeline of a mode (blended, no depth write), or the depth-peeling
-        layer one (premultiplied, writing depth so each layer keeps its nearest fragment)."""
-        key = (peel, mode)
-        if key not in self._pipelines:
-            from .frame import DEPTH_FORMAT, HDR_FORMAT
-            from .shader import shader_module
+        layer one (premultiplied, writing depth so each layer keeps its nearest fragment).
+        ``soon``: only start building it on a worker thread."""
+        from .frame import DEPTH_FORMAT, HDR_FORMAT
+        from .shader import shader_module
 
+        def build() -> wgpu.GPURenderPipeline:
             module = shader_module(self.device, "ground.wgsl")
             layout = self.device.create_pipeline_layout(
                 bind_group_layouts=[self.shared.camera_layout, self.layout,
                                     self.effects.layout]
             )
-            self._pipelines[key] = self.device.create_render_pipeline(
+            return self.device.create_render_pipeline(
                 label="ground peel" if peel else "ground", layout=layout,
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={"module": module, "entry_point": "fs_main",
@@ -56,7 +58,14 @@ class GroundRenderer:
                 depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": peel,
                                "depth_compare": "less"},
             )
-        return self._pipelines[key]
+
+        slot = pipeline_builds.start if soon else pipeline_builds.made
+        return slot(self._pipelines, (peel, mode), build)
+
+    def prefetch(self, scene) -> None:
+        """Start building the scene-pass pipeline of the ground's current mode."""
+        self._get_pipeline(False, GROUND_MODE_CODES[scene.options.ground_plane_mode],
+                           soon=True)
 
     def draw_layer(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
         """Draw the ground into one depth-peeling layer (render/peel.py)."""

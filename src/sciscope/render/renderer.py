@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+from concurrent.futures import Future
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -12,6 +13,7 @@ import wgpu
 from ..core.materials import material_constants
 from ..core.slice_plane import ignore_mask
 from ..structures.structure import Structure
+from . import pipeline_builds
 from .class_table import ClassTable
 from .layout import STRUCTURE
 from .quantity import QuantityBinding, quantity_constants
@@ -186,19 +188,21 @@ class StructureRenderer:
         self._bind_key = key
 
     def structure_pipeline(self, pass_kind: str, frame: FrameContext, constants: dict,
-                           cull_mode: str = "none",
-                           vertex_input: VertexInput | None = None) -> wgpu.GPURenderPipeline:
-        """This renderer's pipeline variant for a pass and its constants (cached)."""
+                           cull_mode: str = "none", vertex_input: VertexInput | None = None,
+                           soon: bool = False) -> wgpu.GPURenderPipeline:
+        """This renderer's pipeline variant for a pass and its constants (cached).
+        ``soon``: a new one may be handed out as a Future still being built."""
         pkey = (pass_kind, frame.peel, cull_mode, vertex_input, *constants.items())
         pipeline = self._pipelines.get(pkey)
         if pipeline is None:
-            pipeline = build_pipeline(
+            pipeline = self._pipelines[pkey] = build_pipeline(
                 frame, self.shader,
                 [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
                 constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
-                cull_mode=cull_mode, vertex_input=vertex_input,
+                cull_mode=cull_mode, vertex_input=vertex_input, soon=soon,
             )
-            self._pipelines[pkey] = pipeline
+        if isinstance(pipeline, Future) and (not soon or pipeline.done()):
+            pipeline = pipeline_builds.resolved(pipeline, self._pipelines, pkey)
         return pipeline
 
     def begin_direct_draws(self, pass_kind: str, rpass, frame: FrameContext,
@@ -220,12 +224,13 @@ class StructureRenderer:
         uint32 indices; ``vertex_buffers`` feed ``vertex_input``'s attributes, in order).
         ``indirect``: the counts come from this buffer's draw_indexed_indirect arguments
         instead (with ``index_buffer``)."""
+        batched = isinstance(rpass, BatchedPass)  # recorded at its flush: built meanwhile
         pipeline = self.structure_pipeline(pass_kind, frame, constants, cull_mode,
-                                           vertex_input)
+                                           vertex_input, soon=batched)
         groups = (frame.camera_bind_group, self.bind_group, self.quantity.bind_group)
         item = (pipeline, *groups, vertices, instances, first_vertex, first_instance,
                 index_buffer, tuple(vertex_buffers), indirect)
-        if isinstance(rpass, BatchedPass):
+        if batched:
             rpass.add(item)
             return
         # Replayed from a render bundle: one call per frame instead of five, re-recorded only
@@ -304,11 +309,11 @@ class BatchedPass:
             return
         # One cached bundle per run of gathered draws (a direct draw splits the runs).
         slot = (self._kind, self.runs)
-        items = tuple(self._items)
+        items = tuple((pipeline_builds.resolved(item[0]), *item[1:]) for item in self._items)
         cached = self._cache.get(slot)
         if cached is None or cached[0] != items:
             cached = self._cache[slot] = (items, record_bundle(self._device, self._kind,
-                                                               self._items))
+                                                               items))
         self._items = []
         self.runs += 1
         self._rpass.execute_bundles([cached[1]])
@@ -370,13 +375,15 @@ PULLED = VertexInput("vs_main")
 def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constants: dict,
                    transparent: bool, cull_mode: str = "none", pick: bool = False,
                    vertex_input: VertexInput | None = None,
-                   fragment_entry: str = "fs_main") -> wgpu.GPURenderPipeline:
+                   fragment_entry: str = "fs_main", soon: bool = False) -> wgpu.GPURenderPipeline:
     """A scene-pass pipeline of an entry shader, shared through the per-device cache.
 
     ``pick``: the pick-pass variant, the same vertex stage with the entry's ``fs_pick``
     writing ids into the pick target (see snippets/pick.wgsl). ``vertex_input``: a vertex
     entry point fed by vertex buffers (default: ``vs_main``, which pulls from storage).
-    ``fragment_entry``: the fragment entry point of the scene-pass variant.
+    ``fragment_entry``: the fragment entry point of the scene-pass variant. ``soon``: a new
+    pipeline is built on a worker thread and a Future of it returned (see
+    pipeline_builds.py).
     """
     from .frame import DEPTH_FORMAT, HDR_FORMAT
     from .pick import PICK_FORMAT
@@ -414,4 +421,4 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
                            "depth_compare": "less"},
         )
 
-    return frame.shared.pipeline(key, build)
+    return (frame.shared.pipeline_soon if soon else frame.shared.pipeline)(key, build)

@@ -19,6 +19,7 @@ from ..core.materials import (
     material_version,
 )
 from ..core.validation import cast_threads
+from . import pipeline_builds
 from .layout import CAMERA, QUANTITY, UniformLayout
 
 BU = wgpu.BufferUsage
@@ -487,8 +488,9 @@ class SharedResources:
     # --- pipelines --------------------------------------------------------------------
     def pipeline(self, key: tuple, build) -> wgpu.GPURenderPipeline:
         """Pipelines shared by every renderer asking with the same key."""
-        pipe = self._pipelines.get(key)
-        if pipe is None:
-            pipe = build()
-            self._pipelines[key] = pipe
-        return pipe
+        return pipeline_builds.made(self._pipelines, key, build)
+
+    def pipeline_soon(self, key: tuple, build):
+        """:meth:`pipeline`, or a Future of it built on a worker thread (for draws that
+        are recorded later: see renderer.BatchedPass)."""
+        return pipeline_builds.start(self._pipelines, key, build)
