@@ -109,18 +109,19 @@ def save_image(img: np.ndarray, path: str, fmt: str = "PNG") -> None:
     """Write an RGBA uint8 image atomically (temporary file, then rename)."""
     import tempfile
 
-    from PIL import Image
-
-    pil = Image.fromarray(img, "RGBA")
-    if fmt in ("JPEG", "BMP"):
-        pil = pil.convert("RGB")
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix=".sciscope-", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "wb") as fh:
-            # PNG: zlib level 1 writes a frame several times faster than the default 6,
-            # for files about a third larger
-            pil.save(fh, format=fmt, **({"compress_level": 1} if fmt == "PNG" else {}))
+            if fmt == "PNG":
+                from ._png import encode_png
+
+                fh.write(encode_png(img))
+            else:
+                from PIL import Image
+
+                pil = Image.fromarray(img, "RGBA")
+                (pil.convert("RGB") if fmt in ("JPEG", "BMP") else pil).save(fh, format=fmt)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual file mode
