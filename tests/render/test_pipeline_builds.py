@@ -39,28 +39,3 @@ def test_first_frame_pipelines_come_from_worker_threads(offscreen_128, monkeypat
     assert np.array_equal(first, again)
     assert (first[..., :3].astype(int).sum(-1) > 0).sum() > 500
 
-
-def test_a_splatted_cloud_builds_its_compute_stages_on_worker_threads(offscreen_128,
-                                                                      monkeypatch):
-    device = get_engine().device
-    create = device.create_compute_pipeline
-    made_on = []
-
-    def recording(**kwargs):
-        made_on.append((kwargs.get("label"), threading.current_thread().name))
-        return create(**kwargs)
-
-    monkeypatch.setattr(device, "create_compute_pipeline", recording)
-    shared = get_engine().frame_graph.shared
-    for key in [k for k in shared._pipelines if "splat" in str(k[0])]:
-        del shared._pipelines[key]
-    ps.set_ground_plane_mode("none")
-    points = np.random.default_rng(3).normal(size=(40_000, 3))
-    ps.register_point_cloud("p", points, radius=0.004)
-    first = ps.screenshot_to_buffer(transparent_bg=False)
-    assert get_engine().frame_graph.splats.active  # the cloud was splatted
-    stages = {label.split()[-1] for label, thread in made_on
-              if thread.startswith("sciscope-pipeline")}
-    assert "cs_depth" in stages, made_on
-    monkeypatch.setattr(device, "create_compute_pipeline", create)
-    assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))

@@ -275,17 +275,14 @@ class Splats:
             else:
                 cpass.dispatch_workgroups(*state.phase_dispatch(phase))
 
-        steps = []
         for phase in (TILE_SAMPLE, TILE_REST) if tiled else (TILE_ALL,):
             if phase == TILE_REST:
-                steps.append((*work[0], "cs_tiles", TILE_ALL))
-            steps += [(r, state, "cs_depth", phase) for r, state in work]
+                dispatch(*work[0], "cs_tiles")
+            for r, state in work:
+                dispatch(r, state, "cs_depth", phase)
         if not packed:
-            steps += [(r, state, "cs_id", TILE_ALL) for r, state in work]
-        for r, _, stage, phase in steps:  # new pipelines build at once (pipeline_builds.py)
-            self._compute_pipeline(frame, r, stage, phase, tiled, soon=True)
-        for step in steps:
-            dispatch(*step)
+            for r, state in work:
+                dispatch(r, state, "cs_id")
         cpass.end()
 
     def draws(self, renderer, frame) -> bool:
@@ -304,15 +301,10 @@ class Splats:
                   state.groups[1])
         layouts = self._layouts(renderer)
         constants = {**constants, **renderer.splat_constants(frame)}
-
-        def pipeline(vertex_input: VertexInput, fragment: str, soon: bool = False):
-            return build_pipeline(frame, self._shader(renderer), layouts, constants, False,
-                                  vertex_input=vertex_input, fragment_entry=fragment,
-                                  soon=soon)
-
-        pipeline(RESOLVE, "fs_resolve", soon=True)  # a new one builds while LISTED's is made
         for vertex_input, fragment in ((LISTED, "fs_main"), (RESOLVE, "fs_resolve")):
-            rpass.set_pipeline(pipeline(vertex_input, fragment))
+            rpass.set_pipeline(build_pipeline(frame, self._shader(renderer), layouts, constants,
+                                              False, vertex_input=vertex_input,
+                                              fragment_entry=fragment))
             if vertex_input is LISTED:  # the groups stay bound for the resolve
                 for i, g in enumerate(groups):
                     rpass.set_bind_group(i, g)
@@ -330,10 +322,8 @@ class Splats:
             defines += ("SPLAT_TOGETHER",)
         return variant(renderer.splat_shader, *defines)
 
-    def _compute_pipeline(self, frame, renderer, stage: str, phase: int, tiled: bool,
-                          soon: bool = False) -> wgpu.GPUComputePipeline:
-        """A compute stage's pipeline (``soon``: a new one is only started, on a worker
-        thread, and a Future of it returned)."""
+    def _compute_pipeline(self, frame, renderer, stage: str, phase: int,
+                          tiled: bool) -> wgpu.GPUComputePipeline:
         constants = {**renderer.splat_constants(frame), "SPLAT_PHASE": phase,
                      "SPLAT_ID_TILES": tiled and stage == "cs_id"}
         layouts = self._layouts(renderer, compute=True)
@@ -349,7 +339,7 @@ class Splats:
                 compute={"module": shader_module(self.device, shader), "entry_point": stage,
                          "constants": constants})
 
-        return (self.shared.pipeline_soon if soon else self.shared.pipeline)(key, build)
+        return self.shared.pipeline(key, build)
 
     def release(self) -> None:
         for _, state in self._structures.values():
