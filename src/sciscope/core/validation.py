@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from .blas import sum_of_squares
+
 
 def _physical_memory() -> int | None:
     try:
@@ -175,7 +177,7 @@ def _fits_float32(values: np.ndarray) -> bool:
     ``abs(values).max()`` for 300 values. NaN and inf make the sum fail the test, and a
     sum within range bounds every square. A sum beyond it (coordinates beyond ~1e19)
     answers False, and the caller's exact checks decide."""
-    return bool(np.vdot(values, values) <= _FLOAT32_MAX_SQUARED)
+    return bool(sum_of_squares(values) <= _FLOAT32_MAX_SQUARED)
 
 
 #: arrays of at least this many values are cast by several threads (numpy's casts release

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..core.blas import row_squared_lengths
 from ..core.materials import check_material
 from ..core.options import Options, Scaled, option
 from ..core.typing import VectorType
@@ -34,9 +35,6 @@ if TYPE_CHECKING:
 STANDARD_LENGTH = 0.02
 DEFAULT_RADIUS = 0.0025
 MAX_SYMMETRY = 64
-
-
-_ONES3 = np.ones(3, np.float32)
 
 
 @dataclass
@@ -90,9 +88,8 @@ class VectorQuantity(Quantity):
         """Store (k, n, 3) arrows: k symmetric copies of one arrow per element."""
         self.arrows = np.ascontiguousarray(arrows, dtype=np.float32)
         self.arrows.setflags(write=False)
-        # Squared lengths by a product with ones (BLAS): 4x faster than einsum's short axis.
         with np.errstate(over="ignore"):  # arrows beyond ~1e19: inf, as the sum would be
-            squares = np.square(self.arrows) @ _ONES3
+            squares = row_squared_lengths(self.arrows)
         self.max_length = float(np.sqrt(squares.max())) if squares.size else 0.0
         self.data_version += 1
 

@@ -412,7 +412,9 @@ class SharedResources:
         c = np.clip(srgb_to_linear(color), 0.0, 1.0)
         weights = np.array([c[0], c[1], c[2], 1.0 - c.sum()], np.float32)
         _, h, w, _ = layers.shape
-        blend = (weights @ layers.reshape(4, -1)).reshape(h, w, 3)
+        # einsum, not a BLAS product: that would split over threads that then spin (see
+        # core/blas.py)
+        blend = np.einsum("k,kn->n", weights, layers.reshape(4, -1)).reshape(h, w, 3)
         rgba = np.ones((h, w, 4), np.float16)
         rgba[..., :3] = blend
         tex = self.device.create_texture(

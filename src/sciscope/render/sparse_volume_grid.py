@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core.blas import affine
 from ..structures.sparse_volume_grid import SparseVolumeGrid
 from ..structures.volume_slice import cell_topology, kept_cells
 from .renderer import register_renderer
@@ -47,7 +48,7 @@ class SparseVolumeGridRenderer(VolumeMeshRenderer):
             keep = np.ones(n_cells, bool)
             if planes and whole:
                 m = grid.options.transform.astype(np.float64)
-                world = grid.vertices.astype(np.float64) @ m[:3, :3].T + m[:3, 3]
+                world = affine(grid.vertices.astype(np.float64), m)
                 keep = kept_cells(world, grid.cells, planes)
             own = np.arange(8 * n_cells, dtype=np.int64).reshape(n_cells, 8)
             self._corners = corners.astype(np.float32)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
+from ..core.blas import affine
 from ..core.bounds import column_min_max
 from ..core.materials import material_constants
 from ..quantities import VectorQuantity
@@ -149,7 +150,7 @@ class VectorDrawer(QuantityDrawer):
             anchors = np.asarray(q.structure.element_positions(q.defined_on), np.float64)
             tips = anchors[None] + q.length_factor(frame.length_scale) * q.arrows
             ends = np.concatenate([anchors, tips.reshape(-1, 3)])
-            ends = ends @ transform[:3, :3].T + transform[:3, 3]
+            ends = affine(ends, transform)
             self._bounds = column_min_max(ends) if len(ends) else None
             self._bounds_key = key
         return self._bounds

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core.blas import affine
 from ..structures.polygons import NO_EDGE
 from ..structures.volume_mesh import VolumeMesh
 from ..structures.volume_slice import cell_topology, kept_cells, slice_polygons
@@ -85,7 +86,7 @@ class VolumeMeshRenderer(SurfaceMeshRenderer):
                tuple((tuple(n), o) for n, o in planes))
         if key != self._cull_key:
             m = mesh.options.transform.astype(np.float64)
-            world = mesh.vertices.astype(np.float64) @ m[:3, :3].T + m[:3, 3]
+            world = affine(mesh.vertices.astype(np.float64), m)
             self._topology, self._slice = None, None
             if planes and whole:
                 keep = kept_cells(world, mesh.cells, planes)
@@ -108,7 +109,7 @@ class VolumeMeshRenderer(SurfaceMeshRenderer):
             return np.zeros((0, 3), np.float32)
         world = sp.points + sp.normal * (1e-4 * length_scale)
         inv = np.linalg.inv(model)
-        return (world @ inv[:3, :3].T + inv[:3, 3]).astype(np.float32)
+        return affine(world, inv).astype(np.float32)
 
     def vertex_arrays(self, normals: bool = True) -> tuple:
         mesh: VolumeMesh = self.structure
