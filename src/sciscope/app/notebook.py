@@ -76,13 +76,10 @@ def _show_in_notebook(win: _Window, frames: int | None) -> None:
 def _image_html(img: np.ndarray) -> str:
     """An ``<img>`` holding ``img`` (H, W, 4) uint8 as an inline PNG."""
     import base64
-    import io
 
-    from PIL import Image
+    from .._png import encode_png
 
-    buf = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(img[..., :3])).save(buf, format="PNG")
-    src = base64.b64encode(buf.getvalue()).decode("ascii")
+    src = base64.b64encode(encode_png(img[..., :3])).decode("ascii")
     h, w = img.shape[:2]
     return f'<img src="data:image/png;base64,{src}" width="{w}" height="{h}" />'
 
