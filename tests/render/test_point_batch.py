@@ -78,6 +78,17 @@ def test_batched_clouds_render_the_same_pixels(offscreen_128, batch_switch, proj
         _assert_close(single, batched)
 
 
+def test_untransformed_clouds_among_transformed_ones(offscreen_128, batch_switch):
+    clouds = _clouds()
+    for pc in clouds[::2]:  # the same places, from the points instead of a transform
+        pc.update_point_positions(pc.points @ pc.get_transform()[:3, :3].T
+                                  + pc.get_transform()[:3, 3])
+        pc.set_transform(np.eye(4))
+    single, batched = _both()
+    assert len(_batched()) == N_CLOUDS
+    _assert_close(single, batched)
+
+
 def test_unchanged_frames_upload_nothing(offscreen_128, batch_switch):
     clouds = _clouds()
     ps.screenshot_to_buffer()

@@ -37,6 +37,8 @@ MAX_POINTS = 5_000
 #: vec4f per cloud record (point_batch.wgsl's CLOUD_VEC4)
 CLOUD_VEC4 = 2
 
+_IDENTITY = np.eye(4).tobytes()  # a transform's bytes in the geometry key
+
 
 def batchable(r) -> bool:
     """Whether renderer ``r`` draws a cloud the batch can draw with the same pixels."""
@@ -153,11 +155,15 @@ class PointBatch:
         """World positions and radii (vec4 per point) and the cloud slot of each point."""
         counts = [len(r.structure.points) for r in members]
         points = np.empty((sum(counts), 4), np.float32)
+        if members:  # one copy of all points, then the few clouds that are transformed
+            np.concatenate([r.structure.points for r in members], out=points[:, :3])
+            points[:, 3] = np.repeat(np.array([key[3] for key in geometry_key], np.float32),
+                                     counts)
         start = 0
-        for r, n, (*_, radius) in zip(members, counts, geometry_key, strict=True):
-            t = np.asarray(r.structure.options.transform, np.float64)
-            points[start:start + n, :3] = r.structure.points @ t[:3, :3].T + t[:3, 3]
-            points[start:start + n, 3] = radius
+        for r, n, (_, _, transform, _) in zip(members, counts, geometry_key, strict=True):
+            if transform != _IDENTITY:
+                t = np.asarray(r.structure.options.transform, np.float64)
+                points[start:start + n, :3] = r.structure.points @ t[:3, :3].T + t[:3, 3]
             start += n
         slots = np.repeat(np.arange(len(members), dtype=np.uint32), counts)
         self.positions = write_storage(self.device, self.positions, points, "batch points")

@@ -31,6 +31,10 @@ from .resources import (
 
 #: vertices of a point's billboard (one triangle, point_cloud.wgsl's CORNERS)
 BILLBOARD_VERTICES = 3
+#: group 1; the uniform, positions and radii are also read by the splat passes
+_GROUP_ENTRIES = [uniform_entry(0, STRUCTURE, ALL_STAGES), texture_entry(1, "2d-array"),
+                  sampler_entry(2), storage_entry(3, ALL_STAGES), storage_entry(4, ALL_STAGES),
+                  chunk_base_entry(5)]
 
 
 @register_renderer(PointCloud)
@@ -41,13 +45,7 @@ class PointCloudRenderer(StructureRenderer):
 
     def __init__(self, frame, structure: PointCloud):
         super().__init__(frame, structure)
-        self.group_layout = self.shared.bind_layout(
-            "point cloud",
-            # The uniform, positions and radii are also read by the splat passes.
-            [uniform_entry(0, STRUCTURE, ALL_STAGES), texture_entry(1, "2d-array"),
-             sampler_entry(2), storage_entry(3, ALL_STAGES), storage_entry(4, ALL_STAGES),
-             chunk_base_entry(5)],
-        )
+        self.group_layout = self.shared.bind_layout("point cloud", _GROUP_ENTRIES)
         self.positions: wgpu.GPUBuffer | None = None
         self.radii: wgpu.GPUBuffer | None = None
         self._data_version = -1
