@@ -309,7 +309,9 @@ class BatchedPass:
             return
         # One cached bundle per run of gathered draws (a direct draw splits the runs).
         slot = (self._kind, self.runs)
-        items = tuple((pipeline_builds.resolved(item[0]), *item[1:]) for item in self._items)
+        items = tuple(self._items)
+        if any(type(item[0]) is Future for item in items):  # pipelines still being built
+            items = tuple((pipeline_builds.resolved(item[0]), *item[1:]) for item in items)
         cached = self._cache.get(slot)
         if cached is None or cached[0] != items:
             cached = self._cache[slot] = (items, record_bundle(self._device, self._kind,
