@@ -59,9 +59,7 @@ class CompositePass:
                 primitive={"topology": "triangle-list"},
             )
 
-        if soon:
-            return pipeline_builds.start(self._pipelines, key, build)
-        return pipeline_builds.made(self._pipelines, key, build)
+        return pipeline_builds.fetch(self._pipelines, key, build, soon)
 
     def prefetch(self, target_format: str, scene, ssaa: int, transparent_bg: bool,
                  occlusion: bool) -> None:

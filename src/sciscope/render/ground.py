@@ -38,10 +38,11 @@ class GroundRenderer:
         """The scene-pass pipeline of a mode (blended, no depth write), or the depth-peeling
         layer one (premultiplied, writing depth so each layer keeps its nearest fragment).
         ``soon``: only start building it on a worker thread."""
-        from .frame import DEPTH_FORMAT, HDR_FORMAT
-        from .shader import shader_module
 
         def build() -> wgpu.GPURenderPipeline:
+            from .frame import DEPTH_FORMAT, HDR_FORMAT
+            from .shader import shader_module
+
             module = shader_module(self.device, "ground.wgsl")
             layout = self.device.create_pipeline_layout(
                 bind_group_layouts=[self.shared.camera_layout, self.layout,
@@ -59,8 +60,7 @@ class GroundRenderer:
                                "depth_compare": "less"},
             )
 
-        slot = pipeline_builds.start if soon else pipeline_builds.made
-        return slot(self._pipelines, (peel, mode), build)
+        return pipeline_builds.fetch(self._pipelines, (peel, mode), build, soon)
 
     def prefetch(self, scene) -> None:
         """Start building the scene-pass pipeline of the ground's current mode."""

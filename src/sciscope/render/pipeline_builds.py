@@ -41,6 +41,12 @@ def made(slots: MutableMapping, key: Any, build: Callable[[], Any]) -> Any:
     return value
 
 
+def fetch(slots: MutableMapping, key: Any, build: Callable[[], Any],
+          soon: bool = False) -> Any:
+    """:func:`start` when ``soon`` (the caller takes it later), else :func:`made`."""
+    return (start if soon else made)(slots, key, build)
+
+
 def resolved(value: Any, slots: MutableMapping | None = None, key: Any = None) -> Any:
     """``value``, or the result of the Future it is (kept in ``slots[key]`` if given)."""
     if not isinstance(value, Future):

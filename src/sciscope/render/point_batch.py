@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
+from ..core.blas import affine
 from ..core.materials import material_constants
 from .point_cloud import BILLBOARD_VERTICES, PointCloudRenderer
 from .renderer import build_pipeline
@@ -162,8 +163,8 @@ class PointBatch:
         start = 0
         for r, n, (_, _, transform, _) in zip(members, counts, geometry_key, strict=True):
             if transform != _IDENTITY:
-                t = np.asarray(r.structure.options.transform, np.float64)
-                points[start:start + n, :3] = r.structure.points @ t[:3, :3].T + t[:3, 3]
+                points[start:start + n, :3] = affine(r.structure.points,
+                                                     r.structure.options.transform)
             start += n
         slots = np.repeat(np.arange(len(members), dtype=np.uint32), counts)
         self.positions = write_storage(self.device, self.positions, points, "batch points")

@@ -423,4 +423,4 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
                            "depth_compare": "less"},
         )
 
-    return (frame.shared.pipeline_soon if soon else frame.shared.pipeline)(key, build)
+    return frame.shared.pipeline(key, build, soon)

@@ -488,11 +488,8 @@ class SharedResources:
                                                                           entries=entries))
 
     # --- pipelines --------------------------------------------------------------------
-    def pipeline(self, key: tuple, build) -> wgpu.GPURenderPipeline:
-        """Pipelines shared by every renderer asking with the same key."""
-        return pipeline_builds.made(self._pipelines, key, build)
-
-    def pipeline_soon(self, key: tuple, build):
-        """:meth:`pipeline`, or a Future of it built on a worker thread (for draws that
-        are recorded later: see renderer.BatchedPass)."""
-        return pipeline_builds.start(self._pipelines, key, build)
+    def pipeline(self, key: tuple, build, soon: bool = False) -> wgpu.GPURenderPipeline:
+        """Pipelines shared by every renderer asking with the same key. ``soon``: a new one
+        is built on a worker thread and a Future of it returned (for draws recorded later:
+        see renderer.BatchedPass)."""
+        return pipeline_builds.fetch(self._pipelines, key, build, soon)
