@@ -13,9 +13,11 @@ from pathlib import Path
 # Metrics shown in the table, in order; the JSON file keeps every metric a worker reported.
 TABLE_METRICS = {
     "cold_start": ("wall", "import", "init", "register", "screenshot"),
-    "many_structures": ("register_200", "frame_200", "gpu_frame_200", "register_1000",
-                        "frame_1000", "gpu_frame_1000"),
-    "default": ("register", "first_frame", "frame", "orbit_frame", "gpu_frame", "update_frame"),
+    "many_structures": ("register_200", "first_frame_cold", "first_frame_200", "frame_200",
+                        "gpu_frame_200", "register_1000", "first_frame_1000", "frame_1000",
+                        "gpu_frame_1000"),
+    "default": ("register", "first_frame_cold", "first_frame", "frame", "orbit_frame",
+                "gpu_frame", "update_frame"),
 }
 
 

@@ -9,6 +9,7 @@ import argparse
 import compileall
 import importlib.util
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -24,6 +25,9 @@ from worker import RESULT_PREFIX, parse_size
 
 HERE = Path(__file__).resolve().parent
 WORKER = HERE / "worker.py"
+#: environment that keeps the drivers from reading or writing their shader caches (NVIDIA's
+#: GL and Vulkan drivers; Mesa's llvmpipe and lavapipe)
+NO_SHADER_CACHE = {"__GL_SHADER_DISK_CACHE": "0", "MESA_SHADER_CACHE_DISABLE": "true"}
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -37,6 +41,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                         help="3 frames per metric and 1 cold start: a smoke run")
     parser.add_argument("--scenarios", default=",".join(scenarios.ALL_SCENARIOS),
                         help=f"comma-separated subset of {','.join(scenarios.ALL_SCENARIOS)}")
+    parser.add_argument("--no-cold-first-frames", dest="cold_first_frames",
+                        action="store_false",
+                        help="skip the first frames timed with the shader caches off")
     parser.add_argument("--timeout", type=float, default=600.0,
                         help="seconds before a worker process is given up on")
     parser.add_argument("--results-dir", type=Path, default=HERE / "results")
@@ -54,12 +61,16 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     return args
 
 
-def run_worker(worker_args: list[str], cwd: str, timeout: float) -> tuple[dict, float]:
-    """Run worker.py in a new process; its result (or an 'error') and the wall time."""
+def run_worker(worker_args: list[str], cwd: str, timeout: float,
+               env: dict[str, str] | None = None) -> tuple[dict, float]:
+    """Run worker.py in a new process (``env`` added to this one's environment); its
+    result (or an 'error') and the wall time."""
     cmd = [sys.executable, str(WORKER), *worker_args]
+    full_env = {**os.environ, **env} if env else None
     t0 = time.perf_counter()
     try:
-        proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+        proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout,
+                              env=full_env)
     except subprocess.TimeoutExpired:
         return {"error": f"timed out after {timeout:.0f} s"}, time.perf_counter() - t0
     wall = time.perf_counter() - t0
@@ -71,10 +82,23 @@ def run_worker(worker_args: list[str], cwd: str, timeout: float) -> tuple[dict, 
 
 
 def run_scenario(name: str, lib: str, args, cwd: str) -> dict:
+    """The scenario's timed process, after two first-frame-only ones: one with the shader
+    caches off (its first frame is ``first_frame_cold``), then one that fills the caches,
+    so that ``first_frame`` does not depend on which scenarios ran before."""
     worker_args = ["--lib", lib, "--scenario", name, "--size", args.size,
                    "--repeats", str(args.repeats), "--budget", str(args.budget)]
+    cold = None
+    if args.cold_first_frames:
+        cold, _ = run_worker([*worker_args, "--first-frame-only"], cwd, args.timeout,
+                             NO_SHADER_CACHE)
+    run_worker([*worker_args, "--first-frame-only"], cwd, args.timeout)
     result, wall = run_worker(worker_args, cwd, args.timeout)
     result["process_wall_s"] = wall
+    if cold is not None and not result.get("error"):
+        if cold.get("error"):
+            result["first_frame_cold_error"] = cold["error"]
+        else:
+            result["metrics"]["first_frame_cold"] = cold["metrics"]["first_frame"]
     return result
 
 

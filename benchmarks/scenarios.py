@@ -27,6 +27,17 @@ class Settings:
     budget_s: float = 60.0
     #: the GPU time of the last frame in seconds, or None (set where the library has it)
     gpu_time: Callable[[], float | None] | None = None
+    #: stop the scenario after its first frame (a process that only warms caches or times
+    #: the first frame alone)
+    first_frame_only: bool = False
+
+
+class FirstFrameTaken(Exception):
+    """Ends a ``first_frame_only`` scenario; carries the first frame's seconds."""
+
+    def __init__(self, seconds: float):
+        super().__init__(seconds)
+        self.seconds = seconds
 
 
 def random_points(n: int, seed: int = SEED) -> np.ndarray:
@@ -76,6 +87,8 @@ def frame_metrics(ps, settings: Settings) -> dict[str, list[float]]:
     and their GPU times as ``gpu_frame`` where the library measures them."""
     frame = lambda: ps.screenshot_to_buffer(transparent_bg=False)  # noqa: E731
     first = [timed(frame)]
+    if settings.first_frame_only:
+        raise FirstFrameTaken(first[0])
     for _ in range(WARMUP_FRAMES - 1):
         timed(frame)
     gpu: list[float] = []

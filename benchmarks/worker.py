@@ -55,7 +55,10 @@ def scenario(lib: str, name: str, size: tuple[int, int], settings: scenarios.Set
     libs.init(lib, ps, *size)
     metrics = {"import": [t_import], "init": [time.perf_counter() - t0]}
     settings.gpu_time = libs.gpu_timer(lib)
-    metrics.update(scenarios.SCENARIOS[name](ps, settings))
+    try:
+        metrics.update(scenarios.SCENARIOS[name](ps, settings))
+    except scenarios.FirstFrameTaken as taken:
+        metrics["first_frame"] = [taken.seconds]
     return {"metrics": metrics, "adapter": libs.adapter(lib), "versions": libs.versions(lib)}
 
 
@@ -67,6 +70,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=10)
     parser.add_argument("--budget", type=float, default=60.0,
                         help="seconds one timed loop may take before it stops early")
+    parser.add_argument("--first-frame-only", action="store_true",
+                        help="stop after the scenario's first frame")
     parser.add_argument("--data", help="cold start: .npz with 'verts' and 'faces'")
     parser.add_argument("--png", default="cold_start.png", help="cold start: PNG to write")
     args = parser.parse_args(argv)
@@ -74,7 +79,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.scenario == scenarios.COLD_START:
             result = cold_start(args.lib, args.size, args.data, args.png)
         else:
-            settings = scenarios.Settings(repeats=args.repeats, budget_s=args.budget)
+            settings = scenarios.Settings(repeats=args.repeats, budget_s=args.budget,
+                                          first_frame_only=args.first_frame_only)
             result = scenario(args.lib, args.scenario, args.size, settings)
     except Exception as exc:  # reported to the parent, which keeps going
         result = {"error": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()}
