@@ -106,3 +106,22 @@ def test_window_size_sets_buffer_shape():
     assert ps.get_window_size() == (96, 64)
     with pytest.raises(ValueError, match="width"):
         ps.set_window_size(0, 10)
+
+
+def test_identity_tone_map_matches_the_general_path(offscreen_128):
+    ps.set_ground_plane_mode("none")
+    ps.register_surface_mesh("back", QUAD * 2 + [0, 0, -1], [[0, 1, 2, 3]],
+                             color=(0.6, 0.3, 0.1))
+    front = ps.register_surface_mesh("front", QUAD, [[0, 1, 2, 3]], color=(0.1, 0.2, 0.3))
+    front.set_transparency(0.5)  # pixels of partial alpha go through the composite too
+    ps.look_at((0, 0, 4), (0, 0, 0))
+    plain = ps.screenshot_to_buffer(transparent_bg=False).astype(int)
+    # An exposure a hair above 1 takes the tone-mapping code with the same colors.
+    ps.set_exposure(1.0 + 1e-6)
+    general = ps.screenshot_to_buffer(transparent_bg=False).astype(int)
+    assert np.abs(plain - general).max() <= 1
+    assert plain[64, 64, :3].sum() > 0 and plain[2, 2, :3].min() == 255  # quads on white
+    ps.set_exposure(2.0)
+    brighter = ps.screenshot_to_buffer(transparent_bg=False).astype(int)
+    assert (brighter[64, 64, :3] > plain[64, 64, :3] + 20).all()
+    assert (brighter[2, 2] == plain[2, 2]).all()  # the background is not tone mapped

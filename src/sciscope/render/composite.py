@@ -15,6 +15,11 @@ from .shader import shader_module
 DISPLAY_GAMMA = 2.2
 
 
+def tonemaps(scene) -> bool:
+    """Whether the scene's tone map changes colors (exposure 1 and white level 1: no)."""
+    return scene.options.exposure != 1.0 or scene.options.white_level != 1.0
+
+
 class CompositePass:
     def __init__(self, device: wgpu.GPUDevice):
         self.device = device
@@ -39,8 +44,9 @@ class CompositePass:
         self._bind: tuple | None = None
 
     def _pipeline(self, target_format: str, transparent_bg: bool, occlusion: bool,
-                  ssaa: int, gamma_power: bool, soon: bool = False) -> wgpu.GPURenderPipeline:
-        key = (target_format, transparent_bg, occlusion, ssaa, gamma_power)
+                  ssaa: int, gamma_power: bool, tonemap: bool,
+                  soon: bool = False) -> wgpu.GPURenderPipeline:
+        key = (target_format, transparent_bg, occlusion, ssaa, gamma_power, tonemap)
 
         def build() -> wgpu.GPURenderPipeline:
             module = shader_module(self.device, "composite.wgsl")
@@ -54,7 +60,7 @@ class CompositePass:
                     "targets": [{"format": target_format}],
                     "constants": {"ENCODE_SRGB": encode, "TRANSPARENT_BG": transparent_bg,
                                   "OCCLUSION": occlusion, "SSAA": ssaa,
-                                  "GAMMA_POWER": gamma_power},
+                                  "GAMMA_POWER": gamma_power, "TONEMAP": tonemap},
                 },
                 primitive={"topology": "triangle-list"},
             )
@@ -65,7 +71,7 @@ class CompositePass:
                  occlusion: bool) -> None:
         """Start building the pipeline :meth:`encode` will use with these arguments."""
         self._pipeline(target_format, transparent_bg, occlusion, ssaa,
-                       DISPLAY_GAMMA / scene.options.gamma != 1.0, soon=True)
+                       DISPLAY_GAMMA / scene.options.gamma != 1.0, tonemaps(scene), soon=True)
 
     def encode(self, encoder, scene_color: wgpu.GPUTexture, target: wgpu.GPUTextureView,
                target_format: str, scene, ssaa: int, transparent_bg: bool,
@@ -98,7 +104,7 @@ class CompositePass:
             "clear_value": (0.0, 0.0, 0.0, 0.0),
         }])
         rpass.set_pipeline(self._pipeline(target_format, transparent_bg, occlusion is not None,
-                                          ssaa, gamma_power != 1.0))
+                                          ssaa, gamma_power != 1.0, tonemaps(scene)))
         rpass.set_bind_group(0, self._bind[2])
         rpass.draw(3)
         rpass.end()
