@@ -39,3 +39,57 @@ def test_first_frame_pipelines_come_from_worker_threads(offscreen_128, monkeypat
     assert np.array_equal(first, again)
     assert (first[..., :3].astype(int).sum(-1) > 0).sum() > 500
 
+
+
+def test_a_new_splatted_clouds_module_compiles_on_a_worker(offscreen_128, monkeypatch):
+    from sciscope.render import shader, splat
+
+    monkeypatch.setattr(splat, "SPLAT_MIN_ELEMENTS", 1)
+    device = get_engine().device
+    for key in [k for k in shader._modules if k[0] == id(device) and "point_splat" in k[1]]:
+        del shader._modules[key]
+    create = device.create_shader_module
+    made_on = []
+
+    def recording(**kwargs):
+        made_on.append((kwargs.get("label"), threading.current_thread().name))
+        return create(**kwargs)
+
+    monkeypatch.setattr(device, "create_shader_module", recording)
+    pts = np.random.default_rng(3).normal(size=(400, 3))
+    ps.register_point_cloud("p", pts, radius=0.02)
+    ps.screenshot_to_buffer(transparent_bg=False)
+    assert get_engine().frame_graph.splats.active, "the cloud was not splatted"
+    splat_modules = [(label, thread) for label, thread in made_on if "point_splat" in label]
+    # Started when the renderer was made, before its data was uploaded; made once.
+    assert len(splat_modules) == 1, made_on
+    assert splat_modules[0][1].startswith("sciscope-pipeline"), made_on
+
+
+def test_threads_asking_for_one_module_compile_it_once():
+    import time
+
+    from sciscope.render import shader
+
+    device = get_engine().device
+    calls = []
+
+    class SlowDevice:  # the real device, slow to compile, so that the threads meet
+        features = device.features
+
+        def create_shader_module(self, **kwargs):
+            calls.append(kwargs["label"])
+            time.sleep(0.05)
+            return device.create_shader_module(**kwargs)
+
+    slow = SlowDevice()
+    results = []
+    threads = [threading.Thread(target=lambda: results.append(
+        shader.shader_module(slow, "composite.wgsl"))) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert calls == ["composite.wgsl"]
+    assert len(results) == 4 and all(r is results[0] for r in results)
+    shader._modules.pop((id(slow), "composite.wgsl"))

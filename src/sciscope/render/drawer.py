@@ -7,6 +7,7 @@ quantity, syncs it after itself, and draws it in the same passes.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -56,8 +57,10 @@ class QuantityDrawer:
                 value.destroy()
 
 
-def sync_drawers(owner: StructureRenderer, frame: FrameContext) -> None:
-    """Create, keep or drop the drawers of ``owner``'s enabled self-drawing quantities."""
+def sync_drawers(owner: StructureRenderer, frame: FrameContext,
+                 on_new: Callable[[QuantityDrawer, FrameContext], None] | None = None) -> None:
+    """Create, keep or drop the drawers of ``owner``'s enabled self-drawing quantities
+    (``on_new(drawer, frame)`` is called for each new one before its first sync)."""
     live: dict[int, QuantityDrawer] = {}
     for q in owner.structure.quantities.values():
         if not getattr(q, "draws_itself", False) or not q.is_enabled():
@@ -65,6 +68,8 @@ def sync_drawers(owner: StructureRenderer, frame: FrameContext) -> None:
         d = owner.drawers.get(id(q))
         if d is None or d.quantity is not q:
             d = drawer_class_for(q)(frame, owner, q)
+            if on_new is not None:
+                on_new(d, frame)
         live[id(q)] = d
     for key, d in owner.drawers.items():
         if live.get(key) is not d:

@@ -34,6 +34,7 @@ from .resources import (
     overlapped_writes,
     write_if_changed,
 )
+from .shader import prefetch_module
 from .slice_plane import SlicePlaneArray, SlicePlaneRenderer
 from .slice_plane_widget import SlicePlaneWidgets
 from .splat import Splats
@@ -115,11 +116,13 @@ class FrameGraph:
     def _sync_renderers(self, frame: FrameContext,
                         batch: bool = False) -> list[StructureRenderer]:
         live = {}
+        new = set()
         for structure in frame.scene.registry:
             key = id(structure)
             r = self.renderers.get(key)
             if r is None or r.structure is not structure:
                 r = renderer_class_for(structure)(frame, structure)
+                new.add(id(r))
             live[key] = r
         for key, r in self.renderers.items():
             if key not in live or live[key] is not r:
@@ -138,10 +141,19 @@ class FrameGraph:
         for r in shown:
             if id(r) in taken:
                 continue
+            if id(r) in new:
+                self.prefetch_shader(r, frame)
             r.sync(frame)
             if r.drawers or r.structure.quantities:  # else no drawer to make or drop
-                sync_drawers(r, frame)
+                sync_drawers(r, frame, self.prefetch_shader)
         return shown
+
+    def prefetch_shader(self, r, frame: FrameContext) -> None:
+        """Start compiling the module a new renderer or drawer ``r`` will draw with, so
+        that it is ready by the time its pipelines are made (after every sync)."""
+        entry = self.splats.first_shader(r, frame) or getattr(r, "shader", "")
+        if entry:
+            prefetch_module(self.device, entry)
 
     def _write_camera(self, scene: Scene, width: int, height: int, ls: float) -> None:
         cam = scene.camera

@@ -17,16 +17,21 @@ from typing import Any
 _pool: ThreadPoolExecutor | None = None
 
 
+def submit(build: Callable[[], Any]) -> Future:
+    """Run ``build()`` on a worker thread."""
+    global _pool
+    if _pool is None:
+        _pool = ThreadPoolExecutor(max_workers=min(8, os.cpu_count() or 2),
+                                   thread_name_prefix="sciscope-pipeline")
+    return _pool.submit(build)
+
+
 def start(slots: MutableMapping, key: Any, build: Callable[[], Any]) -> Any:
     """``slots[key]``, or a Future of it where ``build()`` is now running on a worker
     thread (not started again while it runs)."""
-    global _pool
     value = slots.get(key)
     if value is None:
-        if _pool is None:
-            _pool = ThreadPoolExecutor(max_workers=min(8, os.cpu_count() or 2),
-                                       thread_name_prefix="sciscope-pipeline")
-        value = slots[key] = _pool.submit(build)
+        value = slots[key] = submit(build)
     return value
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import re
+import threading
 from pathlib import Path
 
 import wgpu
@@ -98,14 +99,39 @@ def compose(entry: str, early_depth: bool = False) -> str:
 
 
 _modules: dict[tuple[int, str], wgpu.GPUShaderModule] = {}
+_module_locks: dict[tuple[int, str], threading.Lock] = {}
+_locks_guard = threading.Lock()
 
 
 def shader_module(device: wgpu.GPUDevice, entry: str) -> wgpu.GPUShaderModule:
-    """The compiled module of an entry shader (composed and compiled once per device)."""
+    """The compiled module of an entry shader (composed and compiled once per device; a
+    thread asking while another compiles it waits for that one)."""
     key = (id(device), entry)
     module = _modules.get(key)
     if module is None:
-        early = EARLY_DEPTH_FEATURE in device.features
-        module = device.create_shader_module(label=entry, code=compose(entry, early))
-        _modules[key] = module
+        with _locks_guard:
+            lock = _module_locks.setdefault(key, threading.Lock())
+        with lock:
+            module = _modules.get(key)
+            if module is None:
+                early = EARLY_DEPTH_FEATURE in device.features
+                module = device.create_shader_module(label=entry, code=compose(entry, early))
+                _modules[key] = module
     return module
+
+
+def prefetch_module(device: wgpu.GPUDevice, entry: str) -> None:
+    """Start compiling ``entry``'s module on a pipeline worker thread (a first frame's
+    renderers name theirs before their data is uploaded). A failure is left for the
+    call that needs the module, which compiles it again and raises."""
+    if (id(device), entry) in _modules:
+        return
+    from . import pipeline_builds
+
+    def build() -> None:
+        try:
+            shader_module(device, entry)
+        except Exception:  # raised again by the caller that needs it
+            pass
+
+    pipeline_builds.submit(build)

@@ -228,7 +228,7 @@ class Splats:
         if self.device.limits["max-storage-buffers-per-shader-stage"] < SPLAT_STORAGE_BUFFERS \
                 or 4 * pixels > limit:  # the per-pixel buffers
             opaque = []
-        packed = PACK_HITS and PACKED_FEATURES <= self.device.features and 8 * pixels <= limit
+        packed = self._packs(pixels)
         candidates = [c for r in opaque for c in (r, *getattr(r, "drawers", {}).values())]
         chosen = [r for r in candidates if getattr(r, "can_splat", None) and r.can_splat(frame)
                   and 4 * r.splat_elements() <= limit]  # the listed elements
@@ -316,8 +316,22 @@ class Splats:
         return [self.shared.camera_layout, *(layout for layout, _ in renderer.splat_groups()),
                 self.compute_layout() if compute else self.draw_layout]
 
-    def _shader(self, renderer) -> str:
-        defines = ("PACKED_HITS",) if self.packed else ()
+    def _packs(self, pixels: int) -> bool:
+        """Whether a frame of ``pixels`` pixels keeps its hits in 64-bit words."""
+        return PACK_HITS and PACKED_FEATURES <= self.device.features and \
+            8 * pixels <= storage_binding_limit(self.device)
+
+    def first_shader(self, renderer, frame) -> str | None:
+        """The entry shader ``renderer`` will be splatted with in ``frame`` if it is big
+        enough to be splatted, else None (a guess made before its first sync)."""
+        if not getattr(renderer, "splat_shader", None) or \
+                not splat_wanted(renderer.splat_elements()):
+            return None
+        return self._shader(renderer, self._packs(frame.width * frame.height))
+
+    def _shader(self, renderer, packed: bool | None = None) -> str:
+        packed = self.packed if packed is None else packed
+        defines = ("PACKED_HITS",) if packed else ()
         if SPLAT_TOGETHER:
             defines += ("SPLAT_TOGETHER",)
         return variant(renderer.splat_shader, *defines)
