@@ -31,17 +31,18 @@ def test_first_frame_pipelines_come_from_worker_threads(offscreen_128, monkeypat
     nodes = np.array([[0, 0, 0], [1, 0.2, 0], [1, 1, 0.3], [0, 1, 0]], float)
     cn = ps.register_curve_network("c", nodes, "loop", radius=0.07, enabled=True)
     cn.set_material("mud")
-    first = ps.screenshot_to_buffer(transparent_bg=False)
+    first = ps.screenshot_to_buffer(transparent_bg=True)  # a frame with a composite pass
     workers = {label for label, thread in made_on if thread.startswith("sciscope-pipeline")}
     assert {"composite", "ground", "curve_network.wgsl"} <= workers, made_on
     monkeypatch.setattr(device, "create_render_pipeline", create)
-    again = ps.screenshot_to_buffer(transparent_bg=False)
+    again = ps.screenshot_to_buffer(transparent_bg=True)
     assert np.array_equal(first, again)
     assert (first[..., :3].astype(int).sum(-1) > 0).sum() > 500
 
 
 
-def test_a_new_splatted_clouds_module_compiles_on_a_worker(offscreen_128, monkeypatch):
+def test_a_new_splatted_clouds_module_is_prefetched(offscreen_128, monkeypatch):
+    from sciscope.render import frame as frame_module
     from sciscope.render import shader, splat
 
     monkeypatch.setattr(splat, "SPLAT_MIN_ELEMENTS", 1)
@@ -49,21 +50,29 @@ def test_a_new_splatted_clouds_module_compiles_on_a_worker(offscreen_128, monkey
     for key in [k for k in shader._modules if k[0] == id(device) and "point_splat" in k[1]]:
         del shader._modules[key]
     create = device.create_shader_module
-    made_on = []
+    made = []
+    prefetched = []
+    prefetch = shader.prefetch_module
 
     def recording(**kwargs):
-        made_on.append((kwargs.get("label"), threading.current_thread().name))
+        made.append(kwargs.get("label"))
         return create(**kwargs)
 
+    def prefetch_recorded(device, entry):
+        prefetched.append((entry, len(made)))
+        prefetch(device, entry)
+
     monkeypatch.setattr(device, "create_shader_module", recording)
+    monkeypatch.setattr(frame_module, "prefetch_module", prefetch_recorded)
     pts = np.random.default_rng(3).normal(size=(400, 3))
     ps.register_point_cloud("p", pts, radius=0.02)
     ps.screenshot_to_buffer(transparent_bg=False)
     assert get_engine().frame_graph.splats.active, "the cloud was not splatted"
-    splat_modules = [(label, thread) for label, thread in made_on if "point_splat" in label]
-    # Started when the renderer was made, before its data was uploaded; made once.
-    assert len(splat_modules) == 1, made_on
-    assert splat_modules[0][1].startswith("sciscope-pipeline"), made_on
+    # Asked for when the renderer was made, before any splat module existed; made once.
+    asked = [made_so_far for entry, made_so_far in prefetched if "point_splat" in entry]
+    assert asked, prefetched
+    assert not any("point_splat" in label for label in made[:asked[0]]), made
+    assert sum("point_splat" in label for label in made) == 1, made
 
 
 def test_threads_asking_for_one_module_compile_it_once():

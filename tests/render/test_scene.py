@@ -125,3 +125,74 @@ def test_identity_tone_map_matches_the_general_path(offscreen_128):
     brighter = ps.screenshot_to_buffer(transparent_bg=False).astype(int)
     assert (brighter[64, 64, :3] > plain[64, 64, :3] + 20).all()
     assert (brighter[2, 2] == plain[2, 2]).all()  # the background is not tone mapped
+
+
+def _composited() -> np.ndarray:
+    """The current frame on an opaque background, drawn through the composite pass."""
+    from sciscope.core.scene import scene
+    from sciscope.render.engine import OFFSCREEN_FORMAT, get_engine
+
+    engine = get_engine()
+    w, h = scene.camera.width, scene.camera.height
+    tex = engine._offscreen_target(w, h)
+    engine.frame_graph.render(scene, tex.create_view(), OFFSCREEN_FORMAT, w, h, False)
+    return engine.reader.read(tex, w, h)
+
+
+def _direct_frames(monkeypatch) -> list:
+    from sciscope.render import frame as frame_module
+
+    formats = []
+    begin = frame_module.begin_cleared_pass
+
+    def recording(encoder, color, depth, **kwargs):
+        formats.append(kwargs.get("clear") is not None)
+        return begin(encoder, color, depth, **kwargs)
+
+    monkeypatch.setattr(frame_module, "begin_cleared_pass", recording)
+    return formats
+
+
+@pytest.mark.parametrize("ground", ["tile", "tile_reflection", "shadow_only", "none"])
+def test_direct_output_matches_the_composite(offscreen_128, monkeypatch, ground):
+    ps.set_ground_plane_mode(ground)
+    verts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+    mesh = ps.register_surface_mesh("tet", verts, [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    mesh.add_scalar_quantity("x", verts[:, 0], enabled=True)
+    ps.register_point_cloud("p", verts + [1.5, 0, 0], radius=0.05)
+    ps.register_curve_network("c", verts - [1.5, 0, 0], "line", radius=0.02)
+    ps.set_background_color((0.2, 0.3, 0.4))
+    direct = _direct_frames(monkeypatch)
+    fast = ps.screenshot_to_buffer(transparent_bg=False).astype(int)
+    assert direct == [True], "the frame took the composite pass"
+    slow = _composited().astype(int)
+    assert direct == [True, False]
+    assert np.abs(fast - slow).max() <= 2, np.abs(fast - slow).max()
+    assert (np.abs(fast - slow) > 1).mean() < 0.002
+    assert (fast[..., 3] == 255).all()
+    assert len(np.unique(fast.reshape(-1, 4), axis=0)) > 50  # a picture, not a fill
+
+
+def test_frames_that_need_the_composite_take_it(offscreen_128, monkeypatch):
+    verts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+    mesh = ps.register_surface_mesh("tet", verts, [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    direct = _direct_frames(monkeypatch)
+
+    def took_direct(transparent_bg: bool = False) -> bool:
+        start = len(direct)
+        ps.screenshot_to_buffer(transparent_bg=transparent_bg)
+        passes = set(direct[start:])
+        assert len(passes) == 1, direct[start:]
+        return passes.pop()
+
+    assert not took_direct(transparent_bg=True)  # the composite un-premultiplies
+    mesh.set_transparency(0.5)  # blended in the HDR target
+    assert not took_direct()
+    mesh.set_transparency(1.0)
+    ps.set_SSAA_factor(2)
+    assert not took_direct()
+    ps.set_SSAA_factor(1)
+    ps.set_gamma(1.8)
+    assert not took_direct()
+    ps.set_gamma(2.2)
+    assert took_direct()

@@ -64,7 +64,9 @@ def test_concave_corner_darkens_more_than_a_flat_face(offscreen_256, artifacts_d
 def test_strength_zero_and_disabled_leave_the_image_unchanged(offscreen_256):
     _open_box_corner()
     off, zero = _off_and_on(strength=0.0)
-    assert np.array_equal(off, zero)
+    # Without SSAO the frame is drawn into the output directly (no composite pass): the
+    # same picture up to the rounding of the sRGB encoding.
+    assert np.abs(off.astype(int) - zero.astype(int)).max() <= 1
     ps.set_SSAO_strength(2.0)
     stronger = ps.screenshot_to_buffer(transparent_bg=False)
     ps.set_SSAO_strength(1.0)

@@ -20,6 +20,17 @@ def tonemaps(scene) -> bool:
     return scene.options.exposure != 1.0 or scene.options.white_level != 1.0
 
 
+def gamma_changes_colors(scene) -> bool:
+    """Whether the composite applies a gamma power (set_gamma other than 2.2)."""
+    return DISPLAY_GAMMA / scene.options.gamma != 1.0
+
+
+def background_clear(scene) -> tuple:
+    """The linear, opaque clear color of a frame drawn over its background directly."""
+    r, g, b = (float(c) for c in srgb_to_linear(scene.options.background_color[:3]))
+    return (r, g, b, 1.0)
+
+
 class CompositePass:
     def __init__(self, device: wgpu.GPUDevice):
         self.device = device

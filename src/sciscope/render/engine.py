@@ -21,7 +21,7 @@ from . import (  # noqa: F401
 )
 from .camera_view import CameraViewRenderer  # noqa: F401
 from .device import DeviceInfo, get_device
-from .frame import FrameGraph
+from .frame import DIRECT_FORMAT, FrameGraph
 from .readback import TextureReader
 from .resources import TU, SharedResources
 
@@ -45,7 +45,7 @@ class Engine:
         if self._offscreen is None or self._offscreen[:2] != (width, height):
             tex = self.device.create_texture(
                 label="offscreen", size=(width, height, 1), format=OFFSCREEN_FORMAT,
-                usage=TU.RENDER_ATTACHMENT | TU.COPY_SRC,
+                usage=TU.RENDER_ATTACHMENT | TU.COPY_SRC, view_formats=[DIRECT_FORMAT],
             )
             self._offscreen = (width, height, tex)
         return self._offscreen[2]
@@ -59,7 +59,8 @@ class Engine:
         w, h = scene.camera.width, scene.camera.height
         tex = self._offscreen_target(w, h)
         self.frame_graph.render(scene, tex.create_view(), OFFSCREEN_FORMAT, w, h,
-                                transparent_bg, ui=ui)
+                                transparent_bg, ui=ui,
+                                direct_target=tex.create_view(format=DIRECT_FORMAT))
         return self.reader.read(tex, w, h)
 
 

@@ -14,7 +14,7 @@ import wgpu
 
 from ..core.camera import axis_vector
 from ..core.scene import Scene
-from .composite import CompositePass
+from .composite import CompositePass, background_clear, gamma_changes_colors
 from .drawer import sync_drawers
 from .gpu_timer import GpuTimer
 from .ground import GroundRenderer
@@ -42,6 +42,8 @@ from .ssao import SSAOPass
 
 HDR_FORMAT = "rgba16float"
 DEPTH_FORMAT = "depth32float"
+#: the output's view a frame without a composite draws into (see FrameGraph.render)
+DIRECT_FORMAT = "rgba8unorm-srgb"
 
 
 @dataclass
@@ -62,6 +64,9 @@ class FrameContext:
     main_view: bool = True
     #: this frame's splatted structures (splat.py), or None (a pick frame)
     splats: Any = None
+    #: the format of the scene pass's color target: the HDR target, or the 8-bit sRGB
+    #: output itself where the frame needs no composite (see FrameGraph.render)
+    color_format: str = HDR_FORMAT
 
 
 class FrameGraph:
@@ -188,41 +193,58 @@ class FrameGraph:
     # --- the frame ----------------------------------------------------------------------
     def render(self, scene: Scene, target: wgpu.GPUTextureView, target_format: str,
                width: int, height: int, transparent_bg: bool = False,
-               ui: Any = None) -> None:
+               ui: Any = None, direct_target: wgpu.GPUTextureView | None = None) -> None:
         """Draw the scene into ``target`` (``width`` x ``height`` pixels).
 
         ``ui`` (sciscope.ui's layer, or None) builds its frame before the scene is read,
         with ``ui.prepare(width, height)``, and is drawn as the last pass with
         ``ui.encode(encoder, target, target_format, width, height)``.
+        ``direct_target``: a ``DIRECT_FORMAT`` view of ``target``. Where the composite
+        would change nothing but the encoding (an opaque background, no SSAA or SSAO, the
+        identity tone map, nothing translucent), the scene pass draws into it directly,
+        over the background, and the composite pass is left out.
         """
         if ui is not None:
             ui.prepare(width, height)
         # Big uploads of the sync below copy on the cast threads while the frame is recorded.
         with overlapped_writes():
-            self._render(scene, target, target_format, width, height, transparent_bg, ui)
+            self._render(scene, target, target_format, width, height, transparent_bg, ui,
+                         direct_target)
 
     def _render(self, scene: Scene, target: wgpu.GPUTextureView, target_format: str,
-                width: int, height: int, transparent_bg: bool, ui: Any) -> None:
+                width: int, height: int, transparent_bg: bool, ui: Any,
+                direct_target: wgpu.GPUTextureView | None) -> None:
         scene.prepare_camera()
         ssaa = int(scene.options.ssaa_factor)
         sw, sh = width * ssaa, height * ssaa
         ls = scene.length_scale
         self._write_camera(scene, sw, sh, ls)
-        frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls, sw, sh,
-                             splats=self.splats)
         draw_scene = bool(scene.options.render_scene)  # set_render_scene(False): no 3D
+        ssao = draw_scene and scene.options.ssao_enabled
+        direct = direct_target is not None and not transparent_bg and ssaa == 1 and \
+            not ssao and not gamma_changes_colors(scene)
+        frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls, sw, sh,
+                             splats=self.splats,
+                             color_format=DIRECT_FORMAT if direct else HDR_FORMAT)
         draw_ground = draw_scene and scene.options.ground_plane_mode != "none" and \
             len(scene.registry)
         mode = scene.options.transparency_mode  # 'none': everything drawn opaque
         # The frame-wide pipelines build on worker threads while the structures' own are
         # made (a first frame's; see pipeline_builds.py).
-        self.composite.prefetch(target_format, scene, ssaa, transparent_bg,
-                                draw_scene and scene.options.ssao_enabled)
+        if not direct:
+            self.composite.prefetch(target_format, scene, ssaa, transparent_bg, ssao)
         if draw_ground and mode != "pretty":
-            self.ground.prefetch(scene)
+            self.ground.prefetch(scene, frame.color_format)
         shown = self._sync_renderers(frame, batch=True) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
         color, depth = self._scene_targets(sw, sh)
+        if direct and (any(r.is_transparent() for r in shown) or
+                       (draw_scene and self.render_images.any_translucent(scene))):
+            # Blended over the 8-bit output they would differ from the composite's blend
+            # (and 'none' draws translucent structures opaque with their alpha).
+            direct, frame.color_format = False, HDR_FORMAT
+        if direct:
+            color = direct_target
 
         def translucent(r: StructureRenderer) -> bool:
             return mode != "none" and r.is_transparent()
@@ -249,7 +271,8 @@ class FrameGraph:
                 encode_compute = getattr(r, "encode_compute", None)
                 if encode_compute is not None:
                     encode_compute(encoder, frame)
-            rpass = begin_cleared_pass(encoder, color, depth)
+            rpass = begin_cleared_pass(encoder, color, depth,
+                                       clear=background_clear(scene) if direct else None)
             draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
             if draw_scene:
                 self.render_images.draw(rpass, frame, "opaque")
@@ -271,11 +294,11 @@ class FrameGraph:
                                  int(scene.options.transparency_render_passes), color, depth,
                                  self.camera_uniform, self.slice_plane_array.buffer, layers)
             occlusion = None
-            if draw_scene and scene.options.ssao_enabled:
+            if ssao:
                 occlusion = self.ssao.encode(encoder, frame, depth)
-            self.composite.encode(
-                encoder, color, target, target_format, scene, ssaa, transparent_bg, occlusion
-            )
+            if not direct:
+                self.composite.encode(encoder, color, target, target_format, scene, ssaa,
+                                      transparent_bg, occlusion)
             self.gpu_timer.end(encoder)
             if ui is not None:
                 ui.encode(encoder, target, target_format, width, height)

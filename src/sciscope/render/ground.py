@@ -33,14 +33,14 @@ class GroundRenderer:
         )
         self._pipelines: dict[tuple[bool, int], wgpu.GPURenderPipeline] = {}
 
-    def _get_pipeline(self, peel: bool, mode: int,
+    def _get_pipeline(self, peel: bool, mode: int, color_format: str,
                       soon: bool = False) -> wgpu.GPURenderPipeline:
         """The scene-pass pipeline of a mode (blended, no depth write), or the depth-peeling
         layer one (premultiplied, writing depth so each layer keeps its nearest fragment).
         ``soon``: only start building it on a worker thread."""
 
         def build() -> wgpu.GPURenderPipeline:
-            from .frame import DEPTH_FORMAT, HDR_FORMAT
+            from .frame import DEPTH_FORMAT, DIRECT_FORMAT
             from .shader import shader_module
 
             module = shader_module(self.device, "ground.wgsl")
@@ -52,20 +52,21 @@ class GroundRenderer:
                 label="ground peel" if peel else "ground", layout=layout,
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={"module": module, "entry_point": "fs_main",
-                          "constants": {"PEEL": peel, "MODE": mode},
-                          "targets": [{"format": HDR_FORMAT,
+                          "constants": {"PEEL": peel, "MODE": mode,
+                                        "DIRECT_OUTPUT": color_format == DIRECT_FORMAT},
+                          "targets": [{"format": color_format,
                                        "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
                 primitive={"topology": "triangle-list"},
                 depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": peel,
                                "depth_compare": "less"},
             )
 
-        return pipeline_builds.fetch(self._pipelines, (peel, mode), build, soon)
+        return pipeline_builds.fetch(self._pipelines, (peel, mode, color_format), build, soon)
 
-    def prefetch(self, scene) -> None:
+    def prefetch(self, scene, color_format: str) -> None:
         """Start building the scene-pass pipeline of the ground's current mode."""
         self._get_pipeline(False, GROUND_MODE_CODES[scene.options.ground_plane_mode],
-                           soon=True)
+                           color_format, soon=True)
 
     def draw_layer(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
         """Draw the ground into one depth-peeling layer (render/peel.py)."""
@@ -95,7 +96,7 @@ class GroundRenderer:
         u["reflection_weight"] = REFLECTION_WEIGHT
         u["light_view_proj"] = effects.light_view_proj.T
         write_if_changed(self.device, self.uniform, u.tobytes())
-        rpass.set_pipeline(self._get_pipeline(frame.peel, mode))
+        rpass.set_pipeline(self._get_pipeline(frame.peel, mode, frame.color_format))
         rpass.set_bind_group(0, frame.camera_bind_group)
         rpass.set_bind_group(1, self.bind_group)
         rpass.set_bind_group(2, effects.bind_group)

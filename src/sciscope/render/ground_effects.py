@@ -186,8 +186,11 @@ class GroundEffects:
     def _draw(self, encoder, frame, opaque, name, data, color, depth, size=None) -> None:
         self.device.queue.write_buffer(self.uniforms[name], 0, data)
         width, height = size if size is not None else (frame.width, frame.height)
+        from .frame import HDR_FORMAT
+
         sub = dataclasses.replace(frame, camera_bind_group=self.bind_groups[name],
-                                  width=width, height=height, main_view=False)
+                                  width=width, height=height, main_view=False,
+                                  color_format=HDR_FORMAT)
         rpass = begin_cleared_pass(encoder, color, depth)
         for r in opaque:
             r.draw_with_drawers("opaque", rpass, sub)

@@ -192,7 +192,8 @@ class StructureRenderer:
                            soon: bool = False) -> wgpu.GPURenderPipeline:
         """This renderer's pipeline variant for a pass and its constants (cached).
         ``soon``: a new one may be handed out as a Future still being built."""
-        pkey = (pass_kind, frame.peel, cull_mode, vertex_input, *constants.items())
+        pkey = (pass_kind, frame.peel, frame.color_format, cull_mode, vertex_input,
+                *constants.items())
         pipeline = self._pipelines.get(pkey)
         if pipeline is None:
             pipeline = self._pipelines[pkey] = build_pipeline(
@@ -239,7 +240,8 @@ class StructureRenderer:
         if bundle is None:
             if len(self._bundles) >= 8:  # old variants: their bind groups were replaced
                 self._bundles.clear()
-            bundle = self._bundles[item] = record_bundle(self.device, pass_kind, [item])
+            bundle = self._bundles[item] = record_bundle(self.device, pass_kind, [item],
+                                                         frame.color_format)
         rpass.execute_bundles([bundle])
 
     def release(self) -> None:
@@ -252,16 +254,18 @@ class StructureRenderer:
                 value.destroy()
 
 
-def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list) -> wgpu.GPURenderBundle:
+def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list,
+                  color_format: str) -> wgpu.GPURenderBundle:
     """A render bundle of draw items (pipeline, 3 bind groups, vertices, instances, first
     vertex, first instance, index buffer or None, vertex buffers, indirect arguments or
-    None), setting the pipeline, bind groups and buffers only where they change."""
-    from .frame import DEPTH_FORMAT, HDR_FORMAT
+    None), setting the pipeline, bind groups and buffers only where they change;
+    ``color_format``: the scene pass's (a pick pass's bundles have the pick format)."""
+    from .frame import DEPTH_FORMAT
     from .pick import PICK_FORMAT
 
     # The formats every pipeline of build_pipeline renders to.
     enc = device.create_render_bundle_encoder(
-        color_formats=[PICK_FORMAT if pass_kind == "pick" else HDR_FORMAT],
+        color_formats=[PICK_FORMAT if pass_kind == "pick" else color_format],
         depth_stencil_format=DEPTH_FORMAT)
     bound: list = [None] * 6  # pipeline, groups 0-2, index buffer, vertex buffers
     for (pipeline, *groups, vertices, instances, first_vertex, first_instance, index_buffer,
@@ -296,8 +300,10 @@ class BatchedPass:
     the same draws repeat; any other call on the pass replays the gathered ones first, so
     the order of commands is kept."""
 
-    def __init__(self, rpass, device: wgpu.GPUDevice, pass_kind: str, cache: dict):
+    def __init__(self, rpass, device: wgpu.GPUDevice, pass_kind: str, cache: dict,
+                 color_format: str):
         self._rpass, self._device, self._kind, self._cache = rpass, device, pass_kind, cache
+        self._format = color_format
         self._items: list = []
         self.runs = 0  # bundles replayed so far
 
@@ -308,14 +314,14 @@ class BatchedPass:
         if not self._items:
             return
         # One cached bundle per run of gathered draws (a direct draw splits the runs).
-        slot = (self._kind, self.runs)
+        slot = (self._kind, self.runs, self._format)
         items = tuple(self._items)
         if any(type(item[0]) is Future for item in items):  # pipelines still being built
             items = tuple((pipeline_builds.resolved(item[0]), *item[1:]) for item in items)
         cached = self._cache.get(slot)
         if cached is None or cached[0] != items:
             cached = self._cache[slot] = (items, record_bundle(self._device, self._kind,
-                                                               items))
+                                                               items, self._format))
         self._items = []
         self.runs += 1
         self._rpass.execute_bundles([cached[1]])
@@ -333,7 +339,7 @@ def draw_renderers(renderers: list, pass_kind: str, rpass, frame: FrameContext,
     their draws are replayed from render bundles that ``cache`` keeps between frames
     (only this frame's: bundles of removed structures are dropped with them).
     """
-    batched = BatchedPass(rpass, frame.device, pass_kind, cache)
+    batched = BatchedPass(rpass, frame.device, pass_kind, cache, frame.color_format)
     for r in renderers:
         r.draw_with_drawers(pass_kind, batched, frame)
     batched.flush()
@@ -387,7 +393,7 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
     pipeline is built on a worker thread and a Future of it returned (see
     pipeline_builds.py).
     """
-    from .frame import DEPTH_FORMAT, HDR_FORMAT
+    from .frame import DEPTH_FORMAT, DIRECT_FORMAT
     from .pick import PICK_FORMAT
     from .shader import shader_module
 
@@ -397,7 +403,7 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
         constants, transparent = {**constants, "PEEL": True}, False
     vertex_input = vertex_input or PULLED
     key = (entry, tuple(id(g) for g in group_layouts), tuple(sorted(constants.items())),
-           transparent, cull_mode, pick, vertex_input, fragment_entry)
+           transparent, cull_mode, pick, vertex_input, fragment_entry, frame.color_format)
 
     def build():
         device = frame.device
@@ -409,8 +415,9 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
                         "constants": vertex_constants, "targets": [{"format": PICK_FORMAT}]}
         else:
             fragment = {
-                "module": module, "entry_point": fragment_entry, "constants": constants,
-                "targets": [{"format": HDR_FORMAT,
+                "module": module, "entry_point": fragment_entry,
+                "constants": {**constants, "DIRECT_OUTPUT": frame.color_format == DIRECT_FORMAT},
+                "targets": [{"format": frame.color_format,
                              "blend": ALPHA_BLEND if transparent else OPAQUE_BLEND}],
             }
         return device.create_render_pipeline(

@@ -272,13 +272,16 @@ def write_if_changed(device: wgpu.GPUDevice, buffer: wgpu.GPUBuffer, data: bytes
     return True
 
 
-def begin_cleared_pass(encoder, color: wgpu.GPUTexture, depth: wgpu.GPUTexture,
-                       depth_store: str = "store") -> wgpu.GPURenderPassEncoder:
-    """A render pass that clears ``color`` to transparent black and ``depth`` to 1."""
+def begin_cleared_pass(encoder, color: wgpu.GPUTexture | wgpu.GPUTextureView,
+                       depth: wgpu.GPUTexture, depth_store: str = "store",
+                       clear: tuple | None = None) -> wgpu.GPURenderPassEncoder:
+    """A render pass that clears ``color`` (a texture or a view) to ``clear`` (default
+    transparent black) and ``depth`` to 1."""
+    view = color if isinstance(color, wgpu.GPUTextureView) else color.create_view()
     return encoder.begin_render_pass(
         color_attachments=[{
-            "view": color.create_view(), "load_op": "clear", "store_op": "store",
-            "clear_value": (0.0, 0.0, 0.0, 0.0),
+            "view": view, "load_op": "clear", "store_op": "store",
+            "clear_value": clear or (0.0, 0.0, 0.0, 0.0),
         }],
         depth_stencil_attachment={
             "view": depth.create_view(), "depth_load_op": "clear",

@@ -76,28 +76,30 @@ class SlicePlaneRenderer:
             self._slots.append((buf, group))
         return self._slots[i]
 
-    def _get_pipeline(self, peel: bool) -> wgpu.GPURenderPipeline:
+    def _get_pipeline(self, peel: bool, color_format: str) -> wgpu.GPURenderPipeline:
         """Blended without depth writes in the scene pass; in a depth-peeling layer,
         premultiplied and writing depth (as every peeled layer)."""
-        if peel not in self._pipelines:
-            from .frame import DEPTH_FORMAT, HDR_FORMAT
+        key = (peel, color_format)
+        if key not in self._pipelines:
+            from .frame import DEPTH_FORMAT, DIRECT_FORMAT
             from .shader import shader_module
 
             module = shader_module(self.device, "slice_plane.wgsl")
             layout = self.device.create_pipeline_layout(
                 bind_group_layouts=[self.shared.camera_layout, self.layout])
-            self._pipelines[peel] = self.device.create_render_pipeline(
+            self._pipelines[key] = self.device.create_render_pipeline(
                 label="slice plane peel" if peel else "slice plane", layout=layout,
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={"module": module, "entry_point": "fs_main",
-                          "constants": {"PEEL": peel},
-                          "targets": [{"format": HDR_FORMAT,
+                          "constants": {"PEEL": peel,
+                                        "DIRECT_OUTPUT": color_format == DIRECT_FORMAT},
+                          "targets": [{"format": color_format,
                                        "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
                 primitive={"topology": "triangle-list"},
                 depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": peel,
                                "depth_compare": "less"},
             )
-        return self._pipelines[peel]
+        return self._pipelines[key]
 
     def draw_layer(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
         """Draw the planes into one depth-peeling layer (render/peel.py)."""
@@ -112,7 +114,7 @@ class SlicePlaneRenderer:
             return
         low, high, ls = frame.scene.extents()
         extent = max(float(np.linalg.norm(high - low)), ls)
-        rpass.set_pipeline(self._get_pipeline(frame.peel))
+        rpass.set_pipeline(self._get_pipeline(frame.peel, frame.color_format))
         rpass.set_bind_group(0, frame.camera_bind_group)
         for i, plane in enumerate(planes):
             buf, group = self._slot(i)

@@ -4,6 +4,7 @@
 // The output target applies the sRGB encoding; ENCODE_SRGB does it here when it cannot.
 // Bind groups: 0 t_scene (rgba16float, premultiplied), u_composite (CompositeUniforms).
 #include "snippets/srgb.wgsl"
+#include "snippets/tonemap.wgsl"
 #struct CompositeUniforms
 @group(0) @binding(0) var t_scene: texture_2d<f32>;
 @group(0) @binding(1) var<uniform> u_composite: CompositeUniforms;
@@ -26,13 +27,8 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4f {
     return vec4f(uv * 2.0 - 1.0, 0.0, 1.0);
 }
 
-// Luminance l -> l (1 + l / w^2) / (1 + l), applied as one scale of the color: one
-// division a pixel (a CPU rasterizer pays each division in every fragment).
 fn tonemap(c: vec3f) -> vec3f {
-    let e = c * u_composite.exposure;
-    let lum = max(dot(e, vec3f(0.2126, 0.7152, 0.0722)), 0.0);
-    let w2 = u_composite.white_level * u_composite.white_level;
-    return e * ((w2 + lum) / (w2 + w2 * lum));
+    return tonemap_color(c, u_composite.exposure, u_composite.white_level);
 }
 
 @fragment

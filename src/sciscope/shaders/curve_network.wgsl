@@ -414,7 +414,7 @@ fn shade_element(in: VertexOut) -> FragmentOut {
         rgb = inverse_tonemap(base.rgb);  // lines are unlit: they show their color exactly
     }
     var out: FragmentOut;
-    out.color = vec4f(rgb, base.a * u_structure.alpha * alpha_at(in.ids, axial));
+    out.color = scene_output(vec4f(rgb, base.a * u_structure.alpha * alpha_at(in.ids, axial)));
     out.depth = depth;
     peel_discard(in.clip.xy, depth);
     return out;

@@ -92,7 +92,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
         if (alpha <= 0.0) {
             discard;
         }
-        return vec4f(0.0, 0.0, 0.0, alpha);
+        return vec4f(0.0, 0.0, 0.0, alpha);  // black: the tone map keeps it
     }
     if (alpha <= 0.0) {
         discard;
@@ -104,5 +104,5 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
         let mirror = textureLoad(t_mirror, vec2i(dims.x - 1 - p.x, p.y), 0);
         color = mix(color, mirror.rgb, u_ground.reflection_weight * mirror.a);
     }
-    return vec4f(color, alpha);
+    return scene_output(vec4f(color, alpha));
 }

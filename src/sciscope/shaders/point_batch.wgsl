@@ -61,7 +61,7 @@ fn fs_main(in: VertexOut) -> ImpostorOut {
     let normal = (hit - in.center) / in.radius;
     let color = b_clouds[rec];
     var out: ImpostorOut;
-    out.color = vec4f(light_surface(srgb_to_linear(color.rgb), normal), 1.0);
+    out.color = scene_output(vec4f(light_surface(srgb_to_linear(color.rgb), normal), 1.0));
     out.depth = depth_of_view_point(hit);
     return out;
 }

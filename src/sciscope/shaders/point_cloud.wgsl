@@ -131,7 +131,7 @@ fn fs_main(in: VertexOut) -> ImpostorOut {
         normal = (hit - in.center) / in.radius;
     }
     var out: ImpostorOut;
-    out.color = shade_point(in.index, normal);
+    out.color = scene_output(shade_point(in.index, normal));
     out.depth = depth_of_view_point(hit);
     peel_discard(in.clip.xy, out.depth);
     return out;

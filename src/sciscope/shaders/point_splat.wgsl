@@ -29,7 +29,7 @@ fn fs_resolve(@builtin(position) frag: vec4f) -> ImpostorOut {
     let center = point_center(point);
     let hit = sphere_pixel_hit(frag, center, point_radius(point));
     var out: ImpostorOut;
-    out.color = shade_point(point, normalize(hit - center));
+    out.color = scene_output(shade_point(point, normalize(hit - center)));
     out.depth = depth_of_view_point(hit);
     return out;
 }

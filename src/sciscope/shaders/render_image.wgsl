@@ -70,7 +70,7 @@ fn fs_main(@builtin(position) frag: vec4f) -> FragOut {
         rgb = inverse_tonemap(srgb_to_linear(base.rgb));
     }
     var out: FragOut;
-    out.color = vec4f(rgb, alpha);
+    out.color = scene_output(vec4f(rgb, alpha));
     out.depth = clamp(depth_of_view_point(p_view), 0.0, 1.0);
     peel_discard(frag.xy, out.depth);
     return out;

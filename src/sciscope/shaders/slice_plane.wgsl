@@ -36,5 +36,5 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     peel_discard(in.clip.xy, in.clip.z);
     let rgb = mix(srgb_to_linear(u_plane.color.rgb), srgb_to_linear(u_plane.grid_color.rgb),
                   line);
-    return vec4f(rgb, u_plane.color.a);
+    return scene_output(vec4f(rgb, u_plane.color.a));
 }

@@ -251,7 +251,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (ALPHA_LOCATION == 2u) {
         alpha = element_alpha(b_tri_face[in.tri]);
     }
-    return vec4f(rgb, color.a * u_structure.alpha * alpha);
+    return scene_output(vec4f(rgb, color.a * u_structure.alpha * alpha));
 }
 
 // Pick variant: the triangle and the fragment's barycentrics on it (y, z as unorm16x2;

@@ -204,7 +204,7 @@ fn shade_arrow(in: VertexOut) -> FragmentOut {
     }
     let base = srgb_to_linear(u_vector.color.rgb);
     var out: FragmentOut;
-    out.color = vec4f(light_surface(base, hit.normal), u_vector.alpha);
+    out.color = scene_output(vec4f(light_surface(base, hit.normal), u_vector.alpha));
     out.depth = depth_of_view_point(o + hit.t * d);
     peel_discard(in.clip.xy, out.depth);
     return out;

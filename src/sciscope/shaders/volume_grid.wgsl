@@ -167,7 +167,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
         let wire = 1.0 - smoothstep(width * 0.5 - 0.5, width * 0.5 + 0.5, d);
         rgb = mix(rgb, light_surface(srgb_to_linear(u_structure.edge_color.rgb), n), wire);
     }
-    return vec4f(rgb, color.a * u_structure.alpha);
+    return scene_output(vec4f(rgb, color.a * u_structure.alpha));
 }
 
 // Pick variant: the cell hit (sub-element unused).
