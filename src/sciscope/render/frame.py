@@ -238,7 +238,8 @@ class FrameGraph:
         shown = self._sync_renderers(frame, batch=True) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
         color, depth = self._scene_targets(sw, sh)
-        if direct and (any(r.is_transparent() for r in shown) or
+        see_through = {id(r) for r in shown if r.is_transparent()}
+        if direct and (see_through or
                        (draw_scene and self.render_images.any_translucent(scene))):
             # Blended over the 8-bit output they would differ from the composite's blend
             # (and 'none' draws translucent structures opaque with their alpha).
@@ -246,14 +247,13 @@ class FrameGraph:
         if direct:
             color = direct_target
 
-        def translucent(r: StructureRenderer) -> bool:
-            return mode != "none" and r.is_transparent()
-
-        opaque = [r for r in shown if not translucent(r)]
+        if mode == "none":
+            see_through = set()
+        opaque = [r for r in shown if id(r) not in see_through]
         opaque = self.point_batches.apply(opaque)  # batches after the individual draws
         eye = scene.camera.position
         transparent = sorted(
-            (r for r in shown if translucent(r)),
+            (r for r in shown if id(r) in see_through),
             key=lambda r: -float(np.linalg.norm(np.mean(r.structure.bounding_box(), 0) - eye)),
         )
         # 'pretty': the ground, translucent render images and drawn slice planes are peeled
