@@ -369,3 +369,29 @@ def test_scene_extents_of_many_transformed_structures_match_their_points():
     lows = [s.bounding_box()[0] for s in ps.get_all_structures()]
     np.testing.assert_array_equal(low, np.min(lows, axis=0))
     assert ps.get_length_scale() == pytest.approx(max(scales), rel=1e-6)  # float32 points
+
+
+def test_extents_of_many_new_structures_equal_their_own():
+    from sciscope.core.bounds import EXTENT_SLOT, object_extents
+
+    rng = np.random.default_rng(4)
+    arrays = [rng.normal(size=(n, 3)) * rng.uniform(0.1, 10) + rng.normal(size=3) * 5
+              for n in (1, 2, 7, 100, 4_096, 5_000)]
+    arrays.append(rng.normal(size=(50, 3)).astype(np.float32))
+    clouds = [ps.register_point_cloud(f"c{i}", a) for i, a in enumerate(arrays)]
+    mesh = ps.register_surface_mesh("m", TRI_V, TRI_F)
+    structures = [*clouds, mesh]
+    together = object_extents(structures)
+    for s, extent in zip(structures, together, strict=True):
+        setattr(s, EXTENT_SLOT, None)  # one by one, from scratch
+        alone = s.object_extent()
+        np.testing.assert_array_equal(extent[0], alone[0])
+        np.testing.assert_array_equal(extent[1], alone[1])
+        assert extent[2] == alone[2]
+    # Kept: asked again, the same results, without computing them again.
+    again = object_extents(structures)
+    assert all(a is b for a, b in zip(again, object_extents(structures), strict=True))
+    low, high, _ = scene.extents()
+    every = np.concatenate([*arrays, TRI_V])
+    np.testing.assert_allclose(low, every.min(axis=0))
+    np.testing.assert_allclose(high, every.max(axis=0))

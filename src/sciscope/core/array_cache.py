@@ -21,6 +21,18 @@ def derived(owner: Any, slot: str, array: np.ndarray, compute: Callable[[np.ndar
     same object."""
     cached = getattr(owner, slot, None)
     if cached is None or cached[0]() is not array:
-        cached = (weakref.ref(array), compute(array))
-        setattr(owner, slot, cached)
+        cached = keep(owner, slot, array, compute(array))
     return cached[1]
+
+
+def kept(owner: Any, slot: str, array: np.ndarray) -> tuple | None:
+    """``(ref, result)`` if ``owner`` keeps a result derived from ``array`` in ``slot``."""
+    cached = getattr(owner, slot, None)
+    return cached if cached is not None and cached[0]() is array else None
+
+
+def keep(owner: Any, slot: str, array: np.ndarray, result: Any) -> tuple:
+    """Keep ``result``, derived from ``array``, in ``owner``'s ``slot`` (as ``derived``)."""
+    cached = (weakref.ref(array), result)
+    setattr(owner, slot, cached)
+    return cached

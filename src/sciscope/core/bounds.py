@@ -1,8 +1,10 @@
-"""Per-column minimum and maximum of (N, k) arrays, as used for bounding boxes."""
+"""Bounding boxes: per-column minima and maxima, object extents and world boxes."""
 
 from __future__ import annotations
 
 import numpy as np
+
+from .array_cache import keep, kept
 
 
 def column_min_max(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -44,3 +46,46 @@ def world_extents(extents: list, transforms: list) -> tuple[np.ndarray, np.ndarr
     world_low[empty], world_high[empty] = origin[empty], origin[empty]
     scale = np.abs(np.linalg.det(linear)) ** (1.0 / 3.0)
     return world_low, world_high, 2.0 * radii * scale
+
+
+#: structures of up to this many positions have missing extents computed together
+_BATCHED_EXTENT_ROWS = 4_096
+#: the attribute where a structure keeps its object extent (Structure.object_extent)
+EXTENT_SLOT = "_extent_cache"
+
+
+def object_extents(structures: list) -> list:
+    """``s.object_extent()`` of each structure (its object-space low, high and radius, or
+    None); the missing ones of small position arrays are computed in one numpy pass (the
+    first frame after a thousand new small clouds spent ~20 us a cloud on them)."""
+    extents: list = [None] * len(structures)
+    small = []
+    for i, s in enumerate(structures):
+        pos = s.object_positions()
+        cached = kept(s, EXTENT_SLOT, pos)
+        if cached is not None:
+            extents[i] = cached[1]
+        elif 0 < pos.shape[0] <= _BATCHED_EXTENT_ROWS and pos.ndim == 2:
+            small.append((i, s, pos))
+        else:
+            extents[i] = s.object_extent()
+    if len(small) == 1:
+        extents[small[0][0]] = small[0][1].object_extent()
+    elif small:
+        for (i, s, pos), extent in zip(small, _extents_together([p for _, _, p in small]),
+                                       strict=True):
+            extents[i] = keep(s, EXTENT_SLOT, pos, extent)[1]
+    return extents
+
+
+def _extents_together(arrays: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray, float]]:
+    """(low, high, radius) of each (N_i, 3) array, as ``Structure.object_extent`` gives
+    them, from segment reductions over all of them."""
+    counts = np.array([a.shape[0] for a in arrays])
+    starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    pts = np.concatenate(arrays, axis=0, dtype=np.float64)
+    low = np.minimum.reduceat(pts, starts, axis=0)
+    high = np.maximum.reduceat(pts, starts, axis=0)
+    offset = pts - np.repeat(0.5 * (low + high), counts, axis=0)
+    radius = np.sqrt(np.maximum.reduceat((offset * offset).sum(axis=1), starts))
+    return [(low[k], high[k], float(radius[k])) for k in range(len(arrays))]

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .bounds import world_extents
+from .bounds import object_extents, world_extents
 
 if TYPE_CHECKING:
     from ..structures.structure import Structure
@@ -92,7 +92,7 @@ class Registry:
         structures = [s for s in self if shown(s)]
         finite = np.zeros(0, bool)
         if structures:  # one numpy pass for all of them: scenes may hold thousands
-            lows, highs, lengths = world_extents([s.object_extent() for s in structures],
+            lows, highs, lengths = world_extents(object_extents(structures),
                                                  [s.options.transform for s in structures])
             finite = np.isfinite(lows).all(axis=1) & np.isfinite(highs).all(axis=1)
         if not finite.any():

@@ -10,7 +10,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..core.array_cache import derived
-from ..core.bounds import column_min_max, world_extents
+from ..core.bounds import EXTENT_SLOT, column_min_max, world_extents
 from ..core.materials import check_material
 from ..core.options import Options, option
 from ..core.palette import next_unique_color
@@ -349,7 +349,7 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
         pos = self.object_positions()
         if pos.shape[0] == 0:
             return None
-        return derived(self, "_extent_cache", pos, _extent_of)
+        return derived(self, EXTENT_SLOT, pos, _extent_of)
 
     def bounding_box(self) -> tuple[np.ndarray, np.ndarray]:
         """World-space (low, high) corners, NaN-free positions assumed."""
