@@ -15,7 +15,6 @@ import sciscope as ps
 from sciscope.core.palette import reset_palette
 from sciscope.render import vectors as vector_render
 from sciscope.render.engine import get_engine
-from sciscope.render.resources import SharedResources
 
 from .pixels import save_on_failure
 
@@ -237,12 +236,19 @@ def test_baked_matcaps_match_the_four_layer_blend(offscreen_128, monkeypatch):
     renderers = get_engine().frame_graph.renderers
     assert pc.quantities["v"] and renderers[id(pc)]._matcap_baked
     assert renderers[id(cn)]._matcap_baked and renderers[id(mesh)]._matcap_baked
-    unbaked = SharedResources.surface_matcap
-    monkeypatch.setattr(SharedResources, "surface_matcap",
-                        lambda self, material, color=None, count=0: unbaked(self, material))
+    shared = get_engine().shared
+    monkeypatch.setattr(shared, "bake_matcaps", False)  # as on a GPU adapter
     blended = ps.screenshot_to_buffer().astype(int)
+    assert not renderers[id(cn)]._matcap_baked and not renderers[id(mesh)]._matcap_baked
+    assert not renderers[id(pc)]._matcap_baked
     assert (baked[..., 3] > 0).sum() > 500
     assert np.abs(baked - blended).max() <= 1
+
+
+def test_matcaps_are_baked_on_cpu_adapters_only():
+    from sciscope.render.device import get_device
+
+    assert get_engine().shared.bake_matcaps == get_device().software
 
 
 def test_depth_against_a_mesh(offscreen_128):

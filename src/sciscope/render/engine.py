@@ -36,7 +36,7 @@ class Engine:
     def __init__(self, info: DeviceInfo):
         self.info = info
         self.device = info.device
-        self.shared = SharedResources(self.device)
+        self.shared = SharedResources(self.device, bake_matcaps=info.software)
         self.frame_graph = FrameGraph(self.device, self.shared)
         self._offscreen: tuple[int, int, wgpu.GPUTexture] | None = None
         self.reader = TextureReader(self.device)

@@ -322,8 +322,12 @@ BAKE_MIN_ELEMENTS = 20_000
 class SharedResources:
     """Per-device caches: layouts, samplers, matcap and colormap textures, dummies."""
 
-    def __init__(self, device: wgpu.GPUDevice):
+    def __init__(self, device: wgpu.GPUDevice, bake_matcaps: bool = True):
         self.device = device
+        #: whether one-color draws get a baked matcap: on a CPU rasterizer it takes about a
+        #: third off a point cloud's frame; on a GPU the saved samples cost nothing worth
+        #: the ~6 ms a first frame spends baking
+        self.bake_matcaps = bake_matcaps
         self.sampler = device.create_sampler(
             mag_filter="linear", min_filter="linear", address_mode_u="clamp-to-edge",
             address_mode_v="clamp-to-edge",
@@ -395,7 +399,7 @@ class SharedResources:
         frame on lavapipe).
         """
         small = count is not None and count < BAKE_MIN_ELEMENTS
-        if color is None or is_flat(material) or small:
+        if color is None or is_flat(material) or small or not self.bake_matcaps:
             return self.matcap_view(material), False
         return self.baked_matcap_view(material, color), True
 
