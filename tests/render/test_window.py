@@ -35,6 +35,11 @@ WINDOW_SCRIPT = textwrap.dedent(
     app.show(forFrames=3)
     out["callback_calls"] = count["n"]
     out["requests_close"] = app.window_requests_close()
+    from sciscope.app.state import _state
+    from sciscope.render.device import get_device
+
+    out["direct_format"] = _state.window.direct_format
+    out["software"] = get_device().software
 
     # What the window shows, read back from its surface texture.
     img = app.read_window_pixels()
@@ -170,6 +175,8 @@ def test_show_for_frames_runs_callback_and_draws(xvfb_display, tmp_path):
 
     assert out["callback_calls"] == 3
     assert out["requests_close"] is False
+    if out["software"]:  # frames on a CPU rasterizer draw into an sRGB view of the surface
+        assert out["direct_format"] is not None and out["direct_format"].endswith("-srgb")
     # Every frame_tick draws exactly one frame and runs the callback once.
     assert out["callback_calls_after_ticks"] == 3 + 1 + 2
     if out["readback"]:

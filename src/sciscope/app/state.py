@@ -24,6 +24,7 @@ class _Window:
         self.engine: Any = None  # the render engine whose device the context is configured for
         self.ui_layer: Any = None  # the UI layer of the last frame (see window._restore_ui)
         self.can_copy = False
+        self.direct_format: str | None = None  # the surface's sRGB view format, if any
         self.frames = 0
         self.closed = False
         self.closing_by_us = False

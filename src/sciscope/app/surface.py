@@ -17,15 +17,23 @@ def _configure_context(win: _Window, engine: Any) -> None:
     # the UI then blends imgui's sRGB colors in sRGB space, as imgui expects.
     formats = dict.fromkeys([preferred.removesuffix("-srgb"), preferred])
     usages = ("RENDER_ATTACHMENT|COPY_SRC", "RENDER_ATTACHMENT")
-    attempts = [(f, u) for f in formats for u in usages]
-    for i, (fmt, usage) in enumerate(attempts):
+    # On a CPU rasterizer an sRGB view of the surface lets frames that need no composite
+    # pass draw into it directly (FrameGraph.render's direct_target: 5-7 ms a frame at
+    # 720p); on a GPU the composite costs a fraction of a millisecond.
+    srgb_view = engine.info.software
+    attempts = [(f, u, v) for f in formats for u in usages
+                for v in ((f"{f}-srgb",), ()) if not (v and (f.endswith("-srgb") or
+                                                            not srgb_view))]
+    for i, (fmt, usage, views) in enumerate(attempts):
         try:
-            context.configure(device=engine.device, format=fmt, usage=usage)
+            context.configure(device=engine.device, format=fmt, usage=usage,
+                              view_formats=list(views))
         except Exception:
             if i == len(attempts) - 1:
                 raise
             continue
         win.can_copy = "COPY_SRC" in usage
+        win.direct_format = views[0] if views else None
         break
     win.context, win.format, win.engine = context, fmt, engine
 

@@ -380,8 +380,10 @@ def _draw_scene(win: _Window, engine: Any) -> None:
     if (cam.width, cam.height) != (width, height):
         cam.set_window_size(width, height)
     view = texture.create_view()
+    direct = texture.create_view(format=win.direct_format) if win.direct_format else None
     ui = _state.ui_layer if hasattr(_state.ui_layer, "encode") else None
-    engine.frame_graph.render(scene, view, win.format, width, height, ui=ui)
+    engine.frame_graph.render(scene, view, win.format, width, height, ui=ui,
+                              direct_target=direct)
     _call_ui("end_frame", view, win.format, width, height)
     if win.capture_next:
         win.last_capture = _read_texture(engine, texture, win.format)

@@ -42,7 +42,8 @@ from .ssao import SSAOPass
 
 HDR_FORMAT = "rgba16float"
 DEPTH_FORMAT = "depth32float"
-#: the output's view a frame without a composite draws into (see FrameGraph.render)
+#: the view of the offscreen output a frame without a composite draws into (see
+#: FrameGraph.render; a window's is its surface format's sRGB twin)
 DIRECT_FORMAT = "rgba8unorm-srgb"
 
 
@@ -199,10 +200,10 @@ class FrameGraph:
         ``ui`` (sciscope.ui's layer, or None) builds its frame before the scene is read,
         with ``ui.prepare(width, height)``, and is drawn as the last pass with
         ``ui.encode(encoder, target, target_format, width, height)``.
-        ``direct_target``: a ``DIRECT_FORMAT`` view of ``target``. Where the composite
-        would change nothing but the encoding (an opaque background, no SSAA or SSAO, the
-        identity tone map, nothing translucent), the scene pass draws into it directly,
-        over the background, and the composite pass is left out.
+        ``direct_target``: an sRGB view of ``target`` (its format + "-srgb"). A frame on
+        an opaque background without SSAA, SSAO, a gamma power or anything translucent
+        draws its scene pass into it, over the background, each fragment tone mapped in
+        its shader, and leaves the composite pass out.
         """
         if ui is not None:
             ui.prepare(width, height)
@@ -225,7 +226,7 @@ class FrameGraph:
             not ssao and not gamma_changes_colors(scene)
         frame = FrameContext(self.device, self.shared, scene, self.camera_bind_group, ls, sw, sh,
                              splats=self.splats,
-                             color_format=DIRECT_FORMAT if direct else HDR_FORMAT)
+                             color_format=f"{target_format}-srgb" if direct else HDR_FORMAT)
         draw_ground = draw_scene and scene.options.ground_plane_mode != "none" and \
             len(scene.registry)
         mode = scene.options.transparency_mode  # 'none': everything drawn opaque

@@ -211,6 +211,7 @@ SPLAT = UniformLayout(
         ("row_threads", "u32"),  # threads per row of workgroups (2D dispatches)
         ("tiles_x", "u32"),  # occlusion tiles per row (snippets/splat.wgsl's s_tiles)
         ("sample_stride", "u32"),  # the first phase's step through the elements
+        ("phase", "u32"),  # which elements a depth pass takes (render/splat.py's TILE_*)
     ],
 )
 

@@ -67,7 +67,7 @@ TILE_STRIDE = 8
 TILE_MIN_DENSITY = 0.25
 #: whether the two-phase depth pass is used where the density calls for it (tests)
 TILE_TEST = True
-TILE_ALL, TILE_SAMPLE, TILE_REST = 0, 1, 2  # snippets/splat.wgsl's SPLAT_PHASE
+TILE_ALL, TILE_SAMPLE, TILE_REST = 0, 1, 2  # snippets/splat.wgsl's u_splat.phase
 LISTED = VertexInput("vs_listed")
 RESOLVE = VertexInput("vs_resolve")
 #: the listed elements' indirect draw arguments at the start of a frame (no vertices, one
@@ -101,12 +101,15 @@ class StructureSplat:
 
     def __init__(self, device: wgpu.GPUDevice, name: str):
         self.device = device
-        self.uniform = create_uniform(device, SPLAT, f"{name} splat")
+        self.name = name
+        #: one uniform per depth-pass phase of this frame (they differ in ``phase``)
+        self.uniforms: dict[int, wgpu.GPUBuffer] = {}
         self.args = device.create_buffer(
             label=f"{name} listed args", size=INITIAL_ARGS.nbytes,
             usage=BU.STORAGE | BU.INDIRECT | BU.COPY_DST | BU.COPY_SRC)
         self.listed: wgpu.GPUBuffer | None = None
-        self.groups: tuple | None = None  # (compute group, draw group)
+        self.compute_groups: dict[int, wgpu.GPUBindGroup] = {}  # by phase
+        self.draw_group: wgpu.GPUBindGroup | None = None
         self._key: tuple | None = None
         self.dispatch = (0, 0)
         self.elements = 0
@@ -121,7 +124,9 @@ class StructureSplat:
             return -(-threads // WORKGROUP), 1
         return gx, -(-threads // (gx * WORKGROUP))
 
-    def update(self, splats: Splats, elements: int, id_base: int) -> None:
+    def update(self, splats: Splats, elements: int, id_base: int, phases: tuple) -> None:
+        """Size the buffers for ``elements`` and write the uniform of each of this frame's
+        ``phases`` (the first also serves the draws)."""
         if self.listed is None or self.listed.size < 4 * elements:
             if self.listed is not None:
                 self.listed.destroy()
@@ -136,21 +141,27 @@ class StructureSplat:
         u["elements"], u["id_base"], u["max_side"] = elements, id_base, MAX_SIDE
         u["row_threads"] = gx * WORKGROUP
         u["tiles_x"], u["sample_stride"] = tile_grid(*splats.size)[0], TILE_STRIDE
-        write_if_changed(self.device, self.uniform, u.tobytes())
-        key = (splats.targets, splats.tiles, self.listed)
+        for phase in phases:
+            if phase not in self.uniforms:
+                self.uniforms[phase] = create_uniform(self.device, SPLAT,
+                                                      f"{self.name} splat {phase}")
+            u["phase"] = phase
+            write_if_changed(self.device, self.uniforms[phase], u.tobytes())
+        key = (splats.targets, splats.tiles, self.listed, phases)
         if key != self._key:
             targets = list(enumerate(splats.targets, start=1))  # hits, or keys and ids
-            compute = [(0, self.uniform), *targets, (3, self.listed), (4, self.args),
-                       (5, splats.tiles)]
-            draw = [(0, self.uniform), (6, splats.targets[-1]), (7, self.listed),
-                    (8, self.args)]
-            self.groups = tuple(
-                self.device.create_bind_group(
-                    layout=layout,
-                    entries=[{"binding": i, "resource": {"buffer": b}} for i, b in items])
-                for layout, items in ((splats.compute_layout(), compute),
-                                      (splats.draw_layout, draw)))
+            rest = [*targets, (3, self.listed), (4, self.args), (5, splats.tiles)]
+            self.compute_groups = {
+                phase: self._group(splats.compute_layout(), [(0, self.uniforms[phase]), *rest])
+                for phase in phases}
+            self.draw_group = self._group(
+                splats.draw_layout, [(0, self.uniforms[phases[0]]), (6, splats.targets[-1]),
+                                     (7, self.listed), (8, self.args)])
             self._key = key
+
+    def _group(self, layout, items: list) -> wgpu.GPUBindGroup:
+        return self.device.create_bind_group(
+            layout=layout, entries=[{"binding": i, "resource": {"buffer": b}} for i, b in items])
 
     def listed_count(self, vertices_per_element: int) -> int:
         """How many elements the last frame rasterized from the list (reads the GPU back)."""
@@ -158,7 +169,7 @@ class StructureSplat:
         return int(args[0]) // vertices_per_element
 
     def release(self) -> None:
-        for b in (self.uniform, self.args, self.listed):
+        for b in (*self.uniforms.values(), self.args, self.listed):
             if b is not None:
                 b.destroy()
 
@@ -240,32 +251,34 @@ class Splats:
         self._targets(frame.width, frame.height, packed)
         for target in self.targets:
             encoder.clear_buffer(target)
+        # Dense enough: every TILE_STRIDE-th element first, each tile's smallest held key,
+        # then the other elements, tested against the tiles (snippets/splat.wgsl).
+        counts = [r.splat_elements() for r in chosen]
+        tiled = TILE_TEST and sum(counts) >= TILE_MIN_DENSITY * pixels
+        depth_phases = (TILE_SAMPLE, TILE_REST) if tiled else (TILE_ALL,)
+        # The id pass (without 64-bit hits) takes every element.
+        phases = depth_phases if packed or not tiled else (*depth_phases, TILE_ALL)
         work = []
         id_base = 0
-        for r in chosen:
+        for r, elements in zip(chosen, counts, strict=True):
             entry = self._structures.get(id(r))
             if entry is None or entry[0] is not r:
                 entry = self._structures[id(r)] = (r, StructureSplat(self.device, r.splat_name))
             state = entry[1]
-            elements = r.splat_elements()
-            state.update(self, elements, id_base)
+            state.update(self, elements, id_base, phases)
             id_base += elements
             encoder.copy_buffer_to_buffer(self.initial_args, 0, state.args, 0,
                                           INITIAL_ARGS.nbytes)
             work.append((r, state))
-        # Dense enough: every TILE_STRIDE-th element first, each tile's smallest held key,
-        # then the other elements, tested against the tiles (snippets/splat.wgsl).
-        elements = sum(state.elements for _, state in work)
-        tiled = TILE_TEST and elements >= TILE_MIN_DENSITY * pixels
         tiles_x, tiles_y = tile_grid(frame.width, frame.height)
         tile_groups = -(-tiles_x * tiles_y // WORKGROUP)
         cpass = encoder.begin_compute_pass(label="splats")
         bound: list = []  # groups stay bound across pipelines of the same layouts
 
         def dispatch(r, state, stage: str, phase: int = TILE_ALL) -> None:
-            cpass.set_pipeline(self._compute_pipeline(frame, r, stage, phase, tiled))
+            cpass.set_pipeline(self._compute_pipeline(frame, r, stage, tiled))
             groups = (frame.camera_bind_group, *(g for _, g in r.splat_groups()),
-                      state.groups[0])
+                      state.compute_groups[phase])
             for i, g in enumerate(groups):
                 if i >= len(bound) or bound[i] is not g:
                     cpass.set_bind_group(i, g)
@@ -275,9 +288,9 @@ class Splats:
             else:
                 cpass.dispatch_workgroups(*state.phase_dispatch(phase))
 
-        for phase in (TILE_SAMPLE, TILE_REST) if tiled else (TILE_ALL,):
+        for phase in depth_phases:
             if phase == TILE_REST:
-                dispatch(*work[0], "cs_tiles")
+                dispatch(*work[0], "cs_tiles", TILE_REST)
             for r, state in work:
                 dispatch(r, state, "cs_depth", phase)
         if not packed:
@@ -298,7 +311,7 @@ class Splats:
         resolve (``constants``: those of its raster pipelines)."""
         state = self.state(renderer)
         groups = (frame.camera_bind_group, *(g for _, g in renderer.splat_groups()),
-                  state.groups[1])
+                  state.draw_group)
         layouts = self._layouts(renderer)
         constants = {**constants, **renderer.splat_constants(frame)}
         for vertex_input, fragment in ((LISTED, "fs_main"), (RESOLVE, "fs_resolve")):
@@ -336,9 +349,9 @@ class Splats:
             defines += ("SPLAT_TOGETHER",)
         return variant(renderer.splat_shader, *defines)
 
-    def _compute_pipeline(self, frame, renderer, stage: str, phase: int,
+    def _compute_pipeline(self, frame, renderer, stage: str,
                           tiled: bool) -> wgpu.GPUComputePipeline:
-        constants = {**renderer.splat_constants(frame), "SPLAT_PHASE": phase,
+        constants = {**renderer.splat_constants(frame),
                      "SPLAT_ID_TILES": tiled and stage == "cs_id"}
         layouts = self._layouts(renderer, compute=True)
         shader = self._shader(renderer)

@@ -9,7 +9,7 @@
 //             and this is the only pass
 //   cs_id     otherwise, the same rays again: where an element's key is the pixel's, its
 //             id is kept
-// Dense structures take the depth pass in two phases (SPLAT_PHASE): every
+// Dense structures take the depth pass in two phases (u_splat.phase): every
 // u_splat.sample_stride-th element first, then cs_tiles keeps each tile's farthest held
 // key, then the other elements, passing over an element whose nearest possible hit is
 // farther than the held key of every tile it covers (keys only grow, so it could not win
@@ -55,9 +55,9 @@
 
 // The camera projection, as an override (see point_vertex in point_cloud.wgsl).
 override SPLAT_ORTHO: bool = false;
-// Which elements a splat pass takes: 0 all; 1 every sample_stride-th (from 0); 2 the
-// others, each tested against s_tiles (render/splat.py's TILE_SAMPLE, TILE_REST).
-override SPLAT_PHASE: u32 = 0u;
+// u_splat.phase, which elements a depth pass takes: 0 all; 1 every sample_stride-th (from
+// 0); 2 the others, each tested against s_tiles (render/splat.py's TILE_SAMPLE, TILE_REST).
+// A uniform, not an override: one pipeline for every phase (fewer to compile).
 // Whether the id pass tests elements against s_tiles (written this frame).
 override SPLAT_ID_TILES: bool = false;
 const SPLAT_TILE = 8u;  // render/splat.py's TILE
@@ -285,10 +285,10 @@ fn work_pixels(work: SplatWork) -> u32 {
 // The element of a pass's thread (u_splat.elements or more: none).
 fn phase_element(thread: u32) -> u32 {
     let stride = u_splat.sample_stride;
-    if (SPLAT_PHASE == 1u) {
+    if (u_splat.phase == 1u) {
         return thread * stride;
     }
-    if (SPLAT_PHASE == 2u) {
+    if (u_splat.phase == 2u) {
         return thread + thread / (stride - 1u) + 1u;  // skips the multiples of stride
     }
     return thread;
@@ -327,7 +327,7 @@ fn splat_work(element: u32, ids_pass: bool) -> SplatWork {
     // a small sphere's front comes from a difference of near-equal squares, good to about
     // 4e-4 of its distance (0.2% is allowed).
     let bound = depth_key(fp.near - 2e-3 * abs(fp.near));
-    let tested = SPLAT_PHASE == 2u || (ids_pass && SPLAT_ID_TILES);
+    let tested = u_splat.phase == 2u || (ids_pass && SPLAT_ID_TILES);
     if (tested && tiles_hide(fp.lo, fp.hi, bound)) {
         return work;
     }
