@@ -53,3 +53,14 @@ def test_structures_take_successive_colors():
 def test_user_color_overrides_the_palette():
     pc = ps.register_point_cloud("a", np.zeros((2, 3)), color=(1.0, 0.0, 0.0))
     assert pc.get_color() == (1.0, 0.0, 0.0)
+
+
+def test_colors_made_in_blocks_equal_colorsys_one_by_one():
+    import colorsys
+
+    from sciscope.core.palette import _BASE_HSV
+
+    h, s, v = _BASE_HSV
+    reset_palette()
+    for i in range(1_000):  # across several blocks, every hue sector
+        assert next_unique_color() == colorsys.hsv_to_rgb((h + _van_der_corput(i)) % 1.0, s, v)
