@@ -96,22 +96,25 @@ def cell_centroids(vertices: np.ndarray, cells: np.ndarray) -> np.ndarray:
 def all_faces(cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Every face of every cell: (N, 4) vertex ids (-1 pads triangles) and its cell id."""
     sizes = cell_sizes(cells)
+    # 32-bit ids where they fit: half the memory to touch (a tet mesh's faces are 1.1M rows,
+    # and new memory costs a page fault per 4 KiB on first touch)
+    dtype = np.int32 if cells.size == 0 or int(cells.max()) < 2**31 else np.int64
     faces, owners = [], []
     for size, stencil in STENCILS.items():
         ids = np.nonzero(sizes == size)[0]
         if ids.size == 0:
             continue
         of_type = cells[ids]
-        # (n, k, 4) gathered column by column, as (n, 4) blocks per local face
-        local = np.full((ids.size, stencil.shape[0], 4), PAD, np.int64)
+        # (n, k, 4) gathered column by column, as (n, 4) blocks per local face; every
+        # entry is written once (padding included)
+        local = np.empty((ids.size, stencil.shape[0], 4), dtype)
         for f, row in enumerate(stencil):
             for slot, corner in enumerate(row):
-                if corner >= 0:
-                    local[:, f, slot] = of_type[:, corner]
+                local[:, f, slot] = of_type[:, corner] if corner >= 0 else PAD
         faces.append(local.reshape(-1, 4))
         owners.append(np.repeat(ids, stencil.shape[0]))
     if not faces:
-        return np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
+        return np.zeros((0, 4), dtype), np.zeros(0, np.int64)
     if len(faces) == 1:  # one cell type: already grouped by cell, in stencil order
         return faces[0], owners[0]
     face, owner = np.concatenate(faces), np.concatenate(owners)
