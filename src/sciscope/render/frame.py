@@ -76,6 +76,7 @@ class FrameGraph:
     def __init__(self, device: wgpu.GPUDevice, shared: SharedResources):
         self.device = device
         self.shared = shared
+        self._batched: set[int] = set()  # ids of this frame's batched renderers
         self.camera_uniform = create_uniform(device, CAMERA, "camera")
         self.slice_plane_array = SlicePlaneArray(device)
         self.slice_plane_renderer = SlicePlaneRenderer(device, shared)
@@ -144,6 +145,7 @@ class FrameGraph:
                 self.pick_table[r.pick_id] = r
         # Batched clouds (point_batch.py) skip their own sync, except for the pick pass.
         taken = self.point_batches.sync(frame, shown) if batch else set()
+        self._batched = taken
         for r in shown:
             if id(r) in taken:
                 continue
@@ -239,7 +241,9 @@ class FrameGraph:
         shown = self._sync_renderers(frame, batch=True) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
         color, depth = self._scene_targets(sw, sh)
-        see_through = {id(r) for r in shown if r.is_transparent()}
+        # (batched clouds are opaque: point_batch.batchable)
+        see_through = {id(r) for r in shown
+                       if id(r) not in self._batched and r.is_transparent()}
         if direct and (see_through or
                        (draw_scene and self.render_images.any_translucent(scene))):
             # Blended over the 8-bit output they would differ from the composite's blend
