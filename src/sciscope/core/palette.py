@@ -28,7 +28,11 @@ def _color_block(b: int) -> list[tuple[float, float, float]]:
     in numpy, on the hues of the van der Corput terms (the same float64 operations, so
     the same colors)."""
     h0, s, v = _BASE_HSV
-    terms = np.array([_van_der_corput(i) for i in range(b * _BLOCK, (b + 1) * _BLOCK)])
+    ids = np.arange(b * _BLOCK, (b + 1) * _BLOCK, dtype=np.int64)
+    # _van_der_corput of each: bit k of i is worth 2^-(k+1) (exact sums of powers of two)
+    terms = np.zeros(_BLOCK)
+    for k in range(int(ids[-1]).bit_length()):
+        terms += ((ids >> k) & 1) * 0.5 ** (k + 1)
     h = (h0 + terms) % 1.0
     sector = (h * 6.0).astype(np.int64)
     f = (h * 6.0) - sector
