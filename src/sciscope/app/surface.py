@@ -20,10 +20,12 @@ def _configure_context(win: _Window, engine: Any) -> None:
     # On a CPU rasterizer an sRGB view of the surface lets frames that need no composite
     # pass draw into it directly (FrameGraph.render's direct_target: 5-7 ms a frame at
     # 720p); on a GPU the composite costs a fraction of a millisecond.
-    srgb_view = engine.info.software
-    attempts = [(f, u, v) for f in formats for u in usages
-                for v in ((f"{f}-srgb",), ()) if not (v and (f.endswith("-srgb") or
-                                                            not srgb_view))]
+    def view_choices(fmt: str) -> tuple:
+        if engine.info.software and not fmt.endswith("-srgb"):
+            return (f"{fmt}-srgb",), ()
+        return ((),)
+
+    attempts = [(f, u, v) for f in formats for u in usages for v in view_choices(f)]
     for i, (fmt, usage, views) in enumerate(attempts):
         try:
             context.configure(device=engine.device, format=fmt, usage=usage,

@@ -15,19 +15,22 @@ from .shader import shader_module
 DISPLAY_GAMMA = 2.2
 
 
-def tonemaps(scene) -> bool:
-    """Whether the scene's tone map changes colors (exposure 1 and white level 1: no)."""
-    return scene.options.exposure != 1.0 or scene.options.white_level != 1.0
-
-
 def gamma_changes_colors(scene) -> bool:
     """Whether the composite applies a gamma power (set_gamma other than 2.2)."""
     return DISPLAY_GAMMA / scene.options.gamma != 1.0
 
 
+def linear_background(scene) -> np.ndarray:
+    """The background as linear RGB and its alpha, float32."""
+    bg = np.zeros(4, np.float32)
+    bg[:3] = srgb_to_linear(scene.options.background_color[:3])
+    bg[3] = scene.options.background_color[3]
+    return bg
+
+
 def background_clear(scene) -> tuple:
     """The linear, opaque clear color of a frame drawn over its background directly."""
-    r, g, b = (float(c) for c in srgb_to_linear(scene.options.background_color[:3]))
+    r, g, b, _ = (float(c) for c in linear_background(scene))
     return (r, g, b, 1.0)
 
 
@@ -55,9 +58,8 @@ class CompositePass:
         self._bind: tuple | None = None
 
     def _pipeline(self, target_format: str, transparent_bg: bool, occlusion: bool,
-                  ssaa: int, gamma_power: bool, tonemap: bool,
-                  soon: bool = False) -> wgpu.GPURenderPipeline:
-        key = (target_format, transparent_bg, occlusion, ssaa, gamma_power, tonemap)
+                  ssaa: int, gamma_power: bool, soon: bool = False) -> wgpu.GPURenderPipeline:
+        key = (target_format, transparent_bg, occlusion, ssaa, gamma_power)
 
         def build() -> wgpu.GPURenderPipeline:
             module = shader_module(self.device, "composite.wgsl")
@@ -71,7 +73,7 @@ class CompositePass:
                     "targets": [{"format": target_format}],
                     "constants": {"ENCODE_SRGB": encode, "TRANSPARENT_BG": transparent_bg,
                                   "OCCLUSION": occlusion, "SSAA": ssaa,
-                                  "GAMMA_POWER": gamma_power, "TONEMAP": tonemap},
+                                  "GAMMA_POWER": gamma_power},
                 },
                 primitive={"topology": "triangle-list"},
             )
@@ -82,7 +84,7 @@ class CompositePass:
                  occlusion: bool) -> None:
         """Start building the pipeline :meth:`encode` will use with these arguments."""
         self._pipeline(target_format, transparent_bg, occlusion, ssaa,
-                       DISPLAY_GAMMA / scene.options.gamma != 1.0, tonemaps(scene), soon=True)
+                       gamma_changes_colors(scene), soon=True)
 
     def encode(self, encoder, scene_color: wgpu.GPUTexture, target: wgpu.GPUTextureView,
                target_format: str, scene, ssaa: int, transparent_bg: bool,
@@ -94,10 +96,7 @@ class CompositePass:
         gamma_power = DISPLAY_GAMMA / scene.options.gamma
         u["gamma_power"] = gamma_power
         write_if_changed(self.device, self.uniform, u.tobytes())
-        bg = np.zeros(4, np.float32)
-        bg[:3] = srgb_to_linear(scene.options.background_color[:3])
-        bg[3] = scene.options.background_color[3]
-        write_if_changed(self.device, self.background, bg.tobytes())
+        write_if_changed(self.device, self.background, linear_background(scene).tobytes())
         ao = self.no_occlusion if occlusion is None else occlusion
         if self._bind is None or self._bind[0] is not scene_color or self._bind[1] is not ao:
             group = self.device.create_bind_group(
@@ -115,7 +114,7 @@ class CompositePass:
             "clear_value": (0.0, 0.0, 0.0, 0.0),
         }])
         rpass.set_pipeline(self._pipeline(target_format, transparent_bg, occlusion is not None,
-                                          ssaa, gamma_power != 1.0, tonemaps(scene)))
+                                          ssaa, gamma_changes_colors(scene)))
         rpass.set_bind_group(0, self._bind[2])
         rpass.draw(3)
         rpass.end()

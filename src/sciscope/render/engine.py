@@ -39,6 +39,7 @@ class Engine:
         self.shared = SharedResources(self.device, bake_matcaps=info.software)
         self.frame_graph = FrameGraph(self.device, self.shared)
         self._offscreen: tuple[int, int, wgpu.GPUTexture] | None = None
+        self._offscreen_views: tuple = ()  # its plain and its DIRECT_FORMAT view
         self.reader = TextureReader(self.device)
 
     def _offscreen_target(self, width: int, height: int) -> wgpu.GPUTexture:
@@ -48,6 +49,7 @@ class Engine:
                 usage=TU.RENDER_ATTACHMENT | TU.COPY_SRC, view_formats=[DIRECT_FORMAT],
             )
             self._offscreen = (width, height, tex)
+            self._offscreen_views = (tex.create_view(), tex.create_view(format=DIRECT_FORMAT))
         return self._offscreen[2]
 
     def render_to_array(self, scene: Scene, transparent_bg: bool = True,
@@ -58,9 +60,9 @@ class Engine:
         """
         w, h = scene.camera.width, scene.camera.height
         tex = self._offscreen_target(w, h)
-        self.frame_graph.render(scene, tex.create_view(), OFFSCREEN_FORMAT, w, h,
-                                transparent_bg, ui=ui,
-                                direct_target=tex.create_view(format=DIRECT_FORMAT))
+        view, direct = self._offscreen_views
+        self.frame_graph.render(scene, view, OFFSCREEN_FORMAT, w, h, transparent_bg, ui=ui,
+                                direct_target=direct)
         return self.reader.read(tex, w, h)
 
 

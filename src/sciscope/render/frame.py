@@ -47,6 +47,12 @@ DEPTH_FORMAT = "depth32float"
 DIRECT_FORMAT = "rgba8unorm-srgb"
 
 
+def direct_output(color_format: str) -> bool:
+    """Whether a scene pass of this color format draws the output itself (its fragments
+    tone mapped: the DIRECT_OUTPUT override of snippets/camera.wgsl)."""
+    return color_format != HDR_FORMAT
+
+
 @dataclass
 class FrameContext:
     """What renderers see of the current frame."""
@@ -76,7 +82,6 @@ class FrameGraph:
     def __init__(self, device: wgpu.GPUDevice, shared: SharedResources):
         self.device = device
         self.shared = shared
-        self._batched: set[int] = set()  # ids of this frame's batched renderers
         self.camera_uniform = create_uniform(device, CAMERA, "camera")
         self.slice_plane_array = SlicePlaneArray(device)
         self.slice_plane_renderer = SlicePlaneRenderer(device, shared)
@@ -145,7 +150,6 @@ class FrameGraph:
                 self.pick_table[r.pick_id] = r
         # Batched clouds (point_batch.py) skip their own sync, except for the pick pass.
         taken = self.point_batches.sync(frame, shown) if batch else set()
-        self._batched = taken
         for r in shown:
             if id(r) in taken:
                 continue
@@ -242,8 +246,8 @@ class FrameGraph:
         handles = self.slice_plane_widgets.sync(frame)
         color, depth = self._scene_targets(sw, sh)
         # (batched clouds are opaque: point_batch.batchable)
-        see_through = {id(r) for r in shown
-                       if id(r) not in self._batched and r.is_transparent()}
+        batched = self.point_batches.taken
+        see_through = {id(r) for r in shown if id(r) not in batched and r.is_transparent()}
         if direct and (see_through or
                        (draw_scene and self.render_images.any_translucent(scene))):
             # Blended over the 8-bit output they would differ from the composite's blend

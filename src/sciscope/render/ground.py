@@ -40,7 +40,7 @@ class GroundRenderer:
         ``soon``: only start building it on a worker thread."""
 
         def build() -> wgpu.GPURenderPipeline:
-            from .frame import DEPTH_FORMAT, HDR_FORMAT
+            from .frame import DEPTH_FORMAT, direct_output
             from .shader import shader_module
 
             module = shader_module(self.device, "ground.wgsl")
@@ -53,7 +53,7 @@ class GroundRenderer:
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={"module": module, "entry_point": "fs_main",
                           "constants": {"PEEL": peel, "MODE": mode,
-                                        "DIRECT_OUTPUT": color_format != HDR_FORMAT},
+                                        "DIRECT_OUTPUT": direct_output(color_format)},
                           "targets": [{"format": color_format,
                                        "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
                 primitive={"topology": "triangle-list"},

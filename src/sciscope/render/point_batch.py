@@ -84,6 +84,11 @@ class PointBatches:
             self._taken.update(id(r) for r in self.batches[material].sync(frame, members))
         return self._taken
 
+    @property
+    def taken(self) -> set[int]:
+        """The ids of the renderers the last :meth:`sync` took."""
+        return self._taken
+
     def apply(self, opaque: list) -> list:
         """``opaque`` with the taken renderers replaced by the batches (drawn last)."""
         rest = [r for r in opaque if id(r) not in self._taken]

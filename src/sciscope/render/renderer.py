@@ -393,7 +393,7 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
     pipeline is built on a worker thread and a Future of it returned (see
     pipeline_builds.py).
     """
-    from .frame import DEPTH_FORMAT, HDR_FORMAT
+    from .frame import DEPTH_FORMAT, direct_output
     from .pick import PICK_FORMAT
     from .shader import shader_module
 
@@ -416,7 +416,7 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
         else:
             fragment = {
                 "module": module, "entry_point": fragment_entry,
-                "constants": {**constants, "DIRECT_OUTPUT": frame.color_format != HDR_FORMAT},
+                "constants": {**constants, "DIRECT_OUTPUT": direct_output(frame.color_format)},
                 "targets": [{"format": frame.color_format,
                              "blend": ALPHA_BLEND if transparent else OPAQUE_BLEND}],
             }

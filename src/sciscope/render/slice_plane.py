@@ -81,7 +81,7 @@ class SlicePlaneRenderer:
         premultiplied and writing depth (as every peeled layer)."""
         key = (peel, color_format)
         if key not in self._pipelines:
-            from .frame import DEPTH_FORMAT, HDR_FORMAT
+            from .frame import DEPTH_FORMAT, direct_output
             from .shader import shader_module
 
             module = shader_module(self.device, "slice_plane.wgsl")
@@ -92,7 +92,7 @@ class SlicePlaneRenderer:
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={"module": module, "entry_point": "fs_main",
                           "constants": {"PEEL": peel,
-                                        "DIRECT_OUTPUT": color_format != HDR_FORMAT},
+                                        "DIRECT_OUTPUT": direct_output(color_format)},
                           "targets": [{"format": color_format,
                                        "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
                 primitive={"topology": "triangle-list"},

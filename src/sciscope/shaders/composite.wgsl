@@ -18,8 +18,6 @@ override OCCLUSION: bool = false;
 // code behind a uniform's branch for every pixel, and loops on a uniform's count.
 override SSAA: u32 = 1u;
 override GAMMA_POWER: bool = false;
-// False where the tone map is the identity (exposure 1, white level 1: the defaults).
-override TONEMAP: bool = true;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4f {
@@ -48,26 +46,14 @@ fn fs_main(@builtin(position) frag: vec4f) -> @location(0) vec4f {
     }
     acc = acc / f32(n * n);
     let a = clamp(acc.a, 0.0, 1.0);
-    var out: vec4f;
-    if (!TONEMAP && !GAMMA_POWER && !TRANSPARENT_BG) {
-        // c / a clamped to [0, 1] and multiplied by a again, without the division
-        out = vec4f(clamp(acc.rgb, vec3f(0.0), vec3f(a)) + u_background.rgb * (1.0 - a), 1.0);
-        if (ENCODE_SRGB) {
-            out = vec4f(linear_to_srgb(out.rgb), out.a);
-        }
-        return out;
-    }
     var rgb = vec3f(0.0);
     if (a > 0.0) {
-        rgb = acc.rgb * (1.0 / a);
-        if (TONEMAP) {
-            rgb = tonemap(rgb);
-        }
-        rgb = clamp(rgb, vec3f(0.0), vec3f(1.0));
+        rgb = clamp(tonemap(acc.rgb * (1.0 / a)), vec3f(0.0), vec3f(1.0));
         if (GAMMA_POWER) {
             rgb = pow(rgb, vec3f(u_composite.gamma_power));
         }
     }
+    var out: vec4f;
     if (TRANSPARENT_BG) {
         out = vec4f(select(u_background.rgb, rgb, a > 0.0), a);
     } else {
