@@ -307,9 +307,12 @@ def test_pretty_peels_a_drawn_slice_plane_in_depth_order(offscreen_128, plane_in
 
 # --- adaptive peeling ----------------------------------------------------------------------
 def _all_passes_shot(peel) -> np.ndarray:
-    """The frame with every pass drawn (the layer count forgotten first)."""
-    peel.layers_found = None
-    img = _shot()
+    """The frame with every pass drawn in one go (the layer count kept as it was)."""
+    found, peel.adaptive = peel.layers_found, False
+    try:
+        img = _shot()
+    finally:
+        peel.adaptive, peel.layers_found = True, found
     assert peel.passes_drawn == ps.get_transparency_render_passes()
     return img
 
@@ -323,20 +326,24 @@ def test_peeling_stops_after_the_first_empty_layer_with_the_same_picture(offscre
     big = ps.register_surface_mesh("big", *_sphere_arrays(0.8), transparency=0.5,
                                    color=(1, 0, 0))
     full = _all_passes_shot(peel)
+    peel.layers_found = None  # as in a new session (earlier tests peeled other scenes)
+    first = _shot()  # the layers not known yet: chunks of two until one comes out empty
     assert peel.layers_found == 2  # the sphere's front and back
+    assert peel.passes_drawn == 4
+    np.testing.assert_array_equal(first, full)
     again = _shot()
     assert peel.passes_drawn == 3  # two layers and the check that the third is empty
     np.testing.assert_array_equal(again, full)
-    # A sphere inside adds two layers: the short frame finds its third layer full, so the
-    # frame is drawn again with every pass, and shows both spheres.
+    # A sphere inside adds two layers: the first chunk finds its third layer full, so two
+    # more passes are drawn, and the picture shows both spheres.
     ps.register_surface_mesh("small", *_sphere_arrays(0.4), transparency=0.5, color=(0, 0, 1))
     grown = _shot()
-    assert peel.passes_drawn == 8 and peel.layers_found == 4
+    assert peel.passes_drawn == 5 and peel.layers_found == 4
     np.testing.assert_array_equal(grown, _all_passes_shot(peel))
     center, before = grown[64, 64], full[64, 64]
     assert center[2] - center[0] > before[2] - before[0] + 40  # bluer: the small one shows
     big.set_enabled(False)
-    fewer = _shot()  # fewer layers than the last frame: no second drawing
+    fewer = _shot()  # fewer layers than the last frame: one chunk
     assert peel.passes_drawn == 5 and peel.layers_found == 2
     np.testing.assert_array_equal(fewer, _all_passes_shot(peel))
 

@@ -270,53 +270,52 @@ class FrameGraph:
         peel = mode == "pretty" and (bool(transparent) or (
             draw_scene and self.render_images.any_translucent(scene)))
 
-        def encode_and_submit() -> None:
-            encoder = self.device.create_command_encoder(label="frame")
-            self.gpu_timer.begin(encoder)
-            if draw_ground:  # mirror / shadow passes, only in the modes that need them
-                self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
-            self.splats.encode(encoder, frame, opaque)
-            for r in opaque:  # compute work a renderer does before its scene-pass draws
-                encode_compute = getattr(r, "encode_compute", None)
-                if encode_compute is not None:
-                    encode_compute(encoder, frame)
-            rpass = begin_cleared_pass(encoder, color, depth,
-                                       clear=background_clear(scene) if direct else None)
-            draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
-            if draw_scene:
-                self.render_images.draw(rpass, frame, "opaque")
-            if draw_ground and not peel:
-                self.ground.draw(rpass, frame)
-            if draw_scene and not peel:  # after the ground, which writes no depth
-                self.render_images.draw(rpass, frame, "translucent")
-            if draw_scene:
-                self.slice_plane_widgets.draw(handles, rpass, frame)
-            if draw_scene and not peel:
-                self.slice_plane_renderer.draw(rpass, frame)
-            for r in [] if peel else transparent:  # 'simple': sorted back to front
-                r.draw_with_drawers("transparent", rpass, frame)
-            rpass.end()
-            if peel:
-                layers = ([self.render_images, self.slice_plane_renderer] if draw_scene else []) + \
-                    ([self.ground] if draw_ground else [])
-                self.peel.encode(encoder, frame, transparent,
-                                 int(scene.options.transparency_render_passes), color, depth,
-                                 self.camera_uniform, self.slice_plane_array.buffer, layers)
-            occlusion = None
-            if ssao:
-                occlusion = self.ssao.encode(encoder, frame, depth)
-            if not direct:
-                self.composite.encode(encoder, color, target, target_format, scene, ssaa,
-                                      transparent_bg, occlusion)
-            self.gpu_timer.end(encoder)
-            if ui is not None:
-                ui.encode(encoder, target, target_format, width, height)
-            commands = encoder.finish()
-            finish_writes()
-            self.device.queue.submit([commands])
-
-        encode_and_submit()
-        if peel and not self.peel.settle():  # more layers than the last frame had
-            encode_and_submit()
-            self.peel.settle()
+        encoder = self.device.create_command_encoder(label="frame")
+        self.gpu_timer.begin(encoder)
+        if draw_ground:  # mirror / shadow passes, only in the modes that need them
+            self.ground_effects.encode(encoder, frame, opaque, self._slice_count)
+        self.splats.encode(encoder, frame, opaque)
+        for r in opaque:  # compute work a renderer does before its scene-pass draws
+            encode_compute = getattr(r, "encode_compute", None)
+            if encode_compute is not None:
+                encode_compute(encoder, frame)
+        rpass = begin_cleared_pass(encoder, color, depth,
+                                   clear=background_clear(scene) if direct else None)
+        draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
+        if draw_scene:
+            self.render_images.draw(rpass, frame, "opaque")
+        if draw_ground and not peel:
+            self.ground.draw(rpass, frame)
+        if draw_scene and not peel:  # after the ground, which writes no depth
+            self.render_images.draw(rpass, frame, "translucent")
+        if draw_scene:
+            self.slice_plane_widgets.draw(handles, rpass, frame)
+        if draw_scene and not peel:
+            self.slice_plane_renderer.draw(rpass, frame)
+        for r in [] if peel else transparent:  # 'simple': sorted back to front
+            r.draw_with_drawers("transparent", rpass, frame)
+        rpass.end()
+        if peel:
+            layers = ([self.render_images, self.slice_plane_renderer] if draw_scene else []) + \
+                ([self.ground] if draw_ground else [])
+            encoder = self.peel.peel(encoder, self._submit, frame, transparent,
+                                     int(scene.options.transparency_render_passes), depth,
+                                     self.camera_uniform, self.slice_plane_array.buffer,
+                                     layers)
+            self.peel.finish(encoder, color)
+        occlusion = None
+        if ssao:
+            occlusion = self.ssao.encode(encoder, frame, depth)
+        if not direct:
+            self.composite.encode(encoder, color, target, target_format, scene, ssaa,
+                                  transparent_bg, occlusion)
+        self.gpu_timer.end(encoder)
+        if ui is not None:
+            ui.encode(encoder, target, target_format, width, height)
+        self._submit(encoder)
         self.frames_rendered += 1
+
+    def _submit(self, encoder: wgpu.GPUCommandEncoder) -> None:
+        commands = encoder.finish()
+        finish_writes()  # the frame's uploads (none left after its first submit)
+        self.device.queue.submit([commands])

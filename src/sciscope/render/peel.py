@@ -10,11 +10,12 @@ before it; the sum goes over the opaque scene at the end. The order structures a
 in does not matter.
 
 Each layer's pass counts its samples with an occlusion query. Once a layer comes out empty,
-every later one is empty too (each takes the nearest fragment behind the last), so a
-frame draws the layers the previous frame found plus one that must come out empty; when
-it does not, :meth:`PeelPass.settle` says so and the frame graph draws the frame again
-with every pass. The picture is the one all passes give, for a fraction of the passes
-(three layers and the empty check of a closed mesh over the ground: 4 of 8).
+every later one is empty too (each takes the nearest fragment behind the last), so the
+passes go in chunks, with a look at the counts after each: the first chunk draws the
+layers the previous frame found plus one that should come out empty, each later chunk a
+few more, until one does. The picture is the one all passes give, for a fraction of the
+passes (three layers and the empty check of a closed mesh over the ground: 4 of 8), on the
+first frame too.
 
 Depths are kept in ``depth32float`` textures read with ``textureLoad``: no
 'float32-filterable' or 'float32-blendable' feature is needed (lavapipe has neither
@@ -33,6 +34,8 @@ from .shader import shader_module
 
 LAYER_FORMAT = "rgba16float"
 PEEL_DEPTH_FORMAT = "depth32float"
+#: passes a chunk after the first (see PeelPass.peel): a chunk costs a wait for the GPU
+PASSES_A_CHUNK = 2
 
 _UNDER = {  # front to back: the new layer goes under what has been gathered
     "color": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
@@ -57,10 +60,11 @@ class PeelPass:
         self._pipelines: dict[str, wgpu.GPURenderPipeline] = {}
         self._size: tuple[int, int] | None = None
         self.passes_drawn = 0  # of the last frame (for tests)
-        #: non-empty layers the last settled frame found (None: unknown, draw every pass)
+        #: non-empty layers the last frame found (None: unknown)
         self.layers_found: int | None = None
+        #: False: every pass drawn in one go, the layers not counted (reference pictures)
+        self.adaptive = True
         self._queries: tuple[int, wgpu.GPUQuerySet, wgpu.GPUBuffer] | None = None
-        self._pending: tuple[int, int] | None = None  # (passes drawn, passes asked for)
 
     def _pipeline(self, mode: str, color_format: str) -> wgpu.GPURenderPipeline:
         if mode not in self._pipelines:
@@ -110,70 +114,82 @@ class PeelPass:
             self._queries = (count, qs, buf)
         return self._queries[1], self._queries[2]
 
-    def encode(self, encoder, frame, renderers: list, passes: int,
-               scene_color: wgpu.GPUTexture, scene_depth: wgpu.GPUTexture,
-               camera_uniform, slice_buffer, layers: tuple = ()) -> None:
-        """Peel up to ``passes`` layers of ``renderers`` and blend them over
-        ``scene_color``; call :meth:`settle` once the encoder is submitted.
+    def peel(self, encoder, submit, frame, renderers: list, passes: int,
+             scene_depth: wgpu.GPUTexture, camera_uniform, slice_buffer,
+             layers: tuple = ()) -> wgpu.GPUCommandEncoder:
+        """Peel up to ``passes`` layers of ``renderers`` (and of ``layers``, more things
+        peeled with them, each with ``draw_layer(rpass, frame)``) into the gathered layers.
 
-        ``layers``: more things peeled with them, each with ``draw_layer(rpass, frame)``.
+        The passes go in chunks: the first holds the layers the last frame found and one
+        more, each later one :data:`PASSES_A_CHUNK`. ``encoder`` (the frame's, with its
+        opaque scene) takes the first chunk; when its last layer is not empty, it is
+        submitted with ``submit(encoder)``, the layers' sample counts read, and
+        the next chunk goes in a new encoder, until a layer comes out empty or ``passes``
+        are drawn. The encoder the frame goes on with is returned; :meth:`finish` blends the
+        layers over the scene in it.
         """
-        asked = passes
-        if self.layers_found is not None:
-            passes = min(asked, self.layers_found + 1)
-        query_set, samples = self._query_set(passes)
         self._targets(frame, camera_uniform, slice_buffer)
-        w, h = frame.width, frame.height
+        query_set, samples = self._query_set(passes)
         # "No previous layer": depth 0 in depths[0], which the first pass reads.
         encoder.begin_render_pass(color_attachments=[], depth_stencil_attachment={
             "view": self.depths[0].create_view(), "depth_load_op": "clear",
             "depth_store_op": "store", "depth_clear_value": 0.0}).end()
         self._blit(encoder, None, self.accum, "clear")
-        for i in range(passes):
-            read, write = i % 2, 1 - i % 2
-            encoder.copy_texture_to_texture(
-                {"texture": scene_depth, "mip_level": 0, "origin": (0, 0, 0)},
-                {"texture": self.depths[write], "mip_level": 0, "origin": (0, 0, 0)},
-                (w, h, 1))
-            sub = dataclasses.replace(frame, camera_bind_group=self.camera_groups[read],
-                                      peel=True)
-            rpass = encoder.begin_render_pass(
-                color_attachments=[{"view": self.layer.create_view(), "load_op": "clear",
-                                    "store_op": "store", "clear_value": (0, 0, 0, 0)}],
-                depth_stencil_attachment={"view": self.depths[write].create_view(),
-                                          "depth_load_op": "load", "depth_store_op": "store"},
-                occlusion_query_set=query_set,
-            )
-            rpass.begin_occlusion_query(i)
-            for r in renderers:
-                r.draw_with_drawers("transparent", rpass, sub)
-            for layer in layers:
-                layer.draw_layer(rpass, sub)
-            rpass.end_occlusion_query()
-            rpass.end()
-            self._blit(encoder, ("under", self.layer_group), self.accum, "load")
-        self._blit(encoder, ("over", self.accum_group), scene_color, "load")
-        encoder.resolve_query_set(query_set, 0, passes, samples, 0)
-        self.passes_drawn = passes
-        self._pending = (passes, asked)
-
-    def settle(self) -> bool:
-        """After the frame is submitted: read its layers' sample counts and remember how
-        many layers there were. False when the last pass drawn still found a layer and
-        passes were left out: the frame must be drawn again (it then draws every pass)."""
-        if self._pending is None:
-            return True
-        drawn, asked = self._pending
-        self._pending = None
-        counts = np.frombuffer(self.device.queue.read_buffer(self._queries[2], 0, 8 * drawn),
-                               np.uint64)
-        empty = np.flatnonzero(counts == 0)
-        found = int(empty[0]) if empty.size else drawn
-        if found == drawn and drawn < asked:
-            self.layers_found = None
-            return False
+        if not self.adaptive:
+            chunk = passes
+        else:
+            chunk = min(passes, PASSES_A_CHUNK if self.layers_found is None
+                        else self.layers_found + 1)
+        drawn, found = 0, None
+        while True:
+            for i in range(drawn, drawn + chunk):
+                self._peel_one(encoder, frame, renderers, layers, scene_depth, query_set, i)
+            drawn += chunk
+            # (from 0 each time: a resolve's offset is 256-byte aligned)
+            encoder.resolve_query_set(query_set, 0, drawn, samples, 0)
+            if not self.adaptive:
+                break
+            submit(encoder)
+            counts = np.frombuffer(self.device.queue.read_buffer(samples, 0, 8 * drawn),
+                                   np.uint64)
+            empty = np.flatnonzero(counts == 0)
+            encoder = self.device.create_command_encoder(label="frame, after peeling")
+            if empty.size or drawn == passes:
+                found = int(empty[0]) if empty.size else drawn
+                break
+            chunk = min(PASSES_A_CHUNK, passes - drawn)
+        self.passes_drawn = drawn
         self.layers_found = found
-        return True
+        return encoder
+
+    def _peel_one(self, encoder, frame, renderers, layers, scene_depth, query_set,
+                  i: int) -> None:
+        """Layer ``i``: the nearest fragments behind layer ``i - 1``, under the others."""
+        read, write = i % 2, 1 - i % 2
+        encoder.copy_texture_to_texture(
+            {"texture": scene_depth, "mip_level": 0, "origin": (0, 0, 0)},
+            {"texture": self.depths[write], "mip_level": 0, "origin": (0, 0, 0)},
+            (frame.width, frame.height, 1))
+        sub = dataclasses.replace(frame, camera_bind_group=self.camera_groups[read], peel=True)
+        rpass = encoder.begin_render_pass(
+            color_attachments=[{"view": self.layer.create_view(), "load_op": "clear",
+                                "store_op": "store", "clear_value": (0, 0, 0, 0)}],
+            depth_stencil_attachment={"view": self.depths[write].create_view(),
+                                      "depth_load_op": "load", "depth_store_op": "store"},
+            occlusion_query_set=query_set,
+        )
+        rpass.begin_occlusion_query(i)
+        for r in renderers:
+            r.draw_with_drawers("transparent", rpass, sub)
+        for layer in layers:
+            layer.draw_layer(rpass, sub)
+        rpass.end_occlusion_query()
+        rpass.end()
+        self._blit(encoder, ("under", self.layer_group), self.accum, "load")
+
+    def finish(self, encoder, scene_color: wgpu.GPUTexture) -> None:
+        """Blend the gathered layers over ``scene_color``."""
+        self._blit(encoder, ("over", self.accum_group), scene_color, "load")
 
     def _blit(self, encoder, what, target: wgpu.GPUTexture, load_op: str) -> None:
         rpass = encoder.begin_render_pass(color_attachments=[{
