@@ -78,6 +78,24 @@ def test_batched_clouds_render_the_same_pixels(offscreen_128, batch_switch, proj
         _assert_close(single, batched)
 
 
+@pytest.mark.parametrize("projection", ["perspective", "orthographic"])
+def test_clouds_outside_the_view_are_not_drawn(offscreen_128, batch_switch, projection):
+    _clouds()
+    ps.set_view_projection_mode(projection)
+    # Close to c8 at (1, -0.5): c7 and c9 beside it are cut by the image's edges, the
+    # far ones lie wholly outside.
+    ps.look_at((1.0, -0.5, 1.6), (1.0, -0.5, 0.0))
+    single, batched = _both()
+    _assert_close(single, batched)
+    batch = next(iter(get_engine().frame_graph.point_batches.batches.values()))
+    runs = batch._visible_runs_drawn
+    drawn = {r.structure.name for r, first in zip(batch.members, batch._first, strict=True)
+             if any(a <= first < a + n for a, n in runs)}
+    assert {"c7", "c8", "c9"} <= drawn  # the one looked at, and those the edges cut
+    assert not drawn & {"c0", "c5", "c15", "c19"}, drawn  # far to the sides
+    assert sum(n for _, n in runs) < batch.points / 2
+
+
 def test_untransformed_clouds_among_transformed_ones(offscreen_128, batch_switch):
     clouds = _clouds()
     for pc in clouds[::2]:  # the same places, from the points instead of a transform

@@ -113,6 +113,15 @@ class Camera:
             proj[3, 3] = 1.0
         return proj
 
+    def frustum_planes(self, length_scale: float) -> np.ndarray:
+        """(6, 4) world-space planes (a, b, c, d) of the view volume, normals pointing in
+        and of unit length: a point p is inside where a p.x + b p.y + c p.z + d >= 0 for
+        all six (left, right, bottom, top, near, far; depth in [0, 1])."""
+        m = self.projection(length_scale) @ self.view
+        planes = np.stack([m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[2],
+                           m[3] - m[2]])
+        return planes / np.linalg.norm(planes[:, :3], axis=1, keepdims=True)
+
     # --- setters ----------------------------------------------------------------------
     def set_view(self, view: np.ndarray) -> None:
         self.view = np.array(view, dtype=np.float64)

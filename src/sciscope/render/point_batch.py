@@ -7,6 +7,8 @@ points in world space with their radius (one vec4 each), one u32 per point namin
 cloud's slot, and one record per cloud (color, slice ignore mask, pick id, first point).
 shaders/point_batch.wgsl draws them as point_cloud.wgsl would, one circumscribing
 triangle per point. A transform or radius change rewrites the points (one upload).
+The scene pass draws only the runs of clouds whose bounding spheres meet the camera's view
+volume.
 
 Only the opaque scene pass and the ground's mirror and light passes use the batch; the
 pick pass still draws every cloud by itself, so picks report the cloud and its point.
@@ -120,6 +122,8 @@ class PointBatch:
         self._record_key: list | None = None
         self._bind_key: tuple | None = None
         self.stats = {"geometry_uploads": 0, "record_uploads": 0}
+        #: (first point, points) of the runs the last scene pass drew (for tests)
+        self._visible_runs_drawn: list[tuple[int, int]] = []
 
     def sync(self, frame, members: list) -> list:
         """Take ``members`` (or the first of them that fit one storage binding); upload
@@ -176,6 +180,8 @@ class PointBatch:
         self.slots = write_storage(self.device, self.slots, slots, "batch slots")
         self.points = len(slots)
         self._first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.uint32)
+        self._counts = np.array(counts, np.int64)
+        self._spheres = _bounding_spheres(points, self._first)
         self._record_key = None  # the first points moved
         self.stats["geometry_uploads"] += 1
 
@@ -202,7 +208,44 @@ class PointBatch:
         rpass.set_pipeline(pipeline)
         rpass.set_bind_group(0, frame.camera_bind_group)
         rpass.set_bind_group(1, self.bind_group)
-        rpass.draw(BILLBOARD_VERTICES * self.points, 1)
+        if not frame.main_view:  # the ground's mirror and light views: every cloud
+            rpass.draw(BILLBOARD_VERTICES * self.points, 1)
+            return
+        self._visible_runs_drawn = self._visible_runs(frame)
+        for first, count in self._visible_runs_drawn:
+            rpass.draw(BILLBOARD_VERTICES * count, 1, BILLBOARD_VERTICES * first)
+
+    def _visible_runs(self, frame) -> list[tuple[int, int]]:
+        """(first point, points) of each run of consecutive clouds whose bounding sphere
+        meets the scene camera's view volume: the clouds outside would draw no pixel, but
+        their triangles would still be shaded and clipped (most of the frame on lavapipe
+        where the view shows a few of a thousand clouds)."""
+        planes = frame.scene.camera.frustum_planes(frame.length_scale)
+        centers, radii = self._spheres[:, :3], self._spheres[:, 3]
+        margin = radii + 1e-4 * frame.length_scale  # (float rounding: never cull a hit)
+        inside = np.all(centers @ planes[:, :3].T + planes[:, 3] >= -margin[:, None], axis=1)
+        # Runs of True: where the mask steps up, and where it steps down.
+        steps = np.diff(np.concatenate([[False], inside, [False]]).astype(np.int8))
+        starts, ends = np.flatnonzero(steps == 1), np.flatnonzero(steps == -1)
+        first = self._first.astype(np.int64)
+        ends_at = first + self._counts
+        return [(int(first[a]), int(ends_at[b - 1] - first[a])) for a, b in zip(starts, ends,
+                                                                               strict=True)]
+
+
+def _bounding_spheres(points: np.ndarray, first: np.ndarray) -> np.ndarray:
+    """(clouds, 4): a sphere (center, radius) around each cloud's spheres, from the batch's
+    (N, 4) world points and radii and each cloud's first point (clouds are not empty)."""
+    if not len(first):
+        return np.zeros((0, 4))
+    xyz = points[:, :3]
+    low = np.minimum.reduceat(xyz, first, axis=0).astype(np.float64)
+    high = np.maximum.reduceat(xyz, first, axis=0).astype(np.float64)
+    radius = np.maximum.reduceat(points[:, 3], first).astype(np.float64)
+    out = np.empty((len(first), 4))
+    out[:, :3] = (low + high) / 2
+    out[:, 3] = np.linalg.norm(high - low, axis=1) / 2 + np.maximum(radius, 0.0)
+    return out
 
 
 def _slice_masks(frame, members: list) -> list[int]:
