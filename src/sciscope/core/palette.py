@@ -21,6 +21,10 @@ def _van_der_corput(i: int) -> float:
 #: one at a time spent ~3 us of pure-Python arithmetic on each)
 _BLOCK = 256
 _blocks: dict[int, list[tuple[float, float, float]]] = {}
+#: the van der Corput terms of 0 .. 255 (bit k of i is worth 2^-(k+1): exact sums)
+_LOW_TERMS = sum(((np.arange(_BLOCK) >> k) & 1) * 0.5 ** (k + 1) for k in range(8))
+#: per hsv_to_rgb sector, which of (v, q, p, t) each of r, g, b takes
+_SECTOR_PARTS = np.array([[0, 1, 2, 2, 3, 0], [3, 0, 0, 1, 2, 2], [2, 2, 3, 0, 0, 1]])
 
 
 def _color_block(b: int) -> list[tuple[float, float, float]]:
@@ -28,23 +32,14 @@ def _color_block(b: int) -> list[tuple[float, float, float]]:
     in numpy, on the hues of the van der Corput terms (the same float64 operations, so
     the same colors)."""
     h0, s, v = _BASE_HSV
-    ids = np.arange(b * _BLOCK, (b + 1) * _BLOCK, dtype=np.int64)
-    # _van_der_corput of each: bit k of i is worth 2^-(k+1) (exact sums of powers of two)
-    terms = np.zeros(_BLOCK)
-    for k in range(int(ids[-1]).bit_length()):
-        terms += ((ids >> k) & 1) * 0.5 ** (k + 1)
-    h = (h0 + terms) % 1.0
+    # Term of i = 256 b + j: j's 8 bits mirrored, then b's below them (exact in float64).
+    h = (h0 + (_LOW_TERMS + _van_der_corput(b) / _BLOCK)) % 1.0
     sector = (h * 6.0).astype(np.int64)
     f = (h * 6.0) - sector
-    p = np.full_like(h, v * (1.0 - s))
-    q = v * (1.0 - s * f)
-    t = v * (1.0 - s * (1.0 - f))
-    vv = np.full_like(h, v)
-    sector %= 6
-    r = np.choose(sector, [vv, q, p, p, t, vv])
-    g = np.choose(sector, [t, vv, vv, q, p, p])
-    bl = np.choose(sector, [p, p, t, vv, vv, q])
-    return list(zip(r.tolist(), g.tolist(), bl.tolist(), strict=True))
+    parts = np.stack([np.full_like(h, v), v * (1.0 - s * f), np.full_like(h, v * (1.0 - s)),
+                      v * (1.0 - s * (1.0 - f))])
+    rgb = parts[_SECTOR_PARTS[:, sector % 6], np.arange(_BLOCK)]
+    return list(map(tuple, rgb.T.tolist()))
 
 
 def next_unique_color() -> tuple[float, float, float]:
