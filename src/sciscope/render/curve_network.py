@@ -160,17 +160,22 @@ class CurveNetworkRenderer(StructureRenderer):
         return {"NODE_RADII": node, "EDGE_RADII": edge,
                 "SPLAT_ORTHO": frame.scene.camera.projection_mode == "orthographic"}
 
+    def scene_constants(self, frame) -> dict:
+        """The override constants of this network's scene-pass draws (raster or splatted)."""
+        q = self.shown_quantity()
+        constants = self.base_constants()
+        constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
+        constants["NODE_RADII"], constants["EDGE_RADII"] = self._has_radii
+        constants["LINE_MODE"] = self.structure.options.render_mode == "line"
+        constants["MATCAP_BAKED"] = self._matcap_baked
+        return constants
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         cn: CurveNetwork = self.structure
         line = cn.options.render_mode == "line"
         if cn.n_edges() + (0 if line else cn.n_nodes()) == 0:
             return
-        q = self.shown_quantity()
-        constants = self.base_constants()
-        constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
-        constants["NODE_RADII"], constants["EDGE_RADII"] = self._has_radii
-        constants["LINE_MODE"] = line
-        constants["MATCAP_BAKED"] = self._matcap_baked
+        constants = self.scene_constants(frame)
         if splat.splatted(self, pass_kind, frame):
             frame.splats.draw(self, rpass, frame, constants)
             return

@@ -146,16 +146,22 @@ class PointCloudRenderer(StructureRenderer):
         return {"HAS_RADII": pc.options.radius_quantity is not None,
                 "SPLAT_ORTHO": frame.scene.camera.projection_mode == "orthographic"}
 
-    def draw(self, pass_kind: str, rpass, frame) -> None:
+    def scene_constants(self, frame) -> dict:
+        """The override constants of this cloud's scene-pass draws (raster or splatted)."""
         pc: PointCloud = self.structure
-        if pc.n_points() == 0:
-            return
         constants = self.base_constants()
         constants["HAS_RADII"] = pc.options.radius_quantity is not None
         constants["QUAD_MODE"] = pc.options.point_render_mode == "quad"
         # An override, not u_camera.is_ortho: see point_vertex in point_cloud.wgsl.
         constants["ORTHO"] = frame.scene.camera.projection_mode == "orthographic"
         constants["MATCAP_BAKED"] = self._matcap_baked
+        return constants
+
+    def draw(self, pass_kind: str, rpass, frame) -> None:
+        pc: PointCloud = self.structure
+        if pc.n_points() == 0:
+            return
+        constants = self.scene_constants(frame)
         if splat.splatted(self, pass_kind, frame):
             frame.splats.draw(self, rpass, frame, constants)
             return

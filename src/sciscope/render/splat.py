@@ -19,8 +19,10 @@ Elements with a footprint wider than :data:`MAX_SIDE` pixels, or crossing the ne
 are listed by the first pass and rasterized from an indirect draw.
 
 A renderer (or a self-drawing quantity's drawer) takes part through ``splat_shader`` (its
-entry shader), ``splat_elements()``, ``can_splat(frame)``, ``splat_constants(frame)`` and
-``splat_groups()``: the layouts and bind groups of groups 1 and 2, as in its raster draws.
+entry shader), ``splat_elements()``, ``can_splat(frame)``, ``splat_constants(frame)``,
+``scene_constants(frame)`` (the constants its scene-pass draws pass to :meth:`Splats.draw`)
+and ``splat_groups()``: the layouts and bind groups of groups 1 and 2, as in its raster
+draws. A frame starts all its splat pipelines together on the pipeline threads.
 """
 
 from __future__ import annotations
@@ -113,6 +115,8 @@ class StructureSplat:
         self._key: tuple | None = None
         self.dispatch = (0, 0)
         self.elements = 0
+        #: the frame kind (stages, color format) whose pipelines were last started at once
+        self.prefetched: tuple | None = None
 
     def phase_dispatch(self, phase: int) -> tuple[int, int]:
         """The workgroups of one phase's dispatch (rows of the whole pass's width)."""
@@ -270,6 +274,16 @@ class Splats:
             encoder.copy_buffer_to_buffer(self.initial_args, 0, state.args, 0,
                                           INITIAL_ARGS.nbytes)
             work.append((r, state))
+        # Every pipeline of the frame compiles at once, on the pipeline threads (with the
+        # driver's cache empty, each takes tens of milliseconds).
+        stages = ("cs_depth",) + (("cs_tiles",) if tiled else ()) + \
+            (() if packed else ("cs_id",))
+        for r, state in work:
+            if state.prefetched != (stages, frame.color_format):
+                state.prefetched = (stages, frame.color_format)
+                for stage in stages:
+                    self._compute_pipeline(frame, r, stage, tiled, soon=True)
+                self._draw_pipelines(r, frame, r.scene_constants(frame), soon=True)
         tiles_x, tiles_y = tile_grid(frame.width, frame.height)
         tile_groups = -(-tiles_x * tiles_y // WORKGROUP)
         cpass = encoder.begin_compute_pass(label="splats")
@@ -312,18 +326,21 @@ class Splats:
         state = self.state(renderer)
         groups = (frame.camera_bind_group, *(g for _, g in renderer.splat_groups()),
                   state.draw_group)
+        listed, resolve = self._draw_pipelines(renderer, frame, constants)
+        rpass.set_pipeline(listed)
+        for i, g in enumerate(groups):  # they stay bound for the resolve
+            rpass.set_bind_group(i, g)
+        rpass.draw_indirect(state.args, 0)
+        rpass.set_pipeline(resolve)
+        rpass.draw(6)
+
+    def _draw_pipelines(self, renderer, frame, constants: dict, soon: bool = False) -> list:
+        """The listed elements' and the resolve's pipelines (Futures of them if ``soon``)."""
         layouts = self._layouts(renderer)
         constants = {**constants, **renderer.splat_constants(frame)}
-        for vertex_input, fragment in ((LISTED, "fs_main"), (RESOLVE, "fs_resolve")):
-            rpass.set_pipeline(build_pipeline(frame, self._shader(renderer), layouts, constants,
-                                              False, vertex_input=vertex_input,
-                                              fragment_entry=fragment))
-            if vertex_input is LISTED:  # the groups stay bound for the resolve
-                for i, g in enumerate(groups):
-                    rpass.set_bind_group(i, g)
-                rpass.draw_indirect(state.args, 0)
-            else:
-                rpass.draw(6)
+        return [build_pipeline(frame, self._shader(renderer), layouts, constants, False,
+                               vertex_input=vertex_input, fragment_entry=fragment, soon=soon)
+                for vertex_input, fragment in ((LISTED, "fs_main"), (RESOLVE, "fs_resolve"))]
 
     def _layouts(self, renderer, compute: bool = False) -> list:
         return [self.shared.camera_layout, *(layout for layout, _ in renderer.splat_groups()),
@@ -349,8 +366,8 @@ class Splats:
             defines += ("SPLAT_TOGETHER",)
         return variant(renderer.splat_shader, *defines)
 
-    def _compute_pipeline(self, frame, renderer, stage: str,
-                          tiled: bool) -> wgpu.GPUComputePipeline:
+    def _compute_pipeline(self, frame, renderer, stage: str, tiled: bool,
+                          soon: bool = False) -> wgpu.GPUComputePipeline:
         constants = {**renderer.splat_constants(frame),
                      "SPLAT_ID_TILES": tiled and stage == "cs_id"}
         layouts = self._layouts(renderer, compute=True)
@@ -366,7 +383,7 @@ class Splats:
                 compute={"module": shader_module(self.device, shader), "entry_point": stage,
                          "constants": constants})
 
-        return self.shared.pipeline(key, build)
+        return self.shared.pipeline(key, build, soon)
 
     def release(self) -> None:
         for _, state in self._structures.values():

@@ -177,11 +177,16 @@ class VectorDrawer(QuantityDrawer):
         return [(self.group_layout, self.bind_groups[0]),
                 (self.shared.quantity_layout, self.owner.quantity.bind_group)]
 
+    def scene_constants(self, frame) -> dict:
+        """The override constants of these arrows' scene-pass draws (raster or splatted)."""
+        return {**material_constants(self.quantity.options.material),
+                "MATCAP_BAKED": self._baked}
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         if pass_kind not in ("opaque", "transparent") or not self.bind_groups:
             return
         q: VectorQuantity = self.quantity
-        constants = {**material_constants(q.options.material), "MATCAP_BAKED": self._baked}
+        constants = self.scene_constants(frame)
         if splat.splatted(self, pass_kind, frame):
             frame.splats.draw(self, rpass, frame, constants)
             return
