@@ -95,16 +95,28 @@ def _lit_mesh_image() -> np.ndarray:
     return ps.screenshot_to_buffer().astype(int)
 
 
-def test_separable_two_layer_lighting_matches_the_four_layer_blend(offscreen_128, monkeypatch):
-    """Per-pixel colors (a scalar quantity) lit by two layers, E and K, give the picture of
-    the four-layer blend up to half-float rounding."""
+def test_one_and_two_layer_lighting_match_the_four_layer_blend(offscreen_128, monkeypatch):
+    """Per-pixel colors (a scalar quantity) lit by one layer (E with a gray K in alpha),
+    by two layers (E and K) and by the four-layer blend give the same picture up to
+    half-float rounding."""
     from sciscope.core import materials
-    from sciscope.render import resources
     from sciscope.render.engine import get_engine
 
+    assert materials.material_constants("clay")["MATCAP_PACKED"]
+    assert not materials.material_constants("jade")["MATCAP_PACKED"]  # its black is tinted
+    one = _lit_mesh_image()
+    monkeypatch.setattr(materials, "is_black_gray", lambda name: False)
+    get_engine().shared._matcaps.clear()
     two = _lit_mesh_image()
     monkeypatch.setattr(materials, "is_separable", lambda name: False)
-    monkeypatch.setattr(resources, "is_separable", lambda name: False)
+    get_engine().shared._matcaps.clear()
+    four = _lit_mesh_image()
+    covered = four[..., 3] > 0
+    assert covered.sum() > 3000
+    assert np.abs(two - four)[covered].max() <= 1
+    assert np.abs(one - four)[covered].max() <= 1
+    np.testing.assert_array_equal(one, two)  # the same half floats, blended the same
+    assert len({tuple(px) for px in four[covered][:, :3]}) > 500  # really many colors
     get_engine().shared._matcaps.clear()
     four = _lit_mesh_image()
     covered = four[..., 3] > 0

@@ -35,8 +35,11 @@ def check_material(arg: str, name) -> str:
 
 def material_constants(name: str) -> dict[str, bool]:
     """The matcap override constants of ``light_surface`` (snippets/matcap.wgsl) for a
-    material: flat (no lighting) and separable (two images instead of four)."""
-    return {"MATERIAL_FLAT": is_flat(name), "MATCAP_SEPARABLE": is_separable(name)}
+    material: flat (no lighting), separable (two images instead of four) and packed (one
+    image: separable with a gray black image)."""
+    separable = is_separable(name)
+    return {"MATERIAL_FLAT": is_flat(name), "MATCAP_SEPARABLE": separable,
+            "MATCAP_PACKED": separable and is_black_gray(name)}
 
 
 def is_flat(name: str) -> bool:
@@ -85,6 +88,22 @@ def is_separable(name: str) -> bool:
     ``light_surface`` needs two images, ``E = (R.r, G.g, B.b) - K`` and ``K``
     (``c * E + K`` is the four-image blend exactly). All built-in materials are."""
     return _separable(name, _user_version if name in _user_materials else -1)
+
+
+def is_black_gray(name: str) -> bool:
+    """Whether the material's black image is gray (its three channels equal): a separable
+    material then fits one RGBA image, ``E`` in RGB and ``K`` in alpha."""
+    return _black_gray(name, _user_version if name in _user_materials else -1)
+
+
+@functools.lru_cache(maxsize=64)
+def _black_gray(name: str, version: int) -> bool:
+    def build():
+        black = material_srgb_u8(name)[3]
+        return np.array([np.array_equal(black[..., 0], black[..., 1])
+                         and np.array_equal(black[..., 0], black[..., 2])])
+
+    return bool(derived_array("matcap-black-gray", name, build, np.bool_)[0])
 
 
 @functools.lru_cache(maxsize=64)

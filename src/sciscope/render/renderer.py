@@ -356,8 +356,8 @@ def _same_key(a: tuple, b: tuple | None) -> bool:
 
 
 #: overrides only fragment shaders read (the vertex stage must not be given them)
-FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "MATCAP_SEPARABLE", "PEEL", "SLICED",
-                      "WIREFRAME", "SMOOTH", "BACK_POLICY")
+FRAGMENT_CONSTANTS = ("MATERIAL_FLAT", "MATCAP_BAKED", "MATCAP_SEPARABLE", "MATCAP_PACKED",
+                      "PEEL", "SLICED", "WIREFRAME", "SMOOTH", "BACK_POLICY")
 
 
 @dataclass(frozen=True)

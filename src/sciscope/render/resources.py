@@ -14,7 +14,7 @@ from ..core.matcap import srgb_to_linear
 from ..core.materials import (
     derived_array,
     is_flat,
-    is_separable,
+    material_constants,
     material_srgb_u8,
     material_version,
 )
@@ -296,7 +296,7 @@ _SRGB_U8_LINEAR_F32 = _SRGB_U8_LINEAR.astype(np.float32)
 _SOURCE = Path(__file__).read_bytes()  # part of the key of what the cache keeps for us
 
 
-def _matcap_texels(name: str, separable: bool) -> np.ndarray:
+def _matcap_texels(name: str, separable: bool, packed: bool) -> np.ndarray:
     """The texture layers of :meth:`SharedResources.matcap_view`."""
     codes = material_srgb_u8(name)
     _, h, w, _ = codes.shape
@@ -307,6 +307,10 @@ def _matcap_texels(name: str, separable: bool) -> np.ndarray:
     lut = _SRGB_U8_LINEAR  # only the channels used
     black = lut[codes[3]]
     tint = np.stack([lut[codes[c, ..., c]] for c in range(3)], axis=-1) - black
+    if packed:  # the gray black image in alpha
+        rgba = np.empty((1, h, w, 4), np.float16)
+        rgba[0, ..., :3], rgba[0, ..., 3] = tint, black[..., 0]
+        return rgba
     rgba = np.ones((2, h, w, 4), np.float16)
     rgba[0, ..., :3], rgba[1, ..., :3] = tint, black
     return rgba
@@ -367,14 +371,17 @@ class SharedResources:
         """The texture array ``light_surface`` blends for a material (rebuilt if user
         materials changed): for separable materials (``MATCAP_SEPARABLE``) two linear
         half-float layers ``E`` and ``K``, two samples a pixel instead of four (an eighth
-        off a lit mesh frame on lavapipe); otherwise the four sRGB layers R, G, B, K."""
+        off a lit mesh frame on lavapipe), or one layer, ``E`` and a gray ``K`` in alpha
+        (``MATCAP_PACKED``); otherwise the four sRGB layers R, G, B, K."""
         version = material_version()
         cached = self._matcaps.get(name)
         if cached is not None and cached[0] == version:
             return cached[1]
-        separable = is_separable(name)
-        rgba = derived_array("matcap-texels", name, lambda: _matcap_texels(name, separable),
-                             np.float16 if separable else np.uint8, _SOURCE)
+        constants = material_constants(name)
+        separable, packed = constants["MATCAP_SEPARABLE"], constants["MATCAP_PACKED"]
+        rgba = derived_array("matcap-texels", name,
+                             lambda: _matcap_texels(name, separable, packed),
+                             np.float16 if separable else np.uint8, _SOURCE, bytes([packed]))
         fmt, texel = ("rgba16float", 8) if separable else ("rgba8unorm-srgb", 4)
         _, h, w, _ = rgba.shape
         layers = rgba.shape[0]

@@ -6,11 +6,14 @@
 //            whole draw (SharedResources.baked_matcap_view): one sample instead of four.
 //            MATCAP_SEPARABLE: the material's channels are independent (core/materials.py
 //            is_separable): layers E and K, and the blend is c * E + K, two samples.
+//            MATCAP_PACKED: separable with a gray K, held in the alpha of layer E: one
+//            sample.
 @group(1) @binding(1) var t_matcap: texture_2d_array<f32>;
 @group(1) @binding(2) var smp_matcap: sampler;
 override MATERIAL_FLAT: bool = false;
 override MATCAP_BAKED: bool = false;
 override MATCAP_SEPARABLE: bool = false;
+override MATCAP_PACKED: bool = false;
 
 // base: linear color in [0, 1]; n_view: unit normal in view space. Returns linear HDR.
 fn light_surface(base: vec3f, n_view: vec3f) -> vec3f {
@@ -22,6 +25,10 @@ fn light_surface(base: vec3f, n_view: vec3f) -> vec3f {
         return textureSampleLevel(t_matcap, smp_matcap, uv, 0, 0.0).rgb;
     }
     let c = clamp(base, vec3f(0.0), vec3f(1.0));
+    if (MATCAP_PACKED) {
+        let packed = textureSampleLevel(t_matcap, smp_matcap, uv, 0, 0.0);
+        return c * packed.rgb + vec3f(packed.a);
+    }
     if (MATCAP_SEPARABLE) {
         let tint = textureSampleLevel(t_matcap, smp_matcap, uv, 0, 0.0).rgb;
         return c * tint + textureSampleLevel(t_matcap, smp_matcap, uv, 1, 0.0).rgb;
