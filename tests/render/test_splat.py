@@ -158,6 +158,29 @@ def test_picking_a_splatted_cloud_returns_its_point(offscreen_256, splat_all):
     assert hit.is_hit and hit.structure_data["index"] == 0
 
 
+def test_a_new_cloud_starts_its_splat_pipelines_right_after_its_sync(offscreen_256, splat_all,
+                                                                      monkeypatch):
+    """Every pipeline the first frame splats a new cloud with is already started (on the
+    pipeline threads) when the frame's splat pass is recorded: none is made there, and
+    none was started for nothing."""
+    shared = get_engine().shared
+    shared._pipelines.clear()
+    _cloud("fresh", n=2500, seed=11)
+    started = {}
+    encode = splat_module.Splats.encode
+
+    def recording(self, encoder, frame, opaque):
+        started["keys"] = {k for k in shared._pipelines if "point_splat" in str(k[0])}
+        return encode(self, encoder, frame, opaque)
+
+    monkeypatch.setattr(splat_module.Splats, "encode", recording)
+    ps.screenshot_to_buffer(transparent_bg=False)
+    assert _splats().active
+    used = {k for k in shared._pipelines if "point_splat" in str(k[0])}
+    assert len(used) >= 3  # a compute pass, the listed points and the resolve
+    assert started["keys"] == used
+
+
 def test_a_transparent_cloud_is_not_splatted(offscreen_256, splat_all):
     pc = _cloud()
     pc.set_transparency(0.5)

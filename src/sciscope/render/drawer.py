@@ -58,16 +58,21 @@ class QuantityDrawer:
 
 
 def sync_drawers(owner: StructureRenderer, frame: FrameContext,
-                 on_new: Callable[[QuantityDrawer, FrameContext], None] | None = None) -> None:
+                 on_new: Callable[[QuantityDrawer, FrameContext], None] | None = None,
+                 on_synced: Callable[[QuantityDrawer, FrameContext], None] | None = None,
+                 ) -> None:
     """Create, keep or drop the drawers of ``owner``'s enabled self-drawing quantities
-    (``on_new(drawer, frame)`` is called for each new one before its first sync)."""
+    (``on_new(drawer, frame)`` is called for each new one before its first sync,
+    ``on_synced(drawer, frame)`` right after it)."""
     live: dict[int, QuantityDrawer] = {}
+    new = set()
     for q in owner.structure.quantities.values():
         if not getattr(q, "draws_itself", False) or not q.is_enabled():
             continue
         d = owner.drawers.get(id(q))
         if d is None or d.quantity is not q:
             d = drawer_class_for(q)(frame, owner, q)
+            new.add(id(d))
             if on_new is not None:
                 on_new(d, frame)
         live[id(q)] = d
@@ -77,3 +82,5 @@ def sync_drawers(owner: StructureRenderer, frame: FrameContext,
     owner.drawers = live
     for d in live.values():
         d.sync(frame)
+        if on_synced is not None and id(d) in new:
+            on_synced(d, frame)

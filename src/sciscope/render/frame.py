@@ -153,11 +153,15 @@ class FrameGraph:
         for r in shown:
             if id(r) in taken:
                 continue
-            if id(r) in new:
+            fresh = id(r) in new
+            if fresh:
                 self.prefetch_shader(r, frame)
             r.sync(frame)
+            if fresh and frame.splats is not None:
+                self.splats.prefetch(r, frame)
             if r.drawers or r.structure.quantities:  # else no drawer to make or drop
-                sync_drawers(r, frame, self.prefetch_shader)
+                sync_drawers(r, frame, self.prefetch_shader,
+                             self.splats.prefetch if frame.splats is not None else None)
         return shown
 
     def prefetch_shader(self, r, frame: FrameContext) -> None:

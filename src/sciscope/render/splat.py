@@ -199,12 +199,13 @@ class Splats:
         self._structures: dict[int, tuple[object, StructureSplat]] = {}
         self.active: set[int] = set()  # id() of this frame's splatted renderers
 
-    def compute_layout(self) -> wgpu.GPUBindGroupLayout:
+    def compute_layout(self, packed: bool | None = None) -> wgpu.GPUBindGroupLayout:
         """The compute passes' group 3 layout in this frame's mode."""
-        layout = self._compute_layouts.get(self.packed)
+        packed = self.packed if packed is None else packed
+        layout = self._compute_layouts.get(packed)
         if layout is None:
-            targets = (1,) if self.packed else (1, 2)
-            layout = self._compute_layouts[self.packed] = self.device.create_bind_group_layout(
+            targets = (1,) if packed else (1, 2)
+            layout = self._compute_layouts[packed] = self.device.create_bind_group_layout(
                 label="splat compute",
                 entries=[uniform_entry(0, SPLAT, SS.COMPUTE),
                          *map(_rw_storage, (*targets, 3, 4, 5))])
@@ -238,15 +239,12 @@ class Splats:
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, opaque: list) -> None:
         """Splat this frame's eligible renderers of ``opaque``; before the scene pass."""
-        limit = storage_binding_limit(self.device)
         pixels = frame.width * frame.height
-        if self.device.limits["max-storage-buffers-per-shader-stage"] < SPLAT_STORAGE_BUFFERS \
-                or 4 * pixels > limit:  # the per-pixel buffers
+        if not self._frame_fits(frame):
             opaque = []
         packed = self._packs(pixels)
         candidates = [c for r in opaque for c in (r, *getattr(r, "drawers", {}).values())]
-        chosen = [r for r in candidates if getattr(r, "can_splat", None) and r.can_splat(frame)
-                  and 4 * r.splat_elements() <= limit]  # the listed elements
+        chosen = [r for r in candidates if self._fits(r, frame)]
         self.active = {id(r) for r in chosen}
         for key in [k for k in self._structures if k not in self.active]:
             self._structures.pop(key)[1].release()
@@ -274,16 +272,10 @@ class Splats:
             encoder.copy_buffer_to_buffer(self.initial_args, 0, state.args, 0,
                                           INITIAL_ARGS.nbytes)
             work.append((r, state))
-        # Every pipeline of the frame compiles at once, on the pipeline threads (with the
-        # driver's cache empty, each takes tens of milliseconds).
-        stages = ("cs_depth",) + (("cs_tiles",) if tiled else ()) + \
-            (() if packed else ("cs_id",))
         for r, state in work:
-            if state.prefetched != (stages, frame.color_format):
-                state.prefetched = (stages, frame.color_format)
-                for stage in stages:
-                    self._compute_pipeline(frame, r, stage, tiled, soon=True)
-                self._draw_pipelines(r, frame, r.scene_constants(frame), soon=True)
+            if state.prefetched != (tiled, packed, frame.color_format):
+                state.prefetched = (tiled, packed, frame.color_format)
+                self._start_pipelines(r, frame, tiled, packed)
         tiles_x, tiles_y = tile_grid(frame.width, frame.height)
         tile_groups = -(-tiles_x * tiles_y // WORKGROUP)
         cpass = encoder.begin_compute_pass(label="splats")
@@ -312,6 +304,37 @@ class Splats:
                 dispatch(r, state, "cs_id")
         cpass.end()
 
+    def _frame_fits(self, frame) -> bool:
+        """Whether the device can splat a frame of this size at all."""
+        return self.device.limits["max-storage-buffers-per-shader-stage"] >= \
+            SPLAT_STORAGE_BUFFERS and \
+            4 * frame.width * frame.height <= storage_binding_limit(self.device)
+
+    def _fits(self, r, frame) -> bool:
+        """Whether renderer or drawer ``r`` is splatted in ``frame`` (its listed elements fit
+        one binding)."""
+        return bool(getattr(r, "can_splat", None)) and r.can_splat(frame) and \
+            4 * r.splat_elements() <= storage_binding_limit(self.device)
+
+    def prefetch(self, r, frame) -> None:
+        """Right after the first sync of a new renderer or drawer ``r``: start the
+        pipelines it will be splatted with (guessing the frame's density from its own), so
+        they compile while the rest of the first frame is prepared."""
+        if not self._frame_fits(frame) or not self._fits(r, frame):
+            return
+        pixels = frame.width * frame.height
+        tiled = TILE_TEST and r.splat_elements() >= TILE_MIN_DENSITY * pixels
+        self._start_pipelines(r, frame, tiled, self._packs(pixels))
+
+    def _start_pipelines(self, r, frame, tiled: bool, packed: bool) -> None:
+        """Start every compute and render pipeline ``r`` is splatted with on the pipeline
+        threads (with the driver's cache empty each takes tens of milliseconds)."""
+        stages = ("cs_depth",) + (("cs_tiles",) if tiled else ()) + \
+            (() if packed else ("cs_id",))
+        for stage in stages:
+            self._compute_pipeline(frame, r, stage, tiled, soon=True, packed=packed)
+        self._draw_pipelines(r, frame, r.scene_constants(frame), soon=True, packed=packed)
+
     def draws(self, renderer, frame) -> bool:
         """Whether ``renderer`` is splatted in this frame's scene pass."""
         return frame.main_view and id(renderer) in self.active
@@ -334,17 +357,18 @@ class Splats:
         rpass.set_pipeline(resolve)
         rpass.draw(6)
 
-    def _draw_pipelines(self, renderer, frame, constants: dict, soon: bool = False) -> list:
+    def _draw_pipelines(self, renderer, frame, constants: dict, soon: bool = False,
+                        packed: bool | None = None) -> list:
         """The listed elements' and the resolve's pipelines (Futures of them if ``soon``)."""
         layouts = self._layouts(renderer)
         constants = {**constants, **renderer.splat_constants(frame)}
-        return [build_pipeline(frame, self._shader(renderer), layouts, constants, False,
+        return [build_pipeline(frame, self._shader(renderer, packed), layouts, constants, False,
                                vertex_input=vertex_input, fragment_entry=fragment, soon=soon)
                 for vertex_input, fragment in ((LISTED, "fs_main"), (RESOLVE, "fs_resolve"))]
 
-    def _layouts(self, renderer, compute: bool = False) -> list:
+    def _layouts(self, renderer, compute: bool = False, packed: bool | None = None) -> list:
         return [self.shared.camera_layout, *(layout for layout, _ in renderer.splat_groups()),
-                self.compute_layout() if compute else self.draw_layout]
+                self.compute_layout(packed) if compute else self.draw_layout]
 
     def _packs(self, pixels: int) -> bool:
         """Whether a frame of ``pixels`` pixels keeps its hits in 64-bit words."""
@@ -366,12 +390,12 @@ class Splats:
             defines += ("SPLAT_TOGETHER",)
         return variant(renderer.splat_shader, *defines)
 
-    def _compute_pipeline(self, frame, renderer, stage: str, tiled: bool,
-                          soon: bool = False) -> wgpu.GPUComputePipeline:
+    def _compute_pipeline(self, frame, renderer, stage: str, tiled: bool, soon: bool = False,
+                          packed: bool | None = None) -> wgpu.GPUComputePipeline:
         constants = {**renderer.splat_constants(frame),
                      "SPLAT_ID_TILES": tiled and stage == "cs_id"}
-        layouts = self._layouts(renderer, compute=True)
-        shader = self._shader(renderer)
+        layouts = self._layouts(renderer, compute=True, packed=packed)
+        shader = self._shader(renderer, packed)
         key = (shader, stage, tuple(id(g) for g in layouts), tuple(sorted(constants.items())))
 
         def build():
