@@ -27,6 +27,21 @@ def test_ground_plane_tile_below_the_scene(offscreen_128):
     assert ps.get_ground_plane_mode() == "none"
 
 
+def test_ground_plane_fades_out_seen_from_below(offscreen_128):
+    ps.register_point_cloud("p", np.array([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
+    ps.set_ground_plane_height(-0.5)
+    ls = ps.get_length_scale()
+    shown = []
+    for height in (1.0, 0.01 * ls, -0.01 * ls, -1.0):  # the eye's height above the plane
+        ps.look_at((0.0, -0.5 + height, 4.0), (0.0, -0.5, 0.0))
+        img = ps.screenshot_to_buffer(transparent_bg=True)
+        shown.append(int((img[..., 3] > 0).sum()))
+    above, just_above, just_below, below = shown
+    assert above > 3000  # the plane covers much of the image
+    assert 0 < just_above < above  # half faded: a grazing view, a tenth of the fade span
+    assert just_below <= 40 and below <= 40  # from below only the points show
+
+
 def test_ground_height_rules():
     ps.register_point_cloud("p", np.array([[0.0, -2.0, 0.0], [0.0, 1.0, 0.0]]))
     ls = ps.get_length_scale()

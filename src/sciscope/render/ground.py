@@ -95,9 +95,19 @@ class GroundRenderer:
         u["blur_iters"] = scene.options.shadow_blur_iters
         u["reflection_weight"] = REFLECTION_WEIGHT
         u["light_view_proj"] = effects.light_view_proj.T
+        # The same for every pixel: made here, not in each fragment (a CPU rasterizer
+        # evaluates uniform expressions per pixel; 1.7 ms of a 720p frame on lavapipe).
+        eye_height = float(np.dot(scene.camera.position - center, up)) / frame.length_scale
+        u["view_fade"] = _smoothstep(0.0, 0.1, eye_height)
         write_if_changed(self.device, self.uniform, u.tobytes())
         rpass.set_pipeline(self._get_pipeline(frame.peel, mode, frame.color_format))
         rpass.set_bind_group(0, frame.camera_bind_group)
         rpass.set_bind_group(1, self.bind_group)
         rpass.set_bind_group(2, effects.bind_group)
         rpass.draw(6)
+
+
+def _smoothstep(edge0: float, edge1: float, x: float) -> float:
+    """WGSL's smoothstep."""
+    t = min(max((x - edge0) / (edge1 - edge0), 0.0), 1.0)
+    return t * t * (3.0 - 2.0 * t)

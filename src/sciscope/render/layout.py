@@ -134,6 +134,7 @@ GROUND = UniformLayout(
         ("light_view_proj", "mat4x4f"),  # world -> the shadow light's clip space
         ("blur_iters", "u32"),  # shadow blur radius, in taps each side
         ("reflection_weight", "f32"),
+        ("view_fade", "f32"),  # the plane's fade for the eye's height above it (1: above)
     ],
 )
 

@@ -81,10 +81,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     shade = mix(shade, shade * 0.35, joint * clamp(1.0 - 6.0 * aa, 0.0, 1.0));
     // Fade out far from the scene center, and when seen from below.
     let radius = length(in.coord);
-    var alpha = 1.0 - smoothstep(8.0, 8.5, radius);
-    let eye_world = u_camera.inv_view[3].xyz;
-    let height = dot(eye_world - u_ground.center.xyz, u_ground.normal.xyz);
-    alpha = alpha * smoothstep(0.0, 0.1, height / u_camera.length_scale);
+    var alpha = (1.0 - smoothstep(8.0, 8.5, radius)) * u_ground.view_fade;
     peel_discard(in.clip.xy, in.clip.z);
     if (MODE == 2u) {
         let shadow = shadow_at(in.world);
