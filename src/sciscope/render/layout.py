@@ -104,6 +104,7 @@ QUANTITY = UniformLayout(
         ("param_color_b", "vec4f"),  # checker color 2, or grid background color (sRGB)
         ("vmin", "f32"),
         ("vmax", "f32"),
+        ("inv_span", "f32"),  # 1 / (vmax - vmin) in float32, 0 for an empty range
         ("isoline_period", "f32"),
         ("isoline_darkness", "f32"),
         ("isolines_enabled", "u32"),

@@ -94,6 +94,9 @@ class ScalarPainter(Painter):
     def write(self, q: ScalarQuantity, u: np.ndarray, length_scale: float) -> None:
         o = q.options
         u["vmin"], u["vmax"] = o.vminmax
+        # Once here, not a division in every fragment (a CPU rasterizer pays each one).
+        span = np.float32(u["vmax"]) - np.float32(u["vmin"])
+        u["inv_span"] = np.float32(1.0) / span if 0 < abs(span) < np.inf else 0.0
         u["isoline_period"] = q.effective_isoline_period(length_scale)
         u["isoline_darkness"] = o.isoline_darkness
         u["isolines_enabled"] = int(o.isolines_enabled and q.datatype != "categorical")

@@ -225,7 +225,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (!SMOOTH) {
         n = normalize(cross(dpdx(in.view_pos), dpdy(in.view_pos)));
         // Screen-space derivatives flip with the y axis; face the normal to the viewer.
-        if (dot(n, view_ray_dir(in.view_pos)) > 0.0) {
+        if (faces_away(n, in.view_pos)) {
             n = -n;
         }
     } else if (!front) {

@@ -148,7 +148,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let value_width = fwidth(value);
     let uv_width = max(fwidth(in.face_uv), vec2f(1e-6));
     var n = normalize(in.normal);
-    if (dot(n, view_ray_dir(in.view_pos)) > 0.0) {
+    if (faces_away(n, in.view_pos)) {
         n = -n;  // seen from inside (a camera within the grid)
     }
     var color = vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);

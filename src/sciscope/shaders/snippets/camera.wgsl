@@ -34,6 +34,13 @@ fn view_ray_origin(p_view: vec3f) -> vec3f {
     return vec3f(0.0);
 }
 
+// Whether normal n at view-space point p_view points along the view ray, away from the
+// eye (the sign alone: no normalized ray needed).
+fn faces_away(n: vec3f, p_view: vec3f) -> bool {
+    let ray = select(p_view, vec3f(0.0, 0.0, -1.0), u_camera.is_ortho != 0u);
+    return dot(n, ray) > 0.0;
+}
+
 fn view_ray_dir(p_view: vec3f) -> vec3f {
     if (u_camera.is_ortho != 0u) {
         return vec3f(0.0, 0.0, -1.0);

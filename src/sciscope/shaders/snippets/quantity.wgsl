@@ -65,11 +65,7 @@ fn scalar_color(v: f32, v_width: f32) -> vec4f {
         rgb = textureLoad(t_cmap, vec2u(min(u32(t * f32(n)), n - 1u), 0u), 0).rgb;
         return vec4f(rgb, 1.0);
     }
-    let span = u_quantity.vmax - u_quantity.vmin;
-    var t = 0.0;
-    if (abs(span) > 0.0) {
-        t = clamp((v - u_quantity.vmin) / span, 0.0, 1.0);
-    }
+    let t = clamp((v - u_quantity.vmin) * u_quantity.inv_span, 0.0, 1.0);
     rgb = textureSampleLevel(t_cmap, smp_cmap, vec2f(t, 0.5), 0.0).rgb;
     return vec4f(apply_isolines(rgb, v, v_width), 1.0);
 }
