@@ -4,7 +4,8 @@ A scene of a thousand small clouds spent most of its frame on per-cloud work: on
 each, and each renderer's sync. Clouds that show only their own color (no quantity, no
 radius or transparency quantity, opaque, sphere mode, few points) are gathered: their
 points in world space with their radius (one vec4 each), one u32 per point naming its
-cloud's slot, and one record per cloud (color, slice ignore mask, pick id, first point).
+cloud's slot, and one record per cloud (linear color, slice ignore mask, pick id, first
+point).
 shaders/point_batch.wgsl draws them as point_cloud.wgsl would, one circumscribing
 triangle per point. A transform or radius change rewrites the points (one upload).
 The scene pass draws only the runs of clouds whose bounding spheres meet the camera's view
@@ -20,6 +21,7 @@ import numpy as np
 import wgpu
 
 from ..core.blas import affine
+from ..core.matcap import srgb_to_linear
 from ..core.materials import material_constants
 from .point_cloud import BILLBOARD_VERTICES, PointCloudRenderer
 from .renderer import build_pipeline
@@ -190,8 +192,10 @@ class PointBatch:
         bits = rec.view(np.uint32)
         for i, (color, pick_id, mask) in enumerate(record_key):
             rec[i, 0, :3] = color[:3]
-            rec[i, 0, 3] = 1.0
             bits[i, 1, :3] = (mask, pick_id, self._first[i])
+        # Linear colors: decoded once here, not in every fragment.
+        rec[:, 0, :3] = srgb_to_linear(rec[:, 0, :3])
+        rec[:, 0, 3] = 1.0
         self.records = write_storage(self.device, self.records, rec, "batch clouds")
         self.stats["record_uploads"] += 1
 

@@ -6,7 +6,7 @@
 // b_points holds each point in world space (the cloud's transform applied) and its radius:
 // one load per vertex. Per-cloud storage reads in the vertex stage tripled the draw's time
 // on lavapipe (measured); the fragment stage reads the cloud's record through b_slots.
-// b_clouds holds CLOUD_VEC4 vec4f per cloud: the sRGB color, then (slice ignore mask bits,
+// b_clouds holds CLOUD_VEC4 vec4f per cloud: the linear color, then (slice ignore mask bits,
 // pick id bits, first point bits, 0).
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
@@ -61,7 +61,7 @@ fn fs_main(in: VertexOut) -> ImpostorOut {
     let normal = (hit - in.center) / in.radius;
     let color = b_clouds[rec];
     var out: ImpostorOut;
-    out.color = scene_output(vec4f(light_surface(srgb_to_linear(color.rgb), normal), 1.0));
+    out.color = scene_output(vec4f(light_surface(color.rgb, normal), 1.0));
     out.depth = depth_of_view_point(hit);
     return out;
 }
