@@ -19,8 +19,8 @@ T = TypeVar("T")
 def derived(owner: Any, slot: str, array: np.ndarray, compute: Callable[[np.ndarray], T]) -> T:
     """``compute(array)``, kept in ``owner``'s attribute ``slot`` while ``array`` is the
     same object."""
-    cached = getattr(owner, slot, None)
-    if cached is None or cached[0]() is not array:
+    cached = kept(owner, slot, array)
+    if cached is None:
         cached = keep(owner, slot, array, compute(array))
     return cached[1]
 

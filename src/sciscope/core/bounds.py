@@ -83,9 +83,17 @@ def _extents_together(arrays: list[np.ndarray]) -> list[tuple[np.ndarray, np.nda
     them, from segment reductions over all of them."""
     counts = np.array([a.shape[0] for a in arrays])
     starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
-    pts = np.concatenate(arrays, axis=0, dtype=np.float64)
-    low = np.minimum.reduceat(pts, starts, axis=0)
-    high = np.maximum.reduceat(pts, starts, axis=0)
-    offset = pts - np.repeat(0.5 * (low + high), counts, axis=0)
-    radius = np.sqrt(np.maximum.reduceat((offset * offset).sum(axis=1), starts))
+    low, high, radius = segment_extents(np.concatenate(arrays, axis=0, dtype=np.float64),
+                                        starts, counts)
     return [(low[k], high[k], float(radius[k])) for k in range(len(arrays))]
+
+
+def segment_extents(points: np.ndarray, starts: np.ndarray,
+                    counts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per segment of rows (``counts[k]`` rows from ``starts[k]``, none empty) of a float64
+    (N, 3) array: its box (low, high) and the largest distance of a row from the box's
+    center."""
+    low = np.minimum.reduceat(points, starts, axis=0)
+    high = np.maximum.reduceat(points, starts, axis=0)
+    offset = points - np.repeat(0.5 * (low + high), counts, axis=0)
+    return low, high, np.sqrt(np.maximum.reduceat((offset * offset).sum(axis=1), starts))

@@ -150,6 +150,8 @@ class FrameGraph:
                 self.pick_table[r.pick_id] = r
         # Batched clouds (point_batch.py) skip their own sync, except for the pick pass.
         taken = self.point_batches.sync(frame, shown) if batch else set()
+        # After a new renderer's or drawer's first sync: its splat pipelines start.
+        synced_new = self.splats.prefetch if frame.splats is not None else None
         for r in shown:
             if id(r) in taken:
                 continue
@@ -157,11 +159,10 @@ class FrameGraph:
             if fresh:
                 self.prefetch_shader(r, frame)
             r.sync(frame)
-            if fresh and frame.splats is not None:
-                self.splats.prefetch(r, frame)
+            if fresh and synced_new is not None:
+                synced_new(r, frame)
             if r.drawers or r.structure.quantities:  # else no drawer to make or drop
-                sync_drawers(r, frame, self.prefetch_shader,
-                             self.splats.prefetch if frame.splats is not None else None)
+                sync_drawers(r, frame, self.prefetch_shader, synced_new)
         return shown
 
     def prefetch_shader(self, r, frame: FrameContext) -> None:

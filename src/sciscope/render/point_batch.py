@@ -21,6 +21,7 @@ import numpy as np
 import wgpu
 
 from ..core.blas import affine
+from ..core.bounds import segment_extents
 from ..core.matcap import srgb_to_linear
 from ..core.materials import material_constants
 from .point_cloud import BILLBOARD_VERTICES, PointCloudRenderer
@@ -182,8 +183,10 @@ class PointBatch:
         self.slots = write_storage(self.device, self.slots, slots, "batch slots")
         self.points = len(slots)
         self._first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.uint32)
-        self._counts = np.array(counts, np.int64)
-        self._spheres = _bounding_spheres(points, self._first)
+        # each cloud's point range, and a sphere around its spheres (for _visible_runs)
+        self._starts = self._first.astype(np.int64)
+        self._ends = self._starts + np.array(counts, np.int64)
+        self._spheres = _bounding_spheres(points, self._starts, self._ends - self._starts)
         self._record_key = None  # the first points moved
         self.stats["geometry_uploads"] += 1
 
@@ -231,24 +234,20 @@ class PointBatch:
         # Runs of True: where the mask steps up, and where it steps down.
         steps = np.diff(np.concatenate([[False], inside, [False]]).astype(np.int8))
         starts, ends = np.flatnonzero(steps == 1), np.flatnonzero(steps == -1)
-        first = self._first.astype(np.int64)
-        ends_at = first + self._counts
-        return [(int(first[a]), int(ends_at[b - 1] - first[a])) for a, b in zip(starts, ends,
-                                                                               strict=True)]
+        return [(int(self._starts[a]), int(self._ends[b - 1] - self._starts[a]))
+                for a, b in zip(starts, ends, strict=True)]
 
 
-def _bounding_spheres(points: np.ndarray, first: np.ndarray) -> np.ndarray:
+def _bounding_spheres(points: np.ndarray, starts: np.ndarray,
+                      counts: np.ndarray) -> np.ndarray:
     """(clouds, 4): a sphere (center, radius) around each cloud's spheres, from the batch's
-    (N, 4) world points and radii and each cloud's first point (clouds are not empty)."""
-    if not len(first):
-        return np.zeros((0, 4))
-    xyz = points[:, :3]
-    low = np.minimum.reduceat(xyz, first, axis=0).astype(np.float64)
-    high = np.maximum.reduceat(xyz, first, axis=0).astype(np.float64)
-    radius = np.maximum.reduceat(points[:, 3], first).astype(np.float64)
-    out = np.empty((len(first), 4))
-    out[:, :3] = (low + high) / 2
-    out[:, 3] = np.linalg.norm(high - low, axis=1) / 2 + np.maximum(radius, 0.0)
+    (N, 4) world points and radii and each cloud's point range (clouds are not empty)."""
+    out = np.zeros((len(starts), 4))
+    if len(starts):
+        low, high, reach = segment_extents(points[:, :3].astype(np.float64), starts, counts)
+        radius = np.maximum.reduceat(points[:, 3], starts).astype(np.float64)
+        out[:, :3] = (low + high) / 2
+        out[:, 3] = reach + np.maximum(radius, 0.0)
     return out
 
 

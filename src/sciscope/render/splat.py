@@ -115,7 +115,7 @@ class StructureSplat:
         self._key: tuple | None = None
         self.dispatch = (0, 0)
         self.elements = 0
-        #: the frame kind (stages, color format) whose pipelines were last started at once
+        #: (tiled, packed, color format) of the frame whose pipelines were last started
         self.prefetched: tuple | None = None
 
     def phase_dispatch(self, phase: int) -> tuple[int, int]:
