@@ -129,3 +129,70 @@ def test_batched_opaque_draws_keep_the_registration_order(offscreen_128, first):
     rgb = img[..., :3].astype(int)
     green = (rgb[..., 1] > rgb[..., 0] + 40) & (rgb[..., 1] > rgb[..., 2] + 40)
     assert green.sum() > 4  # the arrows, seen end-on
+
+
+def _configure(mesh, verts, faces, case):
+    mesh.set_color((0.8, 0.5, 0.2))
+    if case == "vertex scalar":
+        mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    elif case == "face colors":
+        mesh.add_color_quantity("c", np.abs(verts[faces[:, 0]]), defined_on="faces",
+                                enabled=True)
+    elif case == "vertex colors, flat shading":
+        mesh.add_color_quantity("c", np.abs(verts), enabled=True)
+        mesh.set_smooth_shade(False)
+    elif case == "wireframe":
+        mesh.set_edge_width(1.5)
+    elif case == "parameterization":
+        mesh.add_parameterization_quantity("uv", verts[:, :2], enabled=True)
+    elif case == "sliced, vertex transparency":
+        mesh.add_transparency_quantity("t", np.linspace(0.3, 1.0, len(verts)), enabled=True)
+
+
+@pytest.mark.parametrize("case", ["vertex scalar", "face colors",
+                                  "vertex colors, flat shading", "wireframe",
+                                  "parameterization", "sliced, vertex transparency"])
+def test_left_out_varyings_change_no_pixel(offscreen_128, monkeypatch, case):
+    """Each draw passes only the varyings its fragments read (render/surface_mesh.py
+    unread_varyings); the picture is the one drawn with all of them."""
+    from sciscope.render import shader
+    from sciscope.render.surface_mesh import SurfaceMeshRenderer
+
+    verts, faces = _sphere()
+    ps.look_at((0.3, 0.4, 3.0), (0, 0, 0))
+    if case.startswith("sliced"):
+        ps.add_scene_slice_plane().set_pose((0, 0, 0.2), (0, 0, 1))
+        ps.set_transparency_mode("simple")
+    mesh = ps.register_surface_mesh("lean", verts, faces)
+    _configure(mesh, verts, faces, case)
+    lean = ps.screenshot_to_buffer()
+    variants = {entry for _, entry in shader._modules if entry.startswith("surface_mesh")}
+    assert any("?" in entry for entry in variants)
+    picked = ps.pick(screen_coords=(64, 64))
+    ps.remove_all_structures()
+    monkeypatch.setattr(SurfaceMeshRenderer, "shader_entry",
+                        lambda self, *args: "surface_mesh.wgsl")
+    mesh = ps.register_surface_mesh("lean", verts, faces)
+    _configure(mesh, verts, faces, case)
+    full = ps.screenshot_to_buffer()
+    assert (full[..., 3] > 0).sum() > 3000
+    assert np.abs(lean.astype(int) - full.astype(int)).max() <= 1
+    again = ps.pick(screen_coords=(64, 64))
+    assert (picked.is_hit, picked.local_index) == (again.is_hit, again.local_index)
+
+
+def test_unread_varyings_by_draw():
+    from sciscope.render.surface_mesh import unread_varyings
+
+    scalar = {"QUANTITY_KIND": 1, "QUANTITY_LOCATION": 0, "ALPHA_LOCATION": 0,
+              "SMOOTH": True, "SLICED": False, "MATERIAL_FLAT": False}
+    assert unread_varyings("opaque", scalar, indexed=True) == [
+        "NO_VIEW_POS", "NO_TRIANGLE", "NO_RGBA", "NO_UV", "NO_ALPHA"]
+    flat_sliced = {**scalar, "SMOOTH": False, "SLICED": True, "QUANTITY_LOCATION": 1}
+    assert unread_varyings("opaque", flat_sliced, indexed=False) == [
+        "NO_NORMAL", "NO_VALUE", "NO_RGBA", "NO_UV", "NO_ALPHA"]
+    assert unread_varyings("pick", scalar, indexed=False) == [
+        "NO_NORMAL", "NO_VALUE", "NO_RGBA", "NO_UV", "NO_ALPHA"]
+    corner_alpha = {**scalar, "ALPHA_LOCATION": 3, "QUANTITY_KIND": 2}
+    assert "NO_ALPHA" not in unread_varyings("transparent", corner_alpha, indexed=False)
+    assert "NO_RGBA" not in unread_varyings("transparent", corner_alpha, indexed=False)

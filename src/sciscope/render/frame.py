@@ -168,7 +168,9 @@ class FrameGraph:
     def prefetch_shader(self, r, frame: FrameContext) -> None:
         """Start compiling the module a new renderer or drawer ``r`` will draw with, so
         that it is ready by the time its pipelines are made (after every sync)."""
-        entry = self.splats.first_shader(r, frame) or getattr(r, "shader", "")
+        entry = self.splats.first_shader(r, frame) or (
+            r.prefetch_entry(frame) if isinstance(r, StructureRenderer)
+            else getattr(r, "shader", ""))
         if entry:
             prefetch_module(self.device, entry)
 

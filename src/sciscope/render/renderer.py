@@ -197,7 +197,7 @@ class StructureRenderer:
         pipeline = self._pipelines.get(pkey)
         if pipeline is None:
             pipeline = self._pipelines[pkey] = build_pipeline(
-                frame, self.shader,
+                frame, self.shader_entry(pass_kind, constants, vertex_input),
                 [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
                 constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
                 cull_mode=cull_mode, vertex_input=vertex_input, soon=soon,
@@ -205,6 +205,16 @@ class StructureRenderer:
         if isinstance(pipeline, Future) and (not soon or pipeline.done()):
             pipeline = pipeline_builds.resolved(pipeline, self._pipelines, pkey)
         return pipeline
+
+    def shader_entry(self, pass_kind: str, constants: dict,
+                     vertex_input: VertexInput | None) -> str:
+        """The shader variant (shader.variant) of a pipeline: a function of the arguments
+        alone (they key the pipeline cache)."""
+        return self.shader
+
+    def prefetch_entry(self, frame: FrameContext) -> str:
+        """The shader variant the first frame of a new renderer will draw with."""
+        return self.shader
 
     def begin_direct_draws(self, pass_kind: str, rpass, frame: FrameContext,
                            constants: dict) -> None:

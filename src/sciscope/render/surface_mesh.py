@@ -14,7 +14,7 @@ from .device import get_device
 from .hidden_side import box_in_front, is_closed, orientation, triangle_pieces
 from .layout import STRUCTURE
 from .pick import mesh_pick
-from .quantity import KIND_PARAM
+from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR
 from .renderer import StructureRenderer, VertexInput, register_renderer
 from .resources import (
     BU,
@@ -24,6 +24,7 @@ from .resources import (
     uniform_entry,
     write_storage,
 )
+from .shader import variant
 from .triangle_cull import TriangleCull
 
 LOCATION_CODES = {"vertices": 0, "faces": 1, "corners": 2, "edges": 3, "halfedges": 4}
@@ -38,6 +39,29 @@ CULL_MIN_TRIANGLES = 20_000
 EAGER_SIDE_MAX_TRIANGLES = 500_000
 #: indexed draws read position and packed normal as vertex attributes (surface_mesh.wgsl)
 INDEXED_INPUT = VertexInput("vs_indexed", ("float32x3", "uint32"))
+
+
+def unread_varyings(pass_kind: str, constants: dict, indexed: bool) -> list[str]:
+    """The ``NO_*`` names of the surface_mesh.wgsl varyings that no fragment of a draw
+    with these override ``constants`` reads (``indexed``: drawn with INDEXED_INPUT, whose
+    vertices know no triangle)."""
+    pick = pass_kind == "pick"
+    kind, location = constants["QUANTITY_KIND"], constants["QUANTITY_LOCATION"]
+    per_vertex = location in (LOCATION_CODES["vertices"], LOCATION_CODES["corners"])
+    smooth = constants["SMOOTH"]
+    unread = {
+        # flat shading derives the normal from the view position; slicing cuts by it
+        "NO_VIEW_POS": not pick and smooth and not constants["SLICED"],
+        "NO_NORMAL": pick or not smooth or constants["MATERIAL_FLAT"],
+        "NO_TRIANGLE": indexed,
+        "NO_VALUE": pick or not (kind == KIND_SCALAR and per_vertex),
+        "NO_RGBA": pick or not (kind == KIND_COLOR and per_vertex),
+        "NO_UV": pick or kind < KIND_PARAM,
+        # ALPHA_LOCATION is the location code + 1; face values are read per fragment
+        "NO_ALPHA": pick or constants["ALPHA_LOCATION"] - 1 not in (
+            LOCATION_CODES["vertices"], LOCATION_CODES["corners"]),
+    }
+    return [name for name, left_out in unread.items() if left_out]
 
 
 def octahedral_u32(normals: np.ndarray) -> np.ndarray:
@@ -248,6 +272,16 @@ class SurfaceMeshRenderer(StructureRenderer):
         self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
                             index_buffer=index, indirect=indirect,
                             **(vertex_rate if indexed else {}))
+
+    def shader_entry(self, pass_kind: str, constants: dict,
+                     vertex_input: VertexInput | None) -> str:
+        indexed = vertex_input is INDEXED_INPUT
+        return variant(self.shader, *unread_varyings(pass_kind, constants, indexed))
+
+    def prefetch_entry(self, frame) -> str:
+        constants = self.draw_constants("opaque", frame)
+        indexed = self._vertex_rate("opaque", constants)
+        return self.shader_entry("opaque", constants, INDEXED_INPUT if indexed else None)
 
     def _vertex_rate(self, pass_kind: str, constants: dict) -> bool:
         """Whether this draw's fragments need nothing per triangle or corner: no picking

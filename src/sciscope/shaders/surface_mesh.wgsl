@@ -38,17 +38,105 @@ override SMOOTH: bool = true;  // smooth_shade
 override BACK_POLICY: u32 = 0u;  // BACK_POLICY_CODES in render/surface_mesh.py
 const NO_EDGE: u32 = 0xffffffffu;
 
+// Every per-vertex value the stages pass on. Only those a pipeline's fragments read travel
+// as varyings (VertexOut): lavapipe sets up each varying of every triangle, read or not.
+struct Varyings {
+    clip: vec4f,
+    view_pos: vec3f,
+    normal: vec3f,
+    bary: vec3f,
+    value: f32,
+    rgba: vec4f,
+    tri: u32,
+    uv: vec2f,
+    alpha: f32,  // a vertex or corner transparency quantity's opacity
+};
+
+// The variant's varyings: render/surface_mesh.py names those its draw leaves out (NO_*).
 struct VertexOut {
     @builtin(position) clip: vec4f,
+#if !NO_VIEW_POS
     @location(0) view_pos: vec3f,
+#endif
+#if !NO_NORMAL
     @location(1) normal: vec3f,
+#endif
+#if !NO_TRIANGLE
     @location(2) bary: vec3f,
-    @location(3) value: f32,
-    @location(4) rgba: vec4f,
     @location(5) @interpolate(flat) tri: u32,
+#endif
+#if !NO_VALUE
+    @location(3) value: f32,
+#endif
+#if !NO_RGBA
+    @location(4) rgba: vec4f,
+#endif
+#if !NO_UV
     @location(6) uv: vec2f,
-    @location(7) alpha: f32,  // a vertex or corner transparency quantity's opacity
+#endif
+#if !NO_ALPHA
+    @location(7) alpha: f32,
+#endif
 };
+
+fn vertex_out(v: Varyings) -> VertexOut {
+    var out: VertexOut;
+    out.clip = v.clip;
+#if !NO_VIEW_POS
+    out.view_pos = v.view_pos;
+#endif
+#if !NO_NORMAL
+    out.normal = v.normal;
+#endif
+#if !NO_TRIANGLE
+    out.bary = v.bary;
+    out.tri = v.tri;
+#endif
+#if !NO_VALUE
+    out.value = v.value;
+#endif
+#if !NO_RGBA
+    out.rgba = v.rgba;
+#endif
+#if !NO_UV
+    out.uv = v.uv;
+#endif
+#if !NO_ALPHA
+    out.alpha = v.alpha;
+#endif
+    return out;
+}
+
+// The values left out read as the vertex stage's defaults (no fragment of the variant
+// uses them).
+fn varyings(o: VertexOut) -> Varyings {
+    var v: Varyings;
+    v.clip = o.clip;
+    v.alpha = 1.0;
+#if !NO_VIEW_POS
+    v.view_pos = o.view_pos;
+#endif
+#if !NO_NORMAL
+    v.normal = o.normal;
+#endif
+#if !NO_TRIANGLE
+    v.bary = o.bary;
+    v.tri = o.tri;
+#endif
+#if !NO_VALUE
+    v.value = o.value;
+#endif
+#if !NO_RGBA
+    v.rgba = o.rgba;
+#endif
+#if !NO_UV
+    v.uv = o.uv;
+#endif
+#if !NO_ALPHA
+    v.alpha = o.alpha;
+#endif
+    return v;
+}
 
 fn unpack_normal(packed: u32) -> vec3f {
     let p = unpack2x16snorm(packed);
@@ -82,10 +170,15 @@ fn vs_indexed(@builtin(vertex_index) vi: u32, @location(0) position: vec3f,
 
 fn shade_vertex(vertex: u32, tri: u32, k: u32, position: vec3f, packed_normal: u32)
         -> VertexOut {
+    return vertex_out(vertex_values(vertex, tri, k, position, packed_normal));
+}
+
+fn vertex_values(vertex: u32, tri: u32, k: u32, position: vec3f, packed_normal: u32)
+        -> Varyings {
     let world = u_structure.model * vec4f(position, 1.0);
     let view_pos = (u_camera.view * world).xyz;
     let n_world = (u_structure.normal_model * vec4f(unpack_normal(packed_normal), 0.0)).xyz;
-    var out: VertexOut;
+    var out: Varyings;
     out.clip = view_to_clip(view_pos);
     out.view_pos = view_pos;
     out.normal = (u_camera.view * vec4f(n_world, 0.0)).xyz;
@@ -147,7 +240,7 @@ struct FragValues {
     radius_width: f32,
 };
 
-fn frag_values(in: VertexOut) -> FragValues {
+fn frag_values(in: Varyings) -> FragValues {
     var f: FragValues;
     f.value = in.value;
     f.missing = false;
@@ -166,7 +259,7 @@ fn frag_values(in: VertexOut) -> FragValues {
     return f;
 }
 
-fn base_color(in: VertexOut, f: FragValues) -> vec4f {
+fn base_color(in: Varyings, f: FragValues) -> vec4f {
     let value_width = f.value_width;
     if (QUANTITY_KIND == 0u) {
         return vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
@@ -215,7 +308,8 @@ fn wire_distance(tri: u32, bary: vec3f) -> f32 {
 }
 
 @fragment
-fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
+fn fs_main(raw: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
+    let in = varyings(raw);
     if (SLICED && slice_discard_view(in.view_pos, u_structure.slice_ignore_mask)) {
         discard;
     }
@@ -257,7 +351,8 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
 // Pick variant: the triangle and the fragment's barycentrics on it (y, z as unorm16x2;
 // x = 1 - y - z); the CPU maps the triangle to its polygon and nearest vertex/edge/corner.
 @fragment
-fn fs_pick(in: VertexOut) -> PickOut {
+fn fs_pick(raw: VertexOut) -> PickOut {
+    let in = varyings(raw);
     if (slice_discard_view(in.view_pos, u_structure.slice_ignore_mask)) {
         discard;
     }
