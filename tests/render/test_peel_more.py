@@ -317,7 +317,9 @@ def _all_passes_shot(peel) -> np.ndarray:
     return img
 
 
-def test_peeling_stops_after_the_first_empty_layer_with_the_same_picture(offscreen_128):
+def test_peeling_stops_at_the_last_layer_with_the_same_picture(offscreen_128):
+    """Each pass tells whether any pixel kept a second fragment: the pass of the last
+    layer says no, so no pass is drawn to find an empty layer."""
     from sciscope.render.engine import get_engine
 
     peel = get_engine().frame_graph.peel
@@ -327,25 +329,46 @@ def test_peeling_stops_after_the_first_empty_layer_with_the_same_picture(offscre
                                    color=(1, 0, 0))
     full = _all_passes_shot(peel)
     peel.layers_found = None  # as in a new session (earlier tests peeled other scenes)
-    first = _shot()  # the layers not known yet: chunks of two until one comes out empty
-    assert peel.layers_found == 2  # the sphere's front and back
-    assert peel.passes_drawn == 4
+    first = _shot()  # the layers not known yet: a first chunk of two
+    assert peel.layers_found == 2  # the sphere's front and back, nothing behind the back
+    assert peel.passes_drawn == 2
     np.testing.assert_array_equal(first, full)
     again = _shot()
-    assert peel.passes_drawn == 3  # two layers and the check that the third is empty
+    assert peel.passes_drawn == 2
     np.testing.assert_array_equal(again, full)
-    # A sphere inside adds two layers: the first chunk finds its third layer full, so two
-    # more passes are drawn, and the picture shows both spheres.
+    # A sphere inside adds two layers: the second pass finds more behind it, so two more
+    # passes are drawn, and the picture shows both spheres.
     ps.register_surface_mesh("small", *_sphere_arrays(0.4), transparency=0.5, color=(0, 0, 1))
     grown = _shot()
-    assert peel.passes_drawn == 5 and peel.layers_found == 4
+    assert peel.passes_drawn == 4 and peel.layers_found == 4
     np.testing.assert_array_equal(grown, _all_passes_shot(peel))
     center, before = grown[64, 64], full[64, 64]
     assert center[2] - center[0] > before[2] - before[0] + 40  # bluer: the small one shows
     big.set_enabled(False)
     fewer = _shot()  # fewer layers than the last frame: one chunk
-    assert peel.passes_drawn == 5 and peel.layers_found == 2
+    assert peel.passes_drawn == 4 and peel.layers_found == 2
     np.testing.assert_array_equal(fewer, _all_passes_shot(peel))
+
+
+def test_peeling_with_opaque_geometry_inside_the_layers(offscreen_128):
+    """An opaque square through a transparent sphere hides the sphere's back half where
+    it covers it: those fragments still count as kept in their pass (before the depth
+    test), so peeling may draw one pass more, never one too few."""
+    from sciscope.render.engine import get_engine
+
+    peel = get_engine().frame_graph.peel
+    _front_view()
+    ps.set_transparency_mode("pretty")
+    ps.register_surface_mesh("sphere", *_sphere_arrays(0.8), transparency=0.5, color=(1, 0, 0))
+    square = np.array([[-0.5, -0.5, 0.0], [0.5, -0.5, 0.0], [0.5, 0.5, 0.0], [-0.5, 0.5, 0.0]])
+    ps.register_surface_mesh("square", square, [[0, 1, 2, 3]], color=(0, 1, 0), material="flat")
+    peel.layers_found = None
+    adaptive = _shot()
+    assert peel.layers_found == 2 and peel.passes_drawn <= 4
+    np.testing.assert_array_equal(adaptive, _all_passes_shot(peel))
+    # the square shows through the sphere's front, and not beside it
+    assert adaptive[64, 64, 1] > adaptive[64, 42, 1] + 30
+    assert adaptive[64, 42, 0] > adaptive[64, 42, 1] + 30
 
 
 def _sphere_arrays(radius: float):

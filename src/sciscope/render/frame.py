@@ -86,12 +86,8 @@ class FrameGraph:
         self.slice_plane_array = SlicePlaneArray(device)
         self.slice_plane_renderer = SlicePlaneRenderer(device, shared)
         self.slice_plane_widgets = SlicePlaneWidgets()
-        self.camera_bind_group = device.create_bind_group(
-            layout=shared.camera_layout,
-            entries=[{"binding": 0, "resource": {"buffer": self.camera_uniform}},
-                     {"binding": 1, "resource": {"buffer": self.slice_plane_array.buffer}},
-                     {"binding": 2, "resource": shared.no_peel_depth}],
-        )
+        self.camera_bind_group = shared.camera_group(self.camera_uniform,
+                                                     self.slice_plane_array.buffer)
         self.renderers: dict[int, StructureRenderer] = {}
         self.ground_effects = GroundEffects(device, shared, self.slice_plane_array.buffer)
         self.ground = GroundRenderer(device, shared, self.ground_effects)

@@ -101,12 +101,7 @@ class GroundEffects:
         for name in ("mirror", "light"):
             buf = create_uniform(device, CAMERA, f"{name} camera")
             self.uniforms[name] = buf
-            self.bind_groups[name] = device.create_bind_group(
-                layout=shared.camera_layout,
-                entries=[{"binding": 0, "resource": {"buffer": buf}},
-                         {"binding": 1, "resource": {"buffer": slice_plane_buffer}},
-                         {"binding": 2, "resource": shared.no_peel_depth}],
-            )
+            self.bind_groups[name] = shared.camera_group(buf, slice_plane_buffer)
         self.layout = device.create_bind_group_layout(label="ground effects", entries=[
             {"binding": 0, "visibility": wgpu.ShaderStage.FRAGMENT,
              "texture": {"sample_type": "unfilterable-float", "view_dimension": "2d"}},

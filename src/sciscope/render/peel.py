@@ -9,13 +9,14 @@ Layers come out premultiplied and are composited front to back, each under the o
 before it; the sum goes over the opaque scene at the end. The order structures are drawn
 in does not matter.
 
-Each layer's pass counts its samples with an occlusion query. Once a layer comes out empty,
-every later one is empty too (each takes the nearest fragment behind the last), so the
-passes go in chunks, with a look at the counts after each: the first chunk draws the
-layers the previous frame found plus one that should come out empty, each later chunk a
-few more, until one does. The picture is the one all passes give, for a fraction of the
-passes (three layers and the empty check of a closed mesh over the ground: 4 of 8), on the
-first frame too.
+Each layer's pass counts its samples with an occlusion query, and in every pixel the
+fragments that pass the peeling test: no layer after this one holds more than the most any
+pixel kept (each layer takes the nearest fragment behind the last), and where no pixel
+kept two, this layer is the last. So the passes go in chunks, with a look at the counts
+after each: the first chunk draws as many layers as the previous frame found (one when
+unknown), each later one as many as the counts allow, until a pass finds nothing behind.
+The picture is the one all passes give, for a fraction of the passes (a closed mesh over
+the ground: 3 of 8), on the first frame too.
 
 Depths are kept in ``depth32float`` textures read with ``textureLoad``: no
 'float32-filterable' or 'float32-blendable' feature is needed (lavapipe has neither
@@ -34,8 +35,6 @@ from .shader import shader_module
 
 LAYER_FORMAT = "rgba16float"
 PEEL_DEPTH_FORMAT = "depth32float"
-#: passes a chunk after the first (see PeelPass.peel): a chunk costs a wait for the GPU
-PASSES_A_CHUNK = 2
 
 _UNDER = {  # front to back: the new layer goes under what has been gathered
     "color": {"src_factor": "one-minus-dst-alpha", "dst_factor": "one", "operation": "add"},
@@ -93,12 +92,14 @@ class PeelPass:
         self.depths = [dev.create_texture(
             label=f"peel depth {i}", size=(*size, 1), format=PEEL_DEPTH_FORMAT,
             usage=TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING | TU.COPY_DST) for i in (0, 1)]
+        # snippets/peel.wgsl: a flag, then the fragments each pixel kept in this pass
+        self.counts = dev.create_buffer(label="peel fragment counts",
+                                        size=4 * (1 + size[0] * size[1]),
+                                        usage=BU.STORAGE | BU.COPY_SRC | BU.COPY_DST)
         # camera_groups[i] reads depths[i] (the previous layer) while depths[1 - i] is drawn
-        self.camera_groups = [dev.create_bind_group(
-            layout=self.shared.camera_layout,
-            entries=[{"binding": 0, "resource": {"buffer": camera_uniform}},
-                     {"binding": 1, "resource": {"buffer": slice_buffer}},
-                     {"binding": 2, "resource": d.create_view()}]) for d in self.depths]
+        self.camera_groups = [self.shared.camera_group(camera_uniform, slice_buffer,
+                                                       d.create_view(), self.counts)
+                              for d in self.depths]
         self.layer_group = dev.create_bind_group(layout=self.layout, entries=[
             {"binding": 0, "resource": self.layer.create_view()}])
         self.accum_group = dev.create_bind_group(layout=self.layout, entries=[
@@ -106,11 +107,14 @@ class PeelPass:
         self._size = size
 
     def _query_set(self, count: int) -> tuple[wgpu.GPUQuerySet, wgpu.GPUBuffer]:
+        """The occlusion queries of ``count`` passes, and the buffer their sample counts
+        are resolved into (8 bytes a pass), followed by the most fragments a pixel kept in
+        each pass (4 bytes a pass; 0 for at most one)."""
         if self._queries is None or self._queries[0] < count:
             qs = self.device.create_query_set(label="peel layers", type="occlusion",
                                               count=count)
-            buf = self.device.create_buffer(label="peel layer samples", size=8 * count,
-                                            usage=BU.QUERY_RESOLVE | BU.COPY_SRC)
+            buf = self.device.create_buffer(label="peel layer samples", size=12 * count,
+                                            usage=BU.QUERY_RESOLVE | BU.COPY_SRC | BU.COPY_DST)
             self._queries = (count, qs, buf)
         return self._queries[1], self._queries[2]
 
@@ -120,13 +124,13 @@ class PeelPass:
         """Peel up to ``passes`` layers of ``renderers`` (and of ``layers``, more things
         peeled with them, each with ``draw_layer(rpass, frame)``) into the gathered layers.
 
-        The passes go in chunks: the first holds the layers the last frame found and one
-        more, each later one :data:`PASSES_A_CHUNK`. ``encoder`` (the frame's, with its
-        opaque scene) takes the first chunk; when its last layer is not empty, it is
-        submitted with ``submit(encoder)``, the layers' sample counts read, and
-        the next chunk goes in a new encoder, until a layer comes out empty or ``passes``
-        are drawn. The encoder the frame goes on with is returned; :meth:`finish` blends the
-        layers over the scene in it.
+        The passes go in chunks: the first holds the layers the last frame found (one when
+        unknown), each later one as many as the last pass's counts allow. ``encoder`` (the
+        frame's, with its opaque scene) takes the first chunk; when its last layer may not
+        be the last, it is submitted with ``submit(encoder)``, the passes' counts read, and
+        the next chunk goes in a new encoder, until a pass finds nothing behind its layer
+        or ``passes`` are drawn. The encoder the frame goes on with is returned;
+        :meth:`finish` blends the layers over the scene in it.
         """
         self._targets(frame, camera_uniform, slice_buffer)
         query_set, samples = self._query_set(passes)
@@ -138,26 +142,26 @@ class PeelPass:
         if not self.adaptive:
             chunk = passes
         else:
-            chunk = min(passes, PASSES_A_CHUNK if self.layers_found is None
-                        else self.layers_found + 1)
+            chunk = min(passes, self.layers_found or 1)
         drawn, found = 0, None
+        flags_at = 8 * self._queries[0]
         while True:
             for i in range(drawn, drawn + chunk):
                 self._peel_one(encoder, frame, renderers, layers, scene_depth, query_set, i)
+                encoder.copy_buffer_to_buffer(self.counts, 0, samples, flags_at + 4 * i, 4)
             drawn += chunk
             # (from 0 each time: a resolve's offset is 256-byte aligned)
             encoder.resolve_query_set(query_set, 0, drawn, samples, 0)
             if not self.adaptive:
                 break
             submit(encoder)
-            counts = np.frombuffer(self.device.queue.read_buffer(samples, 0, 8 * drawn),
-                                   np.uint64)
-            empty = np.flatnonzero(counts == 0)
+            found, bound = _layers_found(self.device.queue.read_buffer(samples), drawn,
+                                         flags_at)
             encoder = self.device.create_command_encoder(label="frame, after peeling")
-            if empty.size or drawn == passes:
-                found = int(empty[0]) if empty.size else drawn
+            if found is not None or drawn == passes:
+                found = drawn if found is None else found
                 break
-            chunk = min(PASSES_A_CHUNK, passes - drawn)
+            chunk = min(passes, bound) - drawn
         self.passes_drawn = drawn
         self.layers_found = found
         return encoder
@@ -166,6 +170,7 @@ class PeelPass:
                   i: int) -> None:
         """Layer ``i``: the nearest fragments behind layer ``i - 1``, under the others."""
         read, write = i % 2, 1 - i % 2
+        encoder.clear_buffer(self.counts)
         encoder.copy_texture_to_texture(
             {"texture": scene_depth, "mip_level": 0, "origin": (0, 0, 0)},
             {"texture": self.depths[write], "mip_level": 0, "origin": (0, 0, 0)},
@@ -201,3 +206,18 @@ class PeelPass:
             rpass.set_bind_group(0, group)
             rpass.draw(3)
         rpass.end()
+
+
+def _layers_found(results: memoryview, drawn: int, flags_at: int) -> tuple[int | None, int]:
+    """The number of layers from the first ``drawn`` passes' sample counts and most
+    fragments kept (see PeelPass._query_set), or None while the last pass drawn may have
+    more behind it; and the most layers there can be."""
+    counts = np.frombuffer(results, np.uint64, drawn)
+    most_kept = np.frombuffer(results, np.uint32, drawn, flags_at)
+    for i in range(drawn):
+        if counts[i] == 0:
+            return i, i
+        if most_kept[i] <= 1:
+            return i + 1, i + 1
+    # Layer drawn - 1 and the ones behind it come from the fragments its pass kept.
+    return None, drawn - 1 + int(most_kept[drawn - 1])

@@ -340,14 +340,19 @@ class SharedResources:
             # The uniform and the slice planes (1) are also read by compute passes.
             label="camera", entries=[uniform_entry(0, CAMERA, ALL_STAGES),
                                      storage_entry(1, ALL_STAGES),
-                                     # 2: previous peel layer's depth (render/peel.py)
-                                     texture_entry(2, sample_type="depth")],
+                                     # 2: previous peel layer's depth, 3: its
+                                     # fragment counts (render/peel.py)
+                                     texture_entry(2, sample_type="depth"),
+                                     {"binding": 3, "visibility": SS.FRAGMENT,
+                                      "buffer": {"type": "storage"}}],
         )
         # Bound as binding 2 of camera bind groups that do not peel.
         self.no_peel_depth = device.create_texture(
             label="no peel depth", size=(1, 1, 1), format="depth32float",
             usage=TU.TEXTURE_BINDING | TU.RENDER_ATTACHMENT,
         ).create_view()
+        self._no_peel_counts = device.create_buffer(label="no peel counts", size=16,
+                                                    usage=BU.STORAGE)
         self.quantity_layout = device.create_bind_group_layout(
             label="quantity",
             entries=[uniform_entry(0, QUANTITY), storage_entry(1), texture_entry(2),
@@ -367,6 +372,18 @@ class SharedResources:
         self._chunk_bases: dict[int, wgpu.GPUBuffer] = {}
 
     # --- textures -------------------------------------------------------------------
+    def camera_group(self, uniform: wgpu.GPUBuffer, slice_planes: wgpu.GPUBuffer,
+                     peel_depth: wgpu.GPUTextureView | None = None,
+                     peel_counts: wgpu.GPUBuffer | None = None) -> wgpu.GPUBindGroup:
+        """A bind group of ``camera_layout``: the camera uniform, the slice planes, and for a
+        depth-peeling pass the previous layer's depth and the fragment counts."""
+        return self.device.create_bind_group(layout=self.camera_layout, entries=[
+            {"binding": 0, "resource": {"buffer": uniform}},
+            {"binding": 1, "resource": {"buffer": slice_planes}},
+            {"binding": 2, "resource": peel_depth or self.no_peel_depth},
+            {"binding": 3, "resource": {"buffer": peel_counts or self._no_peel_counts}},
+        ])
+
     def matcap_view(self, name: str) -> wgpu.GPUTextureView:
         """The texture array ``light_surface`` blends for a material (rebuilt if user
         materials changed): for separable materials (``MATCAP_SEPARABLE``) two linear

@@ -2,7 +2,11 @@
 // Bindings: @group(0) @binding(2) t_peel_depth, the depth of the previous layer (a 1x1
 // dummy when not peeling). With the PEEL override on, a fragment not strictly behind that
 // layer is dropped, so each pass keeps the nearest fragment left: the next layer.
+//           @group(0) @binding(3) b_peel_counts: word 1 + pixel counts the fragments that
+// pixel keeps; word 0 is the most any pixel keeps, when more than one (a bound on the layers
+// left). Cleared before each peeling pass (a 16-byte dummy when not peeling).
 @group(0) @binding(2) var t_peel_depth: texture_depth_2d;
+@group(0) @binding(3) var<storage, read_write> b_peel_counts: array<atomic<u32>>;
 
 override PEEL: bool = false;
 
@@ -15,6 +19,13 @@ fn peel_discard(frag_xy: vec2f, depth: f32) {
         let texel = clamp(vec2i(frag_xy), vec2i(0), last);
         if (depth <= textureLoad(t_peel_depth, texel, 0) + PEEL_EPSILON) {
             discard;
+        }
+        // Counted before the depth test: fragments behind the opaque scene or discarded
+        // later only ever ask for one pass more.
+        let pixel = 1u + u32(texel.y) * u32(last.x + 1) + u32(texel.x);
+        let kept = atomicAdd(&b_peel_counts[pixel], 1u) + 1u;
+        if (kept > 1u) {
+            atomicMax(&b_peel_counts[0], kept);
         }
     }
 }
