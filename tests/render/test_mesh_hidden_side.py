@@ -145,6 +145,26 @@ def test_closed_and_orientation_tests():
     assert not is_closed(np.concatenate([faces, faces[:1]]))  # a doubled triangle
 
 
+@pytest.mark.parametrize("inside_out", [False, True])
+def test_orientation_from_the_normals_volume_terms(inside_out):
+    """The per-vertex terms kept with a mesh's normals judge each piece as the triangles
+    do: their sum is 18 times the enclosed volume."""
+    from sciscope.render.hidden_side import vertex_pieces
+    from sciscope.structures.polygons import vertex_normals_and_volume
+
+    verts, faces = _two_spheres(second_inside_out=inside_out)
+    verts = np.vstack([verts, [[9.0, 9.0, 9.0]]])  # an unused vertex: a piece of its own
+    pieces = vertex_pieces(faces, len(verts))
+    normals, terms = vertex_normals_and_volume(verts, faces)
+    expected = 0 if inside_out else 1
+    assert orientation(faces, verts, pieces) == expected
+    assert orientation(faces, verts, pieces, terms) == expected
+    assert orientation(faces[:, ::-1], verts, pieces, -terms) == -expected
+    one = _sphere()
+    volume = vertex_normals_and_volume(*one)[1].sum() / 18
+    assert volume == pytest.approx(4 / 3 * np.pi, rel=0.02)  # a unit sphere's
+
+
 def test_ground_reflection_of_a_culled_mesh_is_whole(offscreen_128):
     """With the scene pass culling the sphere's far side, its ground reflection (drawn
     from the mirrored camera) is the same as without culling."""

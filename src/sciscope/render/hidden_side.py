@@ -37,34 +37,43 @@ def is_closed(triangles: np.ndarray) -> bool:
     return bool(total == 0)
 
 
-def triangle_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
-    """A label (below ``n_vertices``) for the connected piece of each triangle (depends on
+def vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
+    """A label (below ``n_vertices``) for the connected piece of each vertex (depends on
     the topology only: callers keep it while positions change)."""
     t = np.asarray(triangles)
     i, j, k = (np.ascontiguousarray(t[:, c], np.int32) for c in range(3))
     # Two sides per triangle connect its three corners.
-    return connected_pieces(n_vertices, np.concatenate([i, j]), np.concatenate([j, k]))[i]
+    return connected_pieces(n_vertices, np.concatenate([i, j]), np.concatenate([j, k]))
 
 
 def orientation(triangles: np.ndarray, positions: np.ndarray,
-                pieces: np.ndarray | None = None) -> int:
+                pieces: np.ndarray | None = None,
+                volume_terms: np.ndarray | None = None) -> int:
     """+1 when every connected piece of a closed surface is wound counter-clockwise seen
     from outside (positive enclosed volume), -1 when every piece is inside out, 0 when the
     pieces disagree or one encloses (next to) no volume.
 
     Pieces are judged one by one: with one inside-out piece among others, culling by the
     sign of the total volume would remove the faces of whichever pieces it outweighs.
-    ``pieces``: ``triangle_pieces(triangles, len(positions))``, when the caller has it.
+    ``pieces``: ``vertex_pieces(triangles, len(positions))``, when the caller has it;
+    ``volume_terms``: the per-vertex terms of polygons.vertex_normals_and_volume, when the
+    caller has them (a smooth-shaded mesh keeps them with its normals): a sum over
+    vertices instead of triangles.
     """
-    p = np.asarray(positions, np.float32)
-    _, (x0, y0, z0), (cx, cy, cz) = triangle_cross(p, triangles)
-    # Six times the enclosed volume, per triangle: p0 . ((p1 - p0) x (p2 - p0)).
-    volume = (x0 * cx).astype(np.float64) + y0 * cy + z0 * cz
-    n = p.shape[0]
-    piece = triangle_pieces(triangles, n) if pieces is None else pieces
-    volumes = np.bincount(piece, weights=volume, minlength=n)
-    volumes = volumes[np.bincount(piece, minlength=n) > 0]  # one entry per piece
-    low, high = column_min_max(p)
+    t = np.asarray(triangles)
+    n = np.shape(positions)[0]
+    piece = vertex_pieces(t, n) if pieces is None else pieces
+    triangle_piece = piece[t[:, 0]]
+    if volume_terms is None:
+        # Six times the enclosed volume, per triangle: p0 . ((p1 - p0) x (p2 - p0)).
+        _, (x0, y0, z0), (cx, cy, cz) = triangle_cross(positions, t)
+        volume = (x0 * cx).astype(np.float64) + y0 * cy + z0 * cz
+        volumes = np.bincount(triangle_piece, weights=volume, minlength=n)
+    else:  # they sum to 18 times each piece's volume
+        volumes = np.bincount(piece, weights=volume_terms, minlength=n) / 3.0
+    # One entry per piece (an unused vertex is a piece of its own).
+    volumes = volumes[np.bincount(triangle_piece, minlength=n) > 0]
+    low, high = column_min_max(np.asarray(positions, np.float32))
     tiny = 1e-6 * float(np.prod(high - low))
     signs = np.sign(np.where(np.abs(volumes) <= tiny, 0.0, volumes))
     if signs.size == 0 or np.any(signs == 0) or np.any(signs != signs[0]):

@@ -11,7 +11,7 @@ import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
 from .device import get_device
-from .hidden_side import box_in_front, is_closed, orientation, triangle_pieces
+from .hidden_side import box_in_front, is_closed, orientation, vertex_pieces
 from .layout import STRUCTURE
 from .pick import mesh_pick
 from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR
@@ -309,14 +309,17 @@ class SurfaceMeshRenderer(StructureRenderer):
                 return "none"
         if self._closed[1] is None:
             closed = is_closed(src)
-            pieces = triangle_pieces(src, mesh.vertices.shape[0]) if closed else None
+            pieces = vertex_pieces(src, mesh.vertices.shape[0]) if closed else None
             self._closed = (src, closed, pieces)
         m = mesh.options.transform
         key = (mesh.data_version, m.tobytes())
         if self._shape_key is None or self._shape_key[0] != key:
             sign = 0
             if self._closed[1]:
-                sign = orientation(src, mesh.vertices, self._closed[2]) * \
+                # The terms come with the normals that smooth shading uploads anyway.
+                terms = mesh.vertex_volume_terms() if src is mesh.triangle_vertices and \
+                    mesh.options.smooth_shade else None
+                sign = orientation(src, mesh.vertices, self._closed[2], terms) * \
                     int(np.sign(np.linalg.det(m[:3, :3])))
             self._shape_key = (key, sign, mesh.bounding_box())
         _, sign, (low, high) = self._shape_key

@@ -168,6 +168,15 @@ def vertex_normals(positions: np.ndarray, tri_vertices: np.ndarray) -> np.ndarra
 
     Face normals in float32 (the precision of the drawn positions), sums in float64.
     """
+    return vertex_normals_and_volume(positions, tri_vertices)[0]
+
+
+def vertex_normals_and_volume(positions: np.ndarray,
+                              tri_vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`vertex_normals`, and per vertex ``p . n`` with ``n`` the sum of its triangles'
+    doubled area normals (float64). Each triangle's ``(p1 - p0) x (p2 - p0)`` is
+    perpendicular to its sides, so its three corners give the same product: summed over a
+    closed surface, these terms are 18 times the volume it encloses."""
     (i, j, k), _, face_normal = triangle_cross(positions, tri_vertices)
     nv = np.shape(positions)[0]
     n = []
@@ -178,6 +187,8 @@ def vertex_normals(positions: np.ndarray, tri_vertices: np.ndarray) -> np.ndarra
         acc += np.bincount(j, weights=c, minlength=nv)
         acc += np.bincount(k, weights=c, minlength=nv)
         n.append(acc)
+    p = np.asarray(positions)
+    volume = n[0] * p[:, 0] + n[1] * p[:, 1] + n[2] * p[:, 2]
     length = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
     ok = length > 0
     inv = np.where(ok, 1.0 / np.where(ok, length, 1.0), 0.0)
@@ -185,4 +196,4 @@ def vertex_normals(positions: np.ndarray, tri_vertices: np.ndarray) -> np.ndarra
     out[:, 0] = n[0] * inv
     out[:, 1] = n[1] * inv
     out[:, 2] = np.where(ok, n[2] * inv, 1.0)
-    return out
+    return out, volume

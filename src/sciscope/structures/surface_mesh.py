@@ -25,7 +25,7 @@ from .polygons import (
     read_faces,
     triangle_side_edges,
     triangulate,
-    vertex_normals,
+    vertex_normals_and_volume,
 )
 from .structure import Structure, StructureOptions
 from .vertex_mesh import VertexMeshMethods
@@ -96,9 +96,19 @@ class SurfaceMesh(VertexMeshMethods, MeshPermutationMethods, MeshParameterizatio
 
     def vertex_normals(self) -> np.ndarray:
         """(V, 3) area-weighted normals of the current positions (cached per version)."""
+        return self._normals_and_volume()[0]
+
+    def vertex_volume_terms(self) -> np.ndarray:
+        """(V,) float64 per-vertex terms whose sum over a closed piece is 18 times the
+        volume it encloses (see polygons.vertex_normals_and_volume; cached with the
+        normals)."""
+        return self._normals_and_volume()[1]
+
+    def _normals_and_volume(self) -> tuple[np.ndarray, np.ndarray]:
         cache = getattr(self, "_normals_cache", None)
         if cache is None or cache[0] != self.data_version:
-            cache = (self.data_version, vertex_normals(self.vertices, self.triangle_vertices))
+            cache = (self.data_version,
+                     vertex_normals_and_volume(self.vertices, self.triangle_vertices))
             self._normals_cache = cache
         return cache[1]
 
