@@ -84,6 +84,8 @@ class Triangulation:
     corners: np.ndarray  # (T, 3) uint32 corner ids
     face: np.ndarray  # (T,) uint32 polygon id
     halfedge: np.ndarray  # (T, 3) uint32 halfedge of sides (0,1),(1,2),(2,0); NO_EDGE if interior
+    #: every polygon is a triangle: triangle t is face t, its corners 3t, 3t + 1, 3t + 2
+    identity: bool = False
 
 
 def triangulate(poly: Polygons) -> Triangulation:
@@ -92,7 +94,7 @@ def triangulate(poly: Polygons) -> Triangulation:
     if poly.n_faces and deg.min() == 3 and deg.max() == 3:  # triangles: the identity
         corners = np.arange(3 * poly.n_faces, dtype=np.uint32).reshape(-1, 3)
         return Triangulation(corners, np.arange(poly.n_faces, dtype=np.uint32),
-                             corners.copy())
+                             corners.copy(), identity=True)
     n_tri_per_face = deg - 2
     n_tri = int(n_tri_per_face.sum())
     face = np.repeat(np.arange(poly.n_faces, dtype=np.int64), n_tri_per_face)

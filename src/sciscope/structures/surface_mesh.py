@@ -91,7 +91,11 @@ class SurfaceMesh(VertexMeshMethods, MeshPermutationMethods, MeshParameterizatio
 
     @functools.cached_property
     def triangle_vertices(self) -> np.ndarray:
-        """(T, 3) uint32 vertex ids of the drawing triangles."""
+        """(T, 3) uint32 vertex ids of the drawing triangles (read-only)."""
+        if self.triangulation.identity:  # the faces themselves, without a gather
+            faces = self.polygons.corner_vertex.reshape(-1, 3)
+            faces.setflags(write=False)
+            return faces
         return self.polygons.corner_vertex[self.triangulation.corners]
 
     def vertex_normals(self) -> np.ndarray:
