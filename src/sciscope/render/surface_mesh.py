@@ -335,7 +335,8 @@ class SurfaceMeshRenderer(StructureRenderer):
             data = np.ascontiguousarray(src, np.uint32)
             buf = self.device.create_buffer(label=f"{self.structure.name} indices",
                                             size=max(16, data.nbytes),
-                                            usage=BU.INDEX | BU.STORAGE | BU.COPY_DST)
+                                            usage=BU.INDEX | BU.STORAGE | BU.COPY_DST |
+                                            BU.COPY_SRC)
             self.device.queue.write_buffer(buf, 0, data)
             self._index = (src, buf)
         return self._index[1]

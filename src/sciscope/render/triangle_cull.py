@@ -55,11 +55,28 @@ MARGIN = 1.0 / 128.0
 CULL_SIGNS = {"none": 0, "back": 1, "front": -1}
 
 
-def _layout_entries() -> list[dict]:
-    storage = [{"binding": b, "visibility": SS.COMPUTE,
-                "buffer": {"type": "read-only-storage" if b < 3 else "storage"}}
-               for b in range(1, 6)]
-    return [uniform_entry(0, TRIANGLE_CULL, SS.COMPUTE), *storage]
+#: texels a row of the index and pixel-position textures (triangle_cull.wgsl
+#: TEXTURE_ROW_BITS); rows of 32 KiB, a multiple of the 256 bytes a copy row needs
+TEXTURE_ROW = 8192
+SCREEN_FORMAT = "rg32float"
+
+
+def _stage_entries(stage: str) -> list[dict]:
+    """Group 1 of a stage (triangle_cull.wgsl): cs_project reads positions and writes the
+    pixel positions; cs_cull reads indices and those positions, and appends."""
+    c = SS.COMPUTE
+    if stage == "cs_project":
+        return [{"binding": 0, "visibility": c, "buffer": {"type": "read-only-storage"}},
+                {"binding": 1, "visibility": c, "storage_texture": {
+                    "access": "write-only", "format": SCREEN_FORMAT, "view_dimension": "2d"}}]
+    return [{"binding": 2, "visibility": c, "texture": {"sample_type": "uint"}},
+            {"binding": 3, "visibility": c, "texture": {"sample_type": "unfilterable-float"}},
+            {"binding": 4, "visibility": c, "buffer": {"type": "storage"}},
+            {"binding": 5, "visibility": c, "buffer": {"type": "storage"}}]
+
+
+def _texture_rows(texels: int) -> int:
+    return max(1, -(-texels // TEXTURE_ROW))
 
 
 class TriangleCull:
@@ -70,15 +87,25 @@ class TriangleCull:
         self.device = device
         self.shared = shared
         self.name = name
-        self.layout = shared.bind_layout("triangle cull", _layout_entries())
+        self.uniform_layout = shared.bind_layout(
+            "triangle cull uniform", [uniform_entry(0, TRIANGLE_CULL, SS.COMPUTE)])
+        self.layouts = {stage: shared.bind_layout(f"triangle cull {stage}",
+                                                  _stage_entries(stage))
+                        for stage in ("cs_project", "cs_cull")}
         self.uniform = create_uniform(device, TRIANGLE_CULL, f"{name} triangle cull")
+        self._uniform_group = device.create_bind_group(
+            layout=self.uniform_layout, entries=[{"binding": 0,
+                                                  "resource": {"buffer": self.uniform}}])
         self.args = device.create_buffer(label=f"{name} kept args", size=INITIAL_ARGS.nbytes,
                                          usage=BU.STORAGE | BU.INDIRECT | BU.COPY_DST |
                                          BU.COPY_SRC)
-        self.screen: wgpu.GPUBuffer | None = None
+        self.screen: wgpu.GPUTexture | None = None  # each vertex's pixel position
+        #: the mesh's indices as texels, copied from its index buffer with ``_indices_of``
+        self.index_texels: wgpu.GPUTexture | None = None
+        self._indices_of: wgpu.GPUBuffer | None = None
         #: the kept triangles' ids, drawn with draw_indexed_indirect from ``args``
         self.kept: wgpu.GPUBuffer | None = None
-        self._group: wgpu.GPUBindGroup | None = None
+        self._groups: dict[str, wgpu.GPUBindGroup] = {}
         self._group_key: tuple | None = None
         self._list_key: tuple | None = None  # the inputs of the list the buffers hold
         self._last_key: tuple | None = None  # the inputs the last frame asked for
@@ -87,9 +114,11 @@ class TriangleCull:
     @staticmethod
     def fits(device: wgpu.GPUDevice, vertices: int, triangles: int) -> bool:
         """Whether a mesh this big is culled: enough triangles, each buffer within one
-        storage binding."""
+        storage binding, indices and vertices within the rows of a texture."""
+        rows = int(device.limits["max-texture-dimension-2d"])
         return triangles >= min(CULL_MIN_TRIANGLES, CULL_STILL_MIN_TRIANGLES) and \
-            12 * max(vertices, triangles) <= storage_binding_limit(device)
+            12 * max(vertices, triangles) <= storage_binding_limit(device) and \
+            _texture_rows(3 * max(vertices, triangles)) <= rows
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, positions: wgpu.GPUBuffer,
                indices: wgpu.GPUBuffer, vertices: int, triangles: int, model: np.ndarray,
@@ -108,7 +137,7 @@ class TriangleCull:
         u["row_threads"] = MAX_GROUPS * WORKGROUP
         u["cull_sign"] = CULL_SIGNS[cull_mode]
         u["emit_corners"] = int(corners)
-        self._bind(positions, indices, vertices, triangles)
+        self._bind(encoder, positions, indices, vertices, triangles)
         key = (u.tobytes(), data_version)
         repeated, self._last_key = key == self._last_key, key
         every_view = cull_mode == "none" and triangles >= CULL_MIN_TRIANGLES
@@ -123,9 +152,10 @@ class TriangleCull:
         write_if_changed(self.device, self.uniform, key[0])
         self.device.queue.write_buffer(self.args, 0, INITIAL_ARGS)
         cpass = encoder.begin_compute_pass(label=f"{self.name} triangle cull")
-        cpass.set_bind_group(0, self._group)
+        cpass.set_bind_group(0, self._uniform_group)
         for stage, n in (("cs_project", vertices), ("cs_cull", triangles)):
             cpass.set_pipeline(self._pipeline(stage, repeated))
+            cpass.set_bind_group(1, self._groups[stage])
             cpass.dispatch_workgroups(*dispatch_groups(n, WORKGROUP, MAX_GROUPS))
         cpass.end()
         self._list_key = (key, repeated)
@@ -142,39 +172,76 @@ class TriangleCull:
         def build():
             from .shader import shader_module
 
-            layout = self.device.create_pipeline_layout(bind_group_layouts=[self.layout])
+            layout = self.device.create_pipeline_layout(
+                bind_group_layouts=[self.uniform_layout, self.layouts[stage]])
             return self.device.create_compute_pipeline(
                 label=f"triangle cull {stage}", layout=layout,
                 compute={"module": shader_module(self.device, "triangle_cull.wgsl"),
                          "entry_point": stage, "constants": constants})
 
-        key = ("triangle_cull.wgsl", stage, id(self.layout), *constants.items())
+        key = ("triangle_cull.wgsl", stage, id(self.layouts[stage]), *constants.items())
         return self.shared.pipeline(key, build)
 
-    def _bind(self, positions, indices, vertices: int, triangles: int) -> None:
-        if self.screen is None or self.screen.size < 8 * vertices:
+    def _bind(self, encoder, positions, indices, vertices: int, triangles: int) -> None:
+        TU = wgpu.TextureUsage
+        if self.screen is None or self.screen.height < _texture_rows(vertices):
             if self.screen is not None:
                 self.screen.destroy()
-            self.screen = self.device.create_buffer(label=f"{self.name} screen positions",
-                                                    size=max(8 * vertices, 16),
-                                                    usage=BU.STORAGE)
+            self.screen = self.device.create_texture(
+                label=f"{self.name} screen positions", format=SCREEN_FORMAT,
+                size=(TEXTURE_ROW, _texture_rows(vertices), 1),
+                usage=TU.STORAGE_BINDING | TU.TEXTURE_BINDING)
+        if self.index_texels is None or self.index_texels.height < _texture_rows(3 * triangles):
+            if self.index_texels is not None:
+                self.index_texels.destroy()
+            self.index_texels = self.device.create_texture(
+                label=f"{self.name} index texels", format="r32uint",
+                size=(TEXTURE_ROW, _texture_rows(3 * triangles), 1),
+                usage=TU.COPY_DST | TU.TEXTURE_BINDING)
+            self._indices_of = None
+        if self._indices_of is not indices:
+            _copy_into_rows(encoder, indices, 3 * triangles, self.index_texels)
+            self._indices_of = indices
         if self.kept is None or self.kept.size < 12 * triangles:
             if self.kept is not None:
                 self.kept.destroy()
             self.kept = self.device.create_buffer(label=f"{self.name} kept triangles",
                                                   size=max(12 * triangles, 16),
                                                   usage=BU.STORAGE | BU.INDEX)
-        key = (positions, indices, self.screen, self.kept)
+        key = (positions, indices, self.screen, self.index_texels, self.kept)
         if key != self._group_key:
-            buffers = (self.uniform, positions, indices, self.screen, self.kept, self.args)
-            self._group = self.device.create_bind_group(
-                layout=self.layout,
-                entries=[{"binding": i, "resource": {"buffer": b}}
-                         for i, b in enumerate(buffers)])
+            screen = self.screen.create_view()
+            resources = {
+                "cs_project": [{"buffer": positions}, screen],
+                "cs_cull": [self.index_texels.create_view(), screen,
+                            {"buffer": self.kept}, {"buffer": self.args}],
+            }
+            self._groups = {stage: self.device.create_bind_group(
+                layout=self.layouts[stage],
+                entries=[{"binding": e["binding"], "resource": r}
+                         for e, r in zip(_stage_entries(stage), resources[stage],
+                                         strict=True)])
+                for stage in resources}
             self._group_key = key
             self._list_key = None
 
     def release(self) -> None:
-        for b in (self.uniform, self.args, self.screen, self.kept):
+        for b in (self.uniform, self.args, self.screen, self.index_texels, self.kept):
             if b is not None:
                 b.destroy()
+
+
+def _copy_into_rows(encoder, buffer: wgpu.GPUBuffer, count: int,
+                    texture: wgpu.GPUTexture) -> None:
+    """The first ``count`` uint32 of ``buffer`` into the rows of ``texture``: the full rows
+    in one copy, the rest of the last row in another."""
+    full, rest = divmod(count, TEXTURE_ROW)
+    pitch = 4 * TEXTURE_ROW
+    for offset, origin, size in ((0, 0, (TEXTURE_ROW, full, 1)),
+                                 (full * pitch, full, (rest, 1, 1))):
+        if size[0] and size[1]:
+            encoder.copy_buffer_to_texture(
+                {"buffer": buffer, "offset": offset, "bytes_per_row": pitch,
+                 "rows_per_image": size[1]},
+                {"texture": texture, "origin": (0, origin, 0)}, size)
+

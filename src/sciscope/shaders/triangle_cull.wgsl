@@ -1,8 +1,11 @@
 // triangle_cull: keeps the triangles of a big indexed mesh that may cover a pixel center of
 // the scene target, for an indirect indexed draw (render/triangle_cull.py).
-// Bind group 0: u_cull, b_positions (x, y, z per vertex), b_indices (3 per triangle),
-//               b_screen (each vertex's pixel position), b_kept (the kept triangles'
-//               indices), b_args (draw_indexed_indirect arguments; [0] counts indices).
+// Bind group 0: u_cull. Group 1 of cs_project: b_positions (x, y, z per vertex) and
+// t_screen_out (each vertex's pixel position, written); of cs_cull: t_indices (3 per
+// triangle), t_screen (the same positions, read), b_kept (the kept triangles' indices),
+// b_args (draw_indexed_indirect arguments; [0] counts indices).
+// Indices and pixel positions are texels of rows of TEXTURE_ROW, read with textureLoad:
+// lavapipe fetches texels several times faster than it reads storage buffers.
 // A triangle that covers no pixel center makes no fragment, so the picture is the same.
 // A triangle whose bounding box holds one pixel center is kept when the center passes its
 // three edge tests; a few centers are each tested with SEVERAL_CENTERS; more, it is kept.
@@ -10,11 +13,22 @@
 // u_cull.margin pixels in x and y (the rasterizer snaps vertices to 1/256 pixel).
 #struct TriangleCullUniforms
 @group(0) @binding(0) var<uniform> u_cull: TriangleCullUniforms;
-@group(0) @binding(1) var<storage, read> b_positions: array<f32>;
-@group(0) @binding(2) var<storage, read> b_indices: array<u32>;
-@group(0) @binding(3) var<storage, read_write> b_screen: array<vec2f>;
-@group(0) @binding(4) var<storage, read_write> b_kept: array<u32>;
-@group(0) @binding(5) var<storage, read_write> b_args: array<atomic<u32>>;
+@group(1) @binding(0) var<storage, read> b_positions: array<f32>;
+@group(1) @binding(1) var t_screen_out: texture_storage_2d<rg32float, write>;
+@group(1) @binding(2) var t_indices: texture_2d<u32>;
+@group(1) @binding(3) var t_screen: texture_2d<f32>;
+@group(1) @binding(4) var<storage, read_write> b_kept: array<u32>;
+@group(1) @binding(5) var<storage, read_write> b_args: array<atomic<u32>>;
+
+const TEXTURE_ROW_BITS = 13u;  // rows of 8192 texels (render/triangle_cull.py TEXTURE_ROW)
+
+fn texel(i: u32) -> vec2u {
+    return vec2u(i & ((1u << TEXTURE_ROW_BITS) - 1u), i >> TEXTURE_ROW_BITS);
+}
+
+fn screen(vertex: u32) -> vec2f {
+    return textureLoad(t_screen, texel(vertex), 0).xy;
+}
 
 // Whether a box of several pixel centers, up to 3 x 3, has each tested (else the triangle
 // is kept): a longer pass, worth it for a list drawn again while the view holds still.
@@ -39,11 +53,11 @@ fn cs_project(@builtin(global_invocation_id) gid: vec3u) {
     // the eye is outside at least one of them.
     let code = select(0u, 1u, clip.x < -clip.w) | select(0u, 2u, clip.x > clip.w)
         | select(0u, 4u, clip.y < -clip.w) | select(0u, 8u, clip.y > clip.w);
+    var pixel = (clip.xy / clip.w * 0.5 + 0.5) * u_cull.viewport;
     if (code != 0u || clip.w <= 0.0) {
-        b_screen[i] = vec2f(-1.0, f32(code));
-        return;
+        pixel = vec2f(-1.0, f32(code));
     }
-    b_screen[i] = (clip.xy / clip.w * 0.5 + 0.5) * u_cull.viewport;
+    textureStore(t_screen_out, texel(i), vec4f(pixel, 0.0, 0.0));
 }
 
 fn l1(v: vec2f) -> f32 {
@@ -116,10 +130,10 @@ fn cs_cull(@builtin(global_invocation_id) gid: vec3u) {
     if (t >= u_cull.triangles) {
         return;
     }
-    let i0 = b_indices[3u * t];
-    let i1 = b_indices[3u * t + 1u];
-    let i2 = b_indices[3u * t + 2u];
-    if (kept(b_screen[i0], b_screen[i1], b_screen[i2])) {
+    let i0 = textureLoad(t_indices, texel(3u * t), 0).x;
+    let i1 = textureLoad(t_indices, texel(3u * t + 1u), 0).x;
+    let i2 = textureLoad(t_indices, texel(3u * t + 2u), 0).x;
+    if (kept(screen(i0), screen(i1), screen(i2))) {
         let k = atomicAdd(&b_args[0], 3u);
         if (u_cull.emit_corners != 0u) {
             b_kept[k] = 3u * t;
