@@ -161,8 +161,10 @@ class SurfaceMeshRenderer(StructureRenderer):
             # shading no vertex normal is computed, and zeros fill the bound buffer.
             packed = octahedral_u32(normals) if smooth else np.zeros(len(positions), np.uint32)
             for key, arr in (("positions", positions), ("normals", packed)):
+                # (COPY_SRC: the triangle cull copies the positions into texels)
                 self.buffers[key] = write_storage(self.device, self.buffers.get(key), arr,
-                                                  f"{mesh.name} {key}", usage=BU.VERTEX)
+                                                  f"{mesh.name} {key}",
+                                                  usage=BU.VERTEX | BU.COPY_SRC)
             self._data_version, self._smooth_normals = mesh.data_version, smooth
             self.stats["data_uploads"] += 1
         q = self.shown_quantity()

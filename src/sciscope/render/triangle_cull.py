@@ -66,7 +66,7 @@ def _stage_entries(stage: str) -> list[dict]:
     pixel positions; cs_cull reads indices and those positions, and appends."""
     c = SS.COMPUTE
     if stage == "cs_project":
-        return [{"binding": 0, "visibility": c, "buffer": {"type": "read-only-storage"}},
+        return [{"binding": 0, "visibility": c, "texture": {"sample_type": "unfilterable-float"}},
                 {"binding": 1, "visibility": c, "storage_texture": {
                     "access": "write-only", "format": SCREEN_FORMAT, "view_dimension": "2d"}}]
     return [{"binding": 2, "visibility": c, "texture": {"sample_type": "uint"}},
@@ -100,9 +100,11 @@ class TriangleCull:
                                          usage=BU.STORAGE | BU.INDIRECT | BU.COPY_DST |
                                          BU.COPY_SRC)
         self.screen: wgpu.GPUTexture | None = None  # each vertex's pixel position
-        #: the mesh's indices as texels, copied from its index buffer with ``_indices_of``
+        #: the mesh's indices and positions as texels, copied from their buffers (the
+        #: index buffer, and the positions buffer with its data version, copied from)
         self.index_texels: wgpu.GPUTexture | None = None
-        self._indices_of: wgpu.GPUBuffer | None = None
+        self.position_texels: wgpu.GPUTexture | None = None
+        self._copied: dict[str, tuple] = {}
         #: the kept triangles' ids, drawn with draw_indexed_indirect from ``args``
         self.kept: wgpu.GPUBuffer | None = None
         self._groups: dict[str, wgpu.GPUBindGroup] = {}
@@ -137,7 +139,7 @@ class TriangleCull:
         u["row_threads"] = MAX_GROUPS * WORKGROUP
         u["cull_sign"] = CULL_SIGNS[cull_mode]
         u["emit_corners"] = int(corners)
-        self._bind(encoder, positions, indices, vertices, triangles)
+        self._bind(encoder, positions, indices, vertices, triangles, data_version)
         key = (u.tobytes(), data_version)
         repeated, self._last_key = key == self._last_key, key
         every_view = cull_mode == "none" and triangles >= CULL_MIN_TRIANGLES
@@ -182,7 +184,8 @@ class TriangleCull:
         key = ("triangle_cull.wgsl", stage, id(self.layouts[stage]), *constants.items())
         return self.shared.pipeline(key, build)
 
-    def _bind(self, encoder, positions, indices, vertices: int, triangles: int) -> None:
+    def _bind(self, encoder, positions, indices, vertices: int, triangles: int,
+              data_version: int) -> None:
         TU = wgpu.TextureUsage
         if self.screen is None or self.screen.height < _texture_rows(vertices):
             if self.screen is not None:
@@ -191,28 +194,22 @@ class TriangleCull:
                 label=f"{self.name} screen positions", format=SCREEN_FORMAT,
                 size=(TEXTURE_ROW, _texture_rows(vertices), 1),
                 usage=TU.STORAGE_BINDING | TU.TEXTURE_BINDING)
-        if self.index_texels is None or self.index_texels.height < _texture_rows(3 * triangles):
-            if self.index_texels is not None:
-                self.index_texels.destroy()
-            self.index_texels = self.device.create_texture(
-                label=f"{self.name} index texels", format="r32uint",
-                size=(TEXTURE_ROW, _texture_rows(3 * triangles), 1),
-                usage=TU.COPY_DST | TU.TEXTURE_BINDING)
-            self._indices_of = None
-        if self._indices_of is not indices:
-            _copy_into_rows(encoder, indices, 3 * triangles, self.index_texels)
-            self._indices_of = indices
+        self.index_texels = self._texels("index", self.index_texels, "r32uint", encoder,
+                                         indices, 3 * triangles, (indices,))
+        self.position_texels = self._texels("position", self.position_texels, "r32float",
+                                            encoder, positions, 3 * vertices,
+                                            (positions, data_version))
         if self.kept is None or self.kept.size < 12 * triangles:
             if self.kept is not None:
                 self.kept.destroy()
             self.kept = self.device.create_buffer(label=f"{self.name} kept triangles",
                                                   size=max(12 * triangles, 16),
                                                   usage=BU.STORAGE | BU.INDEX)
-        key = (positions, indices, self.screen, self.index_texels, self.kept)
+        key = (self.position_texels, self.screen, self.index_texels, self.kept)
         if key != self._group_key:
             screen = self.screen.create_view()
             resources = {
-                "cs_project": [{"buffer": positions}, screen],
+                "cs_project": [self.position_texels.create_view(), screen],
                 "cs_cull": [self.index_texels.create_view(), screen,
                             {"buffer": self.kept}, {"buffer": self.args}],
             }
@@ -225,8 +222,26 @@ class TriangleCull:
             self._group_key = key
             self._list_key = None
 
+    def _texels(self, what: str, texture: wgpu.GPUTexture | None, fmt: str, encoder,
+                buffer: wgpu.GPUBuffer, count: int, source: tuple) -> wgpu.GPUTexture:
+        """``texture``, or a bigger one, holding the first ``count`` values of ``buffer``
+        (copied again when ``source`` changed)."""
+        if texture is None or texture.height < _texture_rows(count):
+            if texture is not None:
+                texture.destroy()
+            texture = self.device.create_texture(
+                label=f"{self.name} {what} texels", format=fmt,
+                size=(TEXTURE_ROW, _texture_rows(count), 1),
+                usage=wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.TEXTURE_BINDING)
+            self._copied.pop(what, None)
+        if self._copied.get(what) != (texture, *source):
+            _copy_into_rows(encoder, buffer, count, texture)
+            self._copied[what] = (texture, *source)
+        return texture
+
     def release(self) -> None:
-        for b in (self.uniform, self.args, self.screen, self.index_texels, self.kept):
+        for b in (self.uniform, self.args, self.screen, self.index_texels,
+                  self.position_texels, self.kept):
             if b is not None:
                 b.destroy()
 

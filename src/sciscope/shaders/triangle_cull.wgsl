@@ -1,11 +1,11 @@
 // triangle_cull: keeps the triangles of a big indexed mesh that may cover a pixel center of
 // the scene target, for an indirect indexed draw (render/triangle_cull.py).
-// Bind group 0: u_cull. Group 1 of cs_project: b_positions (x, y, z per vertex) and
+// Bind group 0: u_cull. Group 1 of cs_project: t_positions (x, y, z per vertex) and
 // t_screen_out (each vertex's pixel position, written); of cs_cull: t_indices (3 per
 // triangle), t_screen (the same positions, read), b_kept (the kept triangles' indices),
 // b_args (draw_indexed_indirect arguments; [0] counts indices).
-// Indices and pixel positions are texels of rows of TEXTURE_ROW, read with textureLoad:
-// lavapipe fetches texels several times faster than it reads storage buffers.
+// Positions, indices and pixel positions are texels of rows of TEXTURE_ROW, read with
+// textureLoad: lavapipe fetches texels several times faster than it reads storage buffers.
 // A triangle that covers no pixel center makes no fragment, so the picture is the same.
 // A triangle whose bounding box holds one pixel center is kept when the center passes its
 // three edge tests; a few centers are each tested with SEVERAL_CENTERS; more, it is kept.
@@ -13,7 +13,7 @@
 // u_cull.margin pixels in x and y (the rasterizer snaps vertices to 1/256 pixel).
 #struct TriangleCullUniforms
 @group(0) @binding(0) var<uniform> u_cull: TriangleCullUniforms;
-@group(1) @binding(0) var<storage, read> b_positions: array<f32>;
+@group(1) @binding(0) var t_positions: texture_2d<f32>;
 @group(1) @binding(1) var t_screen_out: texture_storage_2d<rg32float, write>;
 @group(1) @binding(2) var t_indices: texture_2d<u32>;
 @group(1) @binding(3) var t_screen: texture_2d<f32>;
@@ -47,7 +47,9 @@ fn cs_project(@builtin(global_invocation_id) gid: vec3u) {
     if (i >= u_cull.vertices) {
         return;
     }
-    let p = vec3f(b_positions[3u * i], b_positions[3u * i + 1u], b_positions[3u * i + 2u]);
+    let p = vec3f(textureLoad(t_positions, texel(3u * i), 0).x,
+                  textureLoad(t_positions, texel(3u * i + 1u), 0).x,
+                  textureLoad(t_positions, texel(3u * i + 2u), 0).x);
     let clip = u_cull.clip_from_model * vec4f(p, 1.0);
     // Outcodes hold for any w (the planes are half-spaces of clip space); a vertex behind
     // the eye is outside at least one of them.
