@@ -92,7 +92,7 @@ class PeelPass:
         self.depths = [dev.create_texture(
             label=f"peel depth {i}", size=(*size, 1), format=PEEL_DEPTH_FORMAT,
             usage=TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING | TU.COPY_DST) for i in (0, 1)]
-        # snippets/peel.wgsl: a flag, then the fragments each pixel kept in this pass
+        # snippets/peel.wgsl: the most any pixel kept in this pass, then each pixel's count
         self.counts = dev.create_buffer(label="peel fragment counts",
                                         size=4 * (1 + size[0] * size[1]),
                                         usage=BU.STORAGE | BU.COPY_SRC | BU.COPY_DST)
@@ -144,11 +144,11 @@ class PeelPass:
         else:
             chunk = min(passes, self.layers_found or 1)
         drawn, found = 0, None
-        flags_at = 8 * self._queries[0]
+        most_kept_at = 8 * self._queries[0]
         while True:
             for i in range(drawn, drawn + chunk):
                 self._peel_one(encoder, frame, renderers, layers, scene_depth, query_set, i)
-                encoder.copy_buffer_to_buffer(self.counts, 0, samples, flags_at + 4 * i, 4)
+                encoder.copy_buffer_to_buffer(self.counts, 0, samples, most_kept_at + 4 * i, 4)
             drawn += chunk
             # (from 0 each time: a resolve's offset is 256-byte aligned)
             encoder.resolve_query_set(query_set, 0, drawn, samples, 0)
@@ -156,7 +156,7 @@ class PeelPass:
                 break
             submit(encoder)
             found, bound = _layers_found(self.device.queue.read_buffer(samples), drawn,
-                                         flags_at)
+                                         most_kept_at)
             encoder = self.device.create_command_encoder(label="frame, after peeling")
             if found is not None or drawn == passes:
                 found = drawn if found is None else found
@@ -208,12 +208,12 @@ class PeelPass:
         rpass.end()
 
 
-def _layers_found(results: memoryview, drawn: int, flags_at: int) -> tuple[int | None, int]:
+def _layers_found(results: memoryview, drawn: int, most_kept_at: int) -> tuple[int | None, int]:
     """The number of layers from the first ``drawn`` passes' sample counts and most
     fragments kept (see PeelPass._query_set), or None while the last pass drawn may have
     more behind it; and the most layers there can be."""
     counts = np.frombuffer(results, np.uint64, drawn)
-    most_kept = np.frombuffer(results, np.uint32, drawn, flags_at)
+    most_kept = np.frombuffer(results, np.uint32, drawn, most_kept_at)
     for i in range(drawn):
         if counts[i] == 0:
             return i, i
