@@ -154,9 +154,9 @@ def test_a_view_that_holds_still_tests_each_center_of_small_boxes(offscreen_128,
     assert kept < 0.95 * quick, (kept, quick)
 
 
-def test_closed_mesh_is_culled_once_the_view_holds_still(offscreen_128, monkeypatch):
-    """A sphere whose far side the draw culls: frames of a moving view draw it whole; a
-    view that stays culls a list without the far side for the frames after."""
+def test_closed_mesh_list_leaves_out_the_far_side(offscreen_128, monkeypatch):
+    """A sphere whose far side the draw culls: a new view is culled at once, to a list
+    without the far side; a sphere under CULL_MIN_TRIANGLES waits for a still view."""
     m = trimesh.creation.icosphere(subdivisions=6)
     mesh = ps.register_surface_mesh("sphere", np.asarray(m.vertices), np.asarray(m.faces))
     ps.look_at((0.5, 0.8, 4.0), (0, 0, 0))
@@ -165,11 +165,14 @@ def test_closed_mesh_is_culled_once_the_view_holds_still(offscreen_128, monkeypa
     r = _renderer(mesh)
     assert r.stats["hidden_side_culls"] > 0
     ps.look_at((0.6, 0.8, 4.0), (0, 0, 0))
-    draws = r.stats["culled_list_draws"]
-    ps.screenshot_to_buffer()  # a new view: drawn whole
-    assert r.stats["culled_list_draws"] == draws
-    kept = _assert_culled_picture(mesh, monkeypatch)
+    kept = _assert_culled_picture(mesh, monkeypatch)  # a new view: culled
     assert kept < 0.25 * mesh.n_faces()  # the far half went too
+    monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", mesh.n_faces() + 1)
+    ps.look_at((0.7, 0.8, 4.0), (0, 0, 0))
+    draws = r.stats["culled_list_draws"]
+    ps.screenshot_to_buffer()  # a new view of a smaller mesh: drawn whole
+    assert r.stats["culled_list_draws"] == draws
+    _assert_culled_picture(mesh, monkeypatch)  # the same view again: culled
 
 
 def test_a_smaller_mesh_is_culled_once_its_view_holds_still(offscreen_128, monkeypatch):

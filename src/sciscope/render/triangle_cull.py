@@ -15,11 +15,12 @@ view that held still also tests each pixel center of boxes that hold up to 3 x 3
 view keeps such triangles untested): a 1.3M-face sphere draws 264k triangles instead of
 325k, a 327k-face one 95k instead of 106k.
 
-When the draw culls a side (a closed mesh seen from outside, see hidden_side.py), half
-the triangles already cost the rasterizer little, and on lavapipe the cull passes cost
-more than they save (1.3M-face sphere: 148-163 ms a frame drawn whole, 193 ms culled
-afresh). Such a mesh, and a mesh under CULL_MIN_TRIANGLES, is culled once the view has
-stayed the same for a frame, for the frames that then draw the same list again.
+When the draw culls a side (a closed mesh seen from outside, see hidden_side.py), the
+list leaves that side out too; half the triangles already cost the rasterizer little
+there, yet with the passes reading texels a fresh list still pays on lavapipe (1.3M-face
+sphere, new views: 130-153 ms drawn whole, 118-135 culled). A mesh under
+CULL_MIN_TRIANGLES is culled once the view has stayed the same for a frame, for the
+frames that then draw the same list again.
 """
 
 from __future__ import annotations
@@ -142,7 +143,7 @@ class TriangleCull:
         self._bind(encoder, positions, indices, vertices, triangles, data_version)
         key = (u.tobytes(), data_version)
         repeated, self._last_key = key == self._last_key, key
-        every_view = cull_mode == "none" and triangles >= CULL_MIN_TRIANGLES
+        every_view = triangles >= CULL_MIN_TRIANGLES
         # A view that holds still gets a list that tested each center of small boxes (see
         # SEVERAL_CENTERS), a longer pass for a list drawn again and again; a mesh culled
         # for every view keeps the list its last new view made.
