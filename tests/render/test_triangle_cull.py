@@ -156,7 +156,8 @@ def test_a_view_that_holds_still_tests_each_center_of_small_boxes(offscreen_128,
 
 def test_closed_mesh_list_leaves_out_the_far_side(offscreen_128, monkeypatch):
     """A sphere whose far side the draw culls: a new view is culled at once, to a list
-    without the far side; a sphere under CULL_MIN_TRIANGLES waits for a still view."""
+    without the far side, and again with every center of small boxes tested once the view
+    holds; a sphere under CULL_MIN_TRIANGLES waits for a still view."""
     m = trimesh.creation.icosphere(subdivisions=6)
     mesh = ps.register_surface_mesh("sphere", np.asarray(m.vertices), np.asarray(m.faces))
     ps.look_at((0.5, 0.8, 4.0), (0, 0, 0))
@@ -167,6 +168,9 @@ def test_closed_mesh_list_leaves_out_the_far_side(offscreen_128, monkeypatch):
     ps.look_at((0.6, 0.8, 4.0), (0, 0, 0))
     kept = _assert_culled_picture(mesh, monkeypatch)  # a new view: culled
     assert kept < 0.25 * mesh.n_faces()  # the far half went too
+    runs = r._triangle_cull.runs
+    still = _assert_culled_picture(mesh, monkeypatch)  # the view holds: a longer test
+    assert r._triangle_cull.runs == runs + 1 and still <= kept
     monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", mesh.n_faces() + 1)
     ps.look_at((0.7, 0.8, 4.0), (0, 0, 0))
     draws = r.stats["culled_list_draws"]

@@ -146,9 +146,12 @@ class TriangleCull:
         every_view = triangles >= CULL_MIN_TRIANGLES
         # A view that holds still gets a list that tested each center of small boxes (see
         # SEVERAL_CENTERS), a longer pass for a list drawn again and again; a mesh culled
-        # for every view keeps the list its last new view made.
+        # for every view keeps the list its last new view made, unless a side is culled
+        # (a closed sphere's still list: 264k triangles instead of 325k).
+        keeps_new_list = every_view and cull_mode == "none"
         held = self._list_key
-        if held is not None and held[0] == key and (held[1] or every_view or not repeated):
+        if held is not None and held[0] == key and (
+                held[1] or keeps_new_list or not repeated):
             return True
         if not (every_view or repeated):
             return False
