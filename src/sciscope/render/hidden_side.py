@@ -61,19 +61,20 @@ def orientation(triangles: np.ndarray, positions: np.ndarray,
     vertices instead of triangles.
     """
     t = np.asarray(triangles)
-    n = np.shape(positions)[0]
+    p = np.asarray(positions, np.float32)
+    n = p.shape[0]
     piece = vertex_pieces(t, n) if pieces is None else pieces
     triangle_piece = piece[t[:, 0]]
     if volume_terms is None:
         # Six times the enclosed volume, per triangle: p0 . ((p1 - p0) x (p2 - p0)).
-        _, (x0, y0, z0), (cx, cy, cz) = triangle_cross(positions, t)
+        _, (x0, y0, z0), (cx, cy, cz) = triangle_cross(p, t)
         volume = (x0 * cx).astype(np.float64) + y0 * cy + z0 * cz
         volumes = np.bincount(triangle_piece, weights=volume, minlength=n)
     else:  # they sum to 18 times each piece's volume
         volumes = np.bincount(piece, weights=volume_terms, minlength=n) / 3.0
     # One entry per piece (an unused vertex is a piece of its own).
     volumes = volumes[np.bincount(triangle_piece, minlength=n) > 0]
-    low, high = column_min_max(np.asarray(positions, np.float32))
+    low, high = column_min_max(p)
     tiny = 1e-6 * float(np.prod(high - low))
     signs = np.sign(np.where(np.abs(volumes) <= tiny, 0.0, volumes))
     if signs.size == 0 or np.any(signs == 0) or np.any(signs != signs[0]):

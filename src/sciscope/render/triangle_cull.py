@@ -191,13 +191,8 @@ class TriangleCull:
     def _bind(self, encoder, positions, indices, vertices: int, triangles: int,
               data_version: int) -> None:
         TU = wgpu.TextureUsage
-        if self.screen is None or self.screen.height < _texture_rows(vertices):
-            if self.screen is not None:
-                self.screen.destroy()
-            self.screen = self.device.create_texture(
-                label=f"{self.name} screen positions", format=SCREEN_FORMAT,
-                size=(TEXTURE_ROW, _texture_rows(vertices), 1),
-                usage=TU.STORAGE_BINDING | TU.TEXTURE_BINDING)
+        self.screen = self._rows_texture(self.screen, "screen positions", SCREEN_FORMAT,
+                                         vertices, TU.STORAGE_BINDING | TU.TEXTURE_BINDING)
         self.index_texels = self._texels("index", self.index_texels, "r32uint", encoder,
                                          indices, 3 * triangles, (indices,))
         self.position_texels = self._texels("position", self.position_texels, "r32float",
@@ -229,19 +224,24 @@ class TriangleCull:
     def _texels(self, what: str, texture: wgpu.GPUTexture | None, fmt: str, encoder,
                 buffer: wgpu.GPUBuffer, count: int, source: tuple) -> wgpu.GPUTexture:
         """``texture``, or a bigger one, holding the first ``count`` values of ``buffer``
-        (copied again when ``source`` changed)."""
-        if texture is None or texture.height < _texture_rows(count):
-            if texture is not None:
-                texture.destroy()
-            texture = self.device.create_texture(
-                label=f"{self.name} {what} texels", format=fmt,
-                size=(TEXTURE_ROW, _texture_rows(count), 1),
-                usage=wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.TEXTURE_BINDING)
-            self._copied.pop(what, None)
+        (copied again when ``source`` or the texture changed)."""
+        texture = self._rows_texture(texture, f"{what} texels", fmt, count,
+                                     wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.TEXTURE_BINDING)
         if self._copied.get(what) != (texture, *source):
             _copy_into_rows(encoder, buffer, count, texture)
             self._copied[what] = (texture, *source)
         return texture
+
+    def _rows_texture(self, texture: wgpu.GPUTexture | None, what: str, fmt: str,
+                      texels: int, usage: int) -> wgpu.GPUTexture:
+        """``texture`` if its rows hold ``texels``, else a new one that does."""
+        if texture is not None and texture.height >= _texture_rows(texels):
+            return texture
+        if texture is not None:
+            texture.destroy()
+        return self.device.create_texture(label=f"{self.name} {what}", format=fmt,
+                                          size=(TEXTURE_ROW, _texture_rows(texels), 1),
+                                          usage=usage)
 
     def release(self) -> None:
         for b in (self.uniform, self.args, self.screen, self.index_texels,
