@@ -9,9 +9,12 @@ plane (nothing is clipped away to open the surface).
 
 from __future__ import annotations
 
+from concurrent.futures import Future
+
 import numpy as np
 
 from ..core.bounds import column_min_max
+from ..core.validation import cast_threads
 from ..structures.polygons import triangle_cross
 
 
@@ -46,8 +49,19 @@ def vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
     return connected_pieces(n_vertices, np.concatenate([i, j]), np.concatenate([j, k]))
 
 
+def vertex_pieces_soon(triangles: np.ndarray, n_vertices: int) -> Future | np.ndarray:
+    """:func:`vertex_pieces` started on a worker thread (a Future of it), for a caller
+    that has other work meanwhile: scipy's search and numpy's gathers release the GIL,
+    so on two cores the pieces of a 327k-face sphere and its triangles' volumes take
+    ~37 ms together instead of ~65 one after the other. Computed now on one core."""
+    pool, _ = cast_threads()
+    if pool is None:
+        return vertex_pieces(triangles, n_vertices)
+    return pool.submit(vertex_pieces, triangles, n_vertices)
+
+
 def orientation(triangles: np.ndarray, positions: np.ndarray,
-                pieces: np.ndarray | None = None,
+                pieces: np.ndarray | Future | None = None,
                 volume_terms: np.ndarray | None = None) -> int:
     """+1 when every connected piece of a closed surface is wound counter-clockwise seen
     from outside (positive enclosed volume), -1 when every piece is inside out, 0 when the
@@ -55,7 +69,8 @@ def orientation(triangles: np.ndarray, positions: np.ndarray,
 
     Pieces are judged one by one: with one inside-out piece among others, culling by the
     sign of the total volume would remove the faces of whichever pieces it outweighs.
-    ``pieces``: ``vertex_pieces(triangles, len(positions))``, when the caller has it;
+    ``pieces``: ``vertex_pieces(triangles, len(positions))`` (or a Future of it, taken
+    once the triangles' volumes are summed), when the caller has it;
     ``volume_terms``: the per-vertex terms of polygons.vertex_normals_and_volume, when the
     caller has them (a smooth-shaded mesh keeps them with its normals): a sum over
     vertices instead of triangles.
@@ -63,12 +78,16 @@ def orientation(triangles: np.ndarray, positions: np.ndarray,
     t = np.asarray(triangles)
     p = np.asarray(positions, np.float32)
     n = p.shape[0]
-    piece = vertex_pieces(t, n) if pieces is None else pieces
-    triangle_piece = piece[t[:, 0]]
+    if pieces is None:
+        pieces = vertex_pieces_soon(t, n)
+    volume = None
     if volume_terms is None:
         # Six times the enclosed volume, per triangle: p0 . ((p1 - p0) x (p2 - p0)).
         _, (x0, y0, z0), (cx, cy, cz) = triangle_cross(p, t)
         volume = (x0 * cx).astype(np.float64) + y0 * cy + z0 * cz
+    piece = pieces.result() if isinstance(pieces, Future) else pieces
+    triangle_piece = piece[t[:, 0]]
+    if volume is not None:
         volumes = np.bincount(triangle_piece, weights=volume, minlength=n)
     else:  # they sum to 18 times each piece's volume
         volumes = np.bincount(piece, weights=volume_terms, minlength=n) / 3.0

@@ -11,7 +11,7 @@ import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
 from .device import get_device
-from .hidden_side import box_in_front, is_closed, orientation, vertex_pieces
+from .hidden_side import box_in_front, is_closed, orientation, vertex_pieces_soon
 from .layout import STRUCTURE
 from .pick import mesh_pick
 from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR
@@ -311,7 +311,8 @@ class SurfaceMeshRenderer(StructureRenderer):
                 return "none"
         if self._closed[1] is None:
             closed = is_closed(src)
-            pieces = vertex_pieces(src, mesh.vertices.shape[0]) if closed else None
+            # Found on a worker while the orientation below sums the volumes.
+            pieces = vertex_pieces_soon(src, mesh.vertices.shape[0]) if closed else None
             self._closed = (src, closed, pieces)
         m = mesh.options.transform
         key = (mesh.data_version, m.tobytes())
