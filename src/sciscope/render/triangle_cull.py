@@ -140,8 +140,7 @@ class TriangleCull:
         u["row_threads"] = MAX_GROUPS * WORKGROUP
         u["cull_sign"] = CULL_SIGNS[cull_mode]
         u["emit_corners"] = int(corners)
-        self._bind(encoder, positions, indices, vertices, triangles, data_version)
-        key = (u.tobytes(), data_version)
+        key = (u.tobytes(), data_version, indices)
         repeated, self._last_key = key == self._last_key, key
         every_view = triangles >= CULL_MIN_TRIANGLES
         # A view that holds still gets a list that tested each center of small boxes (see
@@ -155,6 +154,9 @@ class TriangleCull:
             return True
         if not (every_view or repeated):
             return False
+        # Only a frame that culls makes and fills the textures (a first frame that draws
+        # whole spares lavapipe their allocation and copies).
+        self._bind(encoder, positions, indices, vertices, triangles, data_version)
         write_if_changed(self.device, self.uniform, key[0])
         self.device.queue.write_buffer(self.args, 0, INITIAL_ARGS)
         cpass = encoder.begin_compute_pass(label=f"{self.name} triangle cull")
