@@ -311,6 +311,8 @@ class SurfaceMeshRenderer(StructureRenderer):
                 return "none"
         if self._closed[1] is None:
             closed = is_closed(src)
+            if closed:  # built on a worker while the orientation is found: most face out
+                self._start_opaque_pipeline(frame, "back")
             # Found on a worker while the orientation below sums the volumes.
             pieces = vertex_pieces_soon(src, mesh.vertices.shape[0]) if closed else None
             self._closed = (src, closed, pieces)
@@ -331,6 +333,12 @@ class SurfaceMeshRenderer(StructureRenderer):
         if sign == 0 or not box_in_front(low, high, cam.view, near):
             return "none"
         return "back" if sign > 0 else "front"
+
+    def _start_opaque_pipeline(self, frame, cull_mode: str) -> None:
+        """Start building the pipeline of this frame's opaque draw with ``cull_mode``."""
+        constants = self.draw_constants("opaque", frame)
+        vertex_input = INDEXED_INPUT if self._vertex_rate("opaque", constants) else None
+        self.structure_pipeline("opaque", frame, constants, cull_mode, vertex_input, soon=True)
 
     def _index_buffer(self) -> wgpu.GPUBuffer:
         src = self._index_source
