@@ -194,3 +194,26 @@ def test_the_first_frame_of_a_mid_size_mesh_is_already_culled(offscreen_128, mon
     ref = ps.screenshot_to_buffer()
     assert _culls(mesh) == 1
     _assert_same_picture(first, ref)
+
+
+@pytest.mark.parametrize("inside_out", [False, True])
+def test_the_first_frame_builds_the_side_culled_pipeline_while_it_analyzes(
+        offscreen_128, monkeypatch, inside_out):
+    """A closed mesh's 'back'-culled pipeline is started before its orientation is known;
+    an inside-out one then draws with 'front' (and the same picture as the whole draw)."""
+    monkeypatch.setattr(surface_mesh, "EAGER_SIDE_MAX_TRIANGLES", 10**6)
+    verts, faces = _sphere()
+    if inside_out:
+        faces = faces[:, ::-1]
+    mesh = ps.register_surface_mesh("sphere", verts, faces, back_face_policy="different")
+    ps.look_at((0.5, 0.8, 3.0), (0, 0, 0))
+    first = ps.screenshot_to_buffer()
+    assert _culls(mesh) == 1
+    r = next(r for r in get_engine().frame_graph.renderers.values() if r.structure is mesh)
+    opaque_culls = {key[3] for key in r._pipelines if key[0] == "opaque"}
+    assert opaque_culls == ({"back", "front"} if inside_out else {"back"})
+    plane = ps.add_slice_plane("far away")
+    plane.set_pose((0, 0, -100), (0, 0, 1))
+    plane.set_draw_plane(False)
+    plane.set_draw_widget(False)
+    _assert_same_picture(first, ps.screenshot_to_buffer())
