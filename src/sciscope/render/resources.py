@@ -471,18 +471,23 @@ class SharedResources:
         return cached[1]
 
     def colormap_view(self, name: str) -> wgpu.GPUTextureView:
+        """A colormap's table as a row of linear rgba16float texels: decoded from sRGB
+        once here, not by every sample of an sRGB texture (lavapipe's decode cost the 327k
+        sphere's steady frame ~5 of its ~50 ms)."""
         view = self._colormaps.get(name)
         if view is None:
-            table = colormap_table(name)
-            rgba = np.round(np.clip(table, 0, 1) * 255).astype(np.uint8)
+            table = np.clip(colormap_table(name), 0.0, 1.0)
+            rgba = np.empty(table.shape, np.float16)
+            rgba[:, :3] = srgb_to_linear(table[:, :3])
+            rgba[:, 3] = table[:, 3]
             n = rgba.shape[0]
             tex = self.device.create_texture(
-                label=f"colormap {name}", size=(n, 1, 1), format="rgba8unorm-srgb",
+                label=f"colormap {name}", size=(n, 1, 1), format="rgba16float",
                 usage=TU.TEXTURE_BINDING | TU.COPY_DST,
             )
             self.device.queue.write_texture(
                 {"texture": tex, "origin": (0, 0, 0), "mip_level": 0}, rgba,
-                {"offset": 0, "bytes_per_row": n * 4, "rows_per_image": 1}, (n, 1, 1),
+                {"offset": 0, "bytes_per_row": n * 8, "rows_per_image": 1}, (n, 1, 1),
             )
             view = tex.create_view()
             self._colormaps[name] = view
