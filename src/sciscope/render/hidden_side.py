@@ -80,14 +80,13 @@ def orientation(triangles: np.ndarray, positions: np.ndarray,
     n = p.shape[0]
     if pieces is None:
         pieces = vertex_pieces_soon(t, n)
-    volume = None
     if volume_terms is None:
         # Six times the enclosed volume, per triangle: p0 . ((p1 - p0) x (p2 - p0)).
         _, (x0, y0, z0), (cx, cy, cz) = triangle_cross(p, t)
         volume = (x0 * cx).astype(np.float64) + y0 * cy + z0 * cz
     piece = pieces.result() if isinstance(pieces, Future) else pieces
     triangle_piece = piece[t[:, 0]]
-    if volume is not None:
+    if volume_terms is None:
         volumes = np.bincount(triangle_piece, weights=volume, minlength=n)
     else:  # they sum to 18 times each piece's volume
         volumes = np.bincount(piece, weights=volume_terms, minlength=n) / 3.0

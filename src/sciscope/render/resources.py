@@ -224,10 +224,11 @@ def storage_entry(binding: int, visibility=SS.VERTEX | SS.FRAGMENT):
     return {"binding": binding, "visibility": visibility, "buffer": {"type": "read-only-storage"}}
 
 
-def texture_entry(binding: int, dimension: str = "2d", sample_type: str = "float"):
+def texture_entry(binding: int, dimension: str = "2d", sample_type: str = "float",
+                  visibility=SS.VERTEX | SS.FRAGMENT):
     return {
         "binding": binding,
-        "visibility": SS.FRAGMENT | SS.VERTEX,
+        "visibility": visibility,
         "texture": {"sample_type": sample_type, "view_dimension": dimension},
     }
 

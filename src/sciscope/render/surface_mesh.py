@@ -310,11 +310,12 @@ class SurfaceMeshRenderer(StructureRenderer):
                 # one, so the first picture is not held up by them.
                 return "none"
         if self._closed[1] is None:
-            closed = is_closed(src)
-            if closed:  # built on a worker while the orientation is found: most face out
+            closed, pieces = is_closed(src), None
+            if closed:
+                # Both on workers while the orientation below sums the volumes: the
+                # pieces, and the pipeline most closed meshes draw with (facing out).
+                pieces = vertex_pieces_soon(src, mesh.vertices.shape[0])
                 self._start_opaque_pipeline(frame, "back")
-            # Found on a worker while the orientation below sums the volumes.
-            pieces = vertex_pieces_soon(src, mesh.vertices.shape[0]) if closed else None
             self._closed = (src, closed, pieces)
         m = mesh.options.transform
         key = (mesh.data_version, m.tobytes())
@@ -346,8 +347,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             data = np.ascontiguousarray(src, np.uint32)
             buf = self.device.create_buffer(label=f"{self.structure.name} indices",
                                             size=max(16, data.nbytes),
-                                            usage=BU.INDEX | BU.STORAGE | BU.COPY_DST |
-                                            BU.COPY_SRC)
+                                            usage=BU.INDEX | BU.COPY_DST | BU.COPY_SRC)
             self.device.queue.write_buffer(buf, 0, data)
             self._index = (src, buf)
         return self._index[1]

@@ -36,6 +36,7 @@ from .resources import (
     create_uniform,
     dispatch_groups,
     storage_binding_limit,
+    texture_entry,
     uniform_entry,
     write_if_changed,
 )
@@ -67,11 +68,11 @@ def _stage_entries(stage: str) -> list[dict]:
     pixel positions; cs_cull reads indices and those positions, and appends."""
     c = SS.COMPUTE
     if stage == "cs_project":
-        return [{"binding": 0, "visibility": c, "texture": {"sample_type": "unfilterable-float"}},
+        return [texture_entry(0, sample_type="unfilterable-float", visibility=c),
                 {"binding": 1, "visibility": c, "storage_texture": {
                     "access": "write-only", "format": SCREEN_FORMAT, "view_dimension": "2d"}}]
-    return [{"binding": 2, "visibility": c, "texture": {"sample_type": "uint"}},
-            {"binding": 3, "visibility": c, "texture": {"sample_type": "unfilterable-float"}},
+    return [texture_entry(2, sample_type="uint", visibility=c),
+            texture_entry(3, sample_type="unfilterable-float", visibility=c),
             {"binding": 4, "visibility": c, "buffer": {"type": "storage"}},
             {"binding": 5, "visibility": c, "buffer": {"type": "storage"}}]
 
