@@ -71,16 +71,6 @@ def test_mutable_defaults_are_not_shared():
     assert b.items == [1, 2]
 
 
-def test_listeners_fire_on_change_only():
-    o = _Opts()
-    seen = []
-    o.add_listener(lambda opts, name, value: seen.append((name, value)))
-    o.set("mode", "quad")
-    o.set("mode", "quad")
-    o.set("color", (0.0, 0.0, 0.0))
-    assert seen == [("mode", "quad"), ("color", (0.0, 0.0, 0.0))]
-
-
 def test_unknown_option_raises():
     o = _Opts()
     with pytest.raises(AttributeError, match="nope"):

@@ -327,6 +327,16 @@ def test_get_transform_returns_a_copy():
     assert pc.get_transform()[0, 3] == 0.0
 
 
+def test_set_transform_keeps_its_own_copy():
+    pc = ps.register_point_cloud("a", TWO_POINTS)
+    mine = np.eye(4)
+    mine[0, 3] = 2.0
+    pc.set_transform(mine)
+    mine[0, 3] = 99.0  # the caller's matrix changes later: the structure's does not
+    assert pc.get_transform()[0, 3] == 2.0
+    np.testing.assert_allclose(ps.get_bounding_box()[0][0], 2.0 + TWO_POINTS[:, 0].min())
+
+
 def test_user_length_scale_and_bbox():
     ps.register_point_cloud("a", TWO_POINTS)
     ps.set_automatically_compute_scene_extents(False)

@@ -18,10 +18,10 @@ _ONES3 = {np.dtype(np.float32): np.ones(3, np.float32), np.dtype(np.float64): np
 
 def sum_of_squares(values: np.ndarray) -> float:
     """The sum of the squares of a float array's values (inf past the float range)."""
-    flat = values.reshape(-1)
+    flat = values.ravel()
     if flat.size <= CHUNK_VALUES:
-        return float(np.vdot(flat, flat))
-    return float(sum(np.vdot(part, part) for part in
+        return float(flat.dot(flat))
+    return float(sum(part.dot(part) for part in
                      (flat[i:i + CHUNK_VALUES] for i in range(0, flat.size, CHUNK_VALUES))))
 
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -51,12 +50,11 @@ class Scaled:
 
 @dataclass
 class Options:
-    """Base class: tracked option fields with per-tier versions and change listeners."""
+    """Base class: tracked option fields with per-tier versions."""
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "_versions", {t: 0 for t in TIERS})
-        object.__setattr__(self, "_listeners", [])
-        object.__setattr__(self, "_user_set", set())
+        self._versions = dict.fromkeys(TIERS, 0)
+        self._user_set = set()
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
@@ -67,7 +65,7 @@ class Options:
         return dict(_field_metadata(cls)[name])
 
     def set(self, name: str, value: Any, *, user: bool = True) -> None:
-        """Write one option; bump its tier's version and notify listeners on change."""
+        """Write one option; bump its tier's version when the value changes."""
         metadata = _field_metadata(type(self))
         if name not in metadata:
             raise AttributeError(f"{type(self).__name__} has no option '{name}'")
@@ -77,10 +75,7 @@ class Options:
         if _same(old, value):
             return
         setattr(self, name, value)
-        tier = metadata[name].get("tier", "uniform")
-        self._versions[tier] += 1
-        for listener in list(self._listeners):
-            listener(self, name, value)
+        self._versions[metadata[name].get("tier", "uniform")] += 1
 
     def set_passive(self, name: str, value: Any) -> None:
         """Change a default only if the user never set this option."""
@@ -105,9 +100,6 @@ class Options:
 
     def version(self, tier: str) -> int:
         return self._versions[tier]
-
-    def add_listener(self, fn: Callable[[Options, str, Any], None]) -> None:
-        self._listeners.append(fn)
 
 
 @functools.cache

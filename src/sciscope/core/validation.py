@@ -155,8 +155,8 @@ def _short_float_cast(values: Any, shape: Sequence, target: np.dtype, finite: bo
             not 0 < values.size <= SMALL_CHECK_VALUES or \
             (count is not None and values.shape[0] != count):
         return None
-    for have, want in zip(values.shape, shape, strict=True):
-        if want is not None and have != want and not (type(want) is tuple and have in want):
+    for have, want in zip(values.shape, shape, strict=False):  # ndim is tested above
+        if not (want is None or have == want or (type(want) is tuple and have in want)):
             return None
     if not _fits_float32(values):
         return None

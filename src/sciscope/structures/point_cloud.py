@@ -21,7 +21,7 @@ from .radius import RadiusMethods
 from .structure import Structure, StructureOptions
 
 DEFAULT_POINT_RADIUS = 0.005
-_FLOAT64 = np.dtype(np.float64)
+_FLOAT32, _FLOAT64 = np.dtype(np.float32), np.dtype(np.float64)
 
 
 def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray:
@@ -30,7 +30,7 @@ def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray
             values.shape[1] == 3:
         # float64 (n, 3): one size check, and the cast makes the structure its own copy.
         check_gpu_buffer_bytes(name, values.shape[0] * 12)
-        return as_array(name, values, (None, 3), np.float32, count=count)
+        return as_array(name, values, (None, 3), _FLOAT32, count=count)
     if isinstance(values, np.ndarray) and values.ndim == 2:  # before converting anything
         check_gpu_buffer_bytes(name, values.shape[0] * 12)
     # A copy even of C-contiguous float32 input (made with the finite check, on the cast

@@ -19,7 +19,9 @@ from ..quantities import ColorQuantity, Quantity, ScalarQuantity, VectorQuantity
 from .quantity_methods import StyledQuantityMethods
 from .slice_plane_methods import SlicePlaneMethods
 
+#: the default transform, one read-only array for all (set_transform stores a new one)
 _IDENTITY = np.eye(4)
+_IDENTITY.setflags(write=False)
 
 
 @dataclass
@@ -29,7 +31,7 @@ class StructureOptions(Options):
                                  range=(0.0, 1.0))
     material: str = option("clay", tier="pipeline", doc="matcap material name")
     transform: np.ndarray = field(
-        default_factory=_IDENTITY.copy,
+        default_factory=lambda: _IDENTITY,
         metadata={"tier": "uniform", "doc": "object to world"}
     )
 
@@ -290,7 +292,7 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     # --- transforms -----------------------------------------------------------------------
     def set_transform(self, transform: Any) -> None:
         """Set the 4x4 object-to-world matrix."""
-        mat = as_array("transform", transform, (4, 4), np.float64)
+        mat = as_array("transform", transform, (4, 4), np.float64, copy=True)
         if abs(np.linalg.det(mat[:3, :3])) < 1e-300:
             raise ValueError("'transform' must be invertible")
         self.options.set("transform", mat)
