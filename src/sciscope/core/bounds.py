@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .array_cache import keep, kept
+from .blas import row_squared_lengths
 
 
 def column_min_max(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -96,4 +97,4 @@ def segment_extents(points: np.ndarray, starts: np.ndarray,
     low = np.minimum.reduceat(points, starts, axis=0)
     high = np.maximum.reduceat(points, starts, axis=0)
     offset = points - np.repeat(0.5 * (low + high), counts, axis=0)
-    return low, high, np.sqrt(np.maximum.reduceat((offset * offset).sum(axis=1), starts))
+    return low, high, np.sqrt(np.maximum.reduceat(row_squared_lengths(offset), starts))
