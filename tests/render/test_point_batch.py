@@ -105,6 +105,15 @@ def test_untransformed_clouds_among_transformed_ones(offscreen_128, batch_switch
     single, batched = _both()
     assert len(_batched()) == N_CLOUDS
     _assert_close(single, batched)
+    # Each cloud's bounding sphere (the untransformed ones from the extents their
+    # structures keep) is the one around its world points' spheres.
+    batch = next(iter(get_engine().frame_graph.point_batches.batches.values()))
+    for r, sphere in zip(batch.members, batch._spheres, strict=True):
+        pc = r.structure
+        world = pc.points @ pc.get_transform()[:3, :3].T + pc.get_transform()[:3, 3]
+        center = (world.min(0) + world.max(0)) / 2
+        reach = np.linalg.norm(world - center, axis=1).max() + pc.get_radius()
+        np.testing.assert_allclose(sphere, [*center, reach], rtol=1e-5, atol=1e-5)
 
 
 def test_unchanged_frames_upload_nothing(offscreen_128, batch_switch):

@@ -21,7 +21,7 @@ import numpy as np
 import wgpu
 
 from ..core.blas import affine
-from ..core.bounds import segment_extents
+from ..core.bounds import object_extents, segment_extents
 from ..core.matcap import srgb_to_linear
 from ..core.materials import material_constants
 from .point_cloud import BILLBOARD_VERTICES, PointCloudRenderer
@@ -173,8 +173,9 @@ class PointBatch:
             points[:, 3] = np.repeat(np.array([key[3] for key in geometry_key], np.float32),
                                      counts)
         start = 0
-        for r, n, (_, _, transform, _) in zip(members, counts, geometry_key, strict=True):
-            if transform != _IDENTITY:
+        moved = [key[2] != _IDENTITY for key in geometry_key]
+        for r, n, transformed in zip(members, counts, moved, strict=True):
+            if transformed:
                 points[start:start + n, :3] = affine(r.structure.points,
                                                      r.structure.options.transform)
             start += n
@@ -186,7 +187,8 @@ class PointBatch:
         # each cloud's point range, and a sphere around its spheres (for _visible_runs)
         self._starts = self._first.astype(np.int64)
         self._ends = self._starts + np.array(counts, np.int64)
-        self._spheres = _bounding_spheres(points, self._starts, self._ends - self._starts)
+        self._spheres = _bounding_spheres(members, moved, points, self._starts,
+                                          self._ends - self._starts)
         self._record_key = None  # the first points moved
         self.stats["geometry_uploads"] += 1
 
@@ -238,16 +240,32 @@ class PointBatch:
                 for a, b in zip(starts, ends, strict=True)]
 
 
-def _bounding_spheres(points: np.ndarray, starts: np.ndarray,
-                      counts: np.ndarray) -> np.ndarray:
+def _bounding_spheres(members: list, moved: list[bool], points: np.ndarray,
+                      starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
     """(clouds, 4): a sphere (center, radius) around each cloud's spheres, from the batch's
-    (N, 4) world points and radii and each cloud's point range (clouds are not empty)."""
+    (N, 4) world points and radii and each cloud's point range (clouds are not empty).
+
+    A cloud without a transform takes the extent its structure keeps (the scene's extents
+    have just been taken from them); the ``moved`` ones are measured in world space."""
     out = np.zeros((len(starts), 4))
-    if len(starts):
-        low, high, reach = segment_extents(points[:, :3].astype(np.float64), starts, counts)
-        radius = np.maximum.reduceat(points[:, 3], starts).astype(np.float64)
-        out[:, :3] = (low + high) / 2
-        out[:, 3] = reach + np.maximum(radius, 0.0)
+    if not len(starts):
+        return out
+    still = [i for i, m in enumerate(moved) if not m]
+    if still:
+        extents = object_extents([members[i].structure for i in still])
+        low, high = np.array([e[0] for e in extents]), np.array([e[1] for e in extents])
+        out[still, :3] = (low + high) / 2
+        out[still, 3] = [e[2] for e in extents]
+    if len(still) < len(moved):
+        rows = np.flatnonzero(moved)
+        world = np.concatenate([points[starts[i]:starts[i] + counts[i], :3] for i in rows])
+        low, high, reach = segment_extents(world.astype(np.float64),
+                                           np.concatenate(([0], np.cumsum(counts[rows])[:-1])),
+                                           counts[rows])
+        out[rows, :3] = (low + high) / 2
+        out[rows, 3] = reach
+    radius = np.maximum.reduceat(points[:, 3], starts).astype(np.float64)
+    out[:, 3] += np.maximum(radius, 0.0)
     return out
 
 
