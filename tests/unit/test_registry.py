@@ -381,6 +381,22 @@ def test_scene_extents_of_many_transformed_structures_match_their_points():
     assert ps.get_length_scale() == pytest.approx(max(scales), rel=1e-6)  # float32 points
 
 
+def test_segment_extents_over_several_chunks():
+    from sciscope.core.bounds import SEGMENT_ROWS, segment_extents
+
+    rng = np.random.default_rng(5)
+    counts = np.array([1, 3, SEGMENT_ROWS + 17, 250, *rng.integers(1, 900, 40), 2])
+    starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    points = rng.normal(size=(int(counts.sum()), 3)) * rng.uniform(0.1, 50, (counts.sum(), 1))
+    low, high, reach = segment_extents(points, starts, counts)
+    for k, (a, n) in enumerate(zip(starts, counts, strict=True)):
+        part = points[a:a + n]
+        center = (part.min(0) + part.max(0)) / 2
+        np.testing.assert_array_equal(low[k], part.min(0))
+        np.testing.assert_array_equal(high[k], part.max(0))
+        assert reach[k] == pytest.approx(np.linalg.norm(part - center, axis=1).max(), rel=1e-12)
+
+
 def test_extents_of_many_new_structures_equal_their_own():
     from sciscope.core.bounds import EXTENT_SLOT, object_extents
 

@@ -89,12 +89,26 @@ def _extents_together(arrays: list[np.ndarray]) -> list[tuple[np.ndarray, np.nda
     return [(low[k], high[k], float(radius[k])) for k in range(len(arrays))]
 
 
+#: rows of the temporaries segment_extents makes at a time: small arrays reuse freed
+#: memory, where whole-size ones would be new pages each call (a page fault per 4 KiB)
+SEGMENT_ROWS = 8192
+
+
 def segment_extents(points: np.ndarray, starts: np.ndarray,
                     counts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per segment of rows (``counts[k]`` rows from ``starts[k]``, none empty) of a float64
-    (N, 3) array: its box (low, high) and the largest distance of a row from the box's
-    center."""
+    """Per segment of rows (``counts[k]`` rows from ``starts[k]``, none empty; one after
+    another, covering the array) of a float64 (N, 3) array: its box (low, high) and the
+    largest distance of a row from the box's center."""
     low = np.minimum.reduceat(points, starts, axis=0)
     high = np.maximum.reduceat(points, starts, axis=0)
-    offset = points - np.repeat(0.5 * (low + high), counts, axis=0)
-    return low, high, np.sqrt(np.maximum.reduceat(row_squared_lengths(offset), starts))
+    center = 0.5 * (low + high)
+    ends = starts + counts
+    reach2 = np.empty(len(starts))
+    k = 0
+    while k < len(starts):  # segments k .. j - 1 together, at least one
+        j = max(k + 1, int(np.searchsorted(ends, starts[k] + SEGMENT_ROWS, side="right")))
+        first = starts[k]
+        offset = points[first:ends[j - 1]] - np.repeat(center[k:j], counts[k:j], axis=0)
+        reach2[k:j] = np.maximum.reduceat(row_squared_lengths(offset), starts[k:j] - first)
+        k = j
+    return low, high, np.sqrt(reach2)
