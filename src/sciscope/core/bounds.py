@@ -73,13 +73,13 @@ def object_extents(structures: list) -> list:
     if len(small) == 1:
         extents[small[0][0]] = small[0][1].object_extent()
     elif small:
-        for (i, s, pos), extent in zip(small, _extents_together([p for _, _, p in small]),
+        for (i, s, pos), extent in zip(small, extents_together([p for _, _, p in small]),
                                        strict=True):
             extents[i] = keep(s, EXTENT_SLOT, pos, extent)[1]
     return extents
 
 
-def _extents_together(arrays: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray, float]]:
+def extents_together(arrays: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray, float]]:
     """(low, high, radius) of each (N_i, 3) array, as ``Structure.object_extent`` gives
     them, from segment reductions over all of them."""
     counts = np.array([a.shape[0] for a in arrays])

@@ -21,7 +21,7 @@ import numpy as np
 import wgpu
 
 from ..core.blas import affine
-from ..core.bounds import object_extents, segment_extents
+from ..core.bounds import extents_together, object_extents
 from ..core.matcap import srgb_to_linear
 from ..core.materials import material_constants
 from .point_cloud import BILLBOARD_VERTICES, PointCloudRenderer
@@ -251,19 +251,15 @@ def _bounding_spheres(members: list, moved: list[bool], points: np.ndarray,
     if not len(starts):
         return out
     still = [i for i, m in enumerate(moved) if not m]
-    if still:
-        extents = object_extents([members[i].structure for i in still])
-        low, high = np.array([e[0] for e in extents]), np.array([e[1] for e in extents])
-        out[still, :3] = (low + high) / 2
-        out[still, 3] = [e[2] for e in extents]
-    if len(still) < len(moved):
-        rows = np.flatnonzero(moved)
-        world = np.concatenate([points[starts[i]:starts[i] + counts[i], :3] for i in rows])
-        low, high, reach = segment_extents(world.astype(np.float64),
-                                           np.concatenate(([0], np.cumsum(counts[rows])[:-1])),
-                                           counts[rows])
-        out[rows, :3] = (low + high) / 2
-        out[rows, 3] = reach
+    rows = [i for i, m in enumerate(moved) if m]
+    extents = dict(zip(still, object_extents([members[i].structure for i in still]),
+                       strict=True))
+    if rows:
+        extents.update(zip(rows, extents_together(
+            [points[starts[i]:starts[i] + counts[i], :3] for i in rows]), strict=True))
+    ordered = [extents[i] for i in range(len(starts))]
+    out[:, :3] = (np.array([e[0] for e in ordered]) + np.array([e[1] for e in ordered])) / 2
+    out[:, 3] = [e[2] for e in ordered]
     radius = np.maximum.reduceat(points[:, 3], starts).astype(np.float64)
     out[:, 3] += np.maximum(radius, 0.0)
     return out
