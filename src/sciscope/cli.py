@@ -46,28 +46,27 @@ def build_parser() -> argparse.ArgumentParser:
 
     demo = sub.add_parser("demo", help="show a demo scene made from generated data",
                           description="Show a demo scene (torus, point coil, polygon sphere).")
-    demo.add_argument("--screenshot", "--output", "-o", dest="output", type=_png_path,
-                      metavar="PNG", help="render headless, write the image to PNG and exit "
-                      "(--output is an alias)")
-    demo.add_argument("--headless", action="store_true",
-                      help=f"never open a window; write {DEFAULT_DEMO_OUTPUT} (or --screenshot)")
-    demo.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH",
-                      help="window / image size in pixels (default 1280x720)")
+    _add_output_options(demo, DEFAULT_DEMO_OUTPUT)
 
     view = sub.add_parser("view", help="view mesh, point cloud and volume files",
                           description="Load each file and show it: VTK files (.vtu, .vtk, "
                           ".vti, ...) through pyvista, .mesh/.msh/... through meshio, "
                           "the rest (.ply, .obj, .stl, .glb, ...) through trimesh.")
     view.add_argument("files", nargs="+", metavar="FILE", help="mesh, point cloud or volume files")
-    view.add_argument("--screenshot", "--output", "-o", dest="output", type=_png_path,
-                      metavar="PNG", help="render headless, write the image to PNG and exit "
-                      "(--output is an alias)")
-    view.add_argument("--headless", action="store_true",
-                      help=f"never open a window; write {DEFAULT_VIEW_OUTPUT} (or --screenshot)")
-    view.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH",
-                      help="window / image size in pixels (default 1280x720)")
+    _add_output_options(view, DEFAULT_VIEW_OUTPUT)
     parser.epilog = _commands_summary(sub)
     return parser
+
+
+def _add_output_options(command: argparse.ArgumentParser, default_output: str) -> None:
+    """The window-or-image options that ``demo`` and ``view`` share."""
+    command.add_argument("--screenshot", "--output", "-o", dest="output", type=_png_path,
+                         metavar="PNG", help="render headless, write the image to PNG and "
+                         "exit (--output is an alias)")
+    command.add_argument("--headless", action="store_true",
+                         help=f"never open a window; write {default_output} (or --screenshot)")
+    command.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH",
+                         help="window / image size in pixels (default 1280x720)")
 
 
 def _commands_summary(sub: Any) -> str:

@@ -7,6 +7,7 @@ import pytest
 
 import sciscope as ps
 from sciscope.core.scene import scene
+from tests.grids import hex_grid
 
 from .pixels import alpha_mask, save_on_failure
 
@@ -145,26 +146,12 @@ def test_picking_skips_cut_away_elements(offscreen_128):
     assert r.structure_name == "back"
 
 
-def _hex_grid(n: int):
-    g = np.stack(np.meshgrid(*[np.linspace(-1, 1, n + 1)] * 3, indexing="ij"), -1)
-    g = g.reshape(-1, 3)
-
-    def idx(i, j, k):
-        return (i * (n + 1) + j) * (n + 1) + k
-
-    hexes = [[idx(i, j, k), idx(i + 1, j, k), idx(i + 1, j + 1, k), idx(i, j + 1, k),
-              idx(i, j, k + 1), idx(i + 1, j, k + 1), idx(i + 1, j + 1, k + 1),
-              idx(i, j + 1, k + 1)]
-             for i in range(n) for j in range(n) for k in range(n)]
-    return g, np.array(hexes)
-
-
 def _first_column(mask: np.ndarray) -> int:
     return int(np.nonzero(mask.any(axis=0))[0][0])
 
 
 def test_volume_mesh_culls_whole_cells(offscreen_128):
-    verts, hexes = _hex_grid(4)
+    verts, hexes = hex_grid(4)
     vm = ps.register_volume_mesh("v", verts, hexes=hexes)
     ps.set_view_projection_mode("orthographic")
     _setup()
@@ -208,7 +195,7 @@ def test_drawn_plane_is_a_translucent_grid(offscreen_128):
 
 def test_volume_mesh_inspect_colors_the_cut_by_the_quantity(offscreen_128, artifacts_dir):
     """Per-pixel mode draws the cut through the cells, colored like the exterior would be."""
-    verts, hexes = _hex_grid(4)
+    verts, hexes = hex_grid(4)
     vm = ps.register_volume_mesh("v", verts, hexes=hexes)
     vm.add_scalar_quantity("y", verts[:, 1], enabled=True, cmap="viridis")
     vm.set_cull_whole_elements(False)

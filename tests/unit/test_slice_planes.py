@@ -9,6 +9,7 @@ import sciscope as ps
 from sciscope.core.scene import scene
 from sciscope.core.slice_plane import MAX_SLICE_PLANES, kept_by
 from sciscope.structures.volume_slice import cell_topology, kept_cells
+from tests.grids import hex_grid
 
 
 def test_add_get_remove_by_name():
@@ -132,22 +133,8 @@ def test_cull_whole_elements_defaults():
         vm.set_cull_whole_elements(1.5)
 
 
-def _hex_grid(n: int):
-    g = np.stack(np.meshgrid(*[np.linspace(-1, 1, n + 1)] * 3, indexing="ij"), -1)
-    g = g.reshape(-1, 3)
-
-    def idx(i, j, k):
-        return (i * (n + 1) + j) * (n + 1) + k
-
-    hexes = [[idx(i, j, k), idx(i + 1, j, k), idx(i + 1, j + 1, k), idx(i, j + 1, k),
-              idx(i, j, k + 1), idx(i + 1, j, k + 1), idx(i + 1, j + 1, k + 1),
-              idx(i, j + 1, k + 1)]
-             for i in range(n) for j in range(n) for k in range(n)]
-    return g, np.array(hexes)
-
-
 def test_whole_cell_culling_keeps_crossing_cells_and_their_boundary():
-    verts, hexes = _hex_grid(4)
+    verts, hexes = hex_grid(4)
     vm = ps.register_volume_mesh("v", verts, hexes=hexes)
     keep = kept_cells(verts.astype(float), vm.cells, [(np.array([1.0, 0, 0]), 0.1)])
     # Columns x in [0, 0.5], [0.5, 1] stay (the first crosses x = 0.1): 2 of 4 layers.
