@@ -15,7 +15,7 @@ from ..core.camera import axis_vector
 from . import pipeline_builds
 from .ground_effects import GROUND_MODE_CODES, REFLECTION_WEIGHT
 from .layout import GROUND
-from .renderer import ALPHA_BLEND, OPAQUE_BLEND
+from .renderer import overlay_pipeline
 from .resources import create_uniform, uniform_entry, write_if_changed
 
 
@@ -40,7 +40,6 @@ class GroundRenderer:
         ``soon``: only start building it on a worker thread."""
 
         def build() -> wgpu.GPURenderPipeline:
-            from .frame import DEPTH_FORMAT, direct_output
             from .shader import shader_module
 
             module = shader_module(self.device, "ground.wgsl")
@@ -48,18 +47,8 @@ class GroundRenderer:
                 bind_group_layouts=[self.shared.camera_layout, self.layout,
                                     self.effects.layout]
             )
-            return self.device.create_render_pipeline(
-                label="ground peel" if peel else "ground", layout=layout,
-                vertex={"module": module, "entry_point": "vs_main"},
-                fragment={"module": module, "entry_point": "fs_main",
-                          "constants": {"PEEL": peel, "MODE": mode,
-                                        "DIRECT_OUTPUT": direct_output(color_format)},
-                          "targets": [{"format": color_format,
-                                       "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
-                primitive={"topology": "triangle-list"},
-                depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": peel,
-                               "depth_compare": "less"},
-            )
+            return overlay_pipeline(self.device, "ground", layout, module, {"MODE": mode},
+                                    color_format, peel)
 
         return pipeline_builds.fetch(self._pipelines, (peel, mode, color_format), build, soon)
 

@@ -34,6 +34,28 @@ OPAQUE_BLEND = {
 }
 
 
+def overlay_pipeline(device: wgpu.GPUDevice, label: str, layout, module, constants: dict,
+                     color_format: str, peel: bool) -> wgpu.GPURenderPipeline:
+    """The pipeline of a translucent scene overlay (the ground, slice planes) drawn by
+    ``module``'s vs_main / fs_main: blended over the scene pass without writing depth, or,
+    with ``peel``, one depth-peeling layer (premultiplied, writing depth so each layer
+    keeps its nearest fragment). ``constants`` gain PEEL and DIRECT_OUTPUT."""
+    from .frame import DEPTH_FORMAT, direct_output
+
+    return device.create_render_pipeline(
+        label=f"{label} peel" if peel else label, layout=layout,
+        vertex={"module": module, "entry_point": "vs_main"},
+        fragment={"module": module, "entry_point": "fs_main",
+                  "constants": {**constants, "PEEL": peel,
+                                "DIRECT_OUTPUT": direct_output(color_format)},
+                  "targets": [{"format": color_format,
+                               "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
+        primitive={"topology": "triangle-list"},
+        depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": peel,
+                       "depth_compare": "less"},
+    )
+
+
 _RENDERERS = ClassTable("renderer")
 #: class decorator: use this renderer for a structure class and its subclasses
 register_renderer = _RENDERERS.register

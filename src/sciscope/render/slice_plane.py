@@ -15,7 +15,7 @@ import wgpu
 from ..core.scene import Scene
 from ..core.slice_plane import MAX_SLICE_PLANES, SlicePlane, ignore_mask
 from .layout import SLICE_PLANE, SLICE_PLANE_DRAW
-from .renderer import ALPHA_BLEND, OPAQUE_BLEND
+from .renderer import overlay_pipeline
 from .resources import BU, create_uniform, uniform_entry
 
 
@@ -81,24 +81,13 @@ class SlicePlaneRenderer:
         premultiplied and writing depth (as every peeled layer)."""
         key = (peel, color_format)
         if key not in self._pipelines:
-            from .frame import DEPTH_FORMAT, direct_output
             from .shader import shader_module
 
             module = shader_module(self.device, "slice_plane.wgsl")
             layout = self.device.create_pipeline_layout(
                 bind_group_layouts=[self.shared.camera_layout, self.layout])
-            self._pipelines[key] = self.device.create_render_pipeline(
-                label="slice plane peel" if peel else "slice plane", layout=layout,
-                vertex={"module": module, "entry_point": "vs_main"},
-                fragment={"module": module, "entry_point": "fs_main",
-                          "constants": {"PEEL": peel,
-                                        "DIRECT_OUTPUT": direct_output(color_format)},
-                          "targets": [{"format": color_format,
-                                       "blend": OPAQUE_BLEND if peel else ALPHA_BLEND}]},
-                primitive={"topology": "triangle-list"},
-                depth_stencil={"format": DEPTH_FORMAT, "depth_write_enabled": peel,
-                               "depth_compare": "less"},
-            )
+            self._pipelines[key] = overlay_pipeline(self.device, "slice plane", layout, module,
+                                                    {}, color_format, peel)
         return self._pipelines[key]
 
     def draw_layer(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
