@@ -75,8 +75,11 @@ def main() -> None:
     fence = device.create_buffer(size=16, usage=wgpu.BufferUsage.COPY_SRC)
 
     def encode() -> None:
-        target = engine._offscreen_target(width, height)
-        graph.render(scene, target.create_view(), OFFSCREEN_FORMAT, width, height, False)
+        # The frame a screenshot draws (engine.render_to_array), without its readback: on
+        # an opaque background straight into the 8-bit target's sRGB view.
+        engine._offscreen_target(width, height)
+        view, direct = engine._offscreen_views
+        graph.render(scene, view, OFFSCREEN_FORMAT, width, height, False, direct_target=direct)
 
     def wait() -> None:
         device.queue.read_buffer(fence, 0, 16)  # returns once the queue is idle
