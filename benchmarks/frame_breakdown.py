@@ -1,6 +1,7 @@
 """Where a frame's time goes, for 1e6 and 1e7 points: frame with readback, render only
 (waiting for the queue, no readback), GPU time from timestamp queries, and
-update_point_positions + render split into update, encode and wait, with a profile.
+update_point_positions + render split into update, encode and wait, with a profile; the
+update once more through the composite pass (a window's frame on a GPU).
 
     python benchmarks/frame_breakdown.py [--size 1920x1080] [--out DIR]
 
@@ -74,12 +75,14 @@ def main() -> None:
     timer.enabled = timer.available
     fence = device.create_buffer(size=16, usage=wgpu.BufferUsage.COPY_SRC)
 
-    def encode() -> None:
-        # The frame a screenshot draws (engine.render_to_array), without its readback: on
-        # an opaque background straight into the 8-bit target's sRGB view.
+    def encode(composite: bool = False) -> None:
+        """The frame a screenshot draws (engine.render_to_array), without its readback: on
+        an opaque background straight into the 8-bit target's sRGB view; ``composite``:
+        through the HDR target and the composite pass, as a window on a GPU draws it."""
         engine._offscreen_target(width, height)
         view, direct = engine._offscreen_views
-        graph.render(scene, view, OFFSCREEN_FORMAT, width, height, False, direct_target=direct)
+        graph.render(scene, view, OFFSCREEN_FORMAT, width, height, False,
+                     direct_target=None if composite else direct)
 
     def wait() -> None:
         device.queue.read_buffer(fence, 0, 16)  # returns once the queue is idle
@@ -103,6 +106,8 @@ def main() -> None:
         row["update_render_wait_ms"] = median_ms(update_render)
         row["update_parts_ms"] = {k: round(1e3 * float(np.median(v)), 2)
                                   for k, v in parts.items()}
+        composite_step, _ = _update_and_render(cloud, targets, lambda: encode(True), wait)
+        row["composite_update_render_wait_ms"] = median_ms(composite_step)
         profile = cProfile.Profile()
         profile.enable()
         for _ in range(5):
