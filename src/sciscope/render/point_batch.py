@@ -250,18 +250,20 @@ def _bounding_spheres(members: list, moved: list[bool], points: np.ndarray,
     out = np.zeros((len(starts), 4))
     if not len(starts):
         return out
+    extents: list = [None] * len(starts)  # (low, high, reach) of each cloud
     still = [i for i, m in enumerate(moved) if not m]
     rows = [i for i, m in enumerate(moved) if m]
-    extents = dict(zip(still, object_extents([members[i].structure for i in still]),
-                       strict=True))
+    for i, extent in zip(still, object_extents([members[i].structure for i in still]),
+                         strict=True):
+        extents[i] = extent
     if rows:
-        extents.update(zip(rows, extents_together(
-            [points[starts[i]:starts[i] + counts[i], :3] for i in rows]), strict=True))
-    ordered = [extents[i] for i in range(len(starts))]
-    out[:, :3] = (np.array([e[0] for e in ordered]) + np.array([e[1] for e in ordered])) / 2
-    out[:, 3] = [e[2] for e in ordered]
+        for i, extent in zip(rows, extents_together(
+                [points[starts[i]:starts[i] + counts[i], :3] for i in rows]), strict=True):
+            extents[i] = extent
+    low, high, reach = (np.array(column) for column in zip(*extents, strict=True))
     radius = np.maximum.reduceat(points[:, 3], starts).astype(np.float64)
-    out[:, 3] += np.maximum(radius, 0.0)
+    out[:, :3] = (low + high) / 2
+    out[:, 3] = reach + np.maximum(radius, 0.0)
     return out
 
 
