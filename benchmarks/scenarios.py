@@ -270,11 +270,17 @@ def run_volume_grid(ps, settings: Settings) -> dict[str, list[float]]:
 
 MANY_COUNTS = (200, 1_000)
 MANY_POINTS = 100
+#: the first count's registrations are timed this many times (the scene emptied between
+#: rounds): one round of a few milliseconds is mostly the machine's noise and first calls
+MANY_REGISTER_ROUNDS = 5
 
 
 def run_many_structures(ps, settings: Settings) -> dict[str, list[float]]:
     """Per-structure overhead: 200, then 1,000 point clouds of 100 points each (cloud i is
-    standard-normal points from seed i, shifted by i along x); register and time frames."""
+    standard-normal points from seed i, shifted by i along x); register and time frames.
+
+    The 200 registrations are timed in ``MANY_REGISTER_ROUNDS`` rounds from an empty scene
+    (``remove_all_structures`` between them); the 800 more are one sample."""
     metrics: dict[str, list[float]] = {}
     have = 0
     for count in MANY_COUNTS:
@@ -283,10 +289,18 @@ def run_many_structures(ps, settings: Settings) -> dict[str, list[float]]:
             pts = random_points(MANY_POINTS, seed=SEED + i)
             pts[:, 0] += i
             clouds.append((f"cloud {i}", pts))
-        t0 = time.perf_counter()
-        for name, pts in clouds:
-            ps.register_point_cloud(name, pts)
-        metrics[f"register_{count}"] = [time.perf_counter() - t0]
+
+        def register(clouds=clouds):
+            for name, pts in clouds:
+                ps.register_point_cloud(name, pts)
+
+        rounds = MANY_REGISTER_ROUNDS if have == 0 else 1
+        samples = []
+        for r in range(rounds):
+            if r:
+                ps.remove_all_structures()
+            samples.append(timed(register))
+        metrics[f"register_{count}"] = samples
         have = count
         for name, samples in frame_metrics(ps, settings).items():
             metrics[f"{name}_{count}"] = samples
