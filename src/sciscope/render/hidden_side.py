@@ -15,7 +15,7 @@ import numpy as np
 
 from ..core.bounds import column_min_max
 from ..core.validation import cast_threads
-from ..structures.polygons import triangle_cross
+from ..structures.polygons import VOLUME_CHUNK_TRIANGLES, triangle_volumes
 
 
 def is_closed(triangles: np.ndarray) -> bool:
@@ -32,11 +32,15 @@ def is_closed(triangles: np.ndarray) -> bool:
         return False
     n = int(t.max()) + 1
     r = np.random.default_rng(0x51C5C09E).integers(0, 2**63, size=n, dtype=np.uint64)
-    r0, r1, r2 = (r[np.ascontiguousarray(t[:, c])] for c in range(3))
+    total = np.uint64(0)
     with np.errstate(over="ignore"):
-        total = (np.sum(r0 * r1 * (r1 - r0), dtype=np.uint64)
-                 + np.sum(r1 * r2 * (r2 - r1), dtype=np.uint64)
-                 + np.sum(r2 * r0 * (r0 - r2), dtype=np.uint64))
+        # In chunks, for the reason of polygons.VOLUME_CHUNK_TRIANGLES (4.9 -> 2.9 ms at 327k).
+        for start in range(0, t.shape[0], VOLUME_CHUNK_TRIANGLES):
+            part = t[start:start + VOLUME_CHUNK_TRIANGLES]
+            r0, r1, r2 = (r[part[:, c]] for c in range(3))
+            total += (np.sum(r0 * r1 * (r1 - r0), dtype=np.uint64)
+                      + np.sum(r1 * r2 * (r2 - r1), dtype=np.uint64)
+                      + np.sum(r2 * r0 * (r0 - r2), dtype=np.uint64))
     return bool(total == 0)
 
 
@@ -81,9 +85,7 @@ def orientation(triangles: np.ndarray, positions: np.ndarray,
     if pieces is None:
         pieces = vertex_pieces_soon(t, n)
     if volume_terms is None:
-        # Six times the enclosed volume, per triangle: p0 . ((p1 - p0) x (p2 - p0)).
-        _, (x0, y0, z0), (cx, cy, cz) = triangle_cross(p, t)
-        volume = (x0 * cx).astype(np.float64) + y0 * cy + z0 * cz
+        volume = triangle_volumes(p, t)  # six times the enclosed volume, per triangle
     piece = pieces.result() if isinstance(pieces, Future) else pieces
     triangle_piece = piece[t[:, 0]]
     if volume_terms is None:

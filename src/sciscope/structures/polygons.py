@@ -155,10 +155,42 @@ def triangle_cross(positions: np.ndarray, triangles: np.ndarray) -> tuple:
     corner ``(x0, y0, z0)`` and ``(p1 - p0) x (p2 - p0)`` (twice the area-weighted normal).
 
     Columns, not (T, 3) rows: numpy is several times slower on the short rows."""
+    return _cross_of_columns(coordinate_columns(positions), triangles)
+
+
+def coordinate_columns(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The x, y and z columns of (V, 3) positions as contiguous float32 arrays."""
     p = np.asarray(positions, dtype=np.float32)
+    return tuple(np.ascontiguousarray(p[:, c]) for c in range(3))
+
+
+#: triangles a chunk of :func:`triangle_volumes` holds: its temporaries (~100 KiB each)
+#: are reused from the allocator's free lists, where whole-mesh ones are new memory that
+#: costs a page fault per 4 KiB on first touch (a 327k-face sphere: 6.9 -> 2.7 ms)
+VOLUME_CHUNK_TRIANGLES = 32768
+
+
+def triangle_volumes(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Per triangle, six times the signed volume of the tetrahedron it spans with the
+    origin, ``p0 . ((p1 - p0) x (p2 - p0))``: float32 products summed in float64."""
+    columns = coordinate_columns(positions)
+    t = np.asarray(triangles)
+    out = np.empty(t.shape[0])
+    for start in range(0, t.shape[0], VOLUME_CHUNK_TRIANGLES):
+        part = slice(start, start + VOLUME_CHUNK_TRIANGLES)
+        _, (x0, y0, z0), (cx, cy, cz) = _cross_of_columns(columns, t[part])
+        volume = out[part]
+        np.multiply(x0, cx, out=volume)
+        volume += y0 * cy
+        volume += z0 * cz
+    return out
+
+
+def _cross_of_columns(columns: tuple, triangles: np.ndarray) -> tuple:
+    """:func:`triangle_cross` from :func:`coordinate_columns`."""
+    x, y, z = columns
     t = np.asarray(triangles).astype(np.intp, copy=False)
     i, j, k = (np.ascontiguousarray(t[:, c]) for c in range(3))
-    x, y, z = (np.ascontiguousarray(p[:, c]) for c in range(3))
     x0, y0, z0 = x[i], y[i], z[i]
     ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
     bx, by, bz = x[k] - x0, y[k] - y0, z[k] - z0
