@@ -20,7 +20,7 @@ def _van_der_corput(i: int) -> float:
 #: colors are made this many at a time (a scene of a thousand small structures asked for
 #: one at a time spent ~3 us of pure-Python arithmetic on each)
 _BLOCK = 256
-_blocks: dict[int, list[tuple[float, float, float]]] = {}
+_colors: list[tuple[float, float, float]] = []  # the sequence so far, whole blocks
 #: the van der Corput terms of 0 .. 255 (bit k of i is worth 2^-(k+1): exact sums)
 _LOW_TERMS = sum(((np.arange(_BLOCK) >> k) & 1) * 0.5 ** (k + 1) for k in range(8))
 #: per hsv_to_rgb sector, which of (v, q, p, t) each of r, g, b takes
@@ -45,11 +45,11 @@ def _color_block(b: int) -> list[tuple[float, float, float]]:
 def next_unique_color() -> tuple[float, float, float]:
     """The next default structure color."""
     i = _counter["i"]
-    _counter["i"] += 1
-    block = _blocks.get(i // _BLOCK)
-    if block is None:
-        block = _blocks[i // _BLOCK] = _color_block(i // _BLOCK)
-    return block[i % _BLOCK]
+    _counter["i"] = i + 1
+    if i >= len(_colors):
+        while len(_colors) <= i:
+            _colors.extend(_color_block(len(_colors) // _BLOCK))
+    return _colors[i]
 
 
 def reset_palette() -> None:

@@ -141,7 +141,7 @@ def as_array(
 #: magnitude before a narrowing cast); bigger ones by min and max, which allocate nothing
 SMALL_CHECK_VALUES = 1 << 16
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
-_FLOAT32_MAX_SQUARED = _FLOAT32_MAX * _FLOAT32_MAX
+FLOAT32_MAX_SQUARED = _FLOAT32_MAX * _FLOAT32_MAX
 _FLOAT32, _FLOAT64 = np.dtype(np.float32), np.dtype(np.float64)
 
 
@@ -177,7 +177,7 @@ def _fits_float32(values: np.ndarray) -> bool:
     ``abs(values).max()`` for 300 values. NaN and inf make the sum fail the test, and a
     sum within range bounds every square. A sum beyond it (coordinates beyond ~1e19)
     answers False, and the caller's exact checks decide."""
-    return bool(sum_of_squares(values) <= _FLOAT32_MAX_SQUARED)
+    return bool(sum_of_squares(values) <= FLOAT32_MAX_SQUARED)
 
 
 #: arrays of at least this many values are cast by several threads (numpy's casts release
