@@ -42,10 +42,18 @@ def _color_block(b: int) -> list[tuple[float, float, float]]:
     return list(map(tuple, rgb.T.tolist()))
 
 
+#: the first colors are computed one at a time: a script showing a few structures does
+#: not wait for a block (its first one took ~130 us, numpy's first calls included)
+_ONE_BY_ONE = 8
+
+
 def next_unique_color() -> tuple[float, float, float]:
     """The next default structure color."""
     i = _counter["i"]
     _counter["i"] = i + 1
+    if i < _ONE_BY_ONE:
+        h0, s, v = _BASE_HSV
+        return colorsys.hsv_to_rgb((h0 + _van_der_corput(i)) % 1.0, s, v)
     if i >= len(_colors):
         while len(_colors) <= i:
             _colors.extend(_color_block(len(_colors) // _BLOCK))
