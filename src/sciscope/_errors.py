@@ -3,8 +3,9 @@
 With the default (True) every public call raises as usual. With False, an exception that
 escapes a public function or method is logged on the 'sciscope' logger (and printed to
 stderr when that logger has no handler) and the call returns None, as polyscope does.
-Only the outermost public call catches: nested public calls still raise to their caller,
-so internal code keeps its normal control flow.
+Only the outermost public call made while reporting is on catches: nested public calls
+still raise to their caller, so internal code keeps its normal control flow (a callback
+that turns reporting on inside a call, such as show(), has its own calls report).
 
 The wrapping is applied once, in ``sciscope/__init__.py``, to the module's functions and
 to the public methods of the structure and quantity classes (see :func:`wrap_public`).
@@ -57,6 +58,8 @@ def guard(func):
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any):
+        if _state["throw"]:  # the default: nothing to catch, so no depth to keep
+            return func(*args, **kwargs)
         depth = getattr(_depth, "n", 0)
         _depth.n = depth + 1
         try:

@@ -87,3 +87,25 @@ def test_switch_validates_its_argument():
 def test_wrapped_keeps_names_and_docs():
     assert ps.register_point_cloud.__name__ == "register_point_cloud"
     assert ps.PointCloud.set_radius.__doc__ == ps.PointCloud.set_radius.__wrapped__.__doc__
+
+
+def test_reporting_switched_on_inside_a_call_applies_to_the_calls_after_it(caplog):
+    """A callback run inside a public call (a UI callback inside show()) that turns
+    reporting on gets it for its own public calls."""
+    from sciscope._errors import guard
+
+    results = []
+
+    @guard
+    def outer():
+        ps.set_errors_throw_exceptions(False)
+        results.append(ps.register_point_cloud("p", [[0, 0, np.nan]]))
+        return "done"
+
+    try:
+        with caplog.at_level(logging.ERROR, logger="sciscope"):
+            assert outer() == "done"
+    finally:
+        ps.set_errors_throw_exceptions(True)
+    assert results == [None] and "'points'" in caplog.text
+    assert not ps.has_point_cloud("p")
