@@ -145,6 +145,26 @@ def test_closed_and_orientation_tests():
     assert not is_closed(np.concatenate([faces, faces[:1]]))  # a doubled triangle
 
 
+def test_sums_in_chunks_equal_the_whole_mesh_sums(monkeypatch):
+    """Closedness and volumes summed over chunks (cut small here: 13 of them) give the
+    whole-array results, the volumes bit for bit."""
+    from sciscope.render import hidden_side
+    from sciscope.structures import polygons
+
+    verts, faces = _sphere()
+    p = verts.astype(np.float32)
+    x, y, z = (p[faces[:, c]] for c in range(3))
+    cross = np.cross(y - x, z - x)
+    whole = (x[:, 0] * cross[:, 0]).astype(np.float64) + x[:, 1] * cross[:, 1] + \
+        x[:, 2] * cross[:, 2]
+    for module in (polygons, hidden_side):
+        monkeypatch.setattr(module, "VOLUME_CHUNK_TRIANGLES", 100)
+    np.testing.assert_array_equal(polygons.triangle_volumes(verts, faces), whole)
+    assert is_closed(faces) and not is_closed(faces[1:])
+    assert not is_closed(np.concatenate([faces, faces[:1]]))
+    assert orientation(faces, verts) == 1 and orientation(faces[:, ::-1], verts) == -1
+
+
 @pytest.mark.parametrize("inside_out", [False, True])
 def test_orientation_from_the_normals_volume_terms(inside_out):
     """The per-vertex terms kept with a mesh's normals judge each piece as the triangles
