@@ -66,8 +66,8 @@ class Options:
 
     def set(self, name: str, value: Any, *, user: bool = True) -> None:
         """Write one option; bump its tier's version when the value changes."""
-        metadata = _field_metadata(type(self))
-        if name not in metadata:
+        tier = _field_tiers(type(self)).get(name)
+        if tier is None:
             raise AttributeError(f"{type(self).__name__} has no option '{name}'")
         old = getattr(self, name)
         if user:
@@ -75,7 +75,7 @@ class Options:
         if _same(old, value):
             return
         setattr(self, name, value)
-        self._versions[metadata[name].get("tier", "uniform")] += 1
+        self._versions[tier] += 1
 
     def set_passive(self, name: str, value: Any) -> None:
         """Change a default only if the user never set this option."""
@@ -109,7 +109,26 @@ def _field_metadata(cls: type) -> dict[str, Any]:
     return {f.name: f.metadata for f in dataclasses.fields(cls)}
 
 
+@functools.cache
+def _field_tiers(cls: type) -> dict[str, str]:
+    """Field name -> tier of an options class (looked up on every option write)."""
+    return {name: meta.get("tier", "uniform") for name, meta in _field_metadata(cls).items()}
+
+
+#: option values whose == is a plain bool
+_PLAIN = frozenset((bool, int, float, str, type(None)))
+
+
 def _same(a: Any, b: Any) -> bool:
+    kind = type(a)
+    if kind is type(b):  # the common case, asked on every option write
+        if kind in _PLAIN:
+            return a == b
+        if kind is tuple:
+            try:
+                return bool(a == b)
+            except (ValueError, TypeError):  # an element compares elementwise (an array)
+                return a is b
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         # Elementwise == has no truth value; compare whole arrays (shape and values).
         a_arr, b_arr = np.asarray(a), np.asarray(b)
