@@ -65,6 +65,24 @@ def test_array_options_compare_by_value():
     assert o.version("uniform") == 3
 
 
+def test_tuples_holding_arrays_and_nan_values_count_as_changed():
+    """A tuple whose elements compare elementwise is the same only as the same object;
+    NaN never equals itself, so writing it again bumps the version."""
+    o = _Opts()
+    pair = (np.zeros(3), np.ones(3))
+    o.set("color", pair)
+    o.set("color", pair)
+    assert o.version("uniform") == 1
+    o.set("color", (np.zeros(3), np.ones(3)))
+    assert o.version("uniform") == 2
+    o.set("count", float("nan"))
+    o.set("count", float("nan"))
+    assert o.version("data") == 2
+    o.set("count", 2)
+    o.set("count", 2.0)  # another type, the same value
+    assert o.version("data") == 3
+
+
 def test_mutable_defaults_are_not_shared():
     a, b = _Opts(), _Opts()
     a.items.append(3)
