@@ -158,7 +158,7 @@ def test_sums_in_chunks_equal_the_whole_mesh_sums(monkeypatch):
     whole = (x[:, 0] * cross[:, 0]).astype(np.float64) + x[:, 1] * cross[:, 1] + \
         x[:, 2] * cross[:, 2]
     for module in (polygons, hidden_side):
-        monkeypatch.setattr(module, "VOLUME_CHUNK_TRIANGLES", 100)
+        monkeypatch.setattr(module, "SUM_CHUNK_TRIANGLES", 100)
     np.testing.assert_array_equal(polygons.triangle_volumes(verts, faces), whole)
     assert is_closed(faces) and not is_closed(faces[1:])
     assert not is_closed(np.concatenate([faces, faces[:1]]))

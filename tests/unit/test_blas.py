@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sciscope.core import blas
-from sciscope.core.validation import _fits_float32
+from sciscope.core.validation import fits_float32
 
 
 @pytest.mark.parametrize("size", [0, 1, blas.CHUNK_VALUES, blas.CHUNK_VALUES + 1, 30_001, 65_536])
@@ -18,11 +18,11 @@ def test_sum_of_squares_matches_vdot(size):
 
 def test_a_bad_value_in_a_late_chunk_fails_the_range_check():
     values = np.ones((20_000, 3))
-    assert _fits_float32(values)
+    assert fits_float32(values)
     for bad in (np.nan, np.inf, -np.inf, 1e300):
         spoiled = values.copy()
         spoiled[-1, 2] = bad
-        assert not _fits_float32(spoiled)
+        assert not fits_float32(spoiled)
 
 
 @pytest.mark.parametrize("rows", [0, 5, 131_040, 131_041, 300_000])

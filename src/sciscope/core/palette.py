@@ -54,9 +54,8 @@ def next_unique_color() -> tuple[float, float, float]:
     if i < _ONE_BY_ONE:
         h0, s, v = _BASE_HSV
         return colorsys.hsv_to_rgb((h0 + _van_der_corput(i)) % 1.0, s, v)
-    if i >= len(_colors):
-        while len(_colors) <= i:
-            _colors.extend(_color_block(len(_colors) // _BLOCK))
+    while len(_colors) <= i:
+        _colors.extend(_color_block(len(_colors) // _BLOCK))
     return _colors[i]
 
 

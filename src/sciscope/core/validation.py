@@ -141,7 +141,7 @@ def as_array(
 #: magnitude before a narrowing cast); bigger ones by min and max, which allocate nothing
 SMALL_CHECK_VALUES = 1 << 16
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
-FLOAT32_MAX_SQUARED = _FLOAT32_MAX * _FLOAT32_MAX
+_FLOAT32_MAX_SQUARED = _FLOAT32_MAX * _FLOAT32_MAX
 _FLOAT32, _FLOAT64 = np.dtype(np.float32), np.dtype(np.float64)
 
 
@@ -158,7 +158,7 @@ def _short_float_cast(values: Any, shape: Sequence, target: np.dtype, finite: bo
     for have, want in zip(values.shape, shape, strict=False):  # ndim is tested above
         if not (want is None or have == want or (type(want) is tuple and have in want)):
             return None
-    if not _fits_float32(values):
+    if not fits_float32(values):
         return None
     return values.astype(_FLOAT32, order="C")
 
@@ -166,18 +166,18 @@ def _short_float_cast(values: Any, shape: Sequence, target: np.dtype, finite: bo
 def _fits(src: np.ndarray, target: np.dtype) -> bool:
     """Whether a float array is finite and within the range of a narrower ``target``."""
     if src.dtype is _FLOAT64 and target is _FLOAT32:
-        return _fits_float32(src)
+        return fits_float32(src)
     return bool(np.abs(src).max() <= np.finfo(target).max)  # False for NaN too
 
 
-def _fits_float32(values: np.ndarray) -> bool:
+def fits_float32(values: np.ndarray) -> bool:
     """Whether every value of a float64 array is finite and within float32's range.
 
     By the sum of squares: one BLAS pass with no temporary, three times as fast as
     ``abs(values).max()`` for 300 values. NaN and inf make the sum fail the test, and a
     sum within range bounds every square. A sum beyond it (coordinates beyond ~1e19)
     answers False, and the caller's exact checks decide."""
-    return bool(sum_of_squares(values) <= FLOAT32_MAX_SQUARED)
+    return bool(sum_of_squares(values) <= _FLOAT32_MAX_SQUARED)
 
 
 #: arrays of at least this many values are cast by several threads (numpy's casts release

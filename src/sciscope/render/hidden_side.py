@@ -15,7 +15,7 @@ import numpy as np
 
 from ..core.bounds import column_min_max
 from ..core.validation import cast_threads
-from ..structures.polygons import VOLUME_CHUNK_TRIANGLES, triangle_volumes
+from ..structures.polygons import SUM_CHUNK_TRIANGLES, triangle_volumes
 
 
 def is_closed(triangles: np.ndarray) -> bool:
@@ -34,9 +34,9 @@ def is_closed(triangles: np.ndarray) -> bool:
     r = np.random.default_rng(0x51C5C09E).integers(0, 2**63, size=n, dtype=np.uint64)
     total = np.uint64(0)
     with np.errstate(over="ignore"):
-        # In chunks, for the reason of polygons.VOLUME_CHUNK_TRIANGLES (4.9 -> 2.9 ms at 327k).
-        for start in range(0, t.shape[0], VOLUME_CHUNK_TRIANGLES):
-            part = t[start:start + VOLUME_CHUNK_TRIANGLES]
+        # In chunks (see polygons.SUM_CHUNK_TRIANGLES): 4.9 -> 2.9 ms at 327k faces.
+        for start in range(0, t.shape[0], SUM_CHUNK_TRIANGLES):
+            part = t[start:start + SUM_CHUNK_TRIANGLES]
             r0, r1, r2 = (r[part[:, c]] for c in range(3))
             total += (np.sum(r0 * r1 * (r1 - r0), dtype=np.uint64)
                       + np.sum(r1 * r2 * (r2 - r1), dtype=np.uint64)

@@ -7,25 +7,23 @@ from typing import Any
 
 import numpy as np
 
-from ..core.blas import CHUNK_VALUES
 from ..core.options import Scaled, option
 from ..core.palette import next_unique_color
 from ..core.typing import PointRenderMode
 from ..core.validation import (
-    FLOAT32_MAX_SQUARED,
+    SMALL_CHECK_VALUES,
     as_array,
     check_bool,
     check_enum,
     check_gpu_buffer_bytes,
     check_name,
+    fits_float32,
 )
 from .radius import RadiusMethods
 from .structure import Structure, StructureOptions
 
 DEFAULT_POINT_RADIUS = 0.005
 _FLOAT32, _FLOAT64 = np.dtype(np.float32), np.dtype(np.float64)
-#: positions checked by one product (under OpenBLAS's threshold for splitting a dot)
-SMALL_POSITIONS = CHUNK_VALUES // 3
 
 
 def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray:
@@ -35,12 +33,11 @@ def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray
         # float64 (n, 3): one size check, and the cast makes the structure its own copy.
         n = values.shape[0]
         check_gpu_buffer_bytes(name, n * 12)
-        if 0 < n <= SMALL_POSITIONS and (count is None or n == count):
-            # A small cloud's whole check: finite and within float32's range (see
-            # validation._fits_float32), with no general checks around it.
-            flat = values.ravel()
-            if flat.dot(flat) <= FLOAT32_MAX_SQUARED:
-                return values.astype(_FLOAT32, order="C")
+        if 0 < 3 * n <= SMALL_CHECK_VALUES and (count is None or n == count) and \
+                fits_float32(values):
+            # A small cloud's whole check (finite, within float32's range), with none of
+            # as_array's general ones around it.
+            return values.astype(_FLOAT32, order="C")
         return as_array(name, values, (None, 3), _FLOAT32, count=count)
     if isinstance(values, np.ndarray) and values.ndim == 2:  # before converting anything
         check_gpu_buffer_bytes(name, values.shape[0] * 12)

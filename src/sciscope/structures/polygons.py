@@ -164,10 +164,11 @@ def coordinate_columns(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, n
     return tuple(np.ascontiguousarray(p[:, c]) for c in range(3))
 
 
-#: triangles a chunk of :func:`triangle_volumes` holds: its temporaries (~100 KiB each)
-#: are reused from the allocator's free lists, where whole-mesh ones are new memory that
-#: costs a page fault per 4 KiB on first touch (a 327k-face sphere: 6.9 -> 2.7 ms)
-VOLUME_CHUNK_TRIANGLES = 32768
+#: triangles a chunk of a whole-mesh sum holds (:func:`triangle_volumes`,
+#: hidden_side.is_closed): its temporaries (~100 KiB each) are reused from the allocator's
+#: free lists, where whole-mesh ones are new memory that costs a page fault per 4 KiB on
+#: first touch (a 327k-face sphere's volumes: 6.9 -> 2.7 ms)
+SUM_CHUNK_TRIANGLES = 32768
 
 
 def triangle_volumes(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
@@ -176,8 +177,8 @@ def triangle_volumes(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray
     columns = coordinate_columns(positions)
     t = np.asarray(triangles)
     out = np.empty(t.shape[0])
-    for start in range(0, t.shape[0], VOLUME_CHUNK_TRIANGLES):
-        part = slice(start, start + VOLUME_CHUNK_TRIANGLES)
+    for start in range(0, t.shape[0], SUM_CHUNK_TRIANGLES):
+        part = slice(start, start + SUM_CHUNK_TRIANGLES)
         _, (x0, y0, z0), (cx, cy, cz) = _cross_of_columns(columns, t[part])
         volume = out[part]
         np.multiply(x0, cx, out=volume)
