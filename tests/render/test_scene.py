@@ -42,6 +42,20 @@ def test_ground_plane_fades_out_seen_from_below(offscreen_128):
     assert just_below <= 40 and below <= 40  # from below only the points show
 
 
+def test_ground_moves_with_its_height_in_a_still_view(offscreen_128):
+    """The ground's uniform, kept while nothing it depends on changes, follows its height."""
+    ps.register_point_cloud("p", np.array([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
+    ps.look_at((0.0, 1.0, 4.0), (0.0, 0.0, 0.0))
+    ps.set_ground_plane_height(-0.5)
+    first = ps.screenshot_to_buffer(transparent_bg=True)
+    ps.set_ground_plane_height(-2.0)
+    lower = ps.screenshot_to_buffer(transparent_bg=True)
+    ps.set_ground_plane_height(-0.5)
+    again = ps.screenshot_to_buffer(transparent_bg=True)
+    assert (first[..., 3] > 0).sum() > (lower[..., 3] > 0).sum() + 500  # farther below
+    np.testing.assert_array_equal(again, first)
+
+
 def test_ground_height_rules():
     ps.register_point_cloud("p", np.array([[0.0, -2.0, 0.0], [0.0, 1.0, 0.0]]))
     ls = ps.get_length_scale()

@@ -62,8 +62,9 @@ class Engine:
         tex = self._offscreen_target(w, h)
         view, direct = self._offscreen_views
         self.frame_graph.render(scene, view, OFFSCREEN_FORMAT, w, h, transparent_bg, ui=ui,
-                                direct_target=direct)
-        return self.reader.read(tex, w, h)
+                                direct_target=direct,
+                                then=lambda encoder: self.reader.encode_copy(encoder, tex, w, h))
+        return self.reader.take(w, h)
 
 
 _engine: Engine | None = None

@@ -6,6 +6,7 @@ The window, the notebook widget, ``screenshot()`` and headless runs all call
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -98,7 +99,8 @@ class FrameGraph:
         self.peel = PeelPass(device, shared)
         #: pick id -> renderer, rebuilt every frame (0 is the background)
         self.pick_table: dict[int, StructureRenderer] = {}
-        self._targets: tuple[int, int, wgpu.GPUTexture, wgpu.GPUTexture] | None = None
+        #: (width, height, color, depth, and a view of each) of the scene pass
+        self._targets: tuple | None = None
         self.frames_rendered = 0
         self.bundles: dict = {}  # the opaque draws' render bundle (draw_renderers)
         self.point_batches = PointBatches(device, shared)  # small plain clouds, one draw
@@ -117,7 +119,8 @@ class FrameGraph:
                 label="scene depth", size=(width, height, 1), format=DEPTH_FORMAT,
                 usage=TU.RENDER_ATTACHMENT | TU.TEXTURE_BINDING | TU.COPY_SRC,  # copy: peel
             )
-            self._targets = (width, height, color, depth)
+            self._targets = (width, height, color, depth, color.create_view(),
+                             depth.create_view())
         return self._targets[2], self._targets[3]
 
     # --- renderers --------------------------------------------------------------------
@@ -203,7 +206,8 @@ class FrameGraph:
     # --- the frame ----------------------------------------------------------------------
     def render(self, scene: Scene, target: wgpu.GPUTextureView, target_format: str,
                width: int, height: int, transparent_bg: bool = False,
-               ui: Any = None, direct_target: wgpu.GPUTextureView | None = None) -> None:
+               ui: Any = None, direct_target: wgpu.GPUTextureView | None = None,
+               then: Callable[[wgpu.GPUCommandEncoder], None] | None = None) -> None:
         """Draw the scene into ``target`` (``width`` x ``height`` pixels).
 
         ``ui`` (sciscope.ui's layer, or None) builds its frame before the scene is read,
@@ -213,17 +217,19 @@ class FrameGraph:
         an opaque background without SSAA, SSAO, a gamma power or anything translucent
         draws its scene pass into it, over the background, each fragment tone mapped in
         its shader, and leaves the composite pass out.
+        ``then``: records more commands after the frame's, in its submit (a readback).
         """
         if ui is not None:
             ui.prepare(width, height)
         # Big uploads of the sync below copy on the cast threads while the frame is recorded.
         with overlapped_writes():
             self._render(scene, target, target_format, width, height, transparent_bg, ui,
-                         direct_target)
+                         direct_target, then)
 
     def _render(self, scene: Scene, target: wgpu.GPUTextureView, target_format: str,
                 width: int, height: int, transparent_bg: bool, ui: Any,
-                direct_target: wgpu.GPUTextureView | None) -> None:
+                direct_target: wgpu.GPUTextureView | None,
+                then: Callable[[wgpu.GPUCommandEncoder], None] | None = None) -> None:
         scene.prepare_camera()
         ssaa = int(scene.options.ssaa_factor)
         sw, sh = width * ssaa, height * ssaa
@@ -282,7 +288,8 @@ class FrameGraph:
             encode_compute = getattr(r, "encode_compute", None)
             if encode_compute is not None:
                 encode_compute(encoder, frame)
-        rpass = begin_cleared_pass(encoder, color, depth,
+        views = self._targets[4:]  # made once with the targets
+        rpass = begin_cleared_pass(encoder, color if direct else views[0], views[1],
                                    clear=background_clear(scene) if direct else None)
         draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
         if draw_scene:
@@ -315,6 +322,8 @@ class FrameGraph:
         self.gpu_timer.end(encoder)
         if ui is not None:
             ui.encode(encoder, target, target_format, width, height)
+        if then is not None:
+            then(encoder)
         self._submit(encoder)
         self.frames_rendered += 1
 

@@ -8,6 +8,8 @@ so transparent structures in front of or behind its translucent parts blend in o
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import wgpu
 
@@ -32,6 +34,8 @@ class GroundRenderer:
             layout=self.layout, entries=[{"binding": 0, "resource": {"buffer": self.uniform}}]
         )
         self._pipelines: dict[tuple[bool, int], wgpu.GPURenderPipeline] = {}
+        self._uniform_key: tuple | None = None
+        self._uniform_data = b""
 
     def _get_pipeline(self, peel: bool, mode: int, color_format: str,
                       soon: bool = False) -> wgpu.GPURenderPipeline:
@@ -62,15 +66,31 @@ class GroundRenderer:
         self.draw(rpass, frame)
 
     def draw(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
+        write_if_changed(self.device, self.uniform, self._uniform_bytes(frame))
+        mode = GROUND_MODE_CODES[frame.scene.options.ground_plane_mode]
+        rpass.set_pipeline(self._get_pipeline(frame.peel, mode, frame.color_format))
+        rpass.set_bind_group(0, frame.camera_bind_group)
+        rpass.set_bind_group(1, self.bind_group)
+        rpass.set_bind_group(2, self.effects.bind_group)
+        rpass.draw(6)
+
+    def _uniform_bytes(self, frame) -> bytes:
+        """The ground uniform of this frame, made again only when what it depends on
+        changed (a still view's frames reuse it)."""
         scene = frame.scene
         low, high, ls = scene.extents()
-        up = axis_vector(scene.camera.up_dir)
+        o = scene.options
+        eye = scene.camera.position
+        light = self.effects.light_view_proj
+        key = (low.tobytes(), high.tobytes(), ls, scene.camera.up_dir, scene.ground_height(),
+               o.shadow_darkness, o.shadow_blur_iters, light.tobytes(), eye.tobytes(),
+               frame.length_scale)
+        if key == self._uniform_key:
+            return self._uniform_data
+        up, axis_u, axis_v = _plane_axes(scene.camera.up_dir)
         center = 0.5 * (low + high)
-        height = scene.ground_height()
+        height = key[4]
         center = center - np.dot(center, up) * up + height * up
-        # Two in-plane axes: the non-up world axes, in a right-handed order.
-        axis_u = np.roll(np.abs(up), 1) if up.sum() > 0 else np.roll(np.abs(up), 1)
-        axis_v = np.cross(up, axis_u)
         u = GROUND.new()
         u["center"] = (*center, 1.0)
         u["axis_u"] = (*axis_u, 0.0)
@@ -78,22 +98,24 @@ class GroundRenderer:
         u["normal"] = (*up, 0.0)
         u["tile_size"] = 0.5 * ls
         u["extent"] = 4.5 * ls
-        effects = self.effects
-        mode = GROUND_MODE_CODES[scene.options.ground_plane_mode]
-        u["shadow_darkness"] = scene.options.shadow_darkness
-        u["blur_iters"] = scene.options.shadow_blur_iters
+        u["shadow_darkness"] = o.shadow_darkness
+        u["blur_iters"] = o.shadow_blur_iters
         u["reflection_weight"] = REFLECTION_WEIGHT
-        u["light_view_proj"] = effects.light_view_proj.T
+        u["light_view_proj"] = light.T
         # The same for every pixel: made here, not in each fragment (a CPU rasterizer
         # evaluates uniform expressions per pixel; 1.7 ms of a 720p frame on lavapipe).
-        eye_height = float(np.dot(scene.camera.position - center, up)) / frame.length_scale
+        eye_height = float(np.dot(eye - center, up)) / frame.length_scale
         u["view_fade"] = _smoothstep(0.0, 0.1, eye_height)
-        write_if_changed(self.device, self.uniform, u.tobytes())
-        rpass.set_pipeline(self._get_pipeline(frame.peel, mode, frame.color_format))
-        rpass.set_bind_group(0, frame.camera_bind_group)
-        rpass.set_bind_group(1, self.bind_group)
-        rpass.set_bind_group(2, effects.bind_group)
-        rpass.draw(6)
+        self._uniform_key, self._uniform_data = key, u.tobytes()
+        return self._uniform_data
+
+
+@functools.cache
+def _plane_axes(up_dir: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The up vector and two in-plane axes (the non-up world axes, right-handed)."""
+    up = axis_vector(up_dir)
+    axis_u = np.roll(np.abs(up), 1)
+    return up, axis_u, np.cross(up, axis_u)
 
 
 def _smoothstep(edge0: float, edge1: float, x: float) -> float:

@@ -23,6 +23,15 @@ class TextureReader:
 
     def read(self, texture: wgpu.GPUTexture, width: int, height: int) -> np.ndarray:
         """A new array holding ``texture``'s pixels (4 bytes each), rows from the top."""
+        encoder = self.device.create_command_encoder(label="readback")
+        self.encode_copy(encoder, texture, width, height)
+        self.device.queue.submit([encoder.finish()])
+        return self.take(width, height)
+
+    def encode_copy(self, encoder: wgpu.GPUCommandEncoder, texture: wgpu.GPUTexture,
+                    width: int, height: int) -> None:
+        """Record the copy of ``texture`` into the kept buffer (at the end of a frame's own
+        commands: one submit less); :meth:`take` then reads it, once submitted."""
         row = -(-width * 4 // ROW_ALIGN) * ROW_ALIGN
         size = row * height
         if self._buffer is None or self._buffer.size < size:
@@ -30,13 +39,17 @@ class TextureReader:
                 self._buffer.destroy()
             self._buffer = self.device.create_buffer(
                 label="readback", size=size, usage=BU.COPY_DST | BU.MAP_READ)
-        encoder = self.device.create_command_encoder(label="readback")
         encoder.copy_texture_to_buffer(
             {"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
             {"buffer": self._buffer, "offset": 0, "bytes_per_row": row,
              "rows_per_image": height},
             (width, height, 1))
-        self.device.queue.submit([encoder.finish()])
+
+    def take(self, width: int, height: int) -> np.ndarray:
+        """The pixels of the copy :meth:`encode_copy` recorded, once its commands are
+        submitted: a new (height, width, 4) array."""
+        row = -(-width * 4 // ROW_ALIGN) * ROW_ALIGN
+        size = row * height
         self._buffer.map_sync("read", 0, size)
         try:
             mapped = np.frombuffer(self._buffer.read_mapped(0, size, copy=False), np.uint8)

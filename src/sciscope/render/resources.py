@@ -274,18 +274,20 @@ def write_if_changed(device: wgpu.GPUDevice, buffer: wgpu.GPUBuffer, data: bytes
 
 
 def begin_cleared_pass(encoder, color: wgpu.GPUTexture | wgpu.GPUTextureView,
-                       depth: wgpu.GPUTexture, depth_store: str = "store",
+                       depth: wgpu.GPUTexture | wgpu.GPUTextureView, depth_store: str = "store",
                        clear: tuple | None = None) -> wgpu.GPURenderPassEncoder:
-    """A render pass that clears ``color`` (a texture or a view) to ``clear`` (default
-    transparent black) and ``depth`` to 1."""
+    """A render pass that clears ``color`` to ``clear`` (default transparent black) and
+    ``depth`` to 1 (each a texture or a view)."""
     view = color if isinstance(color, wgpu.GPUTextureView) else color.create_view()
+    if not isinstance(depth, wgpu.GPUTextureView):
+        depth = depth.create_view()
     return encoder.begin_render_pass(
         color_attachments=[{
             "view": view, "load_op": "clear", "store_op": "store",
             "clear_value": clear or (0.0, 0.0, 0.0, 0.0),
         }],
         depth_stencil_attachment={
-            "view": depth.create_view(), "depth_load_op": "clear",
+            "view": depth, "depth_load_op": "clear",
             "depth_store_op": depth_store, "depth_clear_value": 1.0,
         },
     )
