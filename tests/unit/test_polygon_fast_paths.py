@@ -46,3 +46,17 @@ def test_vertex_normals_match_a_per_triangle_loop():
     got = vertex_normals(pos, tris.astype(np.uint32))
     assert got.dtype == np.float32
     assert np.abs(got - expect).max() < 1e-4
+
+
+def test_unpadded_face_arrays_read_as_the_padded_path_reads_them():
+    """A face array without -1 padding skips the masks; the polygons are the same as
+    those of the padded path, where one padded row forces the masks."""
+    rng = np.random.default_rng(3)
+    for k in (3, 4):
+        faces = rng.integers(0, 30, size=(25, k))
+        fast = read_faces(faces, 30)
+        padded = read_faces(np.c_[faces, np.full(25, -1)], 30)
+        assert fast.corner_vertex.dtype == np.uint32 and fast.face_start.dtype == np.int64
+        assert np.array_equal(fast.corner_vertex, padded.corner_vertex)
+        assert np.array_equal(fast.face_start, padded.face_start)
+        assert np.array_equal(fast.face_start, np.arange(0, 25 * k + 1, k))

@@ -121,7 +121,7 @@ def as_array(
                 raise ValueError(f"'{name}' must hold whole numbers, got fractional values")
         if arr.size and arr.min() < 0 and target.kind == "u":
             raise ValueError(f"'{name}' must not hold negative indices (min is {arr.min()})")
-        if arr.size and arr.max() > np.iinfo(target).max:
+        if arr.size and not np.can_cast(arr.dtype, target) and arr.max() > np.iinfo(target).max:
             raise ValueError(f"'{name}' holds an index too large for {target} ({arr.max()})")
     elif target.kind == "f":
         if arr.dtype.kind == "b":
