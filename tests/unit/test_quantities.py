@@ -230,7 +230,21 @@ def test_update_values(pc):
     assert q.data_version == v + 1
     with pytest.raises(ValueError, match="'values'"):
         q.update_values(np.ones(4))
+    with pytest.raises(ValueError, match="'values' must not hold inf"):
+        q.update_values([0.0, 1.0, np.inf, 2.0, 3.0])
     np.testing.assert_array_equal(q.values, 1.0)
+
+
+def test_scalar_range_with_and_without_missing_values(pc):
+    """The range of all-finite values comes from the check's own min and max; with NaN
+    (missing) values it comes from the finite ones."""
+    whole = pc.add_scalar_quantity("whole", [3.0, -1.0, 2.0, 0.5, 1.0])
+    missing = pc.add_scalar_quantity("missing", [3.0, np.nan, -1.0, np.nan, 1.0])
+    assert whole.data_range() == (-1.0, 3.0) == missing.data_range()
+    whole.update_values([4.0, 4.0, 5.0, 6.0, 4.5])
+    assert whole.data_range() == (4.0, 6.0)
+    none = pc.add_scalar_quantity("none", [np.nan] * 5)
+    assert none.data_range() == (-1.0, 1.0)
 
 
 def test_values_are_read_only_copies(pc):

@@ -70,6 +70,11 @@ def test_grid_shaped_values_flatten_fortran_order():
     assert np.array_equal(flat.values, q.values)
     cells = g.add_scalar_quantity("c", np.zeros((2, 3, 4)), defined_on="cells")
     assert cells.defined_on == "cells" and cells.values.shape == (24,)
+    as32 = g.add_scalar_quantity("f32", vals.astype(np.float32))
+    assert np.array_equal(as32.values, q.values)
+    with pytest.raises(ValueError, match="'values'"):  # beyond float32: no silent inf
+        g.add_scalar_quantity("big", np.full((3, 4, 5), 1e300))
+    assert "big" not in g.quantities
 
 
 def test_bad_values_leave_the_grid_unchanged():

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ..core.array_cache import derived
+from ..core.array_cache import derived, keep, kept
 from ..core.colormaps import DEFAULT_CMAP, check_colormap
 from ..core.options import Options, option
 from ..core.typing import ScalarDataType
@@ -61,9 +62,7 @@ class ScalarQuantity(Quantity):
     def __init__(self, structure, name: str, values: Any, defined_on: str, count: int,
                  datatype: str = "standard"):
         self.datatype = check_enum("datatype", datatype, ScalarDataType)
-        arr = as_array("values", values, (None,), np.float32, finite=False, count=count)
-        if np.isinf(arr).any():
-            raise ValueError("'values' must not hold inf (NaN marks missing values)")
+        arr = self._checked_values(values, count)
         if self.datatype == "categorical":
             finite = arr[np.isfinite(arr)]
             if finite.size and not np.all(finite == np.round(finite)):
@@ -73,6 +72,17 @@ class ScalarQuantity(Quantity):
         self.values.setflags(write=False)
         self.options.set("cmap", DEFAULT_CMAP[self.datatype], user=False)
         self.options.set("vminmax", self.data_range(), user=False)
+
+    def _checked_values(self, values: Any, count: int) -> np.ndarray:
+        """``values`` as float32, NaN allowed (missing), inf not. An array with every value
+        finite keeps its bounds for :meth:`data_range`, found by the same min and max."""
+        arr = as_array("values", values, (None,), np.float32, finite=False, count=count)
+        lo, hi = (float(arr.min()), float(arr.max())) if arr.size else (math.nan, math.nan)
+        if math.isfinite(lo) and math.isfinite(hi):
+            keep(self, "_bounds_cache", arr, (lo, hi))
+        elif np.isinf(arr).any():
+            raise ValueError("'values' must not hold inf (NaN marks missing values)")
+        return arr
 
     # --- range ------------------------------------------------------------------------
     def data_range(self) -> tuple[float, float]:
@@ -87,11 +97,12 @@ class ScalarQuantity(Quantity):
         return derived(self, "_range_cache", self.values, self._range_of)
 
     def _range_of(self, values: np.ndarray) -> tuple[float, float]:
-        finite = values[np.isfinite(values)]
-        if finite.size == 0:
-            lo, hi = -1.0, 1.0
+        bounds = kept(self, "_bounds_cache", values)
+        if bounds is not None:
+            lo, hi = bounds[1]
         else:
-            lo, hi = float(finite.min()), float(finite.max())
+            finite = values[np.isfinite(values)]
+            lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (-1.0, 1.0)
         eps = 1e-5
         mag = max(abs(lo), abs(hi))
         if mag < eps:
@@ -157,8 +168,7 @@ class ScalarQuantity(Quantity):
 
     def update_values(self, values: Any) -> None:
         """Replace the values in place (same element count); keeps the range."""
-        arr = as_array("values", values, (None,), np.float32, finite=False,
-                       count=self.values.shape[0])
+        arr = self._checked_values(values, self.values.shape[0])
         self.values = arr
         self.values.setflags(write=False)
         self.data_version += 1
