@@ -183,3 +183,101 @@ def test_big_update_overlapped_with_the_frame_is_drawn(offscreen_64, monkeypatch
     assert (before[..., 3] > 0).sum() > 500  # the cloud covers the middle of the view
     assert (after[..., 3] > 0).sum() == 0
     np.testing.assert_array_equal(back, before)
+
+
+@pytest.fixture
+def small_feeds(monkeypatch):
+    """Position updates of a few thousand points written by the update itself, in blocks
+    of 100 rows over the cast threads (as a million points are)."""
+    from sciscope.core import validation
+    from sciscope.render import renderer
+    from sciscope.structures import point_cloud
+
+    monkeypatch.setattr(renderer, "FEED_MIN_BYTES", 1024)
+    for module in (validation, point_cloud):  # no one-pass check of small float64 input
+        monkeypatch.setattr(module, "SMALL_CHECK_VALUES", 64)
+    monkeypatch.setattr(validation, "BLOCK_BYTES", 1200)
+    monkeypatch.setattr(validation, "PARALLEL_CAST_VALUES", 64)
+
+
+def _writes_to(queue_writes, buffer) -> int:
+    return sum(b is buffer for b in queue_writes)
+
+
+def test_update_fills_the_drawn_buffer_while_it_is_checked(offscreen_64, small_feeds,
+                                                           queue_writes):
+    ps.set_ground_plane_mode("none")
+    pts = np.random.default_rng(4).normal(size=(3000, 3)) * 0.3
+    pc = ps.register_point_cloud("cloud", pts)
+    ps.look_at((0, 0, 3), (0, 0, 0))
+    before = ps.screenshot_to_buffer()
+    renderer = get_engine().frame_graph.renderers[id(pc)]
+    buffer, uploads = renderer.positions, renderer.stats["data_uploads"]
+    queue_writes.clear()
+    pc.update_point_positions(pts + (100.0, 0.0, 0.0))  # out of view
+    assert _writes_to(queue_writes, buffer) == 30  # 3000 rows in blocks of 100
+    queue_writes.clear()
+    after = ps.screenshot_to_buffer()
+    assert _writes_to(queue_writes, buffer) == 0  # the frame had nothing left to write
+    pc.update_point_positions(pts)
+    back = ps.screenshot_to_buffer()
+    assert (before[..., 3] > 0).sum() > 500
+    assert (after[..., 3] > 0).sum() == 0
+    np.testing.assert_array_equal(back, before)
+    assert renderer.positions is buffer
+    assert renderer.stats["data_uploads"] == uploads + 2
+
+
+def test_rejected_update_leaves_the_old_points_drawn(offscreen_64, small_feeds, queue_writes):
+    """The blocks before a NaN reach the GPU buffer before the NaN is found; the frame
+    after the ValueError writes the old points back."""
+    ps.set_ground_plane_mode("none")
+    pts = np.random.default_rng(5).normal(size=(3000, 3)) * 0.3
+    pc = ps.register_point_cloud("cloud", pts)
+    ps.look_at((0, 0, 3), (0, 0, 0))
+    before = ps.screenshot_to_buffer()
+    buffer = get_engine().frame_graph.renderers[id(pc)].positions
+    moved = pts + (100.0, 0.0, 0.0)
+    moved[-1, 0] = np.nan
+    queue_writes.clear()
+    with pytest.raises(ValueError, match="new_positions"):
+        pc.update_point_positions(moved)
+    assert _writes_to(queue_writes, buffer) > 0  # blocks of the rejected array landed
+    np.testing.assert_array_equal(pc.points, pts.astype(np.float32))
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)
+
+
+def test_two_column_updates_and_removed_structures_skip_the_feed(offscreen_64, small_feeds):
+    ps.set_ground_plane_mode("none")
+    pts = np.random.default_rng(6).normal(size=(3000, 3)) * 0.3
+    pc = ps.register_point_cloud("cloud", pts)
+    ps.look_at((0, 1, 3), (0, 0, 0))
+    before = ps.screenshot_to_buffer()
+    pc.update_point_positions(pts[:, :2])  # padded with z = 0 after the check
+    flat = ps.screenshot_to_buffer()
+    pc.update_point_positions(pts)
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)
+    pc.update_point_positions(np.c_[pts[:, :2], np.zeros(3000)])  # the same, fed
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), flat)
+    assert not np.array_equal(flat, before)
+    ps.remove_all_structures()
+    pc.update_point_positions(pts)  # its renderer is gone: nothing to write into
+    np.testing.assert_array_equal(pc.points, pts.astype(np.float32))
+
+
+def test_curve_node_update_fills_the_drawn_buffer(offscreen_64, small_feeds, queue_writes):
+    ps.set_ground_plane_mode("none")
+    rng = np.random.default_rng(7)
+    nodes = np.cumsum(rng.normal(size=(3000, 3)) * 0.02, axis=0)
+    edges = np.c_[np.arange(2999), np.arange(1, 3000)]
+    cn = ps.register_curve_network("walk", nodes, edges)
+    ps.look_at((0, 0, 3), (0, 0, 0))
+    before = ps.screenshot_to_buffer()
+    buffer = get_engine().frame_graph.renderers[id(cn)].buffers["positions"]
+    queue_writes.clear()
+    cn.update_node_positions(nodes + 100.0)  # out of view
+    assert _writes_to(queue_writes, buffer) == 30
+    assert (ps.screenshot_to_buffer()[..., 3] > 0).sum() == 0
+    cn.update_node_positions(nodes)
+    assert (before[..., 3] > 0).sum() > 200
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)

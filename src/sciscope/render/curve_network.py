@@ -72,9 +72,10 @@ class CurveNetworkRenderer(StructureRenderer):
         self._node_values_key = None
         self._alpha = (None, None)  # (key, what the alpha buffer holds)
 
-    def _write(self, key: str, data: np.ndarray) -> None:
+    def _write(self, key: str, data: np.ndarray) -> wgpu.GPUBuffer:
         self.buffers[key] = write_storage(self.device, self.buffers[key], data,
                                           f"{self.structure.name} {key}")
+        return self.buffers[key]
 
     def _sync_radii(self, frame) -> None:
         cn: CurveNetwork = self.structure
@@ -121,10 +122,8 @@ class CurveNetworkRenderer(StructureRenderer):
 
     def sync(self, frame) -> None:
         cn: CurveNetwork = self.structure
-        if cn.data_version != self._data_version:
-            self._write("positions", cn.nodes)
-            self._data_version = cn.data_version
-            self.stats["data_uploads"] += 1
+        self.buffers["positions"] = self.sync_positions(
+            "nodes", self.buffers["positions"], lambda: self._write("positions", cn.nodes))
         self._sync_radii(frame)
         q = self.shown_quantity()
         self._sync_node_values(q)
