@@ -247,6 +247,32 @@ def test_rejected_update_leaves_the_old_points_drawn(offscreen_64, small_feeds, 
     np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)
 
 
+def test_failed_block_write_leaves_the_old_points_drawn(offscreen_64, small_feeds,
+                                                        monkeypatch):
+    """A write that fails in the middle of a fed update raises once every part has
+    stopped; the next frame draws the old points again."""
+    ps.set_ground_plane_mode("none")
+    pts = np.random.default_rng(8).normal(size=(3000, 3)) * 0.3
+    pc = ps.register_point_cloud("cloud", pts)
+    ps.look_at((0, 0, 3), (0, 0, 0))
+    before = ps.screenshot_to_buffer()
+    queue = get_engine().device.queue
+    real, calls = queue.write_buffer, []
+
+    def failing(buffer, *args):
+        calls.append(buffer)
+        if len(calls) == 7:
+            raise RuntimeError("write failed")
+        return real(buffer, *args)
+
+    monkeypatch.setattr(queue, "write_buffer", failing)
+    with pytest.raises(RuntimeError, match="write failed"):
+        pc.update_point_positions(pts + (100.0, 0.0, 0.0))
+    monkeypatch.setattr(queue, "write_buffer", real)
+    np.testing.assert_array_equal(pc.points, pts.astype(np.float32))
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), before)
+
+
 def test_two_column_updates_and_removed_structures_skip_the_feed(offscreen_64, small_feeds):
     ps.set_ground_plane_mode("none")
     pts = np.random.default_rng(6).normal(size=(3000, 3)) * 0.3

@@ -217,9 +217,13 @@ def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool, copy: bool = F
 
     if pool is None:
         return out, cast(slice(0, arr.shape[0]))
+    from concurrent.futures import wait as wait_futures
+
     step = -(-arr.shape[0] // workers)
-    parts = [slice(i, min(i + step, arr.shape[0])) for i in range(0, arr.shape[0], step)]
-    return out, all(list(pool.map(cast, parts)))
+    parts = [pool.submit(cast, slice(i, min(i + step, arr.shape[0])))
+             for i in range(0, arr.shape[0], step)]
+    wait_futures(parts)  # every part done before any error is raised: none writes on
+    return out, all([part.result() for part in parts])
 
 
 def _cast_blocks(src: np.ndarray, out: np.ndarray, rows: slice, same: bool, finite: bool,
