@@ -69,7 +69,6 @@ def as_array(
     finite: bool = True,
     count: int | None = None,
     copy: bool = False,
-    on_block: BlockReceiver | None = None,
 ) -> np.ndarray:
     """Convert ``values`` to a C-contiguous array of ``dtype`` and check its shape.
 
@@ -77,15 +76,10 @@ def as_array(
     allowed sizes. ``count`` fixes the first axis. Integer targets reject fractional
     and negative input; float targets reject NaN/inf when ``finite``. ``copy``: never
     return the caller's own memory (big float arrays are copied by the cast threads).
-    ``on_block``: for float targets, called with each block of rows of the result as
-    soon as it is converted and checked, ``on_block(block, first_row)``, on the cast
-    threads; the call may still raise for a later block.
     """
     target = np.dtype(dtype)
     short = _short_float_cast(values, shape, target, finite, count)
     if short is not None:
-        if on_block is not None:
-            on_block(short, 0)
         return short
     if values is None:
         raise TypeError(f"'{name}' must be an array, got None")
@@ -133,7 +127,7 @@ def as_array(
         if arr.dtype.kind == "b":
             raise TypeError(f"'{name}' must hold numbers, got booleans")
         # Check after the cast: finite float64 values can overflow float32 to inf.
-        out, all_finite = _cast_floats(arr, target, finite, copy, on_block)
+        out, all_finite = _cast_floats(arr, target, finite, copy)
         if not all_finite:
             if np.isfinite(arr).all():
                 raise ValueError(f"'{name}' holds values too large for {target}")
@@ -192,51 +186,19 @@ PARALLEL_CAST_VALUES = 1 << 20
 _cast_pool = None
 
 
-#: bytes of the result handed to an ``on_block`` receiver at a time: small enough that
-#: the block is still in the core's cache when the receiver copies it
-BLOCK_BYTES = 384 << 10
-
-#: ``on_block(block, first_row)`` of :func:`as_array`
-BlockReceiver = typing.Callable[[np.ndarray, int], None]
-
-
-def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool, copy: bool = False,
-                 on_block: BlockReceiver | None = None) -> tuple[np.ndarray, bool]:
+def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool,
+                 copy: bool = False) -> tuple[np.ndarray, bool]:
     """``arr`` as a C-contiguous ``target`` array (a new one when ``copy``), and whether
-    all of it is finite (True when ``finite`` is off); ``on_block``: see as_array."""
+    all of it is finite (True when ``finite`` is off)."""
     same = not copy and arr.dtype == target and arr.flags.c_contiguous
     out = arr if same else np.empty(arr.shape, target)
-    if arr.ndim == 0:
-        return out, _cast_part(arr, out, same, finite)
     pool, workers = cast_threads() if arr.size >= PARALLEL_CAST_VALUES else (None, 1)
-
-    def cast(rows: slice) -> bool:
-        if on_block is None:
-            return _cast_part(arr[rows], out[rows], same, finite)
-        return _cast_blocks(arr, out, rows, same, finite, on_block)
-
-    if pool is None:
-        return out, cast(slice(0, arr.shape[0]))
-    from concurrent.futures import wait as wait_futures
-
+    if arr.ndim == 0 or pool is None:
+        return out, _cast_part(arr, out, same, finite)
     step = -(-arr.shape[0] // workers)
-    parts = [pool.submit(cast, slice(i, min(i + step, arr.shape[0])))
-             for i in range(0, arr.shape[0], step)]
-    wait_futures(parts)  # every part done before any error is raised: none writes on
-    return out, all([part.result() for part in parts])
-
-
-def _cast_blocks(src: np.ndarray, out: np.ndarray, rows: slice, same: bool, finite: bool,
-                 on_block: BlockReceiver) -> bool:
-    """:func:`_cast_part` over ``rows`` a block at a time, each checked block handed to
-    ``on_block``; stops at the first block that fails its check."""
-    step = max(1, BLOCK_BYTES // max(1, out.itemsize * (out.size // max(1, out.shape[0]))))
-    for first in range(rows.start, rows.stop, step):
-        block = slice(first, min(first + step, rows.stop))
-        if not _cast_part(src[block], out[block], same, finite):
-            return False
-        on_block(out[block], first)
-    return True
+    parts = [slice(i, i + step) for i in range(0, arr.shape[0], step)]
+    return out, all(list(pool.map(lambda rows: _cast_part(arr[rows], out[rows], same, finite),
+                                  parts)))
 
 
 def _cast_part(src: np.ndarray, out: np.ndarray, same: bool, finite: bool) -> bool:

@@ -72,10 +72,9 @@ class CurveNetworkRenderer(StructureRenderer):
         self._node_values_key = None
         self._alpha = (None, None)  # (key, what the alpha buffer holds)
 
-    def _write(self, key: str, data: np.ndarray) -> wgpu.GPUBuffer:
+    def _write(self, key: str, data: np.ndarray) -> None:
         self.buffers[key] = write_storage(self.device, self.buffers[key], data,
                                           f"{self.structure.name} {key}")
-        return self.buffers[key]
 
     def _sync_radii(self, frame) -> None:
         cn: CurveNetwork = self.structure
@@ -122,8 +121,10 @@ class CurveNetworkRenderer(StructureRenderer):
 
     def sync(self, frame) -> None:
         cn: CurveNetwork = self.structure
-        self.buffers["positions"] = self.sync_positions(
-            "nodes", self.buffers["positions"], lambda: self._write("positions", cn.nodes))
+        if cn.data_version != self._data_version:
+            self._write("positions", cn.nodes)
+            self._data_version = cn.data_version
+            self.stats["data_uploads"] += 1
         self._sync_radii(frame)
         q = self.shown_quantity()
         self._sync_node_values(q)

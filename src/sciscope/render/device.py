@@ -114,11 +114,6 @@ def request_device_in_background() -> None:
     _pending.start()
 
 
-def current_device() -> wgpu.GPUDevice | None:
-    """The shared device if it exists (None before the first and after a reset)."""
-    return _current.device if _current is not None else None
-
-
 def get_device() -> DeviceInfo:
     """The shared device, created on first use with the limits sciscope relies on (or
     taken from :func:`request_device_in_background`)."""

@@ -48,6 +48,7 @@ class PointCloudRenderer(StructureRenderer):
         self.group_layout = self.shared.bind_layout("point cloud", _GROUP_ENTRIES)
         self.positions: wgpu.GPUBuffer | None = None
         self.radii: wgpu.GPUBuffer | None = None
+        self._data_version = -1
         self._radii_key = None
         self._matcap_baked = False
         #: (first point, point count, group 1, group 2) per draw when split, else []
@@ -56,8 +57,10 @@ class PointCloudRenderer(StructureRenderer):
 
     def sync(self, frame) -> None:
         pc: PointCloud = self.structure
-        self.positions = self.sync_positions("points", self.positions, lambda: write_storage(
-            self.device, self.positions, pc.points, pc.name))
+        if pc.data_version != self._data_version:
+            self.positions = write_storage(self.device, self.positions, pc.points, pc.name)
+            self._data_version = pc.data_version
+            self.stats["data_uploads"] += 1
         radii = pc.point_radii(frame.length_scale)
         rq = pc.options.radius_quantity
         radii_key = (rq, pc.quantities[rq].data_version if rq in pc.quantities else -1,

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable
 from concurrent.futures import Future
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -18,7 +17,7 @@ from . import pipeline_builds
 from .class_table import ClassTable
 from .layout import STRUCTURE
 from .quantity import QuantityBinding, quantity_constants
-from .resources import BufferFeed, create_uniform, write_if_changed
+from .resources import create_uniform, write_if_changed
 
 if TYPE_CHECKING:
     from .frame import FrameContext
@@ -58,10 +57,6 @@ def overlay_pipeline(device: wgpu.GPUDevice, label: str, layout, module, constan
 
 
 _RENDERERS = ClassTable("renderer")
-
-#: position buffers of at least this many bytes are written by the updates themselves
-#: (resources.BufferFeed); a smaller one costs the frame less as one write than in blocks
-FEED_MIN_BYTES = 4 << 20
 #: class decorator: use this renderer for a structure class and its subclasses
 register_renderer = _RENDERERS.register
 
@@ -107,32 +102,6 @@ class StructureRenderer:
     # --- protocol -----------------------------------------------------------------------
     def sync(self, frame: FrameContext) -> None:
         raise NotImplementedError
-
-    _data_version = -1  # the structure data version the position buffer holds
-    _feed: BufferFeed | None = None
-
-    def sync_positions(self, array: str, buffer: wgpu.GPUBuffer | None,
-                       write: Callable[[], wgpu.GPUBuffer]) -> wgpu.GPUBuffer:
-        """The buffer that draws the structure's ``array`` of positions, brought to its
-        data version: as it is when an update already wrote it through this renderer's
-        feed (resources.BufferFeed), else by ``write()`` (which returns the buffer, maybe
-        a new one). A big array's feed then waits for the next update."""
-        structure = self.structure
-        if self._feed is not None:
-            fed = self._feed.written(buffer)
-            if fed is not None:
-                self._data_version = fed
-                self.stats["data_uploads"] += fed >= 0
-        if structure.data_version != self._data_version:
-            buffer = write()
-            self._data_version = structure.data_version
-            self.stats["data_uploads"] += 1
-        if buffer.size >= FEED_MIN_BYTES:
-            if self._feed is None:
-                self._feed = BufferFeed(self.device)
-                structure.attach_feed(array, self._feed)
-            self._feed.buffer = buffer
-        return buffer
 
     def draw(self, pass_kind: str, rpass: wgpu.GPURenderPassEncoder, frame: FrameContext):
         raise NotImplementedError
@@ -312,8 +281,6 @@ class StructureRenderer:
         for d in self.drawers.values():
             d.release()
         self.drawers = {}
-        if self._feed is not None:  # updates write into no destroyed buffer
-            self._feed.buffer = None
         for value in list(vars(self).values()):
             if isinstance(value, wgpu.GPUBuffer):
                 value.destroy()

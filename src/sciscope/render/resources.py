@@ -99,49 +99,6 @@ def write_buffer(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer, raw: np.ndarray) -
         _overlapped[buf] = parts
 
 
-class BufferFeed:
-    """Fills the GPU buffer a renderer draws a structure's array from while the structure
-    checks new values of it (Structure.attach_feed): each block is written from the cast
-    thread that has just converted and checked it, so the copy into the queue's staging
-    memory reads it from that core's cache, and the next frame has nothing to upload."""
-
-    def __init__(self, device: wgpu.GPUDevice):
-        self.device = device
-        #: the buffer to fill: set by the renderer, None while it has none of the size
-        self.buffer: wgpu.GPUBuffer | None = None
-        self._written: wgpu.GPUBuffer | None = None  # since the renderer last asked
-        self._version: int | None = None
-
-    def open(self, nbytes: int):
-        buf = self.buffer
-        if buf is None or buf.size != max(MIN_BUFFER, (nbytes + 3) // 4 * 4):
-            return None
-        from .device import current_device
-
-        if current_device() is not self.device:  # after a device reset
-            return None
-        if _overlapped and buf in _overlapped:  # a frame's write to it lands first
-            finish_writes()
-        self._written, self._version = buf, None
-        write = self.device.queue.write_buffer
-
-        def receive(block: np.ndarray, first_row: int) -> None:
-            write(buf, first_row * block.strides[0], block)
-
-        return receive
-
-    def close(self, version: int | None) -> None:
-        self._version = version
-
-    def written(self, buffer: wgpu.GPUBuffer | None) -> int | None:
-        """The data version this feed has written into ``buffer`` since the last call
-        (-1: part of a rejected array), or None when it wrote nothing there."""
-        if self._written is None or self._written is not buffer:
-            return None
-        self._written = None
-        return -1 if self._version is None else self._version
-
-
 #: buffer -> its write's unfinished parts, inside overlapped_writes(); None outside
 _overlapped: dict | None = None
 

@@ -11,7 +11,7 @@ from ..core.options import Scaled, option
 from ..core.palette import next_unique_color
 from ..core.typing import CurveRenderMode
 from ..core.validation import as_array, check_bool, check_enum, check_name
-from .point_cloud import as_positions, store_positions
+from .point_cloud import as_positions
 from .radius import RadiusMethods
 from .structure import Structure, StructureOptions
 
@@ -124,7 +124,10 @@ class CurveNetwork(RadiusMethods, Structure):
 
     def update_node_positions(self, nodes: Any) -> None:
         """Move the nodes (same count, (N, 3) or (N, 2)); written into the existing buffer."""
-        store_positions(self, "nodes", "nodes", nodes)
+        pts = as_positions("nodes", nodes, count=self.nodes.shape[0])
+        pts.setflags(write=False)
+        self.nodes = pts
+        self.data_version += 1
 
     # --- options ----------------------------------------------------------------------
     def set_render_mode(self, mode: str) -> None:

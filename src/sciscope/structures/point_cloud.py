@@ -12,7 +12,6 @@ from ..core.palette import next_unique_color
 from ..core.typing import PointRenderMode
 from ..core.validation import (
     SMALL_CHECK_VALUES,
-    BlockReceiver,
     as_array,
     check_bool,
     check_enum,
@@ -27,11 +26,8 @@ DEFAULT_POINT_RADIUS = 0.005
 _FLOAT32, _FLOAT64 = np.dtype(np.float32), np.dtype(np.float64)
 
 
-def as_positions(name: str, values: Any, count: int | None = None,
-                 on_block: BlockReceiver | None = None) -> np.ndarray:
-    """(n, 3) or (n, 2) finite numbers -> (n, 3) float32 (2D gets z = 0).
-
-    ``on_block``: see as_array; only for (n, 3) input, which needs no padding after."""
+def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray:
+    """(n, 3) or (n, 2) finite numbers -> (n, 3) float32 (2D gets z = 0)."""
     if type(values) is np.ndarray and values.dtype is _FLOAT64 and values.ndim == 2 and \
             values.shape[1] == 3:
         # float64 (n, 3): one size check, and the cast makes the structure its own copy.
@@ -41,42 +37,17 @@ def as_positions(name: str, values: Any, count: int | None = None,
                 fits_float32(values):
             # A small cloud's whole check (finite, within float32's range), with none of
             # as_array's general ones around it.
-            out = values.astype(_FLOAT32, order="C")
-            if on_block is not None:
-                on_block(out, 0)
-            return out
-        return as_array(name, values, (None, 3), _FLOAT32, count=count, on_block=on_block)
+            return values.astype(_FLOAT32, order="C")
+        return as_array(name, values, (None, 3), _FLOAT32, count=count)
     if isinstance(values, np.ndarray) and values.ndim == 2:  # before converting anything
         check_gpu_buffer_bytes(name, values.shape[0] * 12)
     # A copy even of C-contiguous float32 input (made with the finite check, on the cast
     # threads): the structure's read-only array is its own, the caller's stays writable.
-    shape = (None, 3) if on_block is not None else (None, (2, 3))
-    arr = as_array(name, values, shape, np.float32, count=count, copy=True,
-                   on_block=on_block)
+    arr = as_array(name, values, (None, (2, 3)), np.float32, count=count, copy=True)
     check_gpu_buffer_bytes(name, arr.shape[0] * 12)
     if arr.shape[1] == 2:
         arr = np.concatenate([arr, np.zeros((arr.shape[0], 1), np.float32)], axis=1)
     return arr
-
-
-def store_positions(structure: Structure, array: str, argument: str, values: Any) -> None:
-    """Check ``values`` as the new positions held in ``structure.<array>`` (same count) and
-    store them, read-only, with a new data version. A renderer's feed of that array
-    (Structure.attach_feed) receives them block by block while they are checked."""
-    n = getattr(structure, array).shape[0]
-    padded_later = not (isinstance(values, np.ndarray) and values.shape == (n, 3))
-    feed = None if padded_later else structure._open_feed(array, n * 12)
-    try:
-        pts = as_positions(argument, values, count=n, on_block=feed)
-    except BaseException:
-        if feed is not None:
-            structure._close_feed(array, None)
-        raise
-    pts.setflags(write=False)
-    setattr(structure, array, pts)
-    structure.data_version += 1
-    if feed is not None:
-        structure._close_feed(array, structure.data_version)
 
 
 @dataclass
@@ -120,7 +91,10 @@ class PointCloud(RadiusMethods, Structure):
 
     def update_point_positions(self, new_positions: Any) -> None:
         """Move the points (same count); written into the existing GPU buffer."""
-        store_positions(self, "points", "new_positions", new_positions)
+        pts = as_positions("new_positions", new_positions, count=self.points.shape[0])
+        pts.setflags(write=False)
+        self.points = pts
+        self.data_version += 1
 
     # --- options ----------------------------------------------------------------------
     def add_scalar_quantity(self, name: str, values: Any, datatype: str = "standard",

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, ClassVar, Protocol
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -15,14 +14,7 @@ from ..core.bounds import EXTENT_SLOT, column_min_max, world_extents
 from ..core.materials import check_material
 from ..core.options import Options, option
 from ..core.palette import next_unique_color
-from ..core.validation import (
-    BlockReceiver,
-    as_array,
-    check_bool,
-    check_color,
-    check_name,
-    check_number,
-)
+from ..core.validation import as_array, check_bool, check_color, check_name, check_number
 from ..quantities import ColorQuantity, Quantity, ScalarQuantity, VectorQuantity
 from .quantity_methods import StyledQuantityMethods
 from .slice_plane_methods import SlicePlaneMethods
@@ -30,17 +22,6 @@ from .slice_plane_methods import SlicePlaneMethods
 #: the default transform, one read-only array for all (set_transform stores a new one)
 _IDENTITY = np.eye(4)
 _IDENTITY.setflags(write=False)
-
-
-class ArrayFeed(Protocol):
-    """What a renderer attaches to receive a structure's new array while it is checked."""
-
-    def open(self, nbytes: int) -> BlockReceiver | None:
-        """The receiver of the blocks of ``nbytes`` of new values, or None to take none."""
-
-    def close(self, version: int | None) -> None:
-        """The blocks given are the structure's ``version`` (None: the values were rejected
-        and the blocks written must not be drawn)."""
 
 
 @dataclass
@@ -396,30 +377,6 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
             elif value is not None:
                 setter(value)
         check_no_extra_kwargs(where, unknown)
-
-    # --- early uploads ----------------------------------------------------------------------
-    #: array name -> weak reference to the feed of the renderer that draws it (see
-    #: attach_feed); a class-level None until a renderer asks, so registration makes no dict
-    _feeds: dict[str, weakref.ref] | None = None
-
-    def attach_feed(self, array: str, feed: ArrayFeed) -> None:
-        """Let ``feed`` (held weakly) receive the blocks of the next values of ``array``
-        while they are checked: a renderer's buffer then fills during the update."""
-        if self._feeds is None:
-            self._feeds = {}
-        self._feeds[array] = weakref.ref(feed)
-
-    def _open_feed(self, array: str, nbytes: int) -> BlockReceiver | None:
-        """The receiver of the blocks of ``nbytes`` of new ``array`` values, or None."""
-        ref = self._feeds.get(array) if self._feeds else None
-        feed = ref() if ref is not None else None
-        return feed.open(nbytes) if feed is not None else None
-
-    def _close_feed(self, array: str, version: int | None) -> None:
-        """Tell the feed of ``array`` which data version it wrote (None: a rejected one)."""
-        feed = self._feeds[array]()
-        if feed is not None:
-            feed.close(version)
 
     # --- registry ---------------------------------------------------------------------------
     # Position updates bump ``data_version`` only: like polyscope, the scene extents (and
