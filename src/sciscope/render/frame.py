@@ -109,7 +109,8 @@ class FrameGraph:
         self.gpu_timer = GpuTimer(device, device.features)
 
     # --- targets ------------------------------------------------------------------------
-    def _scene_targets(self, width: int, height: int):
+    def _scene_targets(self, width: int, height: int) -> tuple:
+        """The scene pass's color and depth textures, and a view of each (kept by size)."""
         if self._targets is None or self._targets[:2] != (width, height):
             color = self.device.create_texture(
                 label="scene hdr", size=(width, height, 1), format=HDR_FORMAT,
@@ -121,7 +122,7 @@ class FrameGraph:
             )
             self._targets = (width, height, color, depth, color.create_view(),
                              depth.create_view())
-        return self._targets[2], self._targets[3]
+        return self._targets[2:]
 
     # --- renderers --------------------------------------------------------------------
     def _sync_renderers(self, frame: FrameContext,
@@ -253,7 +254,7 @@ class FrameGraph:
             self.ground.prefetch(scene, frame.color_format)
         shown = self._sync_renderers(frame, batch=True) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
-        color, depth = self._scene_targets(sw, sh)
+        color, depth, color_view, depth_view = self._scene_targets(sw, sh)
         # (batched clouds are opaque: point_batch.batchable)
         batched = self.point_batches.taken
         see_through = {id(r) for r in shown if id(r) not in batched and r.is_transparent()}
@@ -288,8 +289,7 @@ class FrameGraph:
             encode_compute = getattr(r, "encode_compute", None)
             if encode_compute is not None:
                 encode_compute(encoder, frame)
-        views = self._targets[4:]  # made once with the targets
-        rpass = begin_cleared_pass(encoder, color if direct else views[0], views[1],
+        rpass = begin_cleared_pass(encoder, color if direct else color_view, depth_view,
                                    clear=background_clear(scene) if direct else None)
         draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
         if draw_scene:

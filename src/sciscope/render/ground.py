@@ -82,14 +82,14 @@ class GroundRenderer:
         o = scene.options
         eye = scene.camera.position
         light = self.effects.light_view_proj
-        key = (low.tobytes(), high.tobytes(), ls, scene.camera.up_dir, scene.ground_height(),
+        height = scene.ground_height()
+        key = (low.tobytes(), high.tobytes(), ls, scene.camera.up_dir, height,
                o.shadow_darkness, o.shadow_blur_iters, light.tobytes(), eye.tobytes(),
                frame.length_scale)
         if key == self._uniform_key:
             return self._uniform_data
         up, axis_u, axis_v = _plane_axes(scene.camera.up_dir)
         center = 0.5 * (low + high)
-        height = key[4]
         center = center - np.dot(center, up) * up + height * up
         u = GROUND.new()
         u["center"] = (*center, 1.0)

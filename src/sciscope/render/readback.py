@@ -32,8 +32,7 @@ class TextureReader:
                     width: int, height: int) -> None:
         """Record the copy of ``texture`` into the kept buffer (at the end of a frame's own
         commands: one submit less); :meth:`take` then reads it, once submitted."""
-        row = -(-width * 4 // ROW_ALIGN) * ROW_ALIGN
-        size = row * height
+        row, size = _layout(width, height)
         if self._buffer is None or self._buffer.size < size:
             if self._buffer is not None:
                 self._buffer.destroy()
@@ -48,8 +47,7 @@ class TextureReader:
     def take(self, width: int, height: int) -> np.ndarray:
         """The pixels of the copy :meth:`encode_copy` recorded, once its commands are
         submitted: a new (height, width, 4) array."""
-        row = -(-width * 4 // ROW_ALIGN) * ROW_ALIGN
-        size = row * height
+        row, size = _layout(width, height)
         self._buffer.map_sync("read", 0, size)
         try:
             mapped = np.frombuffer(self._buffer.read_mapped(0, size, copy=False), np.uint8)
@@ -62,3 +60,9 @@ class TextureReader:
         if self._buffer is not None:
             self._buffer.destroy()
             self._buffer = None
+
+
+def _layout(width: int, height: int) -> tuple[int, int]:
+    """Bytes a row of the kept buffer holds (aligned) and bytes of the whole image."""
+    row = -(-width * 4 // ROW_ALIGN) * ROW_ALIGN
+    return row, row * height

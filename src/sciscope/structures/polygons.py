@@ -37,18 +37,13 @@ def read_faces(faces: Any, n_vertices: int) -> Polygons:
         arr = as_array("faces", faces, (None, None), np.int64)
         if arr.shape[0] and arr.shape[1] < 3:
             raise ValueError(f"'faces' rows must have at least 3 vertices, got {arr.shape[1]}")
-        if arr.size and arr.min() >= 0:
+        low = arr.min() if arr.size else -1
+        if low >= 0:
             # No padding: every face has all the row's corners, no masks needed (5M
             # triangles: 122 -> ~30 ms).
-            high = arr.max()
-            if high >= n_vertices:
-                raise ValueError(
-                    f"'faces' holds vertex indices outside [0, {n_vertices}): "
-                    f"min {arr.min()}, max {high}"
-                )
-            k = arr.shape[1]
+            _check_vertex_range(arr, n_vertices, low)
             return Polygons(arr.reshape(-1).astype(np.uint32),
-                            np.arange(0, arr.size + 1, k, dtype=np.int64))
+                            np.arange(0, arr.size + 1, arr.shape[1], dtype=np.int64))
         if arr.size and np.any(arr < -1):
             raise ValueError("'faces' indices must be >= 0 (-1 pads rows of smaller polygons)")
         valid = arr >= 0
@@ -71,14 +66,20 @@ def read_faces(faces: Any, n_vertices: int) -> Polygons:
             rows.append(r)
         degrees = np.array([len(r) for r in rows], dtype=np.int64)
         corner_vertex = np.concatenate(rows) if rows else np.zeros(0, np.int64)
-    if corner_vertex.size and (corner_vertex.min() < 0 or corner_vertex.max() >= n_vertices):
-        raise ValueError(
-            f"'faces' holds vertex indices outside [0, {n_vertices}): "
-            f"min {corner_vertex.min()}, max {corner_vertex.max()}"
-        )
+    if corner_vertex.size:
+        _check_vertex_range(corner_vertex, n_vertices, corner_vertex.min())
     face_start = np.zeros(degrees.shape[0] + 1, np.int64)
     np.cumsum(degrees, out=face_start[1:])
     return Polygons(corner_vertex.astype(np.uint32), face_start)
+
+
+def _check_vertex_range(indices: np.ndarray, n_vertices: int, low) -> None:
+    """ValueError unless every index (``low`` the smallest) lies in [0, n_vertices)."""
+    high = indices.max()
+    if low < 0 or high >= n_vertices:
+        raise ValueError(
+            f"'faces' holds vertex indices outside [0, {n_vertices}): min {low}, max {high}"
+        )
 
 
 def _is_rectangular(faces: Any) -> bool:

@@ -241,11 +241,10 @@ class VolumeGrid(Structure):
                                  f"flat, x fastest), got {arr.shape}")
             if arr.dtype.kind == "f" and arr.dtype.itemsize in (4, 8):
                 # The x-fastest order and the float32 cast in one pass (a 128^3 grid:
-                # 10 -> 5 ms); values beyond float32 take the checked path below.
+                # 10 -> 5 ms). Values beyond float32 become inf, which the scalar's check
+                # rejects as the cast of flat values would.
                 with np.errstate(over="ignore"):
-                    flat = np.ascontiguousarray(arr.T, dtype=np.float32).reshape(-1)
-                if not np.isinf(flat).any():
-                    return flat
+                    return np.ascontiguousarray(arr.T, dtype=np.float32).reshape(-1)
             return arr.ravel(order="F")
         return values
 
