@@ -55,12 +55,14 @@ def test_wireframe_and_pick_use_the_per_corner_draw(offscreen_128):
     ps.screenshot_to_buffer()
     assert r.stats["indexed_draws"] == n + 1
     # Indexed draws read no per-triangle topology: it reaches the GPU with the first draw
-    # per corner.
+    # per corner, and a triangle mesh's corner, face and halfedge ids are not even made.
     assert "tri_vertices" not in r.buffers
+    assert not {"corners", "face"} & set(vars(mesh.triangulation))
     mesh.set_edge_width(1.0)
     wired = ps.screenshot_to_buffer()
     assert r.stats["indexed_draws"] == n + 1
     assert r.buffers["tri_vertices"].size >= faces.size * 4
+    assert r.buffers["tri_corners"].size >= faces.size * 4
     mesh.set_edge_width(0.0)
     plain = ps.screenshot_to_buffer()
     assert r.stats["indexed_draws"] == n + 2

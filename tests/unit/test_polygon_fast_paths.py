@@ -27,8 +27,13 @@ def test_triangle_shortcut_matches_the_general_fan():
     corners, face, halfedge = _fan_reference(faces)
     assert np.array_equal(tri.corners, corners) and tri.corners.dtype == np.uint32
     assert np.array_equal(tri.face, face) and np.array_equal(tri.halfedge, halfedge)
+    # Triangles padded with -1 find the shortcut by their degrees.
+    padded = triangulate(read_faces(np.c_[faces, np.full(40, -1)], 50))
+    assert padded.identity and np.array_equal(padded.halfedge, halfedge)
+    assert not padded.corners.flags.writeable  # shared ids: read-only
     mixed = [[0, 1, 2, 3], [3, 4, 5], [5, 6, 7, 8, 9]]
     tri = triangulate(read_faces(mixed, 10))
+    assert not tri.identity
     corners, face, halfedge = _fan_reference(mixed)
     assert np.array_equal(tri.corners, corners) and np.array_equal(tri.halfedge, halfedge)
 

@@ -129,10 +129,10 @@ class SurfaceMeshRenderer(StructureRenderer):
         # does (see _ensure_topology), and a mesh only ever drawn indexed never uploads
         # them (four times the triangles' bytes).
         self._topology_pending = {
-            "tri_vertices": mesh.triangle_vertices,
-            "tri_corners": tri.corners,
-            "tri_face": tri.face,
-            "tri_halfedges": tri.halfedge,
+            "tri_vertices": lambda: mesh.triangle_vertices,
+            "tri_corners": lambda: tri.corners,
+            "tri_face": lambda: tri.face,
+            "tri_halfedges": lambda: tri.halfedge,
         }
         self._index_source = mesh.triangle_vertices
 
@@ -146,8 +146,8 @@ class SurfaceMeshRenderer(StructureRenderer):
         """Upload the per-triangle topology for a non-indexed draw, once."""
         if not self._topology_pending:
             return
-        for key, arr in self._topology_pending.items():
-            self.buffers[key] = write_storage(self.device, None, arr,
+        for key, array_of in self._topology_pending.items():
+            self.buffers[key] = write_storage(self.device, None, array_of(),
                                               f"{self.structure.name} {key}")
         self._topology_pending = None
         self.bind_structure_group(self._matcap, self._structure_buffers())
@@ -206,7 +206,7 @@ class SurfaceMeshRenderer(StructureRenderer):
 
     def n_triangles(self) -> int:
         """Triangles drawn (volume meshes draw fewer when slice planes cull cells)."""
-        return self.structure.triangulation.corners.shape[0]
+        return self.structure.triangulation.n_triangles
 
     def draw_constants(self, pass_kind: str, frame) -> dict:
         """The override constants of this mesh's pipelines for ``pass_kind``."""

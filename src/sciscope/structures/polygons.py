@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -18,6 +19,8 @@ class Polygons:
 
     corner_vertex: np.ndarray  # (C,) uint32, the vertex of each corner
     face_start: np.ndarray  # (F+1,) int64
+    #: the degree of every face where all have the same one and it is known (else 0)
+    uniform_degree: int = 0
 
     @property
     def n_faces(self) -> int:
@@ -43,7 +46,8 @@ def read_faces(faces: Any, n_vertices: int) -> Polygons:
             # triangles: 122 -> ~30 ms).
             _check_vertex_range(arr, n_vertices, low)
             return Polygons(arr.reshape(-1).astype(np.uint32),
-                            np.arange(0, arr.size + 1, arr.shape[1], dtype=np.int64))
+                            np.arange(0, arr.size + 1, arr.shape[1], dtype=np.int64),
+                            uniform_degree=int(arr.shape[1]) if arr.shape[0] else 0)
         if arr.size and np.any(arr < -1):
             raise ValueError("'faces' indices must be >= 0 (-1 pads rows of smaller polygons)")
         valid = arr >= 0
@@ -97,17 +101,48 @@ class Triangulation:
     corners: np.ndarray  # (T, 3) uint32 corner ids
     face: np.ndarray  # (T,) uint32 polygon id
     halfedge: np.ndarray  # (T, 3) uint32 halfedge of sides (0,1),(1,2),(2,0); NO_EDGE if interior
-    #: every polygon is a triangle: triangle t is face t, its corners 3t, 3t + 1, 3t + 2
-    identity: bool = False
+    identity: ClassVar[bool] = False  # (see IdentityTriangulation)
+
+    @property
+    def n_triangles(self) -> int:
+        return self.corners.shape[0]
 
 
-def triangulate(poly: Polygons) -> Triangulation:
+class IdentityTriangulation:
+    """The triangulation of polygons that are all triangles: triangle t is face t, its
+    corners 3t, 3t + 1, 3t + 2 and its sides halfedges 3t .. 3t + 2. Its arrays (12 bytes
+    a triangle each, read-only) are made on first use: drawing the faces by their vertex
+    ids needs none of them, picking and wireframes do."""
+
+    identity = True
+
+    def __init__(self, n_triangles: int):
+        self.n_triangles = n_triangles
+
+    @functools.cached_property
+    def corners(self) -> np.ndarray:
+        ids = np.arange(3 * self.n_triangles, dtype=np.uint32).reshape(-1, 3)
+        ids.setflags(write=False)
+        return ids
+
+    @functools.cached_property
+    def face(self) -> np.ndarray:
+        ids = np.arange(self.n_triangles, dtype=np.uint32)
+        ids.setflags(write=False)
+        return ids
+
+    @property
+    def halfedge(self) -> np.ndarray:
+        return self.corners  # halfedge h starts at corner h
+
+
+def triangulate(poly: Polygons) -> Triangulation | IdentityTriangulation:
     """Fan-triangulate every polygon: (c0, ci, ci+1) for i = 1 .. d-2."""
+    if poly.uniform_degree == 3:
+        return IdentityTriangulation(poly.n_faces)
     deg = poly.degrees()
-    if poly.n_faces and deg.min() == 3 and deg.max() == 3:  # triangles: the identity
-        corners = np.arange(3 * poly.n_faces, dtype=np.uint32).reshape(-1, 3)
-        return Triangulation(corners, np.arange(poly.n_faces, dtype=np.uint32),
-                             corners.copy(), identity=True)
+    if poly.n_faces and deg.min() == 3 and deg.max() == 3:
+        return IdentityTriangulation(poly.n_faces)
     n_tri_per_face = deg - 2
     n_tri = int(n_tri_per_face.sum())
     face = np.repeat(np.arange(poly.n_faces, dtype=np.int64), n_tri_per_face)
@@ -129,7 +164,8 @@ def triangulate(poly: Polygons) -> Triangulation:
     return Triangulation(corners.astype(np.uint32), face.astype(np.uint32), he)
 
 
-def triangle_side_edges(tri: Triangulation, edge_of_halfedge: np.ndarray) -> np.ndarray:
+def triangle_side_edges(tri: Triangulation | IdentityTriangulation,
+                        edge_of_halfedge: np.ndarray) -> np.ndarray:
     """(T, 3) uint32 edge id of each triangle side; NO_EDGE for interior diagonals."""
     edge = np.full(tri.halfedge.shape, NO_EDGE, np.uint32)
     real = tri.halfedge != NO_EDGE

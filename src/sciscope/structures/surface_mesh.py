@@ -18,6 +18,7 @@ from .mesh_uv import MeshParameterizationMethods
 from .mesh_vectors import MeshVectorMethods
 from .point_cloud import as_positions
 from .polygons import (
+    IdentityTriangulation,
     Polygons,
     Triangulation,
     edges_from_halfedges,
@@ -81,7 +82,7 @@ class SurfaceMesh(VertexMeshMethods, MeshPermutationMethods, MeshParameterizatio
         return self._edges[0]
 
     @functools.cached_property
-    def triangulation(self) -> Triangulation:
+    def triangulation(self) -> Triangulation | IdentityTriangulation:
         return triangulate(self.polygons)
 
     @functools.cached_property

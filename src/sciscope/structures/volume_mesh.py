@@ -14,7 +14,7 @@ from ..core.palette import next_unique_color
 from ..core.validation import check_name
 from .cells import CELL_TYPES, cell_centroids, cell_sizes, exterior_faces, read_cells
 from .point_cloud import as_positions
-from .polygons import Polygons, Triangulation, triangulate, vertex_normals
+from .polygons import IdentityTriangulation, Polygons, Triangulation, triangulate, vertex_normals
 from .structure import Structure, StructureOptions
 from .vertex_mesh import VertexMeshMethods
 
@@ -84,7 +84,7 @@ class VolumeMesh(VertexMeshMethods, Structure):
         return self._exterior[1]
 
     @functools.cached_property
-    def triangulation(self) -> Triangulation:
+    def triangulation(self) -> Triangulation | IdentityTriangulation:
         """Drawing triangles of the exterior faces (quads split, diagonals hidden)."""
         return triangulate(self.exterior_polygons)
 

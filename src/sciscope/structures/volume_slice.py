@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .cells import STENCILS, cell_sizes, exterior_faces
-from .polygons import Polygons, Triangulation, triangulate
+from .polygons import IdentityTriangulation, Polygons, Triangulation, triangulate
 
 
 @dataclass
@@ -22,7 +22,7 @@ class CellTopology:
 
     polygons: Polygons
     face_cell: np.ndarray  # (F,) uint32 cell of each face
-    triangulation: Triangulation
+    triangulation: Triangulation | IdentityTriangulation
 
     @property
     def triangle_vertices(self) -> np.ndarray:
