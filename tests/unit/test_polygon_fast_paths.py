@@ -65,3 +65,6 @@ def test_unpadded_face_arrays_read_as_the_padded_path_reads_them():
         assert np.array_equal(fast.corner_vertex, padded.corner_vertex)
         assert np.array_equal(fast.face_start, padded.face_start)
         assert np.array_equal(fast.face_start, np.arange(0, 25 * k + 1, k))
+        # The starts of one-degree faces are made on demand; their degrees are known.
+        assert fast.starts is None and fast.uniform_degree == k and fast.n_faces == 25
+        assert np.array_equal(fast.degrees(), padded.degrees())

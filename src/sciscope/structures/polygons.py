@@ -15,23 +15,41 @@ NO_EDGE = np.uint32(0xFFFFFFFF)
 
 @dataclass(frozen=True)
 class Polygons:
-    """Faces in compressed form: ``corner_vertex[face_start[f]:face_start[f+1]]``."""
+    """Faces in compressed form: ``corner_vertex[face_start[f]:face_start[f+1]]``.
+
+    Faces that all have one degree (``uniform_degree``) keep no ``starts``: their
+    ``face_start`` is made on first use (8 bytes a face that drawing never reads)."""
 
     corner_vertex: np.ndarray  # (C,) uint32, the vertex of each corner
-    face_start: np.ndarray  # (F+1,) int64
+    starts: np.ndarray | None = None  # (F+1,) int64, or None with a uniform degree
     #: the degree of every face where all have the same one and it is known (else 0)
     uniform_degree: int = 0
 
+    def __post_init__(self) -> None:
+        if self.starts is None and self.uniform_degree <= 0:
+            raise ValueError("Polygons need their face starts or a uniform degree")
+
+    @functools.cached_property
+    def face_start(self) -> np.ndarray:
+        """(F+1,) int64: face f's corners are ``face_start[f]:face_start[f+1]``."""
+        if self.starts is not None:
+            return self.starts
+        return np.arange(0, self.n_corners + 1, self.uniform_degree, dtype=np.int64)
+
     @property
     def n_faces(self) -> int:
-        return self.face_start.shape[0] - 1
+        if self.starts is None:
+            return self.n_corners // self.uniform_degree
+        return self.starts.shape[0] - 1
 
     @property
     def n_corners(self) -> int:
         return self.corner_vertex.shape[0]
 
     def degrees(self) -> np.ndarray:
-        return np.diff(self.face_start)
+        if self.starts is None:
+            return np.full(self.n_faces, self.uniform_degree, np.int64)
+        return np.diff(self.starts)
 
 
 def read_faces(faces: Any, n_vertices: int) -> Polygons:
@@ -45,9 +63,7 @@ def read_faces(faces: Any, n_vertices: int) -> Polygons:
             # No padding: every face has all the row's corners, no masks needed (5M
             # triangles: 122 -> ~30 ms).
             _check_vertex_range(arr, n_vertices, low)
-            return Polygons(arr.reshape(-1).astype(np.uint32),
-                            np.arange(0, arr.size + 1, arr.shape[1], dtype=np.int64),
-                            uniform_degree=int(arr.shape[1]) if arr.shape[0] else 0)
+            return Polygons(arr.reshape(-1).astype(np.uint32), uniform_degree=int(arr.shape[1]))
         if arr.size and np.any(arr < -1):
             raise ValueError("'faces' indices must be >= 0 (-1 pads rows of smaller polygons)")
         valid = arr >= 0
