@@ -237,3 +237,53 @@ def test_the_first_frame_builds_the_side_culled_pipeline_while_it_analyzes(
     plane.set_draw_plane(False)
     plane.set_draw_widget(False)
     _assert_same_picture(first, ps.screenshot_to_buffer())
+
+
+def _renderer(mesh):
+    return next(r for r in get_engine().frame_graph.renderers.values() if r.structure is mesh)
+
+
+@pytest.mark.parametrize("variant", ["outward", "inside_out"])
+def test_a_worker_finds_the_hidden_side_while_frames_draw_the_mesh_whole(
+        offscreen_128, monkeypatch, variant):
+    """As on a GPU: no frame waits for the analysis; the frames draw the whole mesh until
+    the worker's answer is in, then cull the side it found, with the same picture. New
+    positions are analyzed again the same way."""
+    monkeypatch.setattr(surface_mesh, "SIDE_ANALYSIS_IN_BACKGROUND", True)
+    verts, faces = _sphere()
+    if variant == "inside_out":
+        faces = faces[:, ::-1]
+    mesh = ps.register_surface_mesh("sphere", verts, faces, back_face_policy="different")
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.5, 0.8, 3.0), (0, 0, 0))
+    whole = ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    assert _culls(mesh) == 0 and r._side_job is not None
+    r._side_job[1].result(timeout=30)
+    culled = ps.screenshot_to_buffer()
+    assert _culls(mesh) >= 1 and r._side_job is None
+    assert r._side_pipeline_ready == ("back" if variant == "outward" else "front")
+    _assert_same_picture(culled, whole)
+    # A new shape: drawn whole again until its own answer is in.
+    mesh.update_vertex_positions(verts * 1.1)
+    before = _culls(mesh)
+    grown = ps.screenshot_to_buffer()
+    assert _culls(mesh) == before and r._side_job is not None
+    r._side_job[1].result(timeout=30)
+    again = ps.screenshot_to_buffer()
+    assert _culls(mesh) == before + 1
+    _assert_same_picture(again, grown)
+
+
+def test_a_worker_finds_an_open_mesh_has_no_hidden_side(offscreen_128, monkeypatch):
+    monkeypatch.setattr(surface_mesh, "SIDE_ANALYSIS_IN_BACKGROUND", True)
+    verts, faces = _sphere()
+    mesh = ps.register_surface_mesh("open", verts, faces[1:])
+    ps.look_at((0.5, 0.8, 3.0), (0, 0, 0))
+    first = ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    assert r._side_job[1].result(timeout=30)[0] is False
+    later = [ps.screenshot_to_buffer() for _ in range(2)]
+    assert _culls(mesh) == 0 and r._side_job is None and r._shape_key[1] == 0
+    for img in later:
+        np.testing.assert_array_equal(img, first)

@@ -102,6 +102,24 @@ def orientation(triangles: np.ndarray, positions: np.ndarray,
     return int(signs[0])
 
 
+def hidden_side_sign(triangles: np.ndarray, positions: np.ndarray, transform: np.ndarray,
+                     closed: bool | None = None,
+                     pieces: np.ndarray | None = None) -> tuple[bool, np.ndarray | None, int]:
+    """(closed, pieces, sign) of a mesh in one call (for a worker thread): whether it is
+    closed, its vertices' pieces, and the side a draw with the 4x4 ``transform`` may cull
+    (+1 back, -1 front, 0 none). ``closed`` and ``pieces``: known answers for the same
+    triangles (they depend on the topology alone)."""
+    if closed is None:
+        closed = is_closed(triangles)
+    if not closed:
+        return False, None, 0
+    if pieces is None:
+        pieces = vertex_pieces(triangles, positions.shape[0])
+    sign = orientation(triangles, positions, pieces) * \
+        int(np.sign(np.linalg.det(transform[:3, :3])))
+    return True, pieces, sign
+
+
 def connected_pieces(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """For each of ``n`` vertices, the label of its connected piece in the graph of edges
     (a[e], b[e]) (scipy's breadth-first search: 112 ms for a 1.3M-face sphere, where a

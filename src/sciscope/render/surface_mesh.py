@@ -6,12 +6,21 @@ corner) unless nothing drawn needs those: then an indexed draw shades each verte
 
 from __future__ import annotations
 
+from concurrent.futures import Future
+
 import numpy as np
 import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
+from . import pipeline_builds
 from .device import get_device
-from .hidden_side import box_in_front, is_closed, orientation, vertex_pieces_soon
+from .hidden_side import (
+    box_in_front,
+    hidden_side_sign,
+    is_closed,
+    orientation,
+    vertex_pieces_soon,
+)
 from .layout import STRUCTURE
 from .pick import mesh_pick
 from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR
@@ -37,6 +46,11 @@ CULL_MIN_TRIANGLES = 20_000
 #: lavapipe: first frame the same, the second ~100 ms shorter); bigger ones, and any mesh
 #: on a GPU (where the hidden side draws fast), draw their first frame whole
 EAGER_SIDE_MAX_TRIANGLES = 500_000
+#: None: on a GPU the hidden side is found on a worker thread and the frames meanwhile
+#: draw the mesh whole (found in a frame, a 1.3M-face sphere's analysis held that frame
+#: ~220 ms on an H100 host, its frames 6-10 ms); on a CPU rasterizer, whose cores the
+#: frames use, in the frame. True / False choose either way.
+SIDE_ANALYSIS_IN_BACKGROUND: bool | None = None
 #: indexed draws read position and packed normal as vertex attributes (surface_mesh.wgsl)
 INDEXED_INPUT = VertexInput("vs_indexed", ("float32x3", "uint32"))
 
@@ -105,6 +119,9 @@ class SurfaceMeshRenderer(StructureRenderer):
         #: (topology, closed and oriented, connected piece of each triangle)
         self._closed: tuple | None = None
         self._shape_key: tuple | None = None  # (key, orientation sign, world bounding box)
+        #: (shape key, Future of (closed, pieces, sign)) of a worker's analysis
+        self._side_job: tuple | None = None
+        self._side_pipeline_ready: str | None = None  # the culled side whose pipeline exists
         self.stats["indexed_draws"] = 0
         self._topology_pending: dict | None = None  # arrays not uploaded yet
         #: bound in place of topology not uploaded (see _structure_buffers)
@@ -302,13 +319,41 @@ class SurfaceMeshRenderer(StructureRenderer):
         if src is None or src.shape[0] < CULL_MIN_TRIANGLES or \
                 frame.scene.slice_planes.active_planes():
             return "none"
+        background = SIDE_ANALYSIS_IN_BACKGROUND
+        if background is None:
+            background = not get_device().software
         if self._closed is None or self._closed[0] is not src:
-            self._closed, self._shape_key = (src, None, None), None
-            if src.shape[0] > EAGER_SIDE_MAX_TRIANGLES or not get_device().software:
+            self._closed, self._shape_key, self._side_job = (src, None, None), None, None
+            if not background and src.shape[0] > EAGER_SIDE_MAX_TRIANGLES:
                 # The first frame of big new topology is drawn whole: the closedness and
                 # orientation checks (~0.2 s for a million triangles) wait for the next
                 # one, so the first picture is not held up by them.
                 return "none"
+        m = mesh.options.transform
+        key = (mesh.data_version, m.tobytes())
+        if self._shape_key is None or self._shape_key[0] != key:
+            if background:
+                if not self._side_from_worker(key):
+                    return "none"
+            else:
+                self._find_side(key, frame)
+        _, sign, (low, high) = self._shape_key
+        cam = frame.scene.camera
+        near = cam.clip_planes(frame.length_scale)[0]
+        if sign == 0 or not box_in_front(low, high, cam.view, near):
+            return "none"
+        side = "back" if sign > 0 else "front"
+        if background and self._side_pipeline_ready != side:
+            if isinstance(self._start_opaque_pipeline(frame, side), Future):
+                return "none"  # drawn whole until its culling pipeline is built
+            self._side_pipeline_ready = side
+        return side
+
+    def _find_side(self, key: tuple, frame) -> None:
+        """Analyze the mesh in this frame: its topology once, its orientation for each
+        new shape ``key``; sets ``_closed`` and ``_shape_key``."""
+        mesh: SurfaceMesh = self.structure
+        src = self._index_source
         if self._closed[1] is None:
             closed, pieces = is_closed(src), None
             if closed:
@@ -317,29 +362,46 @@ class SurfaceMeshRenderer(StructureRenderer):
                 pieces = vertex_pieces_soon(src, mesh.vertices.shape[0])
                 self._start_opaque_pipeline(frame, "back")
             self._closed = (src, closed, pieces)
-        m = mesh.options.transform
-        key = (mesh.data_version, m.tobytes())
-        if self._shape_key is None or self._shape_key[0] != key:
-            sign = 0
-            if self._closed[1]:
-                # The terms come with the normals that smooth shading uploads anyway.
-                terms = mesh.vertex_volume_terms() if src is mesh.triangle_vertices and \
-                    mesh.options.smooth_shade else None
-                sign = orientation(src, mesh.vertices, self._closed[2], terms) * \
-                    int(np.sign(np.linalg.det(m[:3, :3])))
-            self._shape_key = (key, sign, mesh.bounding_box())
-        _, sign, (low, high) = self._shape_key
-        cam = frame.scene.camera
-        near = cam.clip_planes(frame.length_scale)[0]
-        if sign == 0 or not box_in_front(low, high, cam.view, near):
-            return "none"
-        return "back" if sign > 0 else "front"
+        sign = 0
+        if self._closed[1]:
+            # The terms come with the normals that smooth shading uploads anyway.
+            terms = mesh.vertex_volume_terms() if src is mesh.triangle_vertices and \
+                mesh.options.smooth_shade else None
+            sign = orientation(src, mesh.vertices, self._closed[2], terms) * \
+                int(np.sign(np.linalg.det(mesh.options.transform[:3, :3])))
+        self._shape_key = (key, sign, mesh.bounding_box())
 
-    def _start_opaque_pipeline(self, frame, cull_mode: str) -> None:
-        """Start building the pipeline of this frame's opaque draw with ``cull_mode``."""
+    def _side_from_worker(self, key: tuple) -> bool:
+        """Whether a worker's analysis of shape ``key`` is in (``_shape_key`` set); starts
+        one where none runs (for the newest shape: a finished one for an older shape
+        keeps only its topology's answers)."""
+        job = self._side_job
+        if job is not None:
+            if not job[1].done():
+                return False
+            self._side_job = None
+            try:
+                closed, pieces, sign = job[1].result()
+            except Exception:  # (out of memory): drawn whole, as an open mesh is
+                closed, pieces, sign = False, None, 0
+            self._closed = (self._closed[0], closed, pieces)
+            if job[0] == key:
+                self._shape_key = (key, sign, self.structure.bounding_box())
+                return True
+        mesh: SurfaceMesh = self.structure
+        src, closed, pieces = self._closed
+        vertices, transform = mesh.vertices, mesh.options.transform.copy()
+        self._side_job = (key, pipeline_builds.submit(
+            lambda: hidden_side_sign(src, vertices, transform, closed, pieces)))
+        return False
+
+    def _start_opaque_pipeline(self, frame, cull_mode: str):
+        """Start building the pipeline of this frame's opaque draw with ``cull_mode``: the
+        pipeline, or a Future of it while a worker builds it."""
         constants = self.draw_constants("opaque", frame)
         vertex_input = INDEXED_INPUT if self._vertex_rate("opaque", constants) else None
-        self.structure_pipeline("opaque", frame, constants, cull_mode, vertex_input, soon=True)
+        return self.structure_pipeline("opaque", frame, constants, cull_mode, vertex_input,
+                                       soon=True)
 
     def _index_buffer(self) -> wgpu.GPUBuffer:
         src = self._index_source
