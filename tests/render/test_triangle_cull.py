@@ -3,6 +3,8 @@ picture as the whole mesh, with far fewer triangles."""
 
 from __future__ import annotations
 
+from concurrent.futures import Future
+
 import numpy as np
 import pytest
 import trimesh
@@ -193,6 +195,42 @@ def test_a_smaller_mesh_is_culled_once_its_view_holds_still(offscreen_128, monke
     monkeypatch.setattr(triangle_cull, "CULL_STILL_MIN_TRIANGLES", mesh.n_faces() + 1)
     ps.screenshot_to_buffer()
     assert r.stats["culled_list_draws"] == 1  # too small now: drawn whole
+
+
+def test_without_waiting_frames_draw_whole_until_the_cull_pipelines_are_built(
+        offscreen_128, monkeypatch):
+    """As on a GPU: a frame does not wait for the cull's pipelines; it draws the whole mesh
+    while a worker builds them (held here until the test lets them go), and the frame
+    after they are in draws the list, with the same picture."""
+    monkeypatch.setattr(triangle_cull, "WAIT_FOR_PIPELINES", False)
+    monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 10**9)  # culled when still
+    shared = get_engine().frame_graph.shared
+    held = {}  # key -> (Future handed out, the build it stands for)
+    real = type(shared).pipeline
+
+    def pipeline(self, key, build, soon=False):
+        if key[0] != "triangle_cull.wgsl":
+            return real(self, key, build, soon)
+        if not soon:  # a waiting caller: the frames must never be one
+            raise AssertionError("a frame waited for a cull pipeline")
+        future = held.setdefault(key, (Future(), build))[0]
+        return future.result() if future.done() else future
+
+    monkeypatch.setattr(type(shared), "pipeline", pipeline)
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    whole = ps.screenshot_to_buffer()  # a new view: no list, its pipelines started
+    r = _renderer(mesh)
+    assert held and r.stats["culled_list_draws"] == 0
+    still = ps.screenshot_to_buffer()  # the view held, the pipelines not built yet
+    assert r.stats["culled_list_draws"] == 0 and r._triangle_cull.runs == 0
+    np.testing.assert_array_equal(still, whole)
+    for future, build in held.values():
+        future.set_result(build())
+    culled = ps.screenshot_to_buffer()
+    assert r.stats["culled_list_draws"] == 1 and r._triangle_cull.runs == 1
+    np.testing.assert_array_equal(culled, whole)
 
 
 def test_ground_reflection_and_picking_use_the_whole_mesh(offscreen_128, monkeypatch):

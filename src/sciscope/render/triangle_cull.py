@@ -25,9 +25,12 @@ frames that then draw the same list again.
 
 from __future__ import annotations
 
+from concurrent.futures import Future
+
 import numpy as np
 import wgpu
 
+from .device import get_device
 from .layout import TRIANGLE_CULL
 from .resources import (
     BU,
@@ -55,6 +58,11 @@ INITIAL_ARGS = np.array([0, 1, 0, 0, 0, 0, 0, 0], np.uint32)
 #: the vertex stage projects in its own order of float operations
 MARGIN = 1.0 / 128.0
 CULL_SIGNS = {"none": 0, "back": 1, "front": -1}
+#: whether a frame waits for the cull's pipelines to be built. None: on a CPU rasterizer
+#: (its builds share the frame's cores), while on a GPU the frames draw the mesh whole
+#: until workers have built them (a 327k-face sphere's first still frame waited ~55 ms
+#: for them on an H100 host)
+WAIT_FOR_PIPELINES: bool | None = None
 
 
 #: texels a row of the index and pixel-position textures (triangle_cull.wgsl
@@ -153,8 +161,16 @@ class TriangleCull:
         if held is not None and held[0] == key and (
                 held[1] or keeps_new_list or not repeated):
             return True
+        wait = WAIT_FOR_PIPELINES
+        if wait is None:
+            wait = get_device().software
         if not (every_view or repeated):
+            if not wait:  # for the list of the view that may hold still next frame
+                self._pipelines(True, soon=True)
             return False
+        pipelines = self._pipelines(repeated, soon=not wait)
+        if not wait and any(isinstance(p, Future) for p in pipelines):
+            return False  # drawn whole while a worker builds them
         # Only a frame that culls makes and fills the textures (a first frame that draws
         # whole spares lavapipe their allocation and copies).
         self._bind(encoder, positions, indices, vertices, triangles, data_version)
@@ -162,8 +178,9 @@ class TriangleCull:
         self.device.queue.write_buffer(self.args, 0, INITIAL_ARGS)
         cpass = encoder.begin_compute_pass(label=f"{self.name} triangle cull")
         cpass.set_bind_group(0, self._uniform_group)
-        for stage, n in (("cs_project", vertices), ("cs_cull", triangles)):
-            cpass.set_pipeline(self._pipeline(stage, repeated))
+        for pipeline, (stage, n) in zip(pipelines, (("cs_project", vertices),
+                                                    ("cs_cull", triangles)), strict=True):
+            cpass.set_pipeline(pipeline)
             cpass.set_bind_group(1, self._groups[stage])
             cpass.dispatch_workgroups(*dispatch_groups(n, WORKGROUP, MAX_GROUPS))
         cpass.end()
@@ -175,7 +192,13 @@ class TriangleCull:
         """Triangles in the list now held (reads the GPU back)."""
         return int(np.frombuffer(self.device.queue.read_buffer(self.args), np.uint32)[0]) // 3
 
-    def _pipeline(self, stage: str, several_centers: bool) -> wgpu.GPUComputePipeline:
+    def _pipelines(self, several_centers: bool, soon: bool = False) -> list:
+        """The two stages' pipelines (``soon``: Futures of those still being built)."""
+        return [self._pipeline(stage, several_centers, soon) for stage in ("cs_project",
+                                                                           "cs_cull")]
+
+    def _pipeline(self, stage: str, several_centers: bool,
+                  soon: bool = False) -> wgpu.GPUComputePipeline:
         constants = {"SEVERAL_CENTERS": several_centers} if stage == "cs_cull" else {}
 
         def build():
@@ -189,7 +212,10 @@ class TriangleCull:
                          "entry_point": stage, "constants": constants})
 
         key = ("triangle_cull.wgsl", stage, id(self.layouts[stage]), *constants.items())
-        return self.shared.pipeline(key, build)
+        value = self.shared.pipeline(key, build, soon)
+        if isinstance(value, Future) and value.done():  # taken (and kept) as built
+            value = self.shared.pipeline(key, build)
+        return value
 
     def _bind(self, encoder, positions, indices, vertices: int, triangles: int,
               data_version: int) -> None:
