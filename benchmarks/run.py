@@ -170,7 +170,8 @@ def main(argv: list[str] | None = None) -> int:
 
     table = report.format_table(report.table_rows(results, lib_names), lib_names)
     print(f"\nwindow {args.size}, median of {args.repeats} frames after "
-          f"{scenarios.WARMUP_FRAMES} warm-up frames; ratio > 1: sciscope faster")
+          f"{scenarios.WARMUP_FRAMES} warm-up frames (and {scenarios.WARMUP_MIN_SECONDS:g} s at "
+          f"least); ratio > 1: sciscope faster")
     for lib, info in libraries.items():
         adapter = info["adapter"]
         print(f"{lib} {info['versions'].get(lib)}: {adapter['device']} ({adapter['backend_type']})")
@@ -187,6 +188,7 @@ def main(argv: list[str] | None = None) -> int:
         "created": started.isoformat(timespec="seconds"),
         "config": {"size": args.size, "repeats": args.repeats, "cold_repeats": args.cold_repeats,
                    "budget_s": args.budget, "warmup_frames": scenarios.WARMUP_FRAMES,
+                   "warmup_min_s": scenarios.WARMUP_MIN_SECONDS,
                    "seed": scenarios.SEED, "scenarios": args.scenarios},
         "machine": machine,
         "libraries": libraries,

@@ -10,6 +10,10 @@ import numpy as np
 
 SEED = 0
 WARMUP_FRAMES = 2
+#: the warm-up also lasts this long at least: a steady frame is one after the work a
+#: library finishes in the background (sciscope on a GPU finds a closed mesh's hidden side
+#: on a worker thread, ~0.1-0.4 s, drawing the mesh whole meanwhile)
+WARMUP_MIN_SECONDS = 1.0
 MIN_SAMPLES = 3
 ICOSPHERE_SUBDIVISIONS = 7  # 327,680 faces
 BIG_ICOSPHERE_SUBDIVISIONS = 8  # 1,310,720 faces
@@ -89,8 +93,11 @@ def frame_metrics(ps, settings: Settings) -> dict[str, list[float]]:
     first = [timed(frame)]
     if settings.first_frame_only:
         raise FirstFrameTaken(first[0])
+    start = time.perf_counter()
     for _ in range(WARMUP_FRAMES - 1):
         timed(frame)
+    while time.perf_counter() - start < WARMUP_MIN_SECONDS:
+        frame()
     gpu: list[float] = []
 
     def read_gpu():
