@@ -320,6 +320,7 @@ def _matcap_texels(name: str, separable: bool, packed: bool) -> np.ndarray:
     return rgba
 
 
+#: how many (material, color) blends stay on the GPU
 @functools.lru_cache(maxsize=16)
 def matcap_texels(name: str, version: int, separable: bool, packed: bool) -> np.ndarray:
     """(layers, H, W, 4) texels of a material's ``matcap_view`` for its
@@ -355,15 +356,14 @@ def prepare_default_texels() -> None:
     from ..quantities.scalar import ScalarOptions
     from ..structures.structure import StructureOptions
 
-    material = StructureOptions.material
+    material = StructureOptions.__dataclass_fields__["material"].default
     version = material_version()
     constants = material_constants(material)
     matcap_texels(material, version, constants["MATCAP_SEPARABLE"], constants["MATCAP_PACKED"])
     linear_matcap_layers(material, version)
-    colormap_texels(ScalarOptions.cmap)
+    colormap_texels(ScalarOptions.__dataclass_fields__["cmap"].default)
 
 
-#: how many (material, color) blends stay on the GPU
 BAKED_MATCAP_CACHE = 64
 #: draws with fewer elements keep the 4-sample path: baking pays off only for big draws,
 #: and many small structures with their own colors would thrash the cache
