@@ -124,28 +124,3 @@ def test_one_and_two_layer_lighting_match_the_four_layer_blend(offscreen_128, mo
     assert np.abs(two - four)[covered].max() <= 1
     assert len({tuple(px) for px in four[covered][:, :3]}) > 500  # really many colors
     get_engine().shared._matcaps.clear()
-
-
-def test_the_default_texels_decoded_ahead_are_the_ones_a_first_frame_uploads(offscreen_128):
-    """init's device thread decodes the default material's and colormap's texels; a new
-    engine's first frame of a default mesh with a scalar finds them (cache hits, no
-    decode) and its own linear layers are the same arrays."""
-    from sciscope.render import resources
-    from sciscope.render.engine import get_engine
-
-    for cached in (resources.matcap_texels, resources.colormap_texels,
-                   resources.linear_matcap_layers):
-        cached.cache_clear()
-    resources.prepare_default_texels()
-    before = [f.cache_info().misses for f in (resources.matcap_texels,
-                                                  resources.colormap_texels)]
-    get_engine().shared._matcaps.clear()
-    get_engine().shared._colormaps.clear()
-    verts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float)
-    mesh = ps.register_surface_mesh("tri", verts, [[0, 1, 2]])
-    mesh.add_scalar_quantity("x", verts[:, 0], enabled=True)
-    img = ps.screenshot_to_buffer()
-    assert (img[..., 3] > 0).sum() > 100
-    after = [f.cache_info() for f in (resources.matcap_texels, resources.colormap_texels)]
-    assert [info.misses for info in after] == before
-    assert all(info.hits >= 1 for info in after)

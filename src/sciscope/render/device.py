@@ -66,9 +66,8 @@ def reset_device() -> None:
 class _DeviceRequest(threading.Thread):
     """The shared device made on a thread: wgpu-native releases the GIL while it starts
     the driver and opens the device, so the caller can go on importing meanwhile. The
-    thread then does the driver's one-time work (render/warm_up.py) and decodes the
-    default material's and colormap's texels while the caller sets up the engine. It is
-    not a daemon: an exit waits for it."""
+    thread then does the driver's one-time work (render/warm_up.py) while the caller
+    sets up the engine. It is not a daemon: an exit waits for it."""
 
     def __init__(self) -> None:
         super().__init__(name="sciscope-device")
@@ -85,12 +84,10 @@ class _DeviceRequest(threading.Thread):
             self.ready.set()
         if self.info is None:
             return
-        from .resources import prepare_default_texels
         from .warm_up import warm_up
 
         try:
             warm_up(self.info.device)
-            prepare_default_texels()
         except Exception:  # only a head start: the first frame does this work otherwise
             pass
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import contextlib
-import functools
 import weakref
 from pathlib import Path
 
@@ -321,49 +320,6 @@ def _matcap_texels(name: str, separable: bool, packed: bool) -> np.ndarray:
 
 
 #: how many (material, color) blends stay on the GPU
-@functools.lru_cache(maxsize=16)
-def matcap_texels(name: str, version: int, separable: bool, packed: bool) -> np.ndarray:
-    """(layers, H, W, 4) texels of a material's ``matcap_view`` for its
-    ``material_version`` and constants: float16 linear E, K layers (``separable``; one
-    layer, K in alpha, when ``packed``), else the four sRGB uint8 layers."""
-    return derived_array("matcap-texels", name, lambda: _matcap_texels(name, separable, packed),
-                         np.float16 if separable else np.uint8, _SOURCE, bytes([packed]))
-
-
-@functools.lru_cache(maxsize=16)
-def linear_matcap_layers(name: str, version: int) -> np.ndarray:
-    """(4, H, W, 3) float32 linear layers of a material, decoded once per version: every
-    new color (each new structure or vector quantity takes one) is a new bake."""
-    layers = _SRGB_U8_LINEAR_F32[material_srgb_u8(name)]
-    layers.setflags(write=False)
-    return layers
-
-
-@functools.lru_cache(maxsize=64)
-def colormap_texels(name: str) -> np.ndarray:
-    """(N, 4) float16 linear RGBA texels of a colormap (``colormap_view``)."""
-    table = np.clip(colormap_table(name), 0.0, 1.0)
-    rgba = np.empty(table.shape, np.float16)
-    rgba[:, :3] = srgb_to_linear(table[:, :3])
-    rgba[:, 3] = table[:, 3]
-    rgba.setflags(write=False)
-    return rgba
-
-
-def prepare_default_texels() -> None:
-    """Decode the default material's and colormap's texels (~10 ms of numpy and cache
-    reads a first frame would wait for; init's device thread does it meanwhile)."""
-    from ..quantities.scalar import ScalarOptions
-    from ..structures.structure import StructureOptions
-
-    material = StructureOptions.__dataclass_fields__["material"].default
-    version = material_version()
-    constants = material_constants(material)
-    matcap_texels(material, version, constants["MATCAP_SEPARABLE"], constants["MATCAP_PACKED"])
-    linear_matcap_layers(material, version)
-    colormap_texels(ScalarOptions.__dataclass_fields__["cmap"].default)
-
-
 BAKED_MATCAP_CACHE = 64
 #: draws with fewer elements keep the 4-sample path: baking pays off only for big draws,
 #: and many small structures with their own colors would thrash the cache
@@ -411,6 +367,7 @@ class SharedResources:
                                                       "no data texture").create_view()
         self._matcaps: dict[str, tuple[int, wgpu.GPUTextureView]] = {}
         self._baked: dict[tuple, wgpu.GPUTextureView] = {}
+        self._linear: dict[str, tuple[int, np.ndarray]] = {}
         self._quad_index: tuple[wgpu.GPUBuffer | None, int] = (None, 0)
         self._colormaps: dict[str, wgpu.GPUTextureView] = {}
         self._empty_quantity = None
@@ -441,9 +398,11 @@ class SharedResources:
         if cached is not None and cached[0] == version:
             return cached[1]
         constants = material_constants(name)
-        rgba = matcap_texels(name, version, constants["MATCAP_SEPARABLE"],
-                             constants["MATCAP_PACKED"])
-        fmt, texel = ("rgba16float", 8) if rgba.dtype == np.float16 else ("rgba8unorm-srgb", 4)
+        separable, packed = constants["MATCAP_SEPARABLE"], constants["MATCAP_PACKED"]
+        rgba = derived_array("matcap-texels", name,
+                             lambda: _matcap_texels(name, separable, packed),
+                             np.float16 if separable else np.uint8, _SOURCE, bytes([packed]))
+        fmt, texel = ("rgba16float", 8) if separable else ("rgba8unorm-srgb", 4)
         _, h, w, _ = rgba.shape
         layers = rgba.shape[0]
         tex = self.device.create_texture(
@@ -483,7 +442,7 @@ class SharedResources:
         view = self._baked.get(key)
         if view is not None:
             return view
-        layers = linear_matcap_layers(name, version)
+        layers = self._linear_layers(name, version)
         c = np.clip(srgb_to_linear(color), 0.0, 1.0)
         weights = np.array([c[0], c[1], c[2], 1.0 - c.sum()], np.float32)
         _, h, w, _ = layers.shape
@@ -506,13 +465,24 @@ class SharedResources:
         self._baked[key] = view
         return view
 
+    def _linear_layers(self, name: str, version: int) -> np.ndarray:
+        """(4, H, W, 3) float32 linear layers of a material, decoded once per version: every
+        new color (each new structure or vector quantity takes one) is a new bake."""
+        cached = self._linear.get(name)
+        if cached is None or cached[0] != version:
+            cached = self._linear[name] = (version, _SRGB_U8_LINEAR_F32[material_srgb_u8(name)])
+        return cached[1]
+
     def colormap_view(self, name: str) -> wgpu.GPUTextureView:
         """A colormap's table as a row of linear rgba16float texels: decoded from sRGB
         once here, not by every sample of an sRGB texture (lavapipe's decode cost the 327k
         sphere's steady frame ~5 of its ~50 ms)."""
         view = self._colormaps.get(name)
         if view is None:
-            rgba = colormap_texels(name)
+            table = np.clip(colormap_table(name), 0.0, 1.0)
+            rgba = np.empty(table.shape, np.float16)
+            rgba[:, :3] = srgb_to_linear(table[:, :3])
+            rgba[:, 3] = table[:, 3]
             n = rgba.shape[0]
             tex = self.device.create_texture(
                 label=f"colormap {name}", size=(n, 1, 1), format="rgba16float",
