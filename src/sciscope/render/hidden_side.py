@@ -103,19 +103,21 @@ def orientation(triangles: np.ndarray, positions: np.ndarray,
 
 
 def hidden_side_sign(triangles: np.ndarray, positions: np.ndarray, transform: np.ndarray,
-                     closed: bool | None = None,
-                     pieces: np.ndarray | None = None) -> tuple[bool, np.ndarray | None, int]:
-    """(closed, pieces, sign) of a mesh in one call (for a worker thread): whether it is
-    closed, its vertices' pieces, and the side a draw with the 4x4 ``transform`` may cull
-    (+1 back, -1 front, 0 none). ``closed`` and ``pieces``: known answers for the same
-    triangles (they depend on the topology alone)."""
+                     closed: bool | None = None, pieces: np.ndarray | Future | None = None,
+                     volume_terms: np.ndarray | None = None
+                     ) -> tuple[bool, np.ndarray | Future | None, int]:
+    """(closed, pieces, sign) of a mesh in one call (whole, for a worker thread): whether
+    it is closed, its vertices' pieces, and the side a draw with the 4x4 ``transform`` may
+    cull (+1 back, -1 front, 0 none). ``closed`` and ``pieces`` (or a Future of them):
+    known answers for the same triangles (they depend on the topology alone);
+    ``volume_terms``: as for :func:`orientation`."""
     if closed is None:
         closed = is_closed(triangles)
     if not closed:
         return False, None, 0
     if pieces is None:
         pieces = vertex_pieces(triangles, positions.shape[0])
-    sign = orientation(triangles, positions, pieces) * \
+    sign = orientation(triangles, positions, pieces, volume_terms) * \
         int(np.sign(np.linalg.det(transform[:3, :3])))
     return True, pieces, sign
 

@@ -14,13 +14,7 @@ import wgpu
 from ..structures.surface_mesh import SurfaceMesh
 from . import pipeline_builds
 from .device import get_device
-from .hidden_side import (
-    box_in_front,
-    hidden_side_sign,
-    is_closed,
-    orientation,
-    vertex_pieces_soon,
-)
+from .hidden_side import box_in_front, hidden_side_sign, is_closed, vertex_pieces_soon
 from .layout import STRUCTURE
 from .pick import mesh_pick
 from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR
@@ -362,13 +356,12 @@ class SurfaceMeshRenderer(StructureRenderer):
                 pieces = vertex_pieces_soon(src, mesh.vertices.shape[0])
                 self._start_opaque_pipeline(frame, "back")
             self._closed = (src, closed, pieces)
-        sign = 0
-        if self._closed[1]:
-            # The terms come with the normals that smooth shading uploads anyway.
-            terms = mesh.vertex_volume_terms() if src is mesh.triangle_vertices and \
-                mesh.options.smooth_shade else None
-            sign = orientation(src, mesh.vertices, self._closed[2], terms) * \
-                int(np.sign(np.linalg.det(mesh.options.transform[:3, :3])))
+        _, closed, pieces = self._closed
+        # The terms come with the normals that smooth shading uploads anyway.
+        terms = mesh.vertex_volume_terms() if closed and src is mesh.triangle_vertices and \
+            mesh.options.smooth_shade else None
+        sign = hidden_side_sign(src, mesh.vertices, mesh.options.transform, closed, pieces,
+                                terms)[2]
         self._shape_key = (key, sign, mesh.bounding_box())
 
     def _side_from_worker(self, key: tuple) -> bool:
