@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import os
 
 import numpy as np
@@ -43,9 +44,21 @@ def init(backend: str | None = None) -> None:
     request_device_in_background()  # the driver starts while the render modules import
     from .render.engine import get_engine
 
+    _first_full_collection()  # while the driver starts on its thread
     get_engine()
     _state["initialized"] = True
     _state["backend"] = BACKENDS[backend]
+
+
+def _first_full_collection() -> None:
+    """Run the process's first full garbage collection now, if it is still due.
+
+    Until one has run, the collector starts a full collection at its next chance, and the
+    GPU libraries' imports leave some 40,000 tracked objects: that pause (10-20 ms on a
+    small CPU) would fall into whatever comes next, a registration or a frame. Later ones
+    are left to the collector's own schedule."""
+    if gc.isenabled() and gc.get_stats()[2]["collections"] == 0:
+        gc.collect()
 
 
 def is_initialized() -> bool:

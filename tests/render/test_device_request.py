@@ -76,3 +76,15 @@ def test_the_warm_up_leaves_the_device_working():
     buffer = device.create_buffer_with_data(data=b"\x01\x02\x03\x04",
                                             usage=wgpu.BufferUsage.COPY_SRC)
     assert bytes(device.queue.read_buffer(buffer)) == b"\x01\x02\x03\x04"
+
+
+def test_init_runs_the_first_full_collection_of_a_fresh_process():
+    out = _run("""
+        import gc
+        import sciscope as ps
+        before = gc.get_stats()[2]["collections"]
+        ps.init()
+        print("FULL", before, gc.get_stats()[2]["collections"])
+    """)
+    assert out.returncode == 0, out.stderr
+    assert "FULL 0 1" in out.stdout
