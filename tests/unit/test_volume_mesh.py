@@ -228,3 +228,35 @@ def test_faces_used_once_match_a_set_count(largest, quads):
     got = _used_once(face)
     assert 0 < expected.sum() < len(face)
     np.testing.assert_array_equal(got, expected)
+
+
+@pytest.mark.parametrize("repeated_ids", [False, True])
+def test_the_tet_only_search_gives_the_general_faces_and_order(repeated_ids):
+    """Meshes of tets only take their own path to the faces used once: the same rows, in
+    the same order, with the same cells as every face of every cell searched by key."""
+    from sciscope.structures.cells import _tet_faces_used_once, _used_once, all_faces
+
+    rng = np.random.default_rng(7)
+    grid = np.arange(27).reshape(3, 3, 3)
+    cube = grid[:2, :2, :2].ravel()  # one cube split into five tets, then shifted copies
+    five = cube[[[0, 1, 2, 4], [1, 2, 3, 7], [1, 4, 5, 7], [2, 4, 6, 7], [1, 2, 4, 7]]]
+    tets = np.concatenate([five + shift for shift in (0, 1, 3, 9)])
+    tets = np.concatenate([tets, rng.integers(0, 27, size=(40, 4))])
+    if not repeated_ids:
+        tets = tets[np.array([len(set(row)) == 4 for row in tets.tolist()])]
+    tets = rng.permuted(tets, axis=1)  # corners in any order
+    cells = np.pad(tets.astype(np.int64), ((0, 0), (0, 4)), constant_values=-1)
+    face, owner = all_faces(cells)
+    once = _used_once(face)
+    got_face, got_owner = _tet_faces_used_once(cells)
+    np.testing.assert_array_equal(got_face, face[once])
+    np.testing.assert_array_equal(got_owner, owner[once])
+
+
+def test_the_tet_only_search_leaves_other_cells_to_the_general_one():
+    from sciscope.structures.cells import _tet_faces_used_once
+
+    hexes = np.array([[0, 1, 2, 3, 4, 5, 6, 7]])
+    assert _tet_faces_used_once(hexes) is None
+    big_ids = np.array([[0, 1, 2, 2**22, -1, -1, -1, -1]])
+    assert _tet_faces_used_once(big_ids) is None

@@ -128,10 +128,14 @@ def exterior_faces(vertices: np.ndarray, cells: np.ndarray) -> tuple[Polygons, n
     Returns the faces as polygons (triangles and quads) and the (F,) uint32 cell of each.
     Orientation is checked geometrically, so inverted input cells still face outward.
     """
-    face, owner = all_faces(cells)
-    if face.shape[0]:
-        once = _used_once(face)
-        face, owner = face[once], owner[once]
+    found = _tet_faces_used_once(cells)
+    if found is not None:
+        face, owner = found
+    else:
+        face, owner = all_faces(cells)
+        if face.shape[0]:
+            once = _used_once(face)
+            face, owner = face[once], owner[once]
     face = _orient_outward(vertices, cells, face, owner)
     valid = face >= 0
     degrees = valid.sum(axis=1)
@@ -139,6 +143,63 @@ def exterior_faces(vertices: np.ndarray, cells: np.ndarray) -> tuple[Polygons, n
     np.cumsum(degrees, out=face_start[1:])
     poly = Polygons(face[valid].astype(np.uint32), face_start)
     return poly, owner.astype(np.uint32)
+
+
+#: vertex-id bits a packed face key holds per corner (three corners in 63 bits)
+_TET_KEY_BITS = 21
+
+
+def _tet_faces_used_once(cells: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """For a mesh of tets only: the faces used once and their cells, as ``all_faces`` then
+    ``_used_once`` give them (same rows, same order); None for other meshes.
+
+    Each tet's four ids are sorted once; the faces of a sorted tet (a < b < c < d) are
+    then the sorted triples abc, abd, acd, bcd, packed into keys without building the
+    (4C, 4) face array. Only the few faces found once go back to their stencil rows. A
+    280k-tet mesh: about a third of the memory to touch, which its first frame pays in
+    page faults."""
+    if cells.shape[0] == 0 or cells.shape[1] < 4 or not bool((cells[:, 3] >= 0).all()) or \
+            (cells.shape[1] > 4 and bool((cells[:, 4] >= 0).any())):
+        return None
+    tets = cells[:, :4]
+    largest = int(tets.max())
+    bits = max(largest.bit_length(), 1)
+    if bits > _TET_KEY_BITS:
+        return None
+    n = tets.shape[0]
+    rows = [tets[:, k].copy() for k in range(4)]  # sorted in place below
+    spare = np.empty_like(rows[0])
+    for i, j in ((0, 1), (2, 3), (0, 2), (1, 3), (1, 2)):  # sorting network
+        np.minimum(rows[i], rows[j], out=spare)
+        np.maximum(rows[i], rows[j], out=rows[j])
+        rows[i], spare = spare, rows[i]
+    keys = np.empty(4 * n, np.int64)
+    # key block f leaves out sorted corner 3 - f
+    for f, kept in enumerate(((0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3))):
+        block = keys[f * n:(f + 1) * n]
+        block[:] = rows[kept[0]]
+        for k in kept[1:]:
+            block <<= bits
+            block |= rows[k]
+    order = np.argsort(keys, kind="stable")
+    ordered = np.take(keys, order)
+    same = ordered[1:] == ordered[:-1]
+    single = np.ones(keys.size, bool)
+    single[1:] &= ~same
+    single[:-1] &= ~same
+    picked = order[single]
+    cell, left_out = picked % n, 3 - picked // n
+    sorted_ids = np.stack([row[cell] for row in rows], axis=1)
+    missing = sorted_ids[np.arange(cell.size), left_out]
+    # the stencil face opposite local corner k is face 3 - k (STENCILS[4])
+    stencil_face = 3 - np.argmax(tets[cell] == missing[:, None], axis=1)
+    regroup = np.argsort(cell * 4 + stencil_face, kind="stable")
+    cell, stencil_face = cell[regroup], stencil_face[regroup]
+    corners = STENCILS[4][stencil_face, :3]
+    dtype = np.int32 if largest < 2**31 else np.int64
+    face = np.full((cell.size, 4), PAD, dtype)
+    face[:, :3] = np.take_along_axis(tets[cell], corners, axis=1)
+    return face, cell.astype(np.int64)
 
 
 def _used_once(face: np.ndarray) -> np.ndarray:
