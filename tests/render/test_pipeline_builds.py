@@ -102,3 +102,39 @@ def test_threads_asking_for_one_module_compile_it_once():
     assert calls == ["composite.wgsl"]
     assert len(results) == 4 and all(r is results[0] for r in results)
     shader._modules.pop((id(slow), "composite.wgsl"))
+
+
+def test_a_new_volume_grid_starts_its_cube_pipeline_before_its_sync(offscreen_128,
+                                                                    monkeypatch):
+    """The grid draws its cubes outside the pass's gathered draws: its pipeline is started
+    on a worker before the first sync instead of being built in the draw."""
+    from sciscope.render import pipeline_builds
+    from sciscope.render.volume_grid import VolumeGridRenderer
+
+    device = get_engine().device
+    shared = get_engine().frame_graph.shared
+    for key in [k for k in shared._pipelines if k[0] == VolumeGridRenderer.shader]:
+        del shared._pipelines[key]
+    events = []
+    create, submit, sync = (device.create_render_pipeline, pipeline_builds.submit,
+                            VolumeGridRenderer.sync)
+
+    def recording(**kwargs):
+        events.append(("made", kwargs.get("label"), threading.current_thread().name))
+        return create(**kwargs)
+
+    monkeypatch.setattr(device, "create_render_pipeline", recording)
+    monkeypatch.setattr(pipeline_builds, "submit",
+                        lambda build: (events.append(("submitted",)), submit(build))[1])
+    monkeypatch.setattr(VolumeGridRenderer, "sync",
+                        lambda self, frame: (events.append(("sync",)), sync(self, frame))[1])
+    grid = ps.register_volume_grid("g", (6, 6, 6), (-1, -1, -1), (1, 1, 1))
+    grid.add_scalar_quantity("x", np.linspace(0, 1, 216).reshape(6, 6, 6),
+                             defined_on="nodes", enabled=True)
+    first = ps.screenshot_to_buffer(transparent_bg=False)
+    made = [e for e in events if e[0] == "made" and e[1] == VolumeGridRenderer.shader]
+    assert made and all(thread.startswith("sciscope-pipeline") for _, _, thread in made)
+    assert events.index(("submitted",)) < events.index(("sync",)), events
+    monkeypatch.setattr(device, "create_render_pipeline", create)
+    assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
+    assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 500

@@ -77,9 +77,15 @@ def derived_array(kind: str, name: str, build, dtype, *code: bytes) -> np.ndarra
 
 
 def _builtin_key(name: str) -> tuple:
+    return (name, np.__version__, _matcap_source())
+
+
+@functools.cache
+def _matcap_source() -> bytes:
+    """The code that renders the built-in matcaps: part of their cache keys (read once)."""
     from . import matcap
 
-    return (name, np.__version__, Path(matcap.__file__).read_bytes())
+    return Path(matcap.__file__).read_bytes()
 
 
 def is_separable(name: str) -> bool:

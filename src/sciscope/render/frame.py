@@ -158,6 +158,7 @@ class FrameGraph:
             fresh = id(r) in new
             if fresh:
                 self.prefetch_shader(r, frame)
+                r.prefetch_pipelines(frame)
             r.sync(frame)
             if fresh and synced_new is not None:
                 synced_new(r, frame)

@@ -238,6 +238,11 @@ class StructureRenderer:
         """The shader variant the first frame of a new renderer will draw with."""
         return self.shader
 
+    def prefetch_pipelines(self, frame: FrameContext) -> None:
+        """Before a new renderer's first sync: start building, on the pipeline threads, the
+        pipelines its first frame sets with :meth:`begin_direct_draws` (the draws of
+        ``draw_structure`` are built together when their pass flushes). None by default."""
+
     def begin_direct_draws(self, pass_kind: str, rpass, frame: FrameContext,
                            constants: dict) -> None:
         """Set the pipeline and the camera group for draws recorded on the pass directly

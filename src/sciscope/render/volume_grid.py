@@ -167,15 +167,22 @@ class VolumeGridRenderer(StructureRenderer):
         return element, {"element_type": "cell", "index": element,
                          "cell_index": tuple(int(i) for i in ijk)}
 
+    def _cube_constants(self) -> dict:
+        constants = self.base_constants()
+        q = self._gridcube_quantity()
+        if q is None or not isinstance(q, VolumeGridScalarQuantity):
+            constants["QUANTITY_KIND"] = 0
+        constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
+        constants["WIREFRAME"] = self.structure.options.edge_width > 0
+        return constants
+
+    def prefetch_pipelines(self, frame) -> None:
+        if self._cubes_shown() and not self.is_transparent():
+            self.structure_pipeline("opaque", frame, self._cube_constants(), soon=True)
+
     def draw(self, pass_kind: str, rpass, frame) -> None:
         if self._cubes_shown():
-            constants = self.base_constants()
-            q = self._gridcube_quantity()
-            if q is None or not isinstance(q, VolumeGridScalarQuantity):
-                constants["QUANTITY_KIND"] = 0
-            constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
-            constants["WIREFRAME"] = self.structure.options.edge_width > 0
-            self.begin_direct_draws(pass_kind, rpass, frame, constants)
+            self.begin_direct_draws(pass_kind, rpass, frame, self._cube_constants())
             rpass.set_bind_group(1, self.bind_group)
             rpass.set_bind_group(2, self.quantity.bind_group)
             for first, count in self._quad_ranges(pass_kind, frame):
