@@ -44,7 +44,9 @@ def init(backend: str | None = None) -> None:
     request_device_in_background()  # the driver starts while the render modules import
     from .render.engine import get_engine
 
-    _first_full_collection()  # while the driver starts on its thread
+    # While the driver starts on its thread:
+    _first_full_collection()
+    _start_worker_threads()
     get_engine()
     _state["initialized"] = True
     _state["backend"] = BACKENDS[backend]
@@ -59,6 +61,16 @@ def _first_full_collection() -> None:
     are left to the collector's own schedule."""
     if gc.isenabled() and gc.get_stats()[2]["collections"] == 0:
         gc.collect()
+
+
+def _start_worker_threads() -> None:
+    """Start the pipeline and cast threads, which a first frame and the first big
+    registration would otherwise start one by one."""
+    from .core.validation import cast_threads
+    from .render.pipeline_builds import start_workers
+
+    start_workers()
+    cast_threads(start=True)
 
 
 def is_initialized() -> bool:

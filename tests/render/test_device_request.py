@@ -88,3 +88,24 @@ def test_init_runs_the_first_full_collection_of_a_fresh_process():
     """)
     assert out.returncode == 0, out.stderr
     assert "FULL 0 1" in out.stdout
+
+
+def test_init_starts_the_pipeline_and_cast_threads():
+    out = _run("""
+        import os, threading, time
+        import sciscope as ps
+        from sciscope.render.pipeline_builds import WORKERS
+        ps.init()
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline:
+            names = [t.name for t in threading.enumerate()]
+            pipeline = sum(n.startswith("sciscope-pipeline") for n in names)
+            cast = sum(n.startswith("sciscope-cast") for n in names)
+            if pipeline == WORKERS:
+                break
+            time.sleep(0.01)
+        casts = min(4, os.cpu_count()) if os.cpu_count() > 1 else 0
+        print("THREADS", pipeline == WORKERS, cast == casts)
+    """)
+    assert out.returncode == 0, out.stderr
+    assert "THREADS True True" in out.stdout

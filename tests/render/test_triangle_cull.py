@@ -208,7 +208,10 @@ def test_without_waiting_frames_draw_whole_until_the_cull_pipelines_are_built(
     held = {}  # key -> (Future handed out, the build it stands for)
     real = type(shared).pipeline
 
+    asked = []
+
     def pipeline(self, key, build, soon=False):
+        asked.append(str(key[0]))
         if key[0] != "triangle_cull.wgsl":
             return real(self, key, build, soon)
         if not soon:  # a waiting caller: the frames must never be one
@@ -223,6 +226,9 @@ def test_without_waiting_frames_draw_whole_until_the_cull_pipelines_are_built(
     whole = ps.screenshot_to_buffer()  # a new view: no list, its pipelines started
     r = _renderer(mesh)
     assert held and r.stats["culled_list_draws"] == 0
+    # ... after the mesh's own draw pipeline: that one is needed now, they are for later
+    first_cull = asked.index("triangle_cull.wgsl")
+    assert any(k.startswith("surface_mesh") for k in asked[:first_cull]), asked
     still = ps.screenshot_to_buffer()  # the view held, the pipelines not built yet
     assert r.stats["culled_list_draws"] == 0 and r._triangle_cull.runs == 0
     np.testing.assert_array_equal(still, whole)

@@ -230,8 +230,9 @@ def _cast_part(src: np.ndarray, out: np.ndarray, same: bool, finite: bool) -> bo
     return math.isfinite(out.min()) and math.isfinite(out.max())
 
 
-def cast_threads():
-    """(thread pool or None on one core, its size), made on the first big cast."""
+def cast_threads(start: bool = False):
+    """(thread pool or None on one core, its size), made on the first big cast.
+    ``start``: start its threads now (init does), not on that cast."""
     global _cast_pool
     if _cast_pool is None:
         workers = min(4, os.cpu_count() or 1)
@@ -241,6 +242,10 @@ def cast_threads():
 
             pool = ThreadPoolExecutor(workers, thread_name_prefix="sciscope-cast")
         _cast_pool = (pool, workers)
+        if start and pool is not None:
+            from .._threads import start_all
+
+            start_all(pool, workers)
     return _cast_pool
 
 

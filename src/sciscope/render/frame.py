@@ -7,7 +7,7 @@ The window, the notebook widget, ``screenshot()`` and headless runs all call
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -75,6 +75,9 @@ class FrameContext:
     #: the format of the scene pass's color target: the HDR target, or the 8-bit sRGB
     #: output itself where the frame needs no composite (see FrameGraph.render)
     color_format: str = HDR_FORMAT
+    #: builds for later frames, started once the scene pass has asked for its own
+    #: pipelines (a first frame's draw should not queue behind them)
+    after_draws: list[Callable[[], Any]] = field(default_factory=list)
 
 
 class FrameGraph:
@@ -306,6 +309,8 @@ class FrameGraph:
         for r in [] if peel else transparent:  # 'simple': sorted back to front
             r.draw_with_drawers("transparent", rpass, frame)
         rpass.end()
+        for start in frame.after_draws:
+            start()
         if peel:
             layers = ([self.render_images, self.slice_plane_renderer] if draw_scene else []) + \
                 ([self.ground] if draw_ground else [])

@@ -15,15 +15,27 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
 
 _pool: ThreadPoolExecutor | None = None
+WORKERS = min(8, os.cpu_count() or 2)
+
+
+def _workers() -> ThreadPoolExecutor:
+    global _pool
+    if _pool is None:
+        _pool = ThreadPoolExecutor(max_workers=WORKERS, thread_name_prefix="sciscope-pipeline")
+    return _pool
 
 
 def submit(build: Callable[[], Any]) -> Future:
     """Run ``build()`` on a worker thread."""
-    global _pool
-    if _pool is None:
-        _pool = ThreadPoolExecutor(max_workers=min(8, os.cpu_count() or 2),
-                                   thread_name_prefix="sciscope-pipeline")
-    return _pool.submit(build)
+    return _workers().submit(build)
+
+
+def start_workers() -> None:
+    """Start the worker threads now (init does, while the driver starts), not one by one
+    in a first frame's first builds."""
+    from .._threads import start_all
+
+    start_all(_workers(), WORKERS)
 
 
 def start(slots: MutableMapping, key: Any, build: Callable[[], Any]) -> Any:

@@ -166,7 +166,7 @@ class TriangleCull:
             wait = get_device().software
         if not (every_view or repeated):
             if not wait:  # for the list of the view that may hold still next frame
-                self._pipelines(True, soon=True)
+                frame.after_draws.append(lambda: self._pipelines(True, soon=True))
             return False
         pipelines = self._pipelines(repeated, soon=not wait)
         if not wait and any(isinstance(p, Future) for p in pipelines):
