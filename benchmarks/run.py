@@ -133,6 +133,17 @@ def merge_cold_runs(runs: list[tuple[dict, float]]) -> dict:
     return {"metrics": metrics}
 
 
+def prime_machine(lib_names, args, cwd: str) -> None:
+    """One untimed first frame per library, with the shader caches off, before anything
+    is timed: a fresh machine reads its drivers' libraries (the shader compilers among
+    them) from disk on their first use, which would fall on whichever scenario comes
+    first (a 1e5-point first frame on an H100 host: ~105 ms, ~270 ms as the first)."""
+    for lib in lib_names:
+        run_worker(["--lib", lib, "--scenario", "points_1e5", "--size", args.size,
+                    "--repeats", "1", "--first-frame-only"], cwd, args.timeout,
+                   NO_SHADER_CACHE)
+
+
 def compile_sources() -> None:
     """Byte-compile every importable library, as a wheel install does: an editable
     sciscope or a PYTHONDONTWRITEBYTECODE environment would otherwise recompile its
@@ -152,6 +163,7 @@ def main(argv: list[str] | None = None) -> int:
     libraries: dict[str, dict] = {}
     started = datetime.now()
     with tempfile.TemporaryDirectory(prefix="sciscope-bench-") as cwd:
+        prime_machine(lib_names, args, cwd)
         for name in args.scenarios:
             print(f"[bench] {name} ...", file=sys.stderr, flush=True)
             if name == scenarios.COLD_START:
