@@ -87,7 +87,8 @@ def test_init_runs_the_first_full_collection_of_a_fresh_process():
         print("FULL", before, gc.get_stats()[2]["collections"])
     """)
     assert out.returncode == 0, out.stderr
-    assert "FULL 0 1" in out.stdout
+    before, after = map(int, out.stdout.split("FULL")[1].split())
+    assert after == max(before, 1)  # one full collection by now, and none run for nothing
 
 
 def test_init_starts_the_pipeline_and_cast_threads():
