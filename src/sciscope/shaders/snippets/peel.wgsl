@@ -24,7 +24,9 @@ fn peel_discard(frag_xy: vec2f, depth: f32) {
         // later only ever ask for one pass more.
         let pixel = 1u + u32(texel.y) * u32(last.x + 1) + u32(texel.x);
         let kept = atomicAdd(&b_peel_counts[pixel], 1u) + 1u;
-        if (kept > 1u) {
+        // A load first: most fragments find the most already that high, and a GPU
+        // serializes the atomic writes of all its threads to this one word.
+        if (kept > 1u && kept > atomicLoad(&b_peel_counts[0])) {
             atomicMax(&b_peel_counts[0], kept);
         }
     }
