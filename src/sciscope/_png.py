@@ -14,6 +14,7 @@ import zlib
 
 import numpy as np
 
+from ._threads import run_parts
 from .core.validation import cast_threads
 
 _SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -50,7 +51,8 @@ def _deflate(filtered: np.ndarray) -> bytes:
         body = packer.compress(parts[i])
         return body + packer.flush(zlib.Z_FINISH if i == last else zlib.Z_SYNC_FLUSH)
 
-    bodies = list(pool.map(deflate, range(len(parts)))) if len(parts) > 1 else [deflate(0)]
+    bodies = run_parts(pool, [lambda i=i: deflate(i) for i in range(len(parts))],
+                       workers - 1)
     checksum = zlib.adler32(filtered)
     return b"\x78\x01" + b"".join(bodies) + struct.pack(">I", checksum)
 

@@ -91,12 +91,15 @@ def write_buffer(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer, raw: np.ndarray) -
         return
     data = raw.reshape(-1).view(np.uint8)
     step = (-(-data.nbytes // workers) + 3) // 4 * 4  # whole words
-    parts = [pool.submit(device.queue.write_buffer, buf, start, data[start:start + step])
-             for start in range(0, data.nbytes, step)]
-    if _overlapped is None:
-        _wait_all(parts)
-    else:
-        _overlapped[buf] = parts
+    starts = range(0, data.nbytes, step)
+    if _overlapped is None:  # the caller writes a part too (see _threads.run_parts)
+        from .._threads import run_parts
+
+        run_parts(pool, [lambda s=s: device.queue.write_buffer(buf, s, data[s:s + step])
+                         for s in starts], workers - 1)
+        return
+    _overlapped[buf] = [pool.submit(device.queue.write_buffer, buf, start,
+                                    data[start:start + step]) for start in starts]
 
 
 #: buffer -> its write's unfinished parts, inside overlapped_writes(); None outside
