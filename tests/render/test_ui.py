@@ -168,8 +168,11 @@ def test_bare_callback_widgets_land_in_a_right_side_window(keep_on_failure):
 
 
 def test_screenshot_inside_the_callback_with_ui():
+    """A screenshot taken inside the callback shows the UI frame drawn last (the one being
+    built is not finished): one is drawn first, as a window has before its callbacks."""
     imgui = ps.imgui
     _scene()
+    ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)
     taken = []
 
     def callback():
