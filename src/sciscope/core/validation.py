@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from .._threads import run_parts, start_all
 from .blas import sum_of_squares
 
 
@@ -195,8 +196,6 @@ def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool,
     pool, workers = cast_threads() if arr.size >= PARALLEL_CAST_VALUES else (None, 1)
     if arr.ndim == 0 or pool is None:
         return out, _cast_part(arr, out, same, finite)
-    from .._threads import run_parts
-
     # Twice as many parts as threads: the caller takes the share of a thread slow to start.
     step = -(-arr.shape[0] // (2 * workers))
     jobs = [lambda rows=slice(i, i + step): _cast_part(arr[rows], out[rows], same, finite)
@@ -246,8 +245,6 @@ def cast_threads(start: bool = False):
             pool = ThreadPoolExecutor(workers, thread_name_prefix="sciscope-cast")
         _cast_pool = (pool, workers)
         if start and pool is not None:
-            from .._threads import start_all
-
             start_all(pool, workers)
     return _cast_pool
 

@@ -40,10 +40,13 @@ def start_workers() -> None:
 
 def start(slots: MutableMapping, key: Any, build: Callable[[], Any]) -> Any:
     """``slots[key]``, or a Future of it where ``build()`` is now running on a worker
-    thread (not started again while it runs)."""
+    thread (not started again while it runs). A build that has finished is handed over
+    (and kept) as built; a failed one stays a Future, for :func:`made` to raise."""
     value = slots.get(key)
     if value is None:
         value = slots[key] = submit(build)
+    elif isinstance(value, Future) and value.done() and value.exception() is None:
+        value = slots[key] = value.result()
     return value
 
 

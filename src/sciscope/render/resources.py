@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import wgpu
 
+from .._threads import run_parts
 from ..core.colormaps import colormap_table
 from ..core.matcap import srgb_to_linear
 from ..core.materials import (
@@ -93,8 +94,6 @@ def write_buffer(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer, raw: np.ndarray) -
     step = (-(-data.nbytes // workers) + 3) // 4 * 4  # whole words
     starts = range(0, data.nbytes, step)
     if _overlapped is None:  # the caller writes a part too (see _threads.run_parts)
-        from .._threads import run_parts
-
         run_parts(pool, [lambda s=s: device.queue.write_buffer(buf, s, data[s:s + step])
                          for s in starts], workers - 1)
         return

@@ -212,10 +212,7 @@ class TriangleCull:
                          "entry_point": stage, "constants": constants})
 
         key = ("triangle_cull.wgsl", stage, id(self.layouts[stage]), *constants.items())
-        value = self.shared.pipeline(key, build, soon)
-        if isinstance(value, Future) and value.done():  # taken (and kept) as built
-            value = self.shared.pipeline(key, build)
-        return value
+        return self.shared.pipeline(key, build, soon)
 
     def _bind(self, encoder, positions, indices, vertices: int, triangles: int,
               data_version: int) -> None:

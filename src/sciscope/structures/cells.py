@@ -167,12 +167,7 @@ def _tet_faces_used_once(cells: np.ndarray) -> tuple[np.ndarray, np.ndarray] | N
     if bits > _TET_KEY_BITS:
         return None
     n = tets.shape[0]
-    rows = [tets[:, k].copy() for k in range(4)]  # sorted in place below
-    spare = np.empty_like(rows[0])
-    for i, j in ((0, 1), (2, 3), (0, 2), (1, 3), (1, 2)):  # sorting network
-        np.minimum(rows[i], rows[j], out=spare)
-        np.maximum(rows[i], rows[j], out=rows[j])
-        rows[i], spare = spare, rows[i]
+    rows, _ = _sorted_columns([tets[:, k].copy() for k in range(4)])
     keys = np.empty(4 * n, np.int64)
     # key block f leaves out sorted corner 3 - f
     for f, kept in enumerate(((0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3))):
@@ -183,11 +178,7 @@ def _tet_faces_used_once(cells: np.ndarray) -> tuple[np.ndarray, np.ndarray] | N
             block |= rows[k]
     order = np.argsort(keys, kind="stable")
     ordered = np.take(keys, order)
-    same = ordered[1:] == ordered[:-1]
-    single = np.ones(keys.size, bool)
-    single[1:] &= ~same
-    single[:-1] &= ~same
-    picked = order[single]
+    picked = order[~_repeated(ordered[1:] == ordered[:-1])]
     cell, left_out = picked % n, 3 - picked // n
     sorted_ids = np.stack([row[cell] for row in rows], axis=1)
     missing = sorted_ids[np.arange(cell.size), left_out]
@@ -213,14 +204,7 @@ def _used_once(face: np.ndarray) -> np.ndarray:
     width = 4 if bool((face[:, 3] >= 0).any()) else 3  # all triangles: the pad is known
     cols = face[:, :width].T.astype(np.int64, order="C")
     cols += 1  # padding -> 0
-    rows = list(cols)
-    spare = np.empty_like(rows[0])
-    network = ((0, 1), (2, 3), (0, 2), (1, 3), (1, 2)) if width == 4 else \
-        ((0, 1), (1, 2), (0, 1))
-    for i, j in network:
-        np.minimum(rows[i], rows[j], out=spare)
-        np.maximum(rows[i], rows[j], out=rows[j])
-        rows[i], spare = spare, rows[i]
+    rows, spare = _sorted_columns(list(cols))
     bits = int(rows[-1].max()).bit_length()
     if width * bits <= 64:
         key = rows[0].view(np.uint64)
@@ -236,12 +220,34 @@ def _used_once(face: np.ndarray) -> np.ndarray:
         order = np.lexsort((lo, hi))
         hi, lo = hi[order], lo[order]
         same = (hi[1:] == hi[:-1]) & (lo[1:] == lo[:-1])
-    repeated = np.zeros(face.shape[0], bool)
+    once = np.empty(face.shape[0], bool)
+    once[order] = ~_repeated(same)
+    return once
+
+
+#: compare-exchange pairs that sort three or four columns
+_SORTING_NETWORKS = {3: ((0, 1), (1, 2), (0, 1)), 4: ((0, 1), (2, 3), (0, 2), (1, 3), (1, 2))}
+
+
+def _sorted_columns(rows: list[np.ndarray]) -> tuple[list[np.ndarray], np.ndarray]:
+    """The columns ``rows`` (three or four, one entry per row of a table, their memory
+    reused) with each row's entries sorted ascending across them, and the spare column
+    of scratch memory left over."""
+    spare = np.empty_like(rows[0])
+    for i, j in _SORTING_NETWORKS[len(rows)]:
+        np.minimum(rows[i], rows[j], out=spare)
+        np.maximum(rows[i], rows[j], out=rows[j])
+        rows[i], spare = spare, rows[i]
+    return rows, spare
+
+
+def _repeated(same: np.ndarray) -> np.ndarray:
+    """Whether each entry of a sorted array equals a neighbour, from ``same`` (entry i + 1
+    equals entry i)."""
+    repeated = np.zeros(same.shape[0] + 1, bool)
     repeated[1:] |= same
     repeated[:-1] |= same
-    once = np.empty(face.shape[0], bool)
-    once[order] = ~repeated
-    return once
+    return repeated
 
 
 def _orient_outward(vertices: np.ndarray, cells: np.ndarray, face: np.ndarray,
