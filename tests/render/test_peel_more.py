@@ -350,6 +350,45 @@ def test_peeling_stops_at_the_last_layer_with_the_same_picture(offscreen_128):
     np.testing.assert_array_equal(fewer, _all_passes_shot(peel))
 
 
+def test_read_back_frames_peel_without_a_stop_once_the_layers_are_known(offscreen_128,
+                                                                         monkeypatch):
+    """A screenshot waits for the GPU anyway: once the layers are known it draws them in
+    one submit and looks at the counts with the pixels; a frame that finds more layers
+    behind is drawn again, with the picture of all passes."""
+    from sciscope.render import peel as peel_module
+    from sciscope.render.engine import get_engine
+
+    monkeypatch.setattr(peel_module, "SUBMIT_EACH_LAYER", True)  # as on a GPU
+    graph = get_engine().frame_graph
+    peel = graph.peel
+    submits = []
+    submit = graph._submit
+    monkeypatch.setattr(graph, "_submit", lambda encoder: (submits.append(1), submit(encoder)))
+    _front_view()
+    ps.set_transparency_mode("pretty")
+    ps.register_surface_mesh("big", *_sphere_arrays(0.8), transparency=0.5, color=(1, 0, 0))
+    peel.layers_found = None
+    # Each layer goes in a submit of its own, the GPU drawing what came before it while
+    # it is recorded; the frame's last submit holds the last layer and the readback.
+    _shot()  # the layers not known: the scene, a layer and a look at its counts, the next
+    assert len(submits) == 4 and peel.layers_found == 2  # and its look, the rest
+    submits.clear()
+    frames = graph.frames_rendered
+    steady = _shot()  # the scene before the first layer, the first, the second and the end
+    assert len(submits) == 3 and graph.frames_rendered == frames + 1
+    assert peel.passes_drawn == 2 and peel.layers_found == 2
+    np.testing.assert_array_equal(steady, _all_passes_shot(peel))
+    # A sphere inside: the frame's second layer has more behind it, so the frame is drawn
+    # again with the most layers there can be (four), without a stop again.
+    ps.register_surface_mesh("small", *_sphere_arrays(0.4), transparency=0.5, color=(0, 0, 1))
+    submits.clear()
+    frames = graph.frames_rendered
+    grown = _shot()
+    assert graph.frames_rendered == frames + 2 and len(submits) == 3 + 5
+    assert peel.passes_drawn == 4 and peel.layers_found == 4
+    np.testing.assert_array_equal(grown, _all_passes_shot(peel))
+
+
 def test_peeling_with_opaque_geometry_inside_the_layers(offscreen_128):
     """An opaque square through a transparent sphere hides the sphere's back half where
     it covers it: those fragments still count as kept in their pass (before the depth

@@ -61,10 +61,16 @@ class Engine:
         w, h = scene.camera.width, scene.camera.height
         tex = self._offscreen_target(w, h)
         view, direct = self._offscreen_views
-        self.frame_graph.render(scene, view, OFFSCREEN_FORMAT, w, h, transparent_bg, ui=ui,
-                                direct_target=direct,
-                                then=lambda encoder: self.reader.encode_copy(encoder, tex, w, h))
-        return self.reader.take(w, h)
+        while True:
+            self.frame_graph.render(scene, view, OFFSCREEN_FORMAT, w, h, transparent_bg, ui=ui,
+                                    direct_target=direct,
+                                    then=lambda encoder: self.reader.encode_copy(encoder, tex,
+                                                                                 w, h))
+            pixels = self.reader.take(w, h)
+            # No: 'pretty' found more layers behind those it drew. Each time the layer
+            # count grows, up to transparency_render_passes, where it is always yes.
+            if self.frame_graph.peel.confirm():
+                return pixels
 
 
 _engine: Engine | None = None

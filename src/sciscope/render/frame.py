@@ -222,7 +222,9 @@ class FrameGraph:
         an opaque background without SSAA, SSAO, a gamma power or anything translucent
         draws its scene pass into it, over the background, each fragment tone mapped in
         its shader, and leaves the composite pass out.
-        ``then``: records more commands after the frame's, in its submit (a readback).
+        ``then``: records more commands after the frame's, in its submit (a readback);
+        without ``ui`` the caller then calls ``self.peel.confirm()`` once it has the
+        pixels, and draws the frame again while that says no (see render/peel.py).
         """
         if ui is not None:
             ui.prepare(width, height)
@@ -236,6 +238,7 @@ class FrameGraph:
                 direct_target: wgpu.GPUTextureView | None,
                 then: Callable[[wgpu.GPUCommandEncoder], None] | None = None) -> None:
         scene.prepare_camera()
+        self.peel.unconfirmed = None  # (a frame that failed before its pixels were read)
         ssaa = int(scene.options.ssaa_factor)
         sw, sh = width * ssaa, height * ssaa
         ls = scene.length_scale
@@ -317,7 +320,7 @@ class FrameGraph:
             encoder = self.peel.peel(encoder, self._submit, frame, transparent,
                                      int(scene.options.transparency_render_passes), depth,
                                      self.camera_uniform, self.slice_plane_array.buffer,
-                                     layers)
+                                     layers, read_back=then is not None and ui is None)
             self.peel.finish(encoder, color)
         occlusion = None
         if ssao:

@@ -18,6 +18,11 @@ unknown), each later one as many as the counts allow, until a pass finds nothing
 The picture is the one all passes give, for a fraction of the passes (a closed mesh over
 the ground: 3 of 8), on the first frame too.
 
+A frame that is read back waits for the GPU anyway, so it does not stop between chunks:
+it draws the layers the previous frame found in one go and its counts are looked at with
+its pixels (:meth:`PeelPass.confirm`); where they show more layers behind the last one,
+the frame is drawn again with as many layers as there can be.
+
 Depths are kept in ``depth32float`` textures read with ``textureLoad``: no
 'float32-filterable' or 'float32-blendable' feature is needed (lavapipe has neither
 guaranteed), so there is no half-float fallback to fall back to.
@@ -30,8 +35,15 @@ import dataclasses
 import numpy as np
 import wgpu
 
+from .device import get_device
 from .resources import BU, SS, TU
 from .shader import shader_module
+
+#: None: on a GPU each layer goes in a submit of its own, so that the GPU draws the layers
+#: before it while it is recorded (a 'pretty' 327k-face sphere at 1080p, an H200 host:
+#: 13.7-15.9 -> 11.7-12.4 ms a frame); a CPU rasterizer, on the cores that record, gains
+#: nothing from it. True / False choose either way.
+SUBMIT_EACH_LAYER: bool | None = None
 
 LAYER_FORMAT = "rgba16float"
 PEEL_DEPTH_FORMAT = "depth32float"
@@ -63,7 +75,11 @@ class PeelPass:
         self.layers_found: int | None = None
         #: False: every pass drawn in one go, the layers not counted (reference pictures)
         self.adaptive = True
-        self._queries: tuple[int, wgpu.GPUQuerySet, wgpu.GPUBuffer] | None = None
+        self._queries: tuple[int, wgpu.GPUQuerySet, wgpu.GPUBuffer, wgpu.GPUBuffer] | None \
+            = None
+        #: (passes drawn, where the most kept start, most passes) of a frame drawn
+        #: without a look at its counts, until :meth:`confirm`
+        self.unconfirmed: tuple[int, int, int] | None = None
 
     def _pipeline(self, mode: str, color_format: str) -> wgpu.GPURenderPipeline:
         if mode not in self._pipelines:
@@ -109,18 +125,22 @@ class PeelPass:
     def _query_set(self, count: int) -> tuple[wgpu.GPUQuerySet, wgpu.GPUBuffer]:
         """The occlusion queries of ``count`` passes, and the buffer their sample counts
         are resolved into (8 bytes a pass), followed by the most fragments a pixel kept in
-        each pass (4 bytes a pass; 0 for at most one)."""
+        each pass (4 bytes a pass; 0 for at most one). A mappable copy of that buffer
+        goes with them (for :meth:`confirm`)."""
         if self._queries is None or self._queries[0] < count:
             qs = self.device.create_query_set(label="peel layers", type="occlusion",
                                               count=count)
             buf = self.device.create_buffer(label="peel layer samples", size=12 * count,
                                             usage=BU.QUERY_RESOLVE | BU.COPY_SRC | BU.COPY_DST)
-            self._queries = (count, qs, buf)
+            mappable = self.device.create_buffer(label="peel layer samples, read",
+                                                 size=12 * count,
+                                                 usage=BU.MAP_READ | BU.COPY_DST)
+            self._queries = (count, qs, buf, mappable)
         return self._queries[1], self._queries[2]
 
     def peel(self, encoder, submit, frame, renderers: list, passes: int,
              scene_depth: wgpu.GPUTexture, camera_uniform, slice_buffer,
-             layers: tuple = ()) -> wgpu.GPUCommandEncoder:
+             layers: tuple = (), read_back: bool = False) -> wgpu.GPUCommandEncoder:
         """Peel up to ``passes`` layers of ``renderers`` (and of ``layers``, more things
         peeled with them, each with ``draw_layer(rpass, frame)``) into the gathered layers.
 
@@ -131,6 +151,8 @@ class PeelPass:
         the next chunk goes in a new encoder, until a pass finds nothing behind its layer
         or ``passes`` are drawn. The encoder the frame goes on with is returned;
         :meth:`finish` blends the layers over the scene in it.
+        ``read_back``: the frame's pixels are read back, after which :meth:`confirm` is
+        called; once the layers are known, they are drawn as one chunk, not submitted.
         """
         self._targets(frame, camera_uniform, slice_buffer)
         query_set, samples = self._query_set(passes)
@@ -145,13 +167,27 @@ class PeelPass:
             chunk = min(passes, self.layers_found or 1)
         drawn, found = 0, None
         most_kept_at = 8 * self._queries[0]
+        one_go = read_back and self.adaptive and self.layers_found is not None
+        each_layer = SUBMIT_EACH_LAYER
+        if each_layer is None:
+            each_layer = not get_device().software
+        self.unconfirmed = None
         while True:
             for i in range(drawn, drawn + chunk):
+                # (a later chunk starts on a new encoder)
+                if each_layer and (i > drawn or drawn == 0):
+                    submit(encoder)
+                    encoder = self.device.create_command_encoder(label=f"frame, layer {i}")
                 self._peel_one(encoder, frame, renderers, layers, scene_depth, query_set, i)
                 encoder.copy_buffer_to_buffer(self.counts, 0, samples, most_kept_at + 4 * i, 4)
             drawn += chunk
             # (from 0 each time: a resolve's offset is 256-byte aligned)
             encoder.resolve_query_set(query_set, 0, drawn, samples, 0)
+            if one_go:
+                encoder.copy_buffer_to_buffer(samples, 0, self._queries[3], 0, samples.size)
+                self.unconfirmed = (drawn, most_kept_at, passes)
+                self.passes_drawn = drawn
+                return encoder
             if not self.adaptive:
                 break
             submit(encoder)
@@ -191,6 +227,27 @@ class PeelPass:
         rpass.end_occlusion_query()
         rpass.end()
         self._blit(encoder, ("under", self.layer_group), self.accum, "load")
+
+    def confirm(self) -> bool:
+        """After the pixels of a frame peeled with ``read_back`` are read: whether its
+        layers were all drawn (True also when the frame looked at its counts itself). When
+        not, the layer count is raised to the most there can be, for the frame drawn
+        again."""
+        if self.unconfirmed is None:
+            return True
+        drawn, most_kept_at, passes = self.unconfirmed
+        self.unconfirmed = None
+        mappable = self._queries[3]
+        mappable.map_sync("read")
+        try:
+            found, bound = _layers_found(mappable.read_mapped(copy=False), drawn, most_kept_at)
+        finally:
+            mappable.unmap()
+        if found is None and drawn < passes:
+            self.layers_found = min(passes, bound)
+            return False
+        self.layers_found = drawn if found is None else found
+        return True
 
     def finish(self, encoder, scene_color: wgpu.GPUTexture) -> None:
         """Blend the gathered layers over ``scene_color``."""
