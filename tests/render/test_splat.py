@@ -121,6 +121,32 @@ def test_splatted_points_meet_a_mesh_in_the_depth_buffer(offscreen_256, monkeypa
     assert 0.1 < red.mean() < 0.9  # the wall shows between the points in front of it
 
 
+def test_splats_submitted_before_the_scene_pass_give_the_same_picture(offscreen_256,
+                                                                       splat_all,
+                                                                       monkeypatch):
+    """On a GPU the splats' compute passes go to the GPU before the scene pass is
+    recorded (render/frame.py); forced here, the frame is two submits, the same picture."""
+    from sciscope.render import frame as frame_module
+
+    _cloud()
+    ps.register_surface_mesh("wall", np.array([[-3, -3, 0], [3, -3, 0], [3, 3, 0], [-3, 3, 0.0]]),
+                             np.array([[0, 1, 2], [0, 2, 3]])).set_color((0.9, 0.1, 0.1))
+    ps.look_at((0, 0, 3.0), (0, 0, 0))
+    graph = get_engine().frame_graph
+    submits = []
+    submit = graph._submit
+    monkeypatch.setattr(graph, "_submit", lambda encoder: (submits.append(1), submit(encoder)))
+    pictures = {}
+    for first in (False, True):
+        monkeypatch.setattr(frame_module, "SUBMIT_SPLATS_FIRST", first)
+        submits.clear()
+        pictures[first] = ps.screenshot_to_buffer(transparent_bg=False)
+        assert _splats().active and len(submits) == 1 + first
+    np.testing.assert_array_equal(pictures[True], pictures[False])
+    red = (pictures[True][..., 0] > 150) & (pictures[True][..., 1] < 80)
+    assert 0.1 < red.mean() < 0.9  # the wall between the points in front of it
+
+
 def test_two_splatted_clouds_keep_their_own_colors(offscreen_256, monkeypatch):
     a = _cloud("a", seed=1, shift=(-0.3, 0, 0))
     b = _cloud("b", seed=2, shift=(0.3, 0, 0))

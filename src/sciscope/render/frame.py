@@ -16,6 +16,7 @@ import wgpu
 from ..core.camera import axis_vector
 from ..core.scene import Scene
 from .composite import CompositePass, background_clear, gamma_changes_colors
+from .device import get_device
 from .drawer import sync_drawers
 from .gpu_timer import GpuTimer
 from .ground import GroundRenderer
@@ -46,6 +47,10 @@ DEPTH_FORMAT = "depth32float"
 #: the view of the offscreen output a frame without a composite draws into (see
 #: FrameGraph.render; a window's is its surface format's sRGB twin)
 DIRECT_FORMAT = "rgba8unorm-srgb"
+#: None: on a GPU a frame that splats submits its compute passes before it records its
+#: scene pass, so that the GPU splats while the rest is recorded; a CPU rasterizer, on
+#: the cores that record, gains nothing from it. True / False choose either way.
+SUBMIT_SPLATS_FIRST: bool | None = None
 
 
 def direct_output(color_format: str) -> bool:
@@ -296,6 +301,9 @@ class FrameGraph:
             encode_compute = getattr(r, "encode_compute", None)
             if encode_compute is not None:
                 encode_compute(encoder, frame)
+        if self.splats.active and _submit_splats_first():
+            self._submit(encoder)
+            encoder = self.device.create_command_encoder(label="frame, scene")
         rpass = begin_cleared_pass(encoder, color if direct else color_view, depth_view,
                                    clear=background_clear(scene) if direct else None)
         draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
@@ -340,3 +348,9 @@ class FrameGraph:
         commands = encoder.finish()
         finish_writes()  # the frame's uploads (none left after its first submit)
         self.device.queue.submit([commands])
+
+
+def _submit_splats_first() -> bool:
+    if SUBMIT_SPLATS_FIRST is None:
+        return not get_device().software
+    return SUBMIT_SPLATS_FIRST
