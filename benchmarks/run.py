@@ -44,6 +44,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     parser.add_argument("--no-cold-first-frames", dest="cold_first_frames",
                         action="store_false",
                         help="skip the first frames timed with the shader caches off")
+    parser.add_argument("--first-frame-repeats", type=int,
+                        help="processes whose first frame (caches filled) is timed, the "
+                             "scenario's own included (default 3)")
     parser.add_argument("--timeout", type=float, default=600.0,
                         help="seconds before a worker process is given up on")
     parser.add_argument("--results-dir", type=Path, default=HERE / "results")
@@ -58,6 +61,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         args.repeats = 3 if args.quick else 10
     if args.cold_repeats is None:
         args.cold_repeats = 1 if args.quick else 3
+    if args.first_frame_repeats is None:
+        args.first_frame_repeats = 1 if args.quick else 3
+    if args.first_frame_repeats < 1:
+        parser.error("--first-frame-repeats must be 1 or more")
     return args
 
 
@@ -84,7 +91,9 @@ def run_worker(worker_args: list[str], cwd: str, timeout: float,
 def run_scenario(name: str, lib: str, args, cwd: str) -> dict:
     """The scenario's timed process, after two first-frame-only ones: one with the shader
     caches off (its first frame is ``first_frame_cold``), then one that fills the caches,
-    so that ``first_frame`` does not depend on which scenarios ran before."""
+    so that ``first_frame`` does not depend on which scenarios ran before. More
+    first-frame-only processes follow, so that ``first_frame`` has
+    ``--first-frame-repeats`` samples (one process's first frame is one sample)."""
     worker_args = ["--lib", lib, "--scenario", name, "--size", args.size,
                    "--repeats", str(args.repeats), "--budget", str(args.budget)]
     cold = None
@@ -94,6 +103,11 @@ def run_scenario(name: str, lib: str, args, cwd: str) -> dict:
     run_worker([*worker_args, "--first-frame-only"], cwd, args.timeout)
     result, wall = run_worker(worker_args, cwd, args.timeout)
     result["process_wall_s"] = wall
+    firsts = result.get("metrics", {}).get("first_frame")
+    for _ in range(args.first_frame_repeats - 1 if firsts is not None else 0):
+        more, _ = run_worker([*worker_args, "--first-frame-only"], cwd, args.timeout)
+        if not more.get("error"):
+            firsts.extend(more["metrics"]["first_frame"])
     if cold is not None and not result.get("error"):
         if cold.get("error"):
             result["first_frame_cold_error"] = cold["error"]
@@ -199,6 +213,7 @@ def main(argv: list[str] | None = None) -> int:
     payload = {
         "created": started.isoformat(timespec="seconds"),
         "config": {"size": args.size, "repeats": args.repeats, "cold_repeats": args.cold_repeats,
+                   "first_frame_repeats": args.first_frame_repeats,
                    "budget_s": args.budget, "warmup_frames": scenarios.WARMUP_FRAMES,
                    "warmup_min_s": scenarios.WARMUP_MIN_SECONDS,
                    "seed": scenarios.SEED, "scenarios": args.scenarios},
