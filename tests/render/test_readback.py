@@ -21,8 +21,13 @@ def _read_texture_reference() -> np.ndarray:
     return np.frombuffer(data, np.uint8).reshape(h, w, 4)
 
 
+@pytest.mark.parametrize("banded", [False, True])
 @pytest.mark.parametrize("size", [(130, 70), (64, 33), (257, 5)])
-def test_screenshot_rows_match_the_texture_for_unaligned_widths(size):
+def test_screenshot_rows_match_the_texture_for_unaligned_widths(size, banded, monkeypatch):
+    from sciscope.render import readback
+
+    if banded:  # copied in bands on the cast threads, as a big image is
+        monkeypatch.setattr(readback, "PARALLEL_COPY_BYTES", 1)
     ps.set_window_size(*size)
     ps.register_point_cloud("p", np.random.default_rng(0).normal(size=(200, 3)))
     img = ps.screenshot_to_buffer()

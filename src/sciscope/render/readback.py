@@ -9,9 +9,12 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
+from .._threads import run_parts
+from ..core.validation import cast_threads
 from .resources import BU
 
 ROW_ALIGN = 256  # WebGPU's bytes_per_row alignment for texture-to-buffer copies
+PARALLEL_COPY_BYTES = 1 << 22  # smaller images are copied by the caller alone
 
 
 class TextureReader:
@@ -51,8 +54,15 @@ class TextureReader:
         self._buffer.map_sync("read", 0, size)
         try:
             mapped = np.frombuffer(self._buffer.read_mapped(0, size, copy=False), np.uint8)
-            # One copy, dropping the row padding.
-            return mapped.reshape(height, row)[:, :width * 4].reshape(height, width, 4).copy()
+            # One copy, dropping the row padding; a big image's in bands on the cast
+            # threads (one core of a GPU host copied 8 MB in 1-2 ms).
+            rows = mapped.reshape(height, row)[:, :width * 4].reshape(height, width, 4)
+            out = np.empty_like(rows)
+            pool, workers = cast_threads() if size >= PARALLEL_COPY_BYTES else (None, 1)
+            step = -(-height // (2 * workers))
+            run_parts(pool, [lambda band=slice(y, y + step): np.copyto(out[band], rows[band])
+                             for y in range(0, height, step)], workers - 1)
+            return out
         finally:
             self._buffer.unmap()
 
