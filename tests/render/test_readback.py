@@ -37,6 +37,7 @@ def test_screenshot_rows_match_the_texture_for_unaligned_widths(size, banded, mo
 
 
 def test_the_readback_buffer_is_kept_and_grown():
+    get_engine().reader.release()  # (earlier tests' screenshots may have been bigger)
     ps.set_window_size(64, 64)
     ps.register_point_cloud("p", np.random.default_rng(0).normal(size=(20, 3)))
     first = ps.screenshot_to_buffer()

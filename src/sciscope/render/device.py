@@ -128,6 +128,13 @@ def get_device() -> DeviceInfo:
     return _current
 
 
+def on_a_gpu(choice: bool | None) -> bool:
+    """``choice`` where it is set; where None, whether the device is a GPU (not a CPU
+    rasterizer, whose frames already use every core): the default of the switches that
+    only pay on a GPU."""
+    return not get_device().software if choice is None else choice
+
+
 def _create_device() -> DeviceInfo:
     import_wgpu_native()
     try:

@@ -67,8 +67,8 @@ class Engine:
                                     then=lambda encoder: self.reader.encode_copy(encoder, tex,
                                                                                  w, h))
             pixels = self.reader.take(w, h)
-            # No: 'pretty' found more layers behind those it drew. Each time the layer
-            # count grows, up to transparency_render_passes, where it is always yes.
+            # False where 'pretty' found layers behind those it drew; each time, its
+            # layer count grows, up to transparency_render_passes, where it is True.
             if self.frame_graph.peel.confirm():
                 return pixels
 

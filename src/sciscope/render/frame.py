@@ -16,7 +16,7 @@ import wgpu
 from ..core.camera import axis_vector
 from ..core.scene import Scene
 from .composite import CompositePass, background_clear, gamma_changes_colors
-from .device import get_device
+from .device import on_a_gpu
 from .drawer import sync_drawers
 from .gpu_timer import GpuTimer
 from .ground import GroundRenderer
@@ -301,7 +301,7 @@ class FrameGraph:
             encode_compute = getattr(r, "encode_compute", None)
             if encode_compute is not None:
                 encode_compute(encoder, frame)
-        if self.splats.active and _submit_splats_first():
+        if self.splats.active and on_a_gpu(SUBMIT_SPLATS_FIRST):
             self._submit(encoder)
             encoder = self.device.create_command_encoder(label="frame, scene")
         rpass = begin_cleared_pass(encoder, color if direct else color_view, depth_view,
@@ -348,9 +348,3 @@ class FrameGraph:
         commands = encoder.finish()
         finish_writes()  # the frame's uploads (none left after its first submit)
         self.device.queue.submit([commands])
-
-
-def _submit_splats_first() -> bool:
-    if SUBMIT_SPLATS_FIRST is None:
-        return not get_device().software
-    return SUBMIT_SPLATS_FIRST

@@ -35,7 +35,7 @@ import dataclasses
 import numpy as np
 import wgpu
 
-from .device import get_device
+from .device import on_a_gpu
 from .resources import BU, SS, TU
 from .shader import shader_module
 
@@ -152,7 +152,8 @@ class PeelPass:
         or ``passes`` are drawn. The encoder the frame goes on with is returned;
         :meth:`finish` blends the layers over the scene in it.
         ``read_back``: the frame's pixels are read back, after which :meth:`confirm` is
-        called; once the layers are known, they are drawn as one chunk, not submitted.
+        called; once the layers are known, they are drawn as one chunk, with no stop to
+        read their counts.
         """
         self._targets(frame, camera_uniform, slice_buffer)
         query_set, samples = self._query_set(passes)
@@ -168,13 +169,12 @@ class PeelPass:
         drawn, found = 0, None
         most_kept_at = 8 * self._queries[0]
         one_go = read_back and self.adaptive and self.layers_found is not None
-        each_layer = SUBMIT_EACH_LAYER
-        if each_layer is None:
-            each_layer = not get_device().software
+        each_layer = on_a_gpu(SUBMIT_EACH_LAYER)
         self.unconfirmed = None
         while True:
             for i in range(drawn, drawn + chunk):
-                # (a later chunk starts on a new encoder)
+                # Each layer in a submit of its own; a later chunk starts on the encoder
+                # made after the look at the counts.
                 if each_layer and (i > drawn or drawn == 0):
                     submit(encoder)
                     encoder = self.device.create_command_encoder(label=f"frame, layer {i}")

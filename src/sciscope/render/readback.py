@@ -57,7 +57,7 @@ class TextureReader:
             # One copy, dropping the row padding; a big image's in bands on the cast
             # threads (one core of a GPU host copied 8 MB in 1-2 ms).
             rows = mapped.reshape(height, row)[:, :width * 4].reshape(height, width, 4)
-            out = np.empty_like(rows)
+            out = np.empty(rows.shape, np.uint8)
             pool, workers = cast_threads() if size >= PARALLEL_COPY_BYTES else (None, 1)
             step = -(-height // (2 * workers))
             run_parts(pool, [lambda band=slice(y, y + step): np.copyto(out[band], rows[band])

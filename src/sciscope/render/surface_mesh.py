@@ -13,7 +13,7 @@ import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
 from . import pipeline_builds
-from .device import get_device
+from .device import on_a_gpu
 from .hidden_side import box_in_front, hidden_side_sign, is_closed, vertex_pieces_soon
 from .layout import STRUCTURE
 from .pick import mesh_pick
@@ -313,9 +313,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         if src is None or src.shape[0] < CULL_MIN_TRIANGLES or \
                 frame.scene.slice_planes.active_planes():
             return "none"
-        background = SIDE_ANALYSIS_IN_BACKGROUND
-        if background is None:
-            background = not get_device().software
+        background = on_a_gpu(SIDE_ANALYSIS_IN_BACKGROUND)
         if self._closed is None or self._closed[0] is not src:
             self._closed, self._shape_key, self._side_job = (src, None, None), None, None
             if not background and src.shape[0] > EAGER_SIDE_MAX_TRIANGLES:
