@@ -329,7 +329,7 @@ class FrameGraph:
                                      int(scene.options.transparency_render_passes), depth,
                                      self.camera_uniform, self.slice_plane_array.buffer,
                                      layers, read_back=then is not None and ui is None)
-            self.peel.finish(encoder, color)
+            self.peel.finish(encoder, color_view)  # (never direct: see above)
         occlusion = None
         if ssao:
             occlusion = self.ssao.encode(encoder, frame, depth)

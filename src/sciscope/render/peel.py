@@ -112,14 +112,17 @@ class PeelPass:
         self.counts = dev.create_buffer(label="peel fragment counts",
                                         size=4 * (1 + size[0] * size[1]),
                                         usage=BU.STORAGE | BU.COPY_SRC | BU.COPY_DST)
+        # Views made once: each layer's passes would otherwise make four.
+        self.layer_view, self.accum_view = self.layer.create_view(), self.accum.create_view()
+        self.depth_views = [d.create_view() for d in self.depths]
         # camera_groups[i] reads depths[i] (the previous layer) while depths[1 - i] is drawn
-        self.camera_groups = [self.shared.camera_group(camera_uniform, slice_buffer,
-                                                       d.create_view(), self.counts)
-                              for d in self.depths]
+        self.camera_groups = [self.shared.camera_group(camera_uniform, slice_buffer, view,
+                                                       self.counts)
+                              for view in self.depth_views]
         self.layer_group = dev.create_bind_group(layout=self.layout, entries=[
-            {"binding": 0, "resource": self.layer.create_view()}])
+            {"binding": 0, "resource": self.layer_view}])
         self.accum_group = dev.create_bind_group(layout=self.layout, entries=[
-            {"binding": 0, "resource": self.accum.create_view()}])
+            {"binding": 0, "resource": self.accum_view}])
         self._size = size
 
     def _query_set(self, count: int) -> tuple[wgpu.GPUQuerySet, wgpu.GPUBuffer]:
@@ -159,9 +162,9 @@ class PeelPass:
         query_set, samples = self._query_set(passes)
         # "No previous layer": depth 0 in depths[0], which the first pass reads.
         encoder.begin_render_pass(color_attachments=[], depth_stencil_attachment={
-            "view": self.depths[0].create_view(), "depth_load_op": "clear",
+            "view": self.depth_views[0], "depth_load_op": "clear",
             "depth_store_op": "store", "depth_clear_value": 0.0}).end()
-        self._blit(encoder, None, self.accum, "clear")
+        self._blit(encoder, None, self.accum_view, "clear")
         if not self.adaptive:
             chunk = passes
         else:
@@ -213,9 +216,9 @@ class PeelPass:
             (frame.width, frame.height, 1))
         sub = dataclasses.replace(frame, camera_bind_group=self.camera_groups[read], peel=True)
         rpass = encoder.begin_render_pass(
-            color_attachments=[{"view": self.layer.create_view(), "load_op": "clear",
+            color_attachments=[{"view": self.layer_view, "load_op": "clear",
                                 "store_op": "store", "clear_value": (0, 0, 0, 0)}],
-            depth_stencil_attachment={"view": self.depths[write].create_view(),
+            depth_stencil_attachment={"view": self.depth_views[write],
                                       "depth_load_op": "load", "depth_store_op": "store"},
             occlusion_query_set=query_set,
         )
@@ -226,7 +229,7 @@ class PeelPass:
             layer.draw_layer(rpass, sub)
         rpass.end_occlusion_query()
         rpass.end()
-        self._blit(encoder, ("under", self.layer_group), self.accum, "load")
+        self._blit(encoder, ("under", self.layer_group), self.accum_view, "load")
 
     def confirm(self) -> bool:
         """After the pixels of a frame peeled with ``read_back`` are read: whether its
@@ -249,13 +252,13 @@ class PeelPass:
         self.layers_found = drawn if found is None else found
         return True
 
-    def finish(self, encoder, scene_color: wgpu.GPUTexture) -> None:
+    def finish(self, encoder, scene_color: wgpu.GPUTextureView) -> None:
         """Blend the gathered layers over ``scene_color``."""
         self._blit(encoder, ("over", self.accum_group), scene_color, "load")
 
-    def _blit(self, encoder, what, target: wgpu.GPUTexture, load_op: str) -> None:
+    def _blit(self, encoder, what, target: wgpu.GPUTextureView, load_op: str) -> None:
         rpass = encoder.begin_render_pass(color_attachments=[{
-            "view": target.create_view(), "load_op": load_op, "store_op": "store",
+            "view": target, "load_op": load_op, "store_op": "store",
             "clear_value": (0, 0, 0, 0)}])
         if what is not None:
             mode, group = what
