@@ -47,7 +47,7 @@ def init(backend: str | None = None) -> None:
     # While the driver starts on its thread:
     _first_full_collection()
     _start_worker_threads()
-    get_engine().prepare_targets(scene)  # a first screenshot's targets, on a worker
+    get_engine()
     _state["initialized"] = True
     _state["backend"] = BACKENDS[backend]
 

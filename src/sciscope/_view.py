@@ -144,11 +144,6 @@ set_view_as_json = set_view_from_json
 def set_window_size(width: int, height: int) -> None:
     """Size of the window and of screenshots, in pixels."""
     scene.camera.set_window_size(width, height)
-    from .render.engine import current_engine
-
-    made = current_engine()
-    if made is not None:  # (init makes the engine, and its first targets)
-        made.prepare_targets(scene)
 
 
 def get_window_size() -> tuple[int, int]:

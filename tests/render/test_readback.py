@@ -51,22 +51,3 @@ def test_the_readback_buffer_is_kept_and_grown():
     ps.set_window_size(300, 200)
     ps.screenshot_to_buffer()
     assert reader._buffer is not kept and reader._buffer.size >= 200 * 1280
-
-
-def test_set_window_size_makes_a_screenshots_targets_ahead_of_it():
-    """The offscreen output, its readback buffer and the scene pass's targets are made on a
-    worker thread when the size is set; the first screenshot then uses them."""
-    engine = get_engine()
-    ps.set_window_size(200, 120)
-    engine.wait_for_targets()
-    assert engine._offscreen[:2] == (200, 120)
-    texture, buffer = engine._offscreen[2], engine.reader._buffer
-    assert buffer.size >= 120 * 1024  # rows of 800 bytes, aligned to 1,024
-    targets = engine.frame_graph._targets
-    assert targets[:2] == (200, 120)
-    ps.register_point_cloud("p", np.random.default_rng(0).normal(size=(50, 3)))
-    img = ps.screenshot_to_buffer()
-    assert img.shape == (120, 200, 4) and (img[..., 3] > 0).any()
-    assert engine._offscreen[2] is texture and engine.reader._buffer is buffer
-    assert engine.frame_graph._targets[2] is targets[2]
-    np.testing.assert_array_equal(img, _read_texture_reference())

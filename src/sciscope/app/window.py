@@ -382,7 +382,6 @@ def _draw_scene(win: _Window, engine: Any) -> None:
     view = texture.create_view()
     direct = texture.create_view(format=win.direct_format) if win.direct_format else None
     ui = _state.ui_layer if hasattr(_state.ui_layer, "encode") else None
-    engine.wait_for_targets()  # (set_window_size's, made on a worker thread)
     engine.frame_graph.render(scene, view, win.format, width, height, ui=ui,
                               direct_target=direct)
     _call_ui("end_frame", view, win.format, width, height)

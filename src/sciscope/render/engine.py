@@ -12,7 +12,6 @@ from ..core.scene import Scene
 from . import (  # noqa: F401
     curve_network,
     device,
-    pipeline_builds,
     point_cloud,
     sparse_volume_grid,
     surface_mesh,
@@ -42,13 +41,8 @@ class Engine:
         self._offscreen: tuple[int, int, wgpu.GPUTexture] | None = None
         self._offscreen_views: tuple = ()  # its plain and its DIRECT_FORMAT view
         self.reader = TextureReader(self.device)
-        self._targets_job = None  # prepare_targets's, until a frame waits for it
 
     def _offscreen_target(self, width: int, height: int) -> wgpu.GPUTexture:
-        self.wait_for_targets()
-        return self._make_offscreen(width, height)
-
-    def _make_offscreen(self, width: int, height: int) -> wgpu.GPUTexture:
         if self._offscreen is None or self._offscreen[:2] != (width, height):
             tex = self.device.create_texture(
                 label="offscreen", size=(width, height, 1), format=OFFSCREEN_FORMAT,
@@ -58,27 +52,6 @@ class Engine:
             self._offscreen_views = (tex.create_view(), tex.create_view(format=DIRECT_FORMAT))
         return self._offscreen[2]
 
-    def prepare_targets(self, scene: Scene) -> None:
-        """Make the textures and the readback buffer of a screenshot at the scene's window
-        size on a worker thread, so that the first frame finds them made (init and
-        set_window_size call this)."""
-        w, h = scene.camera.width, scene.camera.height
-        ssaa = int(scene.options.ssaa_factor)
-        before = self._targets_job
-
-        def make() -> None:
-            _finished(before)  # one size after the other
-            self._make_offscreen(w, h)
-            self.reader.reserve(w, h)
-            self.frame_graph.scene_targets(w * ssaa, h * ssaa)
-
-        self._targets_job = pipeline_builds.submit(make)
-
-    def wait_for_targets(self) -> None:
-        """Wait for :meth:`prepare_targets`'s work, if any is left (before a frame)."""
-        job, self._targets_job = self._targets_job, None
-        _finished(job)
-
     def render_to_array(self, scene: Scene, transparent_bg: bool = True,
                         ui: Any = None) -> np.ndarray:
         """Render one frame at the window size and read it back: (H, W, 4) uint8 RGBA.
@@ -86,7 +59,7 @@ class Engine:
         ``ui``: the UI layer drawn as the frame graph's last pass (None: no UI).
         """
         w, h = scene.camera.width, scene.camera.height
-        tex = self._offscreen_target(w, h)  # (after prepare_targets's work)
+        tex = self._offscreen_target(w, h)
         view, direct = self._offscreen_views
         while True:
             self.frame_graph.render(scene, view, OFFSCREEN_FORMAT, w, h, transparent_bg, ui=ui,
@@ -107,21 +80,6 @@ def get_engine() -> Engine:
     global _engine
     if _engine is None:
         _engine = Engine(get_device())
-    return _engine
-
-
-def _finished(job) -> None:
-    """Wait for a Future, ignoring its error: target preparation is only a head start
-    (the frame makes what is missing)."""
-    if job is not None:
-        try:
-            job.result()
-        except Exception:
-            pass
-
-
-def current_engine() -> Engine | None:
-    """The engine if one was made, without making it."""
     return _engine
 
 

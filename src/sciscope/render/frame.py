@@ -117,7 +117,7 @@ class FrameGraph:
         self.gpu_timer = GpuTimer(device, device.features)
 
     # --- targets ------------------------------------------------------------------------
-    def scene_targets(self, width: int, height: int) -> tuple:
+    def _scene_targets(self, width: int, height: int) -> tuple:
         """The scene pass's color and depth textures, and a view of each (kept by size)."""
         if self._targets is None or self._targets[:2] != (width, height):
             color = self.device.create_texture(
@@ -266,7 +266,7 @@ class FrameGraph:
             self.ground.prefetch(scene, frame.color_format)
         shown = self._sync_renderers(frame, batch=True) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
-        color, depth, color_view, depth_view = self.scene_targets(sw, sh)
+        color, depth, color_view, depth_view = self._scene_targets(sw, sh)
         # (batched clouds are opaque: point_batch.batchable)
         batched = self.point_batches.taken
         see_through = {id(r) for r in shown if id(r) not in batched and r.is_transparent()}

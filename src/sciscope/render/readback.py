@@ -35,22 +35,17 @@ class TextureReader:
                     width: int, height: int) -> None:
         """Record the copy of ``texture`` into the kept buffer (at the end of a frame's own
         commands: one submit less); :meth:`take` then reads it, once submitted."""
-        row, _ = _layout(width, height)
-        self.reserve(width, height)
-        encoder.copy_texture_to_buffer(
-            {"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
-            {"buffer": self._buffer, "offset": 0, "bytes_per_row": row,
-             "rows_per_image": height},
-            (width, height, 1))
-
-    def reserve(self, width: int, height: int) -> None:
-        """Make the kept buffer big enough for a ``width`` x ``height`` image."""
-        size = _layout(width, height)[1]
+        row, size = _layout(width, height)
         if self._buffer is None or self._buffer.size < size:
             if self._buffer is not None:
                 self._buffer.destroy()
             self._buffer = self.device.create_buffer(
                 label="readback", size=size, usage=BU.COPY_DST | BU.MAP_READ)
+        encoder.copy_texture_to_buffer(
+            {"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
+            {"buffer": self._buffer, "offset": 0, "bytes_per_row": row,
+             "rows_per_image": height},
+            (width, height, 1))
 
     def take(self, width: int, height: int) -> np.ndarray:
         """The pixels of the copy :meth:`encode_copy` recorded, once its commands are
