@@ -421,3 +421,36 @@ def test_extents_of_many_new_structures_equal_their_own():
     every = np.concatenate([*arrays, TRI_V])
     np.testing.assert_allclose(low, every.min(axis=0))
     np.testing.assert_allclose(high, every.max(axis=0))
+
+
+def test_world_extents_of_moved_and_turned_objects_match_their_transformed_corners():
+    """Objects only moved (most of them) take the shortcut; turned and scaled ones have
+    their corners transformed; both give the boxes of the eight corners, and the length
+    scale grows with the volume factor."""
+    from sciscope.core.bounds import world_extents
+
+    rng = np.random.default_rng(4)
+    extents, transforms = [], []
+    for i in range(12):
+        low = rng.normal(size=3)
+        extents.append(None if i == 5 else (low, low + rng.random(3) * 2, float(rng.random())))
+        m = np.eye(4)
+        m[:3, 3] = rng.normal(size=3)
+        if i % 3 == 0:  # turned and scaled
+            q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+            m[:3, :3] = 2.0 * q
+        transforms.append(m)
+    lows, highs, scales = world_extents(extents, transforms)
+    for i, (extent, m) in enumerate(zip(extents, transforms, strict=True)):
+        if extent is None:  # an object without positions sits at its origin
+            np.testing.assert_array_equal(lows[i], m[:3, 3])
+            np.testing.assert_array_equal(highs[i], m[:3, 3])
+            continue
+        low, high, radius = extent
+        corners = np.array([[(high if bit else low)[k] for k, bit in enumerate(pick)]
+                            for pick in np.ndindex(2, 2, 2)])
+        world = corners @ m[:3, :3].T + m[:3, 3]
+        np.testing.assert_allclose(lows[i], world.min(axis=0), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(highs[i], world.max(axis=0), rtol=0, atol=1e-12)
+        expected = 2.0 * radius * (2.0 if i % 3 == 0 else 1.0)
+        assert scales[i] == pytest.approx(expected)

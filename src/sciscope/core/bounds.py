@@ -40,12 +40,18 @@ def world_extents(extents: list, transforms: list) -> tuple[np.ndarray, np.ndarr
             empty[i] = True
         else:
             lows[i], highs[i], radii[i] = extent
-    corners = np.where(_CORNER_PICKS, highs[:, None, :], lows[:, None, :])
     linear, origin = mats[:, :3, :3], mats[:, :3, 3]
-    world = corners @ np.swapaxes(linear, 1, 2) + origin[:, None, :]
-    world_low, world_high = world.min(axis=1), world.max(axis=1)
+    # Most objects are only moved, if at all: their boxes shift, their scales stay. The
+    # corners of the others are transformed (a thousand 8 x 3 products took ~1 ms).
+    turned = np.flatnonzero((linear != np.eye(3)).any(axis=(1, 2)))
+    world_low, world_high = lows + origin, highs + origin
+    scale = np.ones(n)
+    if len(turned):
+        corners = np.where(_CORNER_PICKS, highs[turned, None, :], lows[turned, None, :])
+        world = corners @ np.swapaxes(linear[turned], 1, 2) + origin[turned, None, :]
+        world_low[turned], world_high[turned] = world.min(axis=1), world.max(axis=1)
+        scale[turned] = np.abs(np.linalg.det(linear[turned])) ** (1.0 / 3.0)
     world_low[empty], world_high[empty] = origin[empty], origin[empty]
-    scale = np.abs(np.linalg.det(linear)) ** (1.0 / 3.0)
     return world_low, world_high, 2.0 * radii * scale
 
 
