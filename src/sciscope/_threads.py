@@ -1,4 +1,5 @@
-"""Starting a thread pool's threads ahead of its first jobs."""
+"""Thread pools: their threads started ahead of their first jobs, and jobs shared by the
+caller and the pool."""
 
 from __future__ import annotations
 
@@ -64,3 +65,14 @@ def run_parts(pool: ThreadPoolExecutor | None, jobs: list[Callable[[], T]],
     if errors:
         raise errors[0]
     return results
+
+
+def run_bands(pool: ThreadPoolExecutor | None, workers: int, count: int,
+              job: Callable[[slice], T]) -> list[T]:
+    """``job(rows)`` for consecutive slices covering ``range(count)`` (in order), run as
+    :func:`run_parts` by the caller and ``workers - 1`` of the pool's threads. There are
+    up to twice as many slices as workers, so that the caller takes the share of a thread
+    slow to start."""
+    step = max(1, -(-count // (2 * workers)))
+    return run_parts(pool, [lambda rows=slice(i, i + step): job(rows)
+                            for i in range(0, count, step)], workers - 1)

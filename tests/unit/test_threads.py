@@ -62,3 +62,16 @@ def test_start_all_starts_every_thread_of_the_pool():
     names = {t.name for t in threading.enumerate() if t.name.startswith("primed")}
     assert len(names) == 3
     pool.shutdown()
+
+
+def test_run_bands_covers_the_rows_in_order_in_up_to_twice_as_many_slices_as_workers():
+    from concurrent.futures import ThreadPoolExecutor
+
+    from sciscope._threads import run_bands
+
+    with ThreadPoolExecutor(3) as pool:
+        bands = run_bands(pool, 3, 24, lambda rows: rows)
+        assert len(bands) == 6
+        assert [i for rows in bands for i in range(24)[rows]] == list(range(24))
+        assert len(run_bands(pool, 3, 20, lambda rows: rows)) == 5  # slices of 4
+        assert run_bands(None, 1, 1, lambda rows: (rows.start, rows.stop)) == [(0, 1)]

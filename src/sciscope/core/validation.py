@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .._threads import run_parts, start_all
+from .._threads import run_bands, start_all
 from .blas import sum_of_squares
 
 
@@ -196,11 +196,8 @@ def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool,
     pool, workers = cast_threads() if arr.size >= PARALLEL_CAST_VALUES else (None, 1)
     if arr.ndim == 0 or pool is None:
         return out, _cast_part(arr, out, same, finite)
-    # Twice as many parts as threads: the caller takes the share of a thread slow to start.
-    step = -(-arr.shape[0] // (2 * workers))
-    jobs = [lambda rows=slice(i, i + step): _cast_part(arr[rows], out[rows], same, finite)
-            for i in range(0, arr.shape[0], step)]
-    return out, all(run_parts(pool, jobs, workers - 1))
+    return out, all(run_bands(pool, workers, arr.shape[0],
+                              lambda rows: _cast_part(arr[rows], out[rows], same, finite)))
 
 
 def _cast_part(src: np.ndarray, out: np.ndarray, same: bool, finite: bool) -> bool:

@@ -243,7 +243,8 @@ class FrameGraph:
                 direct_target: wgpu.GPUTextureView | None,
                 then: Callable[[wgpu.GPUCommandEncoder], None] | None = None) -> None:
         scene.prepare_camera()
-        self.peel.unconfirmed = None  # (a frame that failed before its pixels were read)
+        # Left by a frame that failed before its pixels were read; peeling sets it anew.
+        self.peel.unconfirmed = None
         ssaa = int(scene.options.ssaa_factor)
         sw, sh = width * ssaa, height * ssaa
         ls = scene.length_scale

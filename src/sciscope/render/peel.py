@@ -173,7 +173,6 @@ class PeelPass:
         most_kept_at = 8 * self._queries[0]
         one_go = read_back and self.adaptive and self.layers_found is not None
         each_layer = on_a_gpu(SUBMIT_EACH_LAYER)
-        self.unconfirmed = None
         while True:
             for i in range(drawn, drawn + chunk):
                 # Each layer in a submit of its own; a later chunk starts on the encoder

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from .._threads import run_parts
+from .._threads import run_bands
 from ..core.validation import cast_threads
 from .resources import BU
 
@@ -59,9 +59,7 @@ class TextureReader:
             rows = mapped.reshape(height, row)[:, :width * 4].reshape(height, width, 4)
             out = np.empty(rows.shape, np.uint8)
             pool, workers = cast_threads() if size >= PARALLEL_COPY_BYTES else (None, 1)
-            step = -(-height // (2 * workers))
-            run_parts(pool, [lambda band=slice(y, y + step): np.copyto(out[band], rows[band])
-                             for y in range(0, height, step)], workers - 1)
+            run_bands(pool, workers, height, lambda band: np.copyto(out[band], rows[band]))
             return out
         finally:
             self._buffer.unmap()
