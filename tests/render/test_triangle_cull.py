@@ -18,7 +18,9 @@ pytestmark = pytest.mark.render
 
 @pytest.fixture(autouse=True)
 def cull_small_meshes(monkeypatch):
-    """The test meshes are small next to the threshold: cull them as big ones are."""
+    """The test meshes are small next to the threshold: cull them as big ones are. Every
+    kept triangle is listed (test_mesh_pixels.py tests the splatted ones)."""
+    monkeypatch.setattr(triangle_cull, "SPLAT_PIXELS", False)
     monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 0)
     monkeypatch.setattr(triangle_cull, "CULL_STILL_MIN_TRIANGLES", 0)
     monkeypatch.setattr(surface_mesh, "CULL_MIN_TRIANGLES", 0)  # hidden-side analysis too

@@ -12,10 +12,11 @@ import numpy as np
 import wgpu
 
 from ..structures.surface_mesh import SurfaceMesh
-from . import pipeline_builds
+from . import pipeline_builds, triangle_cull
 from .device import on_a_gpu
 from .hidden_side import box_in_front, hidden_side_sign, is_closed, vertex_pieces_soon
 from .layout import STRUCTURE
+from .mesh_pixels import MeshPixels, can_splat, screen_rect
 from .pick import mesh_pick
 from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR
 from .renderer import StructureRenderer, VertexInput, register_renderer
@@ -126,8 +127,10 @@ class SurfaceMeshRenderer(StructureRenderer):
         self.stats["hidden_side_culls"] = 0
         self.stats["culled_list_draws"] = 0
         self._triangle_cull: TriangleCull | None = None
-        #: (frame, cull mode, whether the list is drawn, whether indexed) of the last
-        #: encode_compute
+        self._pixels: MeshPixels | None = None  # the resolve of one-pixel triangles
+        self.stats["pixel_resolves"] = 0
+        #: (frame, cull mode, whether the list is drawn, whether indexed, the splatted
+        #: pixels' screen rectangle or False) of the last encode_compute
         self._culled_frame: tuple | None = None
         self._upload_topology()
 
@@ -249,17 +252,40 @@ class SurfaceMeshRenderer(StructureRenderer):
         if self._index_source is None or \
                 not TriangleCull.fits(self.device, self.structure.n_vertices(), n_tri):
             return
-        indexed = self._vertex_rate("opaque", self.draw_constants("opaque", frame))
+        constants = self.draw_constants("opaque", frame)
+        indexed = self._vertex_rate("opaque", constants)
         if not indexed:
             self._ensure_topology()
         if self._triangle_cull is None:
             self._triangle_cull = TriangleCull(self.device, self.shared, self.structure.name)
         cull = self._cull_mode("opaque", frame)
-        listed = self._triangle_cull.encode(
+        tc = self._triangle_cull
+        runs = tc.runs
+        listed = tc.encode(
             encoder, frame, self.buffers["positions"], self._index_buffer(),
             self.structure.n_vertices(), n_tri, self.structure.options.transform, cull,
-            self.structure.data_version, corners=not indexed)
-        self._culled_frame = (frame, cull, listed, indexed)
+            self.structure.data_version, corners=not indexed,
+            splat=indexed and self._splats_pixels(frame, constants))
+        rect = False
+        if listed and tc.splatted:
+            if self._pixels is None:
+                self._pixels = MeshPixels(self)
+            if tc.runs != runs or self._pixels.rect is False:  # a new list: its view's
+                self._pixels.pipeline(frame, constants, soon=True)
+                self._pixels.rect = screen_rect(frame, *self.structure.bounding_box())
+            rect = self._pixels.rect
+        self._culled_frame = (frame, cull, listed, indexed, rect)
+
+    def _splats_pixels(self, frame, constants: dict) -> bool:
+        """Whether this frame's cull splats the triangles that cover one pixel center
+        (mesh_pixels.py): on CPU rasterizers, for opaque meshes without slice planes or
+        isolines (whose widths are screen derivatives)."""
+        choice = triangle_cull.SPLAT_PIXELS
+        if choice is None:
+            choice = not on_a_gpu(None)
+        return choice and not self.is_transparent() and not constants["SLICED"] and \
+            not constants.get("ISOLINES") and \
+            can_splat(self.device, frame.width, frame.height)
 
     def draw(self, pass_kind: str, rpass, frame) -> None:
         n_tri = self.n_triangles()
@@ -267,8 +293,9 @@ class SurfaceMeshRenderer(StructureRenderer):
             return
         constants = self.draw_constants(pass_kind, frame)
         culled = self._culled_frame
+        rect = False
         if pass_kind == "opaque" and culled is not None and culled[0] is frame:
-            _, cull, listed, indexed = culled  # as encode_compute chose for this frame
+            _, cull, listed, indexed, rect = culled  # as encode_compute chose for this frame
         else:
             cull, listed = self._cull_mode(pass_kind, frame), False
             indexed = self._vertex_rate(pass_kind, constants)
@@ -285,6 +312,9 @@ class SurfaceMeshRenderer(StructureRenderer):
         self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
                             index_buffer=index, indirect=indirect,
                             **(vertex_rate if indexed else {}))
+        if rect is not False:  # the one-pixel triangles the cull left out of the list
+            self.stats["pixel_resolves"] += 1
+            self._pixels.draw(rpass, frame, constants, self._triangle_cull, rect)
 
     def shader_entry(self, pass_kind: str, constants: dict,
                      vertex_input: VertexInput | None) -> str:

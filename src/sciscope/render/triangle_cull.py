@@ -43,6 +43,7 @@ from .resources import (
     uniform_entry,
     write_if_changed,
 )
+from .shader import variant
 
 #: meshes with at least this many triangles are culled for every new view (tests lower it)
 CULL_MIN_TRIANGLES = 1_000_000
@@ -68,12 +69,17 @@ WAIT_FOR_PIPELINES: bool | None = None
 #: texels a row of the index and pixel-position textures (triangle_cull.wgsl
 #: TEXTURE_ROW_BITS); rows of 32 KiB, a multiple of the 256 bytes a copy row needs
 TEXTURE_ROW = 8192
-SCREEN_FORMAT = "rg32float"
+SCREEN_FORMAT = "rgba32float"  # x, y and depth (triangle_cull.wgsl cs_project)
+#: whether triangles that cover one pixel center are splatted instead of listed (None: on
+#: CPU rasterizers, where each drawn triangle costs ~100 ns of setup and binning; needs
+#: 64-bit atomics, see mesh_pixels.py)
+SPLAT_PIXELS: bool | None = None
 
 
-def _stage_entries(stage: str) -> list[dict]:
+def _stage_entries(stage: str, splat: bool = False) -> list[dict]:
     """Group 1 of a stage (triangle_cull.wgsl): cs_project reads positions and writes the
-    pixel positions; cs_cull reads indices and those positions, and appends."""
+    pixel positions; cs_cull reads indices and those positions, and appends (and, with
+    ``splat``, splats into the pixel hits)."""
     c = SS.COMPUTE
     if stage == "cs_project":
         return [texture_entry(0, sample_type="unfilterable-float", visibility=c),
@@ -82,7 +88,8 @@ def _stage_entries(stage: str) -> list[dict]:
     return [texture_entry(2, sample_type="uint", visibility=c),
             texture_entry(3, sample_type="unfilterable-float", visibility=c),
             {"binding": 4, "visibility": c, "buffer": {"type": "storage"}},
-            {"binding": 5, "visibility": c, "buffer": {"type": "storage"}}]
+            {"binding": 5, "visibility": c, "buffer": {"type": "storage"}}] + \
+        ([{"binding": 6, "visibility": c, "buffer": {"type": "storage"}}] if splat else [])
 
 
 def _texture_rows(texels: int) -> int:
@@ -102,6 +109,8 @@ class TriangleCull:
         self.layouts = {stage: shared.bind_layout(f"triangle cull {stage}",
                                                   _stage_entries(stage))
                         for stage in ("cs_project", "cs_cull")}
+        self.layouts["cs_cull splat"] = shared.bind_layout(
+            "triangle cull cs_cull splat", _stage_entries("cs_cull", splat=True))
         self.uniform = create_uniform(device, TRIANGLE_CULL, f"{name} triangle cull")
         self._uniform_group = device.create_bind_group(
             layout=self.uniform_layout, entries=[{"binding": 0,
@@ -117,6 +126,10 @@ class TriangleCull:
         self._copied: dict[str, tuple] = {}
         #: the kept triangles' ids, drawn with draw_indexed_indirect from ``args``
         self.kept: wgpu.GPUBuffer | None = None
+        #: with splatting, each pixel's nearest one-pixel triangle (a 64-bit word: its
+        #: depth key above its id, 0 for none), rows from the top of the target
+        self.hits: wgpu.GPUBuffer | None = None
+        self.splatted = False  # whether the list held left one-pixel triangles to ``hits``
         self._groups: dict[str, wgpu.GPUBindGroup] = {}
         self._group_key: tuple | None = None
         self._list_key: tuple | None = None  # the inputs of the list the buffers hold
@@ -134,11 +147,14 @@ class TriangleCull:
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, positions: wgpu.GPUBuffer,
                indices: wgpu.GPUBuffer, vertices: int, triangles: int, model: np.ndarray,
-               cull_mode: str, data_version: int, corners: bool = False) -> bool:
+               cull_mode: str, data_version: int, corners: bool = False,
+               splat: bool = False) -> bool:
         """Cull for this frame's scene view (before the scene pass), unless the list held
         was made from the same inputs. ``corners``: list corner ids (3t + k) for a draw
-        that pulls its vertices, not vertex ids. Returns whether the scene pass draws the
-        list (False: a side-culled mesh whose view changed since the last frame)."""
+        that pulls its vertices, not vertex ids. ``splat``: triangles covering one pixel
+        center go to ``hits`` instead of the list (``splatted`` tells whether the list held
+        was made so). Returns whether the scene pass draws the list (False: a side-culled
+        mesh whose view changed since the last frame)."""
         cam = frame.scene.camera
         clip = cam.projection(frame.length_scale) @ cam.view @ np.asarray(model, np.float64)
         u = TRIANGLE_CULL.new()
@@ -149,7 +165,7 @@ class TriangleCull:
         u["row_threads"] = MAX_GROUPS * WORKGROUP
         u["cull_sign"] = CULL_SIGNS[cull_mode]
         u["emit_corners"] = int(corners)
-        key = (u.tobytes(), data_version, indices)
+        key = (u.tobytes(), data_version, indices, splat)
         repeated, self._last_key = key == self._last_key, key
         every_view = triangles >= CULL_MIN_TRIANGLES
         # A view that holds still gets a list that tested each center of small boxes (see
@@ -168,23 +184,28 @@ class TriangleCull:
             if not wait:  # for the list of the view that may hold still next frame
                 frame.after_draws.append(lambda: self._pipelines(True, soon=True))
             return False
-        pipelines = self._pipelines(repeated, soon=not wait)
+        pipelines = self._pipelines(repeated, soon=not wait, splat=splat)
         if not wait and any(isinstance(p, Future) for p in pipelines):
             return False  # drawn whole while a worker builds them
         # Only a frame that culls makes and fills the textures (a first frame that draws
         # whole spares lavapipe their allocation and copies).
-        self._bind(encoder, positions, indices, vertices, triangles, data_version)
+        self._bind(encoder, positions, indices, vertices, triangles, data_version,
+                   (frame.width, frame.height) if splat else None)
         write_if_changed(self.device, self.uniform, key[0])
         self.device.queue.write_buffer(self.args, 0, INITIAL_ARGS)
+        if splat:
+            encoder.clear_buffer(self.hits, 0, 8 * frame.width * frame.height)
         cpass = encoder.begin_compute_pass(label=f"{self.name} triangle cull")
         cpass.set_bind_group(0, self._uniform_group)
         for pipeline, (stage, n) in zip(pipelines, (("cs_project", vertices),
                                                     ("cs_cull", triangles)), strict=True):
             cpass.set_pipeline(pipeline)
-            cpass.set_bind_group(1, self._groups[stage])
+            cpass.set_bind_group(1, self._groups[stage if stage == "cs_project" or not splat
+                                                 else "cs_cull splat"])
             cpass.dispatch_workgroups(*dispatch_groups(n, WORKGROUP, MAX_GROUPS))
         cpass.end()
         self._list_key = (key, repeated)
+        self.splatted = splat
         self.runs += 1
         return True
 
@@ -192,30 +213,33 @@ class TriangleCull:
         """Triangles in the list now held (reads the GPU back)."""
         return int(np.frombuffer(self.device.queue.read_buffer(self.args), np.uint32)[0]) // 3
 
-    def _pipelines(self, several_centers: bool, soon: bool = False) -> list:
+    def _pipelines(self, several_centers: bool, soon: bool = False,
+                   splat: bool = False) -> list:
         """The two stages' pipelines (``soon``: Futures of those still being built)."""
-        return [self._pipeline(stage, several_centers, soon) for stage in ("cs_project",
-                                                                           "cs_cull")]
+        return [self._pipeline("cs_project", several_centers, soon),
+                self._pipeline("cs_cull", several_centers, soon, splat)]
 
-    def _pipeline(self, stage: str, several_centers: bool,
-                  soon: bool = False) -> wgpu.GPUComputePipeline:
+    def _pipeline(self, stage: str, several_centers: bool, soon: bool = False,
+                  splat: bool = False) -> wgpu.GPUComputePipeline:
         constants = {"SEVERAL_CENTERS": several_centers} if stage == "cs_cull" else {}
+        shader = variant("triangle_cull.wgsl", *(("SPLAT_PIXELS",) if splat else ()))
+        group_layout = self.layouts["cs_cull splat" if splat else stage]
 
         def build():
             from .shader import shader_module
 
             layout = self.device.create_pipeline_layout(
-                bind_group_layouts=[self.uniform_layout, self.layouts[stage]])
+                bind_group_layouts=[self.uniform_layout, group_layout])
             return self.device.create_compute_pipeline(
                 label=f"triangle cull {stage}", layout=layout,
-                compute={"module": shader_module(self.device, "triangle_cull.wgsl"),
+                compute={"module": shader_module(self.device, shader),
                          "entry_point": stage, "constants": constants})
 
-        key = ("triangle_cull.wgsl", stage, id(self.layouts[stage]), *constants.items())
+        key = (shader, stage, id(group_layout), *constants.items())
         return self.shared.pipeline(key, build, soon)
 
     def _bind(self, encoder, positions, indices, vertices: int, triangles: int,
-              data_version: int) -> None:
+              data_version: int, splat_size: tuple[int, int] | None = None) -> None:
         TU = wgpu.TextureUsage
         self.screen = self._rows_texture(self.screen, "screen positions", SCREEN_FORMAT,
                                          vertices, TU.STORAGE_BINDING | TU.TEXTURE_BINDING)
@@ -230,19 +254,28 @@ class TriangleCull:
             self.kept = self.device.create_buffer(label=f"{self.name} kept triangles",
                                                   size=max(12 * triangles, 16),
                                                   usage=BU.STORAGE | BU.INDEX)
-        key = (self.position_texels, self.screen, self.index_texels, self.kept)
+        if splat_size is not None:
+            size = 8 * splat_size[0] * splat_size[1]
+            if self.hits is None or self.hits.size < size:
+                if self.hits is not None:
+                    self.hits.destroy()
+                self.hits = self.device.create_buffer(label=f"{self.name} pixel hits",
+                                                      size=size,
+                                                      usage=BU.STORAGE | BU.COPY_DST | BU.COPY_SRC)
+        key = (self.position_texels, self.screen, self.index_texels, self.kept, self.hits)
         if key != self._group_key:
             screen = self.screen.create_view()
-            resources = {
-                "cs_project": [self.position_texels.create_view(), screen],
-                "cs_cull": [self.index_texels.create_view(), screen,
-                            {"buffer": self.kept}, {"buffer": self.args}],
-            }
+            cull = [self.index_texels.create_view(), screen, {"buffer": self.kept},
+                    {"buffer": self.args}]
+            resources = {"cs_project": [self.position_texels.create_view(), screen],
+                         "cs_cull": cull}
+            if self.hits is not None:
+                resources["cs_cull splat"] = cull + [{"buffer": self.hits}]
             self._groups = {stage: self.device.create_bind_group(
                 layout=self.layouts[stage],
                 entries=[{"binding": e["binding"], "resource": r}
-                         for e, r in zip(_stage_entries(stage), resources[stage],
-                                         strict=True)])
+                         for e, r in zip(_stage_entries(stage.split()[0], stage.endswith(
+                             "splat")), resources[stage], strict=True)])
                 for stage in resources}
             self._group_key = key
             self._list_key = None
@@ -271,7 +304,7 @@ class TriangleCull:
 
     def release(self) -> None:
         for b in (self.uniform, self.args, self.screen, self.index_texels,
-                  self.position_texels, self.kept):
+                  self.position_texels, self.kept, self.hits):
             if b is not None:
                 b.destroy()
 

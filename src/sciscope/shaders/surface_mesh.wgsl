@@ -314,7 +314,6 @@ fn fs_main(raw: VertexOut, @builtin(front_facing) front: bool) -> @location(0) v
         discard;
     }
     peel_discard(in.clip.xy, in.clip.z);
-    let f = frag_values(in);
     var n = normalize(in.normal);
     if (!SMOOTH) {
         n = normalize(cross(dpdx(in.view_pos), dpdy(in.view_pos)));
@@ -325,6 +324,14 @@ fn fs_main(raw: VertexOut, @builtin(front_facing) front: bool) -> @location(0) v
     } else if (!front) {
         n = -n;
     }
+    return surface_color(in, n, front);
+}
+
+// A fragment's color (its scene output) from its values, its shading normal n (toward
+// the viewer's side) and whether it is on the triangle's front; also the shading of
+// mesh_pixels.wgsl's resolve.
+fn surface_color(in: Varyings, n: vec3f, front: bool) -> vec4f {
+    let f = frag_values(in);
     var color = base_color(in, f);
     if (!front) {
         if (BACK_POLICY == 1u) {

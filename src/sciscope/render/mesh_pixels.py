@@ -1,0 +1,117 @@
+"""A big mesh's one-pixel triangles, shaded without the rasterizer.
+
+Most triangles the cull keeps of a dense mesh seen whole cover one pixel center each. On
+a CPU rasterizer every drawn triangle costs its setup and binning (~100 ns on lavapipe)
+for that one fragment. With splatting on, the cull's pass (triangle_cull.wgsl with
+SPLAT_PIXELS) leaves such a triangle out of the list and keeps each pixel's nearest one
+instead (its depth key and id in one 64-bit word); in the scene pass, right after the
+list's draw, one full-screen triangle cut to the mesh's screen rectangle shades those
+pixels (shaders/mesh_pixels.wgsl): the triangle's corners are shaded as the vertex stage
+shades them, their values interpolated at the pixel center as the rasterizer does, and
+the fragment's depth written, so the pixels meet the listed triangles and the rest of the
+scene in the depth buffer.
+
+Only the vertex-rate draw (vertex values, no wireframe, picking or per-triangle values)
+is splatted, and not with slice planes (a sliced-away nearest triangle would hide the
+one behind it). A center on the edge two triangles share goes to the nearer, where the
+rasterizer's fill rule gives it to one of them: such pixels may show the neighbour.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import Future
+
+import numpy as np
+import wgpu
+
+from .renderer import VertexInput, build_pipeline
+from .resources import SS, storage_binding_limit, storage_entry, texture_entry
+from .shader import variant
+from .splat import PACKED_FEATURES
+
+RESOLVE_INPUT = VertexInput("vs_pixels")
+SHADER = "mesh_pixels.wgsl"
+#: storage buffers the resolve's fragment stage sees (groups 1, 2 and 3)
+STORAGE_BUFFERS = 10
+
+
+def can_splat(device: wgpu.GPUDevice, width: int, height: int) -> bool:
+    """Whether ``device`` can splat one-pixel triangles into a target of this size."""
+    return PACKED_FEATURES <= device.features and \
+        device.limits["max-storage-buffers-per-shader-stage"] >= STORAGE_BUFFERS and \
+        8 * width * height <= storage_binding_limit(device)
+
+
+def screen_rect(frame, low: np.ndarray,
+                high: np.ndarray) -> tuple[int, int, int, int] | None:
+    """The scissor rectangle (x, y, width, height; rows from the top) holding the image of
+    the world box ``low``..``high``; None where it is off the target. A box reaching the
+    eye's plane gets the whole target."""
+    cam = frame.scene.camera
+    clip_from_model = cam.projection(frame.length_scale) @ cam.view
+    corners = np.array([[x, y, z, 1.0] for x in (low[0], high[0]) for y in (low[1], high[1])
+                        for z in (low[2], high[2])])
+    clip = corners @ clip_from_model.T
+    w, h = frame.width, frame.height
+    if np.any(clip[:, 3] <= 1e-9 * np.abs(clip[:, :3]).max(initial=1.0)):
+        return 0, 0, w, h
+    ndc = clip[:, :2] / clip[:, 3:4]
+    x0, x1 = (ndc[:, 0].min() * 0.5 + 0.5) * w, (ndc[:, 0].max() * 0.5 + 0.5) * w
+    y0, y1 = (0.5 - ndc[:, 1].max() * 0.5) * h, (0.5 - ndc[:, 1].min() * 0.5) * h
+    lo = np.clip(np.floor([x0, y0]) - 1, 0, [w, h]).astype(int)
+    hi = np.clip(np.ceil([x1, y1]) + 1, 0, [w, h]).astype(int)
+    if np.any(hi <= lo):
+        return None
+    return int(lo[0]), int(lo[1]), int(hi[0] - lo[0]), int(hi[1] - lo[1])
+
+
+class MeshPixels:
+    """One mesh's resolve: its bind group (the cull's hits, the index buffer) and draw."""
+
+    def __init__(self, renderer):
+        self.renderer = renderer
+        self.layout = renderer.shared.bind_layout(
+            "mesh pixels", [storage_entry(0, SS.FRAGMENT),
+                            texture_entry(1, sample_type="uint", visibility=SS.FRAGMENT),
+                            texture_entry(2, sample_type="unfilterable-float",
+                                          visibility=SS.FRAGMENT)])
+        self._group: tuple | None = None  # (hits, indices, bind group)
+        self._pipelines: dict = {}
+        #: the screen rectangle of the pixels splatted for the list held (False: none yet)
+        self.rect: tuple | None | bool = False
+
+    def pipeline(self, frame, constants: dict, soon: bool = False):
+        """The resolve's pipeline for the mesh's draw ``constants`` (``soon``: a Future of
+        it while a worker builds it)."""
+        key = (frame.color_format, *constants.items())
+        pipeline = self._pipelines.get(key)
+        if pipeline is None or (isinstance(pipeline, Future) and not soon):
+            r = self.renderer
+            layouts = [r.shared.camera_layout, r.group_layout, r.shared.quantity_layout,
+                       self.layout]
+            pipeline = self._pipelines[key] = build_pipeline(
+                frame, variant(SHADER), layouts, constants, False, vertex_input=RESOLVE_INPUT,
+                fragment_entry="fs_pixels", soon=soon)
+        return pipeline
+
+    def draw(self, rpass, frame, constants: dict, cull,
+             rect: tuple[int, int, int, int] | None) -> None:
+        """Shade the pixels ``cull`` (a TriangleCull) splatted, within ``rect`` (none
+        where it is None)."""
+        if rect is None:
+            return
+        sources = (cull.hits, cull.index_texels, cull.position_texels)
+        if self._group is None or self._group[:3] != sources:
+            group = self.renderer.device.create_bind_group(layout=self.layout, entries=[
+                {"binding": 0, "resource": {"buffer": cull.hits}},
+                {"binding": 1, "resource": cull.index_texels.create_view()},
+                {"binding": 2, "resource": cull.position_texels.create_view()}])
+            self._group = (*sources, group)
+        r = self.renderer
+        rpass.set_pipeline(self.pipeline(frame, constants))
+        for i, g in enumerate((frame.camera_bind_group, r.bind_group, r.quantity.bind_group,
+                               self._group[3])):
+            rpass.set_bind_group(i, g)
+        rpass.set_scissor_rect(*rect)
+        rpass.draw(3)
+        rpass.set_scissor_rect(0, 0, frame.width, frame.height)

@@ -1,0 +1,92 @@
+// mesh_pixels: the resolve of a big mesh's one-pixel triangles (render/mesh_pixels.py).
+// The triangle cull (triangle_cull.wgsl with SPLAT_PIXELS) left each pixel's nearest
+// triangle covering only that pixel's center in r_hits; one full-screen triangle, cut to
+// the mesh's screen rectangle, shades each such pixel as the rasterizer would have shaded
+// the triangle's one fragment there: its corners' values interpolated at the pixel center
+// (perspective-correct), the same surface_color, its depth written. The values' screen
+// derivatives are not the triangle's here (render/mesh_pixels.py splats no draw that
+// reads them: no isolines).
+// Bind groups 0-2 as surface_mesh.wgsl; 3: r_hits (per pixel, rows from the top: the
+// triangle's id, then its depth key; 0 for none), and the cull's texels of the triangles'
+// vertex ids (t_indices, 3 a triangle) and of the positions (t_positions, 3 a vertex):
+// lavapipe loads texels faster than storage.
+#include "surface_mesh.wgsl"
+#include "snippets/texel_rows.wgsl"
+@group(3) @binding(0) var<storage, read> r_hits: array<vec2u>;
+@group(3) @binding(1) var t_indices: texture_2d<u32>;
+@group(3) @binding(2) var t_positions: texture_2d<f32>;
+
+struct PixelOut {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+};
+
+@vertex
+fn vs_pixels(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4f {
+    let corner = vec2f(f32((vertex << 1u) & 2u), f32(vertex & 2u));
+    return vec4f(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+
+fn corner_values(t: u32, k: u32) -> Varyings {
+    let vertex = textureLoad(t_indices, texel(3u * t + k), 0).x;
+    let position = vec3f(textureLoad(t_positions, texel(3u * vertex), 0).x,
+                         textureLoad(t_positions, texel(3u * vertex + 1u), 0).x,
+                         textureLoad(t_positions, texel(3u * vertex + 2u), 0).x);
+    return vertex_values(vertex, 0u, 3u, position, b_normals[vertex]);
+}
+
+// Pixel position (y up, as the cull's) of a clip-space point.
+fn pixel_of(clip: vec4f) -> vec2f {
+    return (clip.xy / clip.w * 0.5 + 0.5) * u_camera.viewport.xy;
+}
+
+fn cross2(a: vec2f, b: vec2f) -> f32 {
+    return a.x * b.y - a.y * b.x;
+}
+
+@fragment
+fn fs_pixels(@builtin(position) frag: vec4f) -> PixelOut {
+    let pixel = vec2u(frag.xy);
+    let hit = r_hits[pixel.y * u32(u_camera.viewport.x) + pixel.x];
+    if (hit.y == 0u) {
+        discard;
+    }
+    let t = hit.x;
+    let c0 = corner_values(t, 0u);
+    let c1 = corner_values(t, 1u);
+    let c2 = corner_values(t, 2u);
+    let a = pixel_of(c0.clip);
+    let b = pixel_of(c1.clip);
+    let c = pixel_of(c2.clip);
+    let p = vec2f(frag.x, u_camera.viewport.y - frag.y);
+    let area = cross2(b - a, c - a);  // > 0: counter-clockwise, the front
+    // Screen-space weights at the center, then perspective-correct ones for the values.
+    let screen_w = vec3f(cross2(b - p, c - p), cross2(c - p, a - p), cross2(a - p, b - p)) /
+        area;
+    let q = screen_w / vec3f(c0.clip.w, c1.clip.w, c2.clip.w);
+    let w = q / (q.x + q.y + q.z);
+    var in: Varyings;
+    in.clip = vec4f(frag.xy, 0.0, 1.0);
+    in.view_pos = w.x * c0.view_pos + w.y * c1.view_pos + w.z * c2.view_pos;
+    in.normal = w.x * c0.normal + w.y * c1.normal + w.z * c2.normal;
+    in.bary = w;
+    in.tri = t;
+    in.value = w.x * c0.value + w.y * c1.value + w.z * c2.value;
+    in.rgba = w.x * c0.rgba + w.y * c1.rgba + w.z * c2.rgba;
+    in.uv = w.x * c0.uv + w.y * c1.uv + w.z * c2.uv;
+    in.alpha = w.x * c0.alpha + w.y * c1.alpha + w.z * c2.alpha;
+    let front = area > 0.0;
+    var n = normalize(in.normal);
+    if (!SMOOTH) {
+        n = normalize(cross(c1.view_pos - c0.view_pos, c2.view_pos - c0.view_pos));
+        if (faces_away(n, in.view_pos)) {
+            n = -n;
+        }
+    } else if (!front) {
+        n = -n;
+    }
+    var out: PixelOut;
+    out.color = surface_color(in, n, front);
+    out.depth = 1.0 - bitcast<f32>(hit.y);
+    return out;
+}

@@ -1,0 +1,172 @@
+"""Big meshes' small triangles splatted by the cull and shaded by a resolve pass: the
+picture of the listed draw, with few triangles left for the rasterizer."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+import sciscope as ps
+from sciscope.render import mesh_pixels, surface_mesh, triangle_cull
+from sciscope.render.engine import get_engine
+from tests.render.test_triangle_cull import _height_field, _renderer
+
+pytestmark = pytest.mark.render
+
+
+@pytest.fixture(autouse=True)
+def cull_and_splat_small_meshes(monkeypatch):
+    monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 0)
+    monkeypatch.setattr(triangle_cull, "CULL_STILL_MIN_TRIANGLES", 0)
+    monkeypatch.setattr(surface_mesh, "CULL_MIN_TRIANGLES", 0)
+    monkeypatch.setattr(triangle_cull, "SPLAT_PIXELS", True)
+    if not mesh_pixels.can_splat(get_engine().device, 128, 128):
+        pytest.skip("the device has no 64-bit atomics")
+
+
+def _listed_picture(monkeypatch):
+    with monkeypatch.context() as m:
+        m.setattr(triangle_cull, "SPLAT_PIXELS", False)
+        return ps.screenshot_to_buffer()
+
+
+def _assert_splatted_picture(mesh, monkeypatch, min_splatted: float = 0.5):
+    """This frame splats (most of) the mesh's kept triangles and draws the listed draw's
+    picture: channels within 3 of it but at a few pixels where a center lies on an edge."""
+    r = _renderer(mesh)
+    resolves = r.stats["pixel_resolves"]
+    img = ps.screenshot_to_buffer()
+    assert r.stats["pixel_resolves"] == resolves + 1
+    cull = r._triangle_cull
+    left = cull.kept_triangles()
+    hits = np.frombuffer(get_engine().device.queue.read_buffer(cull.hits), np.uint64)
+    ref = _listed_picture(monkeypatch)
+    listed = cull.kept_triangles()
+    assert left < (1.0 - min_splatted) * listed, (left, listed)
+    covered = int((ref[..., 3] > 0).sum())
+    assert covered > 2000
+    assert (hits[: 128 * 128] != 0).sum() > 0.3 * covered
+    diff = np.abs(img.astype(int) - ref.astype(int)).max(-1)
+    assert (diff > 3).sum() <= max(2, covered // 500), (diff > 3).sum()
+    return img
+
+
+@pytest.mark.parametrize("view", ["whole", "orthographic", "transformed", "from_below"])
+def test_splatted_height_field_is_the_listed_picture(offscreen_128, monkeypatch, view):
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    if view == "whole":
+        ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    elif view == "orthographic":
+        ps.set_view_projection_mode("orthographic")
+        ps.look_at((0.0, -2.0, 2.0), (0, 0, 0))
+    elif view == "transformed":
+        mesh.set_transform(np.array([[0.0, -1.5, 0.0, 0.3], [1.5, 0.0, 0.0, 0.0],
+                                     [0.0, 0.0, 1.5, 0.0], [0.0, 0.0, 0.0, 1.0]]))
+        ps.look_at((0.0, -3.0, 3.0), (0.3, 0, 0))
+    else:  # the back of the open field, in its own color
+        mesh.set_back_face_policy("custom")
+        mesh.set_back_face_color((0.9, 0.1, 0.1))
+        ps.look_at((0.3, -2.0, -2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    img = _assert_splatted_picture(mesh, monkeypatch)
+    if view == "from_below":
+        shown = img[img[..., 3] > 0]
+        assert (shown[:, 0].astype(int) - shown[:, 2] > 60).mean() > 0.8  # the red back
+
+
+@pytest.mark.parametrize("shading", ["flat", "colors"])
+def test_splatted_sphere_shades_as_its_draw(offscreen_128, monkeypatch, shading):
+    m = trimesh.creation.icosphere(subdivisions=6)
+    verts = np.asarray(m.vertices)
+    mesh = ps.register_surface_mesh("sphere", verts, np.asarray(m.faces))
+    if shading == "flat":
+        mesh.set_smooth_shade(False)
+        mesh.add_scalar_quantity("x", verts[:, 0], enabled=True, cmap="coolwarm")
+    else:
+        mesh.add_color_quantity("rgb", 0.5 + 0.5 * verts, enabled=True)
+    ps.look_at((0.5, 0.8, 4.0), (0, 0, 0))
+    for _ in range(2):  # its far side is culled from the second frame
+        ps.screenshot_to_buffer()
+    assert _renderer(mesh).stats["hidden_side_culls"] > 0
+    ps.look_at((0.6, 0.8, 4.0), (0, 0, 0))
+    _assert_splatted_picture(mesh, monkeypatch)
+
+
+def test_splatted_pixels_meet_other_structures_in_depth(offscreen_128, monkeypatch):
+    """A cloud half in front of the field and half behind it, and a second mesh through
+    it: each pixel shows the nearest of them."""
+    verts, faces = _height_field()
+    field = ps.register_surface_mesh("field", verts, faces)
+    field.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(-0.8, 0.8, (300, 3)) * [1.0, 1.0, 0.5]
+    ps.register_point_cloud("cloud", pts).set_radius(0.02)
+    m = trimesh.creation.icosphere(subdivisions=2, radius=0.3)
+    ps.register_surface_mesh("ball", np.asarray(m.vertices), np.asarray(m.faces))
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    _assert_splatted_picture(field, monkeypatch)
+
+
+def test_a_resized_target_splats_at_its_size(offscreen_128, monkeypatch):
+    verts, faces = _height_field(220)
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    _assert_splatted_picture(mesh, monkeypatch)
+    ps.set_window_size(96, 160)
+    img = ps.screenshot_to_buffer()
+    ref = _listed_picture(monkeypatch)
+    assert img.shape == (160, 96, 4)
+    diff = np.abs(img.astype(int) - ref.astype(int)).max(-1)
+    assert (diff > 3).sum() <= 4
+    assert _renderer(mesh).stats["pixel_resolves"] >= 2
+
+
+@pytest.mark.parametrize("what", ["slice plane", "isolines", "transparency", "wireframe"])
+def test_draws_the_resolve_cannot_shade_stay_listed(offscreen_128, monkeypatch, what):
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    q = mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    if what == "slice plane":
+        ps.add_scene_slice_plane()
+    elif what == "isolines":
+        q.set_isolines_enabled(True)
+    elif what == "transparency":
+        mesh.set_transparency(0.5)
+    else:
+        mesh.set_edge_width(1.0)
+    for _ in range(2):
+        ps.screenshot_to_buffer()
+    assert _renderer(mesh).stats["pixel_resolves"] == 0
+
+
+def test_screen_rect_holds_the_box_image(offscreen_128):
+    verts, faces = _height_field(20)
+    ps.register_surface_mesh("field", verts, faces)
+    frames = []
+    graph = get_engine().frame_graph
+    original = graph._sync_renderers
+
+    def keep(frame, *a, **k):
+        frames.append(frame)
+        return original(frame, *a, **k)
+
+    graph._sync_renderers = keep
+    try:
+        ps.look_at((0.0, 0.0, 5.0), (0, 0, 0))
+        ps.screenshot_to_buffer()
+    finally:
+        graph._sync_renderers = original
+    frame = frames[-1]
+    x, y, w, h = mesh_pixels.screen_rect(frame, np.array([-0.1, -0.1, -0.1]),
+                                         np.array([0.1, 0.1, 0.1]))
+    assert 40 < x < 64 < x + w < 88 and 40 < y < 64 < y + h < 88
+    assert mesh_pixels.screen_rect(frame, np.array([50.0, 0, 0]), np.array([51.0, 1, 1])) \
+        is None  # off to the side
+    assert mesh_pixels.screen_rect(frame, np.array([-1.0, -1, 4]), np.array([1.0, 1, 6])) \
+        == (0, 0, 128, 128)  # around the eye
