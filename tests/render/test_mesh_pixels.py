@@ -3,6 +3,8 @@ picture of the listed draw, with few triangles left for the rasterizer."""
 
 from __future__ import annotations
 
+from concurrent.futures import Future
+
 import numpy as np
 import pytest
 import trimesh
@@ -18,6 +20,7 @@ pytestmark = pytest.mark.render
 @pytest.fixture(autouse=True)
 def cull_and_splat_small_meshes(monkeypatch):
     monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 0)
+    monkeypatch.setattr(triangle_cull, "CULL_SPLAT_MIN_TRIANGLES", 0)
     monkeypatch.setattr(triangle_cull, "CULL_STILL_MIN_TRIANGLES", 0)
     monkeypatch.setattr(surface_mesh, "CULL_MIN_TRIANGLES", 0)
     monkeypatch.setattr(triangle_cull, "SPLAT_PIXELS", True)
@@ -170,3 +173,41 @@ def test_screen_rect_holds_the_box_image(offscreen_128):
         is None  # off to the side
     assert mesh_pixels.screen_rect(frame, np.array([-1.0, -1, 4]), np.array([1.0, 1, 6])) \
         == (0, 0, 128, 128)  # around the eye
+
+
+def test_a_mesh_culled_for_splatting_draws_whole_until_its_resolve_is_built(
+        offscreen_128, monkeypatch):
+    """A mesh under CULL_MIN_TRIANGLES is culled for every new view only once it can
+    splat: while a worker builds the resolve (held here), its frames draw it whole."""
+    monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 10**9)
+    monkeypatch.setattr(triangle_cull, "CULL_SPLAT_MIN_TRIANGLES", 0)
+    shared = get_engine().frame_graph.shared
+    held = {}  # key -> (Future handed out, the build it stands for)
+    real = type(shared).pipeline
+
+    def pipeline(self, key, build, soon=False):
+        if not str(key[0]).startswith(mesh_pixels.SHADER):
+            return real(self, key, build, soon)
+        future = held.setdefault(key, (Future(), build))[0]
+        if not soon and not future.done():
+            raise AssertionError("a frame waited for the resolve")
+        return future.result() if future.done() else future
+
+    monkeypatch.setattr(type(shared), "pipeline", pipeline)
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    whole = ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    assert held and r.stats["pixel_resolves"] == 0 and r.stats["culled_list_draws"] == 0
+    for future, build in held.values():
+        future.set_result(build())
+    ps.look_at((0.4, -2.2, 2.21), (0, 0, 0))
+    ps.screenshot_to_buffer()  # a new view, culled and splatted now
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    img = ps.screenshot_to_buffer()
+    assert r.stats["pixel_resolves"] == 2
+    assert r._triangle_cull.kept_triangles() < 0.05 * mesh.n_faces()
+    diff = np.abs(img.astype(int) - whole.astype(int)).max(-1)
+    assert (diff > 3).sum() <= 4

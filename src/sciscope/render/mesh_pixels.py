@@ -1,20 +1,24 @@
-"""A big mesh's one-pixel triangles, shaded without the rasterizer.
+"""A big mesh's small triangles, shaded without the rasterizer.
 
-Most triangles the cull keeps of a dense mesh seen whole cover one pixel center each. On
-a CPU rasterizer every drawn triangle costs its setup and binning (~100 ns on lavapipe)
-for that one fragment. With splatting on, the cull's pass (triangle_cull.wgsl with
-SPLAT_PIXELS) leaves such a triangle out of the list and keeps each pixel's nearest one
-instead (its depth key and id in one 64-bit word); in the scene pass, right after the
-list's draw, one full-screen triangle cut to the mesh's screen rectangle shades those
-pixels (shaders/mesh_pixels.wgsl): the triangle's corners are shaded as the vertex stage
-shades them, their values interpolated at the pixel center as the rasterizer does, and
-the fragment's depth written, so the pixels meet the listed triangles and the rest of the
-scene in the depth buffer.
+The triangles the cull keeps of a dense mesh seen whole cover a pixel center or a few
+each. On a CPU rasterizer every drawn triangle costs its setup and binning (~100 ns on
+lavapipe) for those few fragments. With splatting on, the cull's pass (triangle_cull.wgsl
+with SPLAT_PIXELS) leaves a triangle whose box holds up to 4 x 4 pixel centers out of the
+list and tests each center instead, keeping each pixel's nearest triangle (its depth key
+and id in one 64-bit word). In the scene pass, right after the list's draw, one
+full-screen triangle cut to the mesh's screen rectangle shades those pixels
+(shaders/mesh_pixels.wgsl): the triangle's corners are shaded as the vertex stage shades
+them, their values interpolated at the pixel center as the rasterizer does, and the
+fragment's depth written, so the pixels meet the listed triangles and the rest of the
+scene in the depth buffer. (1.3M-face sphere at 1280x720: 212k triangles listed before,
+19k with splatting.)
 
-Only the vertex-rate draw (vertex values, no wireframe, picking or per-triangle values)
-is splatted, and not with slice planes (a sliced-away nearest triangle would hide the
-one behind it). A center on the edge two triangles share goes to the nearer, where the
-rasterizer's fill rule gives it to one of them: such pixels may show the neighbour.
+The coverage test is watertight (each edge's function is evaluated from its lower vertex
+id, so two triangles sharing it agree); where the rasterizer's fill rule gives a center
+on an edge to one side, the nearer triangle takes it here, and a center within its
+1/256-pixel snapping of a mesh's outline may fall the other way. Only the vertex-rate draw
+(vertex values; no wireframe, isolines, picking or per-triangle values) is splatted, and
+not with slice planes (a sliced-away nearest triangle would hide the one behind it).
 """
 
 from __future__ import annotations
@@ -36,7 +40,7 @@ STORAGE_BUFFERS = 10
 
 
 def can_splat(device: wgpu.GPUDevice, width: int, height: int) -> bool:
-    """Whether ``device`` can splat one-pixel triangles into a target of this size."""
+    """Whether ``device`` can splat small triangles into a target of this size."""
     return PACKED_FEATURES <= device.features and \
         device.limits["max-storage-buffers-per-shader-stage"] >= STORAGE_BUFFERS and \
         8 * width * height <= storage_binding_limit(device)
@@ -66,7 +70,8 @@ def screen_rect(frame, low: np.ndarray,
 
 
 class MeshPixels:
-    """One mesh's resolve: its bind group (the cull's hits, the index buffer) and draw."""
+    """One mesh's resolve: its pipelines, its bind group (the cull's hits and texels) and
+    its draw."""
 
     def __init__(self, renderer):
         self.renderer = renderer

@@ -127,7 +127,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         self.stats["hidden_side_culls"] = 0
         self.stats["culled_list_draws"] = 0
         self._triangle_cull: TriangleCull | None = None
-        self._pixels: MeshPixels | None = None  # the resolve of one-pixel triangles
+        self._pixels: MeshPixels | None = None  # the resolve of splatted triangles
         self.stats["pixel_resolves"] = 0
         #: (frame, cull mode, whether the list is drawn, whether indexed, the splatted
         #: pixels' screen rectangle or False) of the last encode_compute
@@ -259,27 +259,33 @@ class SurfaceMeshRenderer(StructureRenderer):
         if self._triangle_cull is None:
             self._triangle_cull = TriangleCull(self.device, self.shared, self.structure.name)
         cull = self._cull_mode("opaque", frame)
+        splat = indexed and self._splats_pixels(frame, constants)
+        if splat:
+            if self._pixels is None:
+                self._pixels = MeshPixels(self)
+            resolve = self._pixels.pipeline(frame, constants, soon=True)
+            # A mesh culled for new views only because it splats draws as before while a
+            # worker builds the resolve (a 327k-face sphere's first frame waited ~90 ms
+            # for it and the cull's pipelines on lavapipe).
+            splat = n_tri >= triangle_cull.CULL_MIN_TRIANGLES or \
+                not isinstance(resolve, Future) or resolve.done()
         tc = self._triangle_cull
         runs = tc.runs
         listed = tc.encode(
             encoder, frame, self.buffers["positions"], self._index_buffer(),
             self.structure.n_vertices(), n_tri, self.structure.options.transform, cull,
-            self.structure.data_version, corners=not indexed,
-            splat=indexed and self._splats_pixels(frame, constants))
+            self.structure.data_version, corners=not indexed, splat=splat)
         rect = False
         if listed and tc.splatted:
-            if self._pixels is None:
-                self._pixels = MeshPixels(self)
             if tc.runs != runs or self._pixels.rect is False:  # a new list: its view's
-                self._pixels.pipeline(frame, constants, soon=True)
                 self._pixels.rect = screen_rect(frame, *self.structure.bounding_box())
             rect = self._pixels.rect
         self._culled_frame = (frame, cull, listed, indexed, rect)
 
     def _splats_pixels(self, frame, constants: dict) -> bool:
-        """Whether this frame's cull splats the triangles that cover one pixel center
-        (mesh_pixels.py): on CPU rasterizers, for opaque meshes without slice planes or
-        isolines (whose widths are screen derivatives)."""
+        """Whether this frame's cull splats the small triangles (mesh_pixels.py): on CPU
+        rasterizers, for opaque meshes without slice planes or isolines (whose widths are
+        screen derivatives)."""
         choice = triangle_cull.SPLAT_PIXELS
         if choice is None:
             choice = not on_a_gpu(None)
@@ -312,7 +318,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         self.draw_structure(pass_kind, rpass, frame, constants, 3 * n_tri, cull_mode=cull,
                             index_buffer=index, indirect=indirect,
                             **(vertex_rate if indexed else {}))
-        if rect is not False:  # the one-pixel triangles the cull left out of the list
+        if rect is not False:  # the small triangles the cull left out of the list
             self.stats["pixel_resolves"] += 1
             self._pixels.draw(rpass, frame, constants, self._triangle_cull, rect)
 

@@ -47,6 +47,9 @@ from .shader import variant
 
 #: meshes with at least this many triangles are culled for every new view (tests lower it)
 CULL_MIN_TRIANGLES = 1_000_000
+#: the same where the cull splats small triangles (SPLAT_PIXELS): fewer are left to draw
+#: (327k-face sphere, new views on lavapipe: 45-52 -> 38-40 ms; 82k faces: 21 -> 35 ms)
+CULL_SPLAT_MIN_TRIANGLES = 250_000
 #: smaller meshes from this size on are culled once their view holds still: a cull pass
 #: then costs no more than one whole draw, and the frames after draw fewer triangles
 #: (327k-face sphere, steady frames: 80-97 -> 75-89 ms)
@@ -70,9 +73,9 @@ WAIT_FOR_PIPELINES: bool | None = None
 #: TEXTURE_ROW_BITS); rows of 32 KiB, a multiple of the 256 bytes a copy row needs
 TEXTURE_ROW = 8192
 SCREEN_FORMAT = "rgba32float"  # x, y and depth (triangle_cull.wgsl cs_project)
-#: whether triangles that cover one pixel center are splatted instead of listed (None: on
-#: CPU rasterizers, where each drawn triangle costs ~100 ns of setup and binning; needs
-#: 64-bit atomics, see mesh_pixels.py)
+#: whether triangles whose box holds up to 4 x 4 pixel centers are splatted instead of
+#: listed (None: on CPU rasterizers, where each drawn triangle costs ~100 ns of setup and
+#: binning; needs 64-bit atomics, see mesh_pixels.py)
 SPLAT_PIXELS: bool | None = None
 
 
@@ -126,10 +129,10 @@ class TriangleCull:
         self._copied: dict[str, tuple] = {}
         #: the kept triangles' ids, drawn with draw_indexed_indirect from ``args``
         self.kept: wgpu.GPUBuffer | None = None
-        #: with splatting, each pixel's nearest one-pixel triangle (a 64-bit word: its
+        #: with splatting, each pixel's nearest splatted triangle (a 64-bit word: its
         #: depth key above its id, 0 for none), rows from the top of the target
         self.hits: wgpu.GPUBuffer | None = None
-        self.splatted = False  # whether the list held left one-pixel triangles to ``hits``
+        self.splatted = False  # whether the list held left small triangles to ``hits``
         self._groups: dict[str, wgpu.GPUBindGroup] = {}
         self._group_key: tuple | None = None
         self._list_key: tuple | None = None  # the inputs of the list the buffers hold
@@ -141,7 +144,8 @@ class TriangleCull:
         """Whether a mesh this big is culled: enough triangles, each buffer within one
         storage binding, indices and vertices within the rows of a texture."""
         rows = int(device.limits["max-texture-dimension-2d"])
-        return triangles >= min(CULL_MIN_TRIANGLES, CULL_STILL_MIN_TRIANGLES) and \
+        return triangles >= min(CULL_MIN_TRIANGLES, CULL_SPLAT_MIN_TRIANGLES,
+                                 CULL_STILL_MIN_TRIANGLES) and \
             12 * max(vertices, triangles) <= storage_binding_limit(device) and \
             _texture_rows(3 * max(vertices, triangles)) <= rows
 
@@ -151,8 +155,8 @@ class TriangleCull:
                splat: bool = False) -> bool:
         """Cull for this frame's scene view (before the scene pass), unless the list held
         was made from the same inputs. ``corners``: list corner ids (3t + k) for a draw
-        that pulls its vertices, not vertex ids. ``splat``: triangles covering one pixel
-        center go to ``hits`` instead of the list (``splatted`` tells whether the list held
+        that pulls its vertices, not vertex ids. ``splat``: small triangles (mesh_pixels.py)
+        go to ``hits`` instead of the list (``splatted`` tells whether the list held
         was made so). Returns whether the scene pass draws the list (False: a side-culled
         mesh whose view changed since the last frame)."""
         cam = frame.scene.camera
@@ -167,7 +171,7 @@ class TriangleCull:
         u["emit_corners"] = int(corners)
         key = (u.tobytes(), data_version, indices, splat)
         repeated, self._last_key = key == self._last_key, key
-        every_view = triangles >= CULL_MIN_TRIANGLES
+        every_view = triangles >= (CULL_SPLAT_MIN_TRIANGLES if splat else CULL_MIN_TRIANGLES)
         # A view that holds still gets a list that tested each center of small boxes (see
         # SEVERAL_CENTERS), a longer pass for a list drawn again and again; a mesh culled
         # for every view keeps the list its last new view made, unless a side is culled

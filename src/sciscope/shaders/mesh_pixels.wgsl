@@ -1,8 +1,8 @@
-// mesh_pixels: the resolve of a big mesh's one-pixel triangles (render/mesh_pixels.py).
+// mesh_pixels: the resolve of a big mesh's splatted triangles (render/mesh_pixels.py).
 // The triangle cull (triangle_cull.wgsl with SPLAT_PIXELS) left each pixel's nearest
-// triangle covering only that pixel's center in r_hits; one full-screen triangle, cut to
-// the mesh's screen rectangle, shades each such pixel as the rasterizer would have shaded
-// the triangle's one fragment there: its corners' values interpolated at the pixel center
+// small triangle covering its center in r_hits; one full-screen triangle, cut to the
+// mesh's screen rectangle, shades each such pixel as the rasterizer would have shaded the
+// triangle's fragment there: its corners' values interpolated at the pixel center
 // (perspective-correct), the same surface_color, its depth written. The values' screen
 // derivatives are not the triangle's here (render/mesh_pixels.py splats no draw that
 // reads them: no isolines).
