@@ -80,7 +80,7 @@ class MeshPixels:
                             texture_entry(1, sample_type="uint", visibility=SS.FRAGMENT),
                             texture_entry(2, sample_type="unfilterable-float",
                                           visibility=SS.FRAGMENT)])
-        self._group: tuple | None = None  # (hits, indices, bind group)
+        self._group: tuple | None = None  # (hits, the two textures, bind group)
         self._pipelines: dict = {}
         #: the screen rectangle of the pixels splatted for the list held (False: none yet)
         self.rect: tuple | None | bool = False

@@ -72,7 +72,9 @@ WAIT_FOR_PIPELINES: bool | None = None
 #: texels a row of the index and pixel-position textures (triangle_cull.wgsl
 #: TEXTURE_ROW_BITS); rows of 32 KiB, a multiple of the 256 bytes a copy row needs
 TEXTURE_ROW = 8192
-SCREEN_FORMAT = "rgba32float"  # x, y and depth (triangle_cull.wgsl cs_project)
+#: each vertex's pixel position (triangle_cull.wgsl cs_project); with its depth where the
+#: cull splats
+SCREEN_FORMATS = {False: "rg32float", True: "rgba32float"}
 #: whether triangles whose box holds up to 4 x 4 pixel centers are splatted instead of
 #: listed (None: on CPU rasterizers, where each drawn triangle costs ~100 ns of setup and
 #: binning; needs 64-bit atomics, see mesh_pixels.py)
@@ -87,7 +89,8 @@ def _stage_entries(stage: str, splat: bool = False) -> list[dict]:
     if stage == "cs_project":
         return [texture_entry(0, sample_type="unfilterable-float", visibility=c),
                 {"binding": 1, "visibility": c, "storage_texture": {
-                    "access": "write-only", "format": SCREEN_FORMAT, "view_dimension": "2d"}}]
+                    "access": "write-only", "format": SCREEN_FORMATS[splat],
+                    "view_dimension": "2d"}}]
     return [texture_entry(2, sample_type="uint", visibility=c),
             texture_entry(3, sample_type="unfilterable-float", visibility=c),
             {"binding": 4, "visibility": c, "buffer": {"type": "storage"}},
@@ -109,11 +112,10 @@ class TriangleCull:
         self.name = name
         self.uniform_layout = shared.bind_layout(
             "triangle cull uniform", [uniform_entry(0, TRIANGLE_CULL, SS.COMPUTE)])
-        self.layouts = {stage: shared.bind_layout(f"triangle cull {stage}",
-                                                  _stage_entries(stage))
-                        for stage in ("cs_project", "cs_cull")}
-        self.layouts["cs_cull splat"] = shared.bind_layout(
-            "triangle cull cs_cull splat", _stage_entries("cs_cull", splat=True))
+        #: group 1's layout of each stage, without and with splatting
+        self.layouts = {(stage, splat): shared.bind_layout(
+            f"triangle cull {stage}{' splat' * splat}", _stage_entries(stage, splat))
+            for stage in ("cs_project", "cs_cull") for splat in (False, True)}
         self.uniform = create_uniform(device, TRIANGLE_CULL, f"{name} triangle cull")
         self._uniform_group = device.create_bind_group(
             layout=self.uniform_layout, entries=[{"binding": 0,
@@ -204,8 +206,7 @@ class TriangleCull:
         for pipeline, (stage, n) in zip(pipelines, (("cs_project", vertices),
                                                     ("cs_cull", triangles)), strict=True):
             cpass.set_pipeline(pipeline)
-            cpass.set_bind_group(1, self._groups[stage if stage == "cs_project" or not splat
-                                                 else "cs_cull splat"])
+            cpass.set_bind_group(1, self._groups[stage])
             cpass.dispatch_workgroups(*dispatch_groups(n, WORKGROUP, MAX_GROUPS))
         cpass.end()
         self._list_key = (key, repeated)
@@ -220,14 +221,14 @@ class TriangleCull:
     def _pipelines(self, several_centers: bool, soon: bool = False,
                    splat: bool = False) -> list:
         """The two stages' pipelines (``soon``: Futures of those still being built)."""
-        return [self._pipeline("cs_project", several_centers, soon),
-                self._pipeline("cs_cull", several_centers, soon, splat)]
+        return [self._pipeline(stage, several_centers, soon, splat)
+                for stage in ("cs_project", "cs_cull")]
 
     def _pipeline(self, stage: str, several_centers: bool, soon: bool = False,
                   splat: bool = False) -> wgpu.GPUComputePipeline:
         constants = {"SEVERAL_CENTERS": several_centers} if stage == "cs_cull" else {}
         shader = variant("triangle_cull.wgsl", *(("SPLAT_PIXELS",) if splat else ()))
-        group_layout = self.layouts["cs_cull splat" if splat else stage]
+        group_layout = self.layouts[stage, splat]
 
         def build():
             from .shader import shader_module
@@ -245,8 +246,10 @@ class TriangleCull:
     def _bind(self, encoder, positions, indices, vertices: int, triangles: int,
               data_version: int, splat_size: tuple[int, int] | None = None) -> None:
         TU = wgpu.TextureUsage
-        self.screen = self._rows_texture(self.screen, "screen positions", SCREEN_FORMAT,
-                                         vertices, TU.STORAGE_BINDING | TU.TEXTURE_BINDING)
+        splat = splat_size is not None
+        self.screen = self._rows_texture(self.screen, "screen positions",
+                                         SCREEN_FORMATS[splat], vertices,
+                                         TU.STORAGE_BINDING | TU.TEXTURE_BINDING)
         self.index_texels = self._texels("index", self.index_texels, "r32uint", encoder,
                                          indices, 3 * triangles, (indices,))
         self.position_texels = self._texels("position", self.position_texels, "r32float",
@@ -258,7 +261,7 @@ class TriangleCull:
             self.kept = self.device.create_buffer(label=f"{self.name} kept triangles",
                                                   size=max(12 * triangles, 16),
                                                   usage=BU.STORAGE | BU.INDEX)
-        if splat_size is not None:
+        if splat:
             size = 8 * splat_size[0] * splat_size[1]
             if self.hits is None or self.hits.size < size:
                 if self.hits is not None:
@@ -266,20 +269,20 @@ class TriangleCull:
                 self.hits = self.device.create_buffer(label=f"{self.name} pixel hits",
                                                       size=size,
                                                       usage=BU.STORAGE | BU.COPY_DST | BU.COPY_SRC)
-        key = (self.position_texels, self.screen, self.index_texels, self.kept, self.hits)
+        key = (self.position_texels, self.screen, self.index_texels, self.kept,
+               self.hits if splat else None)
         if key != self._group_key:
             screen = self.screen.create_view()
-            cull = [self.index_texels.create_view(), screen, {"buffer": self.kept},
-                    {"buffer": self.args}]
-            resources = {"cs_project": [self.position_texels.create_view(), screen],
-                         "cs_cull": cull}
-            if self.hits is not None:
-                resources["cs_cull splat"] = cull + [{"buffer": self.hits}]
+            resources = {
+                "cs_project": [self.position_texels.create_view(), screen],
+                "cs_cull": [self.index_texels.create_view(), screen, {"buffer": self.kept},
+                            {"buffer": self.args}] + ([{"buffer": self.hits}] * splat),
+            }
             self._groups = {stage: self.device.create_bind_group(
-                layout=self.layouts[stage],
+                layout=self.layouts[stage, splat],
                 entries=[{"binding": e["binding"], "resource": r}
-                         for e, r in zip(_stage_entries(stage.split()[0], stage.endswith(
-                             "splat")), resources[stage], strict=True)])
+                         for e, r in zip(_stage_entries(stage, splat), resources[stage],
+                                         strict=True)])
                 for stage in resources}
             self._group_key = key
             self._list_key = None
@@ -297,8 +300,9 @@ class TriangleCull:
 
     def _rows_texture(self, texture: wgpu.GPUTexture | None, what: str, fmt: str,
                       texels: int, usage: int) -> wgpu.GPUTexture:
-        """``texture`` if its rows hold ``texels``, else a new one that does."""
-        if texture is not None and texture.height >= _texture_rows(texels):
+        """``texture`` if its rows hold ``texels`` in format ``fmt``, else a new one."""
+        if texture is not None and texture.height >= _texture_rows(texels) and \
+                texture.format == fmt:
             return texture
         if texture is not None:
             texture.destroy()

@@ -20,7 +20,11 @@
 #struct TriangleCullUniforms
 @group(0) @binding(0) var<uniform> u_cull: TriangleCullUniforms;
 @group(1) @binding(0) var t_positions: texture_2d<f32>;
+#if SPLAT_PIXELS
 @group(1) @binding(1) var t_screen_out: texture_storage_2d<rgba32float, write>;
+#else
+@group(1) @binding(1) var t_screen_out: texture_storage_2d<rg32float, write>;
+#endif
 @group(1) @binding(2) var t_indices: texture_2d<u32>;
 @group(1) @binding(3) var t_screen: texture_2d<f32>;
 @group(1) @binding(4) var<storage, read_write> b_kept: array<u32>;
@@ -30,7 +34,7 @@
 @group(1) @binding(6) var<storage, read_write> b_hits: array<atomic<u64>>;
 #endif
 
-// A vertex's pixel position (y up) and depth; see cs_project.
+// A vertex's pixel position (y up) and, with SPLAT_PIXELS, depth; see cs_project.
 fn screen(vertex: u32) -> vec3f {
     return textureLoad(t_screen, texel(vertex), 0).xyz;
 }
@@ -44,8 +48,9 @@ fn thread_index(gid: vec3u) -> u32 {
     return gid.y * u_cull.row_threads + gid.x;
 }
 
-// Pass 1, one thread a vertex: its pixel position (y up) and depth, or, for a vertex outside
-// the view volume's sides, x = -1 and y = its outcode (1 left, 2 right, 4 below, 8 above).
+// Pass 1, one thread a vertex: its pixel position (y up) and depth (kept with SPLAT_PIXELS),
+// or, for a vertex outside the view volume's sides, x = -1 and y = its outcode (1 left,
+// 2 right, 4 below, 8 above).
 @compute @workgroup_size(128)
 fn cs_project(@builtin(global_invocation_id) gid: vec3u) {
     let i = thread_index(gid);
