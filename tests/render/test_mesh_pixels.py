@@ -49,7 +49,7 @@ def _assert_splatted_picture(mesh, monkeypatch, min_splatted: float = 0.5):
     assert left < (1.0 - min_splatted) * listed, (left, listed)
     covered = int((ref[..., 3] > 0).sum())
     assert covered > 2000
-    assert (hits[: 128 * 128] != 0).sum() > 0.3 * covered
+    assert (hits != 0).sum() > 0.3 * covered
     diff = np.abs(img.astype(int) - ref.astype(int)).max(-1)
     assert (diff > 3).sum() <= max(2, covered // 500), (diff > 3).sum()
     return img
@@ -127,6 +127,18 @@ def test_a_resized_target_splats_at_its_size(offscreen_128, monkeypatch):
     diff = np.abs(img.astype(int) - ref.astype(int)).max(-1)
     assert (diff > 3).sum() <= 4
     assert _renderer(mesh).stats["pixel_resolves"] >= 2
+
+
+def test_a_supersampled_frame_splats_at_the_target_size(offscreen_128, monkeypatch):
+    verts, faces = _height_field(220)
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.set_SSAA_factor(2)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    hits = _renderer(mesh)._triangle_cull.hits
+    assert hits.size >= 8 * 256 * 256
+    _assert_splatted_picture(mesh, monkeypatch, min_splatted=0.3)
 
 
 @pytest.mark.parametrize("what", ["slice plane", "isolines", "transparency", "wireframe"])
