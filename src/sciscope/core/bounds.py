@@ -24,6 +24,11 @@ def column_min_max(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 _CORNER_PICKS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], bool)
 
 
+def box_corners(low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """The eight corners (8, 3) of the box ``low``..``high``."""
+    return np.where(_CORNER_PICKS, np.asarray(high, float), np.asarray(low, float))
+
+
 def world_extents(extents: list, transforms: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """World boxes and length scales of many objects in one numpy pass.
 

@@ -13,7 +13,7 @@ from concurrent.futures import Future
 
 import numpy as np
 
-from ..core.bounds import column_min_max
+from ..core.bounds import box_corners, column_min_max
 from ..core.validation import cast_threads
 from ..structures.polygons import SUM_CHUNK_TRIANGLES, triangle_volumes
 
@@ -136,7 +136,5 @@ def connected_pieces(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def box_in_front(low: np.ndarray, high: np.ndarray, view: np.ndarray, near: float) -> bool:
     """Whether the world box (low, high) lies wholly in front of the near plane of the view
     matrix ``view`` (view space looks down -z)."""
-    corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
-                        for z in (low[2], high[2])])
-    z = corners @ view[2, :3] + view[2, 3]
+    z = box_corners(low, high) @ view[2, :3] + view[2, 3]
     return bool(np.all(z < -near * 1.01))

@@ -23,14 +23,12 @@ not with slice planes (a sliced-away nearest triangle would hide the one behind 
 
 from __future__ import annotations
 
-from concurrent.futures import Future
-
 import numpy as np
 import wgpu
 
-from .renderer import VertexInput, build_pipeline
+from ..core.bounds import box_corners
+from .renderer import VertexInput
 from .resources import SS, storage_binding_limit, storage_entry, texture_entry
-from .shader import variant
 from .splat import PACKED_FEATURES
 
 RESOLVE_INPUT = VertexInput("vs_pixels")
@@ -53,9 +51,7 @@ def screen_rect(frame, low: np.ndarray,
     eye's plane gets the whole target."""
     cam = frame.scene.camera
     clip_from_model = cam.projection(frame.length_scale) @ cam.view
-    corners = np.array([[x, y, z, 1.0] for x in (low[0], high[0]) for y in (low[1], high[1])
-                        for z in (low[2], high[2])])
-    clip = corners @ clip_from_model.T
+    clip = box_corners(low, high) @ clip_from_model[:, :3].T + clip_from_model[:, 3]
     w, h = frame.width, frame.height
     if np.any(clip[:, 3] <= 1e-9 * np.abs(clip[:, :3]).max(initial=1.0)):
         return 0, 0, w, h
@@ -81,23 +77,15 @@ class MeshPixels:
                             texture_entry(2, sample_type="unfilterable-float",
                                           visibility=SS.FRAGMENT)])
         self._group: tuple | None = None  # (hits, the two textures, bind group)
-        self._pipelines: dict = {}
         #: the screen rectangle of the pixels splatted for the list held (False: none yet)
         self.rect: tuple | None | bool = False
 
     def pipeline(self, frame, constants: dict, soon: bool = False):
         """The resolve's pipeline for the mesh's draw ``constants`` (``soon``: a Future of
-        it while a worker builds it)."""
-        key = (frame.color_format, *constants.items())
-        pipeline = self._pipelines.get(key)
-        if pipeline is None or (isinstance(pipeline, Future) and not soon):
-            r = self.renderer
-            layouts = [r.shared.camera_layout, r.group_layout, r.shared.quantity_layout,
-                       self.layout]
-            pipeline = self._pipelines[key] = build_pipeline(
-                frame, variant(SHADER), layouts, constants, False, vertex_input=RESOLVE_INPUT,
-                fragment_entry="fs_pixels", soon=soon)
-        return pipeline
+        it while a worker builds it); the renderer's shader_entry names SHADER for it."""
+        return self.renderer.structure_pipeline(
+            "opaque", frame, constants, vertex_input=RESOLVE_INPUT, soon=soon,
+            fragment_entry="fs_pixels", extra_layouts=(self.layout,))
 
     def draw(self, rpass, frame, constants: dict, cull,
              rect: tuple[int, int, int, int] | None) -> None:

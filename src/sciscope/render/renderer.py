@@ -211,18 +211,22 @@ class StructureRenderer:
 
     def structure_pipeline(self, pass_kind: str, frame: FrameContext, constants: dict,
                            cull_mode: str = "none", vertex_input: VertexInput | None = None,
-                           soon: bool = False) -> wgpu.GPURenderPipeline:
+                           soon: bool = False, fragment_entry: str = "fs_main",
+                           extra_layouts: tuple = ()) -> wgpu.GPURenderPipeline:
         """This renderer's pipeline variant for a pass and its constants (cached).
-        ``soon``: a new one may be handed out as a Future still being built."""
+        ``soon``: a new one may be handed out as a Future still being built.
+        ``extra_layouts``: bind groups after the camera, structure and quantity ones."""
         pkey = (pass_kind, frame.peel, frame.color_format, cull_mode, vertex_input,
-                *constants.items())
+                fragment_entry, *constants.items())
         pipeline = self._pipelines.get(pkey)
         if pipeline is None:
             pipeline = self._pipelines[pkey] = build_pipeline(
                 frame, self.shader_entry(pass_kind, constants, vertex_input),
-                [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout],
+                [self.shared.camera_layout, self.group_layout, self.shared.quantity_layout,
+                 *extra_layouts],
                 constants, transparent=pass_kind == "transparent", pick=pass_kind == "pick",
                 cull_mode=cull_mode, vertex_input=vertex_input, soon=soon,
+                fragment_entry=fragment_entry,
             )
         if isinstance(pipeline, Future) and (not soon or pipeline.done()):
             pipeline = pipeline_builds.resolved(pipeline, self._pipelines, pkey)

@@ -16,7 +16,7 @@ from . import pipeline_builds, triangle_cull
 from .device import on_a_gpu
 from .hidden_side import box_in_front, hidden_side_sign, is_closed, vertex_pieces_soon
 from .layout import STRUCTURE
-from .mesh_pixels import MeshPixels, can_splat, screen_rect
+from .mesh_pixels import RESOLVE_INPUT, SHADER, MeshPixels, can_splat, screen_rect
 from .pick import mesh_pick
 from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR
 from .renderer import StructureRenderer, VertexInput, register_renderer
@@ -324,6 +324,8 @@ class SurfaceMeshRenderer(StructureRenderer):
 
     def shader_entry(self, pass_kind: str, constants: dict,
                      vertex_input: VertexInput | None) -> str:
+        if vertex_input is RESOLVE_INPUT:  # the splatted triangles' resolve
+            return SHADER
         indexed = vertex_input is INDEXED_INPUT
         return variant(self.shader, *unread_varyings(pass_kind, constants, indexed))
 

@@ -12,6 +12,7 @@
 // lavapipe loads texels faster than storage.
 #include "surface_mesh.wgsl"
 #include "snippets/texel_rows.wgsl"
+#include "snippets/cross2.wgsl"
 @group(3) @binding(0) var<storage, read> r_hits: array<vec2u>;
 @group(3) @binding(1) var t_indices: texture_2d<u32>;
 @group(3) @binding(2) var t_positions: texture_2d<f32>;
@@ -38,10 +39,6 @@ fn corner_values(t: u32, k: u32) -> Varyings {
 // Pixel position (y up, as the cull's) of a clip-space point.
 fn pixel_of(clip: vec4f) -> vec2f {
     return (clip.xy / clip.w * 0.5 + 0.5) * u_camera.viewport.xy;
-}
-
-fn cross2(a: vec2f, b: vec2f) -> f32 {
-    return a.x * b.y - a.y * b.x;
 }
 
 @fragment

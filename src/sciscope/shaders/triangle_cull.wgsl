@@ -17,6 +17,7 @@
 // key above its id, one 64-bit atomicMax) for the scene pass's resolve (mesh_pixels.wgsl),
 // which shades it there.
 #include "snippets/texel_rows.wgsl"
+#include "snippets/cross2.wgsl"
 #struct TriangleCullUniforms
 @group(0) @binding(0) var<uniform> u_cull: TriangleCullUniforms;
 @group(1) @binding(0) var t_positions: texture_2d<f32>;
@@ -74,10 +75,6 @@ fn cs_project(@builtin(global_invocation_id) gid: vec3u) {
 
 fn l1(v: vec2f) -> f32 {
     return abs(v.x) + abs(v.y);
-}
-
-fn cross2(a: vec2f, b: vec2f) -> f32 {
-    return a.x * b.y - a.y * b.x;
 }
 
 // Whether the triangle's edge a -> b may have pixel center p on its inner side (sign: the
