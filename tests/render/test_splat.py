@@ -64,6 +64,23 @@ def _assert_same_picture(raster: np.ndarray, splat: np.ndarray, min_covered: int
     assert differ < EDGE_SHARE, f"{differ:.4%} of pixels differ"
 
 
+def test_the_adapter_chooses_the_size_from_which_structures_splat(offscreen_128, monkeypatch):
+    """Left to choose (None), a CPU rasterizer splats from CPU_SPLAT_MIN_ELEMENTS elements
+    (shading tubes and arrows costs it more than splatting them), a GPU from 25,000."""
+    from sciscope.render.device import on_a_gpu
+
+    monkeypatch.setattr(splat_module, "SPLAT_MIN_ELEMENTS", None)
+    least = splat_module.GPU_SPLAT_MIN_ELEMENTS if on_a_gpu(None) else \
+        splat_module.CPU_SPLAT_MIN_ELEMENTS
+    assert least < 25_000 or on_a_gpu(None)
+    _cloud(n=least - 1)
+    ps.screenshot_to_buffer(transparent_bg=False)
+    assert not _splats().active
+    _cloud(n=least)
+    ps.screenshot_to_buffer(transparent_bg=False)
+    assert _splats().active
+
+
 def _assert_listed_and_splatted(monkeypatch, vertices: int, elements: int) -> None:
     """The one structure in view is drawn partly from the list, partly splatted, and as
     the raster path draws it; with MAX_SIDE 1 more of it is listed, the picture the same.

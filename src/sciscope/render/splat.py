@@ -30,6 +30,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
+from .device import on_a_gpu
 from .layout import SPLAT
 from .renderer import VertexInput, build_pipeline
 from .resources import (
@@ -44,8 +45,16 @@ from .resources import (
 )
 from .shader import variant
 
-#: structures with fewer elements are rasterized (tests lower it)
-SPLAT_MIN_ELEMENTS = 25_000
+#: structures with fewer elements are rasterized; None: the adapter's choice below
+#: (tests set it)
+SPLAT_MIN_ELEMENTS: int | None = None
+#: on GPUs
+GPU_SPLAT_MIN_ELEMENTS = 25_000
+#: on CPU rasterizers, where shading a tube's or an arrow's fragments costs more than
+#: splatting its footprint from a few thousand elements (lavapipe, 1280x720, same process:
+#: 3e3 curve edges 25.8 -> 20.9 ms, 1e4 edges 60.7 -> 32.6, 7e3 points 21.5 -> 19.6, 1e4
+#: arrows 53.3 -> 38.2; 2e3 edges 20.3 / 21.0 and 5e3 arrows 29.4 / 30.2 about even)
+CPU_SPLAT_MIN_ELEMENTS = 6_000
 #: the widest footprint, in pixels, an element is splatted with
 MAX_SIDE = 32
 #: storage buffers one stage of a splat pipeline may see (a tube network's compute stage:
@@ -95,7 +104,10 @@ def splatted(renderer, pass_kind: str, frame) -> bool:
 
 def splat_wanted(elements: int) -> bool:
     """Whether a structure of ``elements`` impostors is big enough to splat."""
-    return elements >= SPLAT_MIN_ELEMENTS
+    least = SPLAT_MIN_ELEMENTS
+    if least is None:
+        least = GPU_SPLAT_MIN_ELEMENTS if on_a_gpu(None) else CPU_SPLAT_MIN_ELEMENTS
+    return elements >= least
 
 
 class StructureSplat:
