@@ -3,6 +3,7 @@ picture of the listed draw, with few triangles left for the rasterizer."""
 
 from __future__ import annotations
 
+import time
 from concurrent.futures import Future
 
 import numpy as np
@@ -15,6 +16,10 @@ from sciscope.render.engine import get_engine
 from tests.render.test_triangle_cull import _height_field, _renderer
 
 pytestmark = pytest.mark.render
+
+#: the sizes culled and splatted for every view, as shipped (the fixture below lowers them)
+SIZE_THRESHOLDS = {name: getattr(triangle_cull, name) for name in (
+    "CULL_MIN_TRIANGLES", "CULL_SPLAT_MIN_TRIANGLES", "CULL_STILL_MIN_TRIANGLES")}
 
 
 @pytest.fixture(autouse=True)
@@ -242,3 +247,41 @@ def test_on_a_gpu_only_big_meshes_splat(offscreen_128, monkeypatch):
     monkeypatch.setattr(triangle_cull, "GPU_SPLAT_MIN_TRIANGLES", len(faces))
     ps.look_at((0.5, -2.2, 2.2), (0, 0, 0))
     _assert_splatted_picture(mesh, monkeypatch)
+
+
+def test_a_dense_mesh_under_the_size_thresholds_splats_its_new_views(offscreen_128,
+                                                                    monkeypatch):
+    """The 50k-triangle field, far under the sizes culled for every view, has many
+    triangles a pixel of its screen box at 128x128: once its resolve is built, each new
+    view is culled and splatted, with the whole draw's picture. With fewer a pixel than
+    DENSE_TRIANGLES_PER_PIXEL it is drawn whole."""
+    for name, value in SIZE_THRESHOLDS.items():
+        monkeypatch.setattr(triangle_cull, name, value)
+    verts, faces = _height_field()
+    assert triangle_cull.DENSE_MIN_TRIANGLES <= len(faces) < min(SIZE_THRESHOLDS.values())
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    for step in range(200):  # the resolve builds on a worker; frames draw whole meanwhile
+        ps.look_at((0.4, -2.2, 2.2 + 0.01 * (step % 2)), (0, 0, 0))
+        img = ps.screenshot_to_buffer()
+        if r.stats["pixel_resolves"]:
+            break
+        time.sleep(0.02)
+    resolves, runs = r.stats["pixel_resolves"], r._triangle_cull.runs
+    assert resolves >= 1
+    ps.look_at((0.5, -2.1, 2.2), (0, 0, 0))
+    img = ps.screenshot_to_buffer()  # a new view: culled and splatted again
+    assert r._triangle_cull.runs == runs + 1 and r.stats["pixel_resolves"] == resolves + 1
+    assert r._triangle_cull.kept_triangles() < 0.05 * mesh.n_faces()
+    with monkeypatch.context() as m:
+        m.setattr(triangle_cull, "DENSE_TRIANGLES_PER_PIXEL", 10.0**9)
+        whole = ps.screenshot_to_buffer()
+        assert r._triangle_cull.runs == runs + 1
+        assert r.stats["pixel_resolves"] == resolves + 1
+    covered = int((whole[..., 3] > 0).sum())
+    assert covered > 2000
+    diff = np.abs(img.astype(int) - whole.astype(int)).max(-1)
+    assert (diff > 3).sum() <= max(2, covered // 500), (diff > 3).sum()

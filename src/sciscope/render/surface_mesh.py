@@ -73,6 +73,17 @@ def unread_varyings(pass_kind: str, constants: dict, indexed: bool) -> list[str]
     return [name for name, left_out in unread.items() if left_out]
 
 
+def _dense(triangles: int, rect, cull_mode: str) -> bool:
+    """Whether a mesh of ``triangles`` is dense enough in the screen box ``rect`` (x, y, w,
+    h, or None off the target) to be culled and splatted for every new view (see
+    triangle_cull.DENSE_MIN_TRIANGLES); ``cull_mode``: the side its draw culls."""
+    if triangles < triangle_cull.DENSE_MIN_TRIANGLES or not rect:
+        return False
+    least = triangle_cull.DENSE_TRIANGLES_PER_PIXEL if cull_mode == "none" else \
+        triangle_cull.DENSE_SIDE_CULLED_TRIANGLES_PER_PIXEL
+    return triangles >= least * rect[2] * rect[3]
+
+
 def octahedral_u32(normals: np.ndarray) -> np.ndarray:
     """Unit normals (N, 3) in 4 bytes each: octahedral coordinates as two snorm16 (the
     shader's unpack2x16snorm); a third of the bytes the vertex stage reads for them.
@@ -252,12 +263,18 @@ class SurfaceMeshRenderer(StructureRenderer):
             return
         constants = self.draw_constants("opaque", frame)
         indexed = self._vertex_rate("opaque", constants)
+        cull = self._cull_mode("opaque", frame)
+        splat = indexed and self._splats_pixels(frame, constants)
+        rect = screen_rect(frame, *self.structure.bounding_box()) if splat else False
+        dense = splat and n_tri < triangle_cull.CULL_SPLAT_MIN_TRIANGLES and \
+            _dense(n_tri, rect, cull)
+        if n_tri < triangle_cull.CULL_STILL_MIN_TRIANGLES and not dense:
+            self._culled_frame = (frame, cull, False, indexed, False)  # drawn whole
+            return
         if not indexed:
             self._ensure_topology()
         if self._triangle_cull is None:
             self._triangle_cull = TriangleCull(self.device, self.shared, self.structure.name)
-        cull = self._cull_mode("opaque", frame)
-        splat = indexed and self._splats_pixels(frame, constants)
         if splat:
             if self._pixels is None:
                 self._pixels = MeshPixels(self)
@@ -269,17 +286,19 @@ class SurfaceMeshRenderer(StructureRenderer):
             splat = not isinstance(resolve, Future) or resolve.done() or (
                 n_tri >= triangle_cull.CULL_MIN_TRIANGLES and
                 triangle_cull.waits_for_pipelines())
+        dense = dense and splat  # (drawn whole, not culled, until the resolve is built)
         tc = self._triangle_cull
         runs = tc.runs
         listed = tc.encode(
             encoder, frame, self.buffers["positions"], self._index_buffer(),
             self.structure.n_vertices(), n_tri, self.structure.options.transform, cull,
-            self.structure.data_version, corners=not indexed, splat=splat)
-        rect = False
+            self.structure.data_version, corners=not indexed, splat=splat, dense=dense)
         if listed and tc.splatted:
             if tc.runs != runs or self._pixels.rect is False:  # a new list: its view's
-                self._pixels.rect = screen_rect(frame, *self.structure.bounding_box())
+                self._pixels.rect = rect
             rect = self._pixels.rect
+        else:
+            rect = False
         self._culled_frame = (frame, cull, listed, indexed, rect)
 
     def _splats_pixels(self, frame, constants: dict) -> bool:

@@ -54,6 +54,18 @@ CULL_SPLAT_MIN_TRIANGLES = 250_000
 #: then costs no more than one whole draw, and the frames after draw fewer triangles
 #: (327k-face sphere, steady frames: 80-97 -> 75-89 ms)
 CULL_STILL_MIN_TRIANGLES = 200_000
+#: smaller meshes that splat (SPLAT_PIXELS) from this size on are culled for every new view
+#: in which they are dense: at least DENSE_TRIANGLES_PER_PIXEL triangles a pixel of their
+#: screen box (the resolve shades each pixel of that box; the rasterizer shades a 4 x 4
+#: block for each small triangle). Lavapipe, new views at 1280x720: an open height field
+#: of 44k triangles at 0.14 a pixel 33.0 -> 28.3 ms, 64k at 0.20 44.1 -> 32.5, 124k at
+#: 0.38 62.2 -> 32.1, 33k at 0.10 29.8 -> 35.0 (not culled)
+DENSE_MIN_TRIANGLES = 30_000
+DENSE_TRIANGLES_PER_PIXEL = 0.13
+#: the same where the rasterizer drops a side (a closed mesh's hidden side), half the
+#: triangles: closed spheres of 160k at 0.44 a pixel 42.1 -> 31.7 ms, 106k at 0.29 30.2 ->
+#: 37.7 (not culled)
+DENSE_SIDE_CULLED_TRIANGLES_PER_PIXEL = 0.35
 WORKGROUP = 128  # triangle_cull.wgsl's @workgroup_size
 #: the passes in the order they run (cs_pack only when the index texels need it)
 STAGES = ("cs_pack", "cs_project", "cs_cull")
@@ -175,20 +187,21 @@ class TriangleCull:
         storage binding, indices and vertices within the rows of a texture."""
         rows = int(device.limits["max-texture-dimension-2d"])
         return triangles >= min(CULL_MIN_TRIANGLES, CULL_SPLAT_MIN_TRIANGLES,
-                                 CULL_STILL_MIN_TRIANGLES) and \
+                                 CULL_STILL_MIN_TRIANGLES, DENSE_MIN_TRIANGLES) and \
             12 * max(vertices, triangles) <= storage_binding_limit(device) and \
             _texture_rows(max(vertices, triangles)) <= rows
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, positions: wgpu.GPUBuffer,
                indices: wgpu.GPUBuffer, vertices: int, triangles: int, model: np.ndarray,
                cull_mode: str, data_version: int, corners: bool = False,
-               splat: bool = False) -> bool:
+               splat: bool = False, dense: bool = False) -> bool:
         """Cull for this frame's scene view (before the scene pass), unless the list held
         was made from the same inputs. ``corners``: list corner ids (3t + k) for a draw
         that pulls its vertices, not vertex ids. ``splat``: small triangles (mesh_pixels.py)
         go to ``hits`` instead of the list (``splatted`` tells whether the list held
-        was made so). Returns whether the scene pass draws the list (False: a side-culled
-        mesh whose view changed since the last frame)."""
+        was made so); ``dense``: culled for every new view whatever its size (see
+        DENSE_MIN_TRIANGLES). Returns whether the scene pass draws the list (False: a
+        side-culled mesh whose view changed since the last frame)."""
         cam = frame.scene.camera
         view = cam.view @ np.asarray(model, np.float64)
         clip = cam.projection(frame.length_scale) @ view
@@ -203,7 +216,8 @@ class TriangleCull:
         u["emit_corners"] = int(corners)
         key = (u.tobytes(), data_version, indices, splat)
         repeated, self._last_key = key == self._last_key, key
-        every_view = triangles >= (CULL_SPLAT_MIN_TRIANGLES if splat else CULL_MIN_TRIANGLES)
+        every_view = dense or \
+            triangles >= (CULL_SPLAT_MIN_TRIANGLES if splat else CULL_MIN_TRIANGLES)
         # A view that holds still gets a list that tested each center of small boxes (see
         # SEVERAL_CENTERS), a longer pass for a list drawn again and again; a mesh culled
         # for every view keeps the list its last new view made, unless a side is culled
@@ -214,7 +228,7 @@ class TriangleCull:
                 held[1] or keeps_new_list or not repeated):
             return True
         wait = waits_for_pipelines()
-        if not (every_view or repeated):
+        if not (every_view or (repeated and triangles >= CULL_STILL_MIN_TRIANGLES)):
             if not wait:  # for the list of the view that may hold still next frame
                 frame.after_draws.append(lambda: self._pipelines(True, soon=True))
             return False
