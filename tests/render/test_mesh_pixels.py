@@ -146,6 +146,33 @@ def test_a_supersampled_frame_splats_at_the_target_size(offscreen_128, monkeypat
     _assert_splatted_picture(mesh, monkeypatch, min_splatted=0.3)
 
 
+@pytest.mark.parametrize("location", ["faces", "corners", "edges", "face colors"])
+def test_values_per_face_corner_or_edge_splat_with_the_listed_picture(
+        offscreen_128, monkeypatch, location):
+    """Draws that pull their vertices (values per face, corner or edge) splat too: the
+    resolve reads them by the hit triangle's id, as the fragments of the listed draw do.
+    (Smooth values: where a center lies on a shared side the two paths may pick either
+    triangle.)"""
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    centers = verts[faces].mean(axis=1)
+    if location == "faces":
+        mesh.add_scalar_quantity("q", centers[:, 0], defined_on="faces", enabled=True)
+    elif location == "corners":
+        corner_x = verts[faces][..., 0].ravel()
+        mesh.add_scalar_quantity("q", corner_x, defined_on="corners", enabled=True)
+    elif location == "edges":
+        edge_y = verts[mesh.edges].mean(axis=1)[:, 1]
+        mesh.add_scalar_quantity("q", edge_y, defined_on="edges", enabled=True)
+    else:
+        colors = np.clip(0.5 + 0.5 * centers, 0.0, 1.0)
+        mesh.add_color_quantity("q", colors, defined_on="faces", enabled=True)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    assert _renderer(mesh).stats["indexed_draws"] == 0  # the draw pulls its vertices
+    _assert_splatted_picture(mesh, monkeypatch)
+
+
 @pytest.mark.parametrize("what", ["slice plane", "isolines", "transparency", "wireframe"])
 def test_draws_the_resolve_cannot_shade_stay_listed(offscreen_128, monkeypatch, what):
     verts, faces = _height_field()

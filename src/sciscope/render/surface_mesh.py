@@ -264,7 +264,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants = self.draw_constants("opaque", frame)
         indexed = self._vertex_rate("opaque", constants)
         cull = self._cull_mode("opaque", frame)
-        splat = indexed and self._splats_pixels(frame, constants)
+        splat = self._splats_pixels(frame, constants)
         rect = screen_rect(frame, *self.structure.bounding_box()) if splat else False
         dense = splat and n_tri < triangle_cull.CULL_SPLAT_MIN_TRIANGLES and \
             _dense(n_tri, rect, cull)
@@ -310,7 +310,8 @@ class SurfaceMeshRenderer(StructureRenderer):
             choice = not on_a_gpu(None) or \
                 self.n_triangles() >= triangle_cull.GPU_SPLAT_MIN_TRIANGLES
         return choice and not self.is_transparent() and not constants["SLICED"] and \
-            not constants.get("ISOLINES") and \
+            not constants.get("ISOLINES") and not constants["WIREFRAME"] and \
+            constants["QUANTITY_KIND"] != KIND_PARAM and \
             can_splat(self.device, frame.width, frame.height)
 
     def draw(self, pass_kind: str, rpass, frame) -> None:
