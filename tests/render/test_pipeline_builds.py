@@ -138,3 +138,48 @@ def test_a_new_volume_grid_starts_its_cube_pipeline_before_its_sync(offscreen_12
     monkeypatch.setattr(device, "create_render_pipeline", create)
     assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 500
+
+
+@pytest.mark.parametrize("what", ["vertex scalar", "face scalar", "one color"])
+def test_a_new_mesh_starts_its_draw_pipeline_before_its_sync(offscreen_128, monkeypatch,
+                                                             what):
+    """A mesh whose first frame's culled side is known (small: never analyzed) starts its
+    opaque pipeline on a worker before its first sync (its uploads), and that pipeline
+    is the one its draw uses: no other one is built for it."""
+    from sciscope.render.surface_mesh import SurfaceMeshRenderer
+
+    device = get_engine().device
+    shared = get_engine().frame_graph.shared
+    for key in [k for k in shared._pipelines if str(k[0]).startswith("surface_mesh.wgsl")]:
+        del shared._pipelines[key]
+    events = []
+    create, sync, asked = (device.create_render_pipeline, SurfaceMeshRenderer.sync,
+                           type(shared).pipeline)
+
+    def recording(**kwargs):
+        events.append(("made", str(kwargs.get("label"))))
+        return create(**kwargs)
+
+    def pipeline(self, key, build, soon=False):
+        if str(key[0]).startswith("surface_mesh.wgsl") and not key[5]:  # not the pick pass
+            events.append(("asked", "soon" if soon else "now"))
+        return asked(self, key, build, soon)
+
+    monkeypatch.setattr(device, "create_render_pipeline", recording)
+    monkeypatch.setattr(type(shared), "pipeline", pipeline)
+    monkeypatch.setattr(SurfaceMeshRenderer, "sync",
+                        lambda self, frame: (events.append(("sync",)), sync(self, frame))[1])
+    verts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0.2], [0, 1, 0.1]], float)
+    faces = np.array([[0, 1, 2], [0, 2, 3]])
+    mesh = ps.register_surface_mesh("m", verts, faces)
+    if what == "vertex scalar":
+        mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    elif what == "face scalar":
+        mesh.add_scalar_quantity("f", np.array([0.0, 1.0]), defined_on="faces", enabled=True)
+    first = ps.screenshot_to_buffer(transparent_bg=False)
+    made = [e for e in events if e[0] == "made" and e[1].startswith("surface_mesh.wgsl")]
+    assert len(made) == 1, events  # the one started before the sync, drawn with
+    assert events.index(("asked", "soon")) < events.index(("sync",)), events
+    monkeypatch.setattr(device, "create_render_pipeline", create)
+    assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
+    assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 300

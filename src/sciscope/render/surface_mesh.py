@@ -208,12 +208,42 @@ class SurfaceMeshRenderer(StructureRenderer):
             back_policy=BACK_POLICY_CODES[o.back_face_policy],
             element_count=mesh.n_faces(),
         )
+        self._matcap, self._matcap_baked = self._draw_matcap()
+        self.bind_structure_group(self._matcap, self._structure_buffers())
+
+    def _draw_matcap(self) -> tuple:
+        """(the matcap view the draws bind, whether it is baked for one color)."""
+        o = self.structure.options
         # One color lights every fragment (no quantity, wireframe or back-face color): its
         # matcap is blended once.
-        one_color = q is None and o.edge_width <= 0 and BACK_POLICY_CODES[o.back_face_policy] == 0
-        self._matcap, self._matcap_baked = self.shared.surface_matcap(
-            o.material, o.color if one_color else None, self.n_triangles())
-        self.bind_structure_group(self._matcap, self._structure_buffers())
+        one_color = self.shown_quantity() is None and o.edge_width <= 0 and \
+            BACK_POLICY_CODES[o.back_face_policy] == 0
+        return self.shared.surface_matcap(o.material, o.color if one_color else None,
+                                          self.n_triangles())
+
+    def prefetch_pipelines(self, frame) -> None:
+        """Before the first sync: start the pipeline of the first frame's opaque draw, where
+        the side it culls is known before the frame (see _first_side)."""
+        cull = self._first_side(frame)
+        if cull is None or self.is_transparent():
+            return
+        self._matcap, self._matcap_baked = self._draw_matcap()  # (the constants read it)
+        constants = self.draw_constants("opaque", frame)
+        vertex_input = INDEXED_INPUT if self._vertex_rate("opaque", constants) else None
+        self.structure_pipeline("opaque", frame, constants, cull, vertex_input, soon=True)
+
+    def _first_side(self, frame) -> str | None:
+        """The side a new mesh's first opaque draw culls, or None where the frame's own
+        analysis decides it (see _hidden_side; a closed mesh's pipeline starts then)."""
+        if self.structure.options.back_face_policy == "cull":
+            return "back"
+        src = self._index_source
+        if src is None or src.shape[0] < CULL_MIN_TRIANGLES or \
+                src.shape[0] > EAGER_SIDE_MAX_TRIANGLES or \
+                on_a_gpu(SIDE_ANALYSIS_IN_BACKGROUND) or \
+                frame.scene.slice_planes.active_planes():
+            return "none"
+        return None
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return mesh_pick(self.structure, element, sub)
