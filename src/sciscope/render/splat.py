@@ -51,10 +51,11 @@ SPLAT_MIN_ELEMENTS: int | None = None
 #: on GPUs
 GPU_SPLAT_MIN_ELEMENTS = 25_000
 #: on CPU rasterizers, where shading a tube's or an arrow's fragments costs more than
-#: splatting its footprint from a few thousand elements (lavapipe, 1280x720, same process:
-#: 3e3 curve edges 25.8 -> 20.9 ms, 1e4 edges 60.7 -> 32.6, 7e3 points 21.5 -> 19.6, 1e4
-#: arrows 53.3 -> 38.2; 2e3 edges 20.3 / 21.0 and 5e3 arrows 29.4 / 30.2 about even)
-CPU_SPLAT_MIN_ELEMENTS = 6_000
+#: splatting its footprint from a few thousand elements (lavapipe, same process, 1280x720:
+#: 3e3 curve edges 25.8 -> 20.9 ms, 1e4 edges 60.7 -> 32.6, 7e3 points 21.5 -> 19.6, 8e3
+#: arrows 47.4 -> 36.6, 1e4 arrows 53.3 -> 38.2; at 1920x1080 6e3 arrows lose, 56.4 ->
+#: 64.4, and 8e3 are even, 69.7 / 69.1)
+CPU_SPLAT_MIN_ELEMENTS = 8_000
 #: the widest footprint, in pixels, an element is splatted with
 MAX_SIDE = 32
 #: storage buffers one stage of a splat pipeline may see (a tube network's compute stage:
