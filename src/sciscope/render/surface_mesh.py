@@ -77,7 +77,7 @@ def _dense(triangles: int, rect, cull_mode: str) -> bool:
     """Whether a mesh of ``triangles`` is dense enough in the screen box ``rect`` (x, y, w,
     h, or None off the target) to be culled and splatted for every new view (see
     triangle_cull.DENSE_MIN_TRIANGLES); ``cull_mode``: the side its draw culls."""
-    if triangles < triangle_cull.DENSE_MIN_TRIANGLES or not rect:
+    if not rect:
         return False
     least = triangle_cull.DENSE_TRIANGLES_PER_PIXEL if cull_mode == "none" else \
         triangle_cull.DENSE_SIDE_CULLED_TRIANGLES_PER_PIXEL
@@ -237,13 +237,17 @@ class SurfaceMeshRenderer(StructureRenderer):
         analysis decides it (see _hidden_side; a closed mesh's pipeline starts then)."""
         if self.structure.options.back_face_policy == "cull":
             return "back"
-        src = self._index_source
-        if src is None or src.shape[0] < CULL_MIN_TRIANGLES or \
-                src.shape[0] > EAGER_SIDE_MAX_TRIANGLES or \
-                on_a_gpu(SIDE_ANALYSIS_IN_BACKGROUND) or \
-                frame.scene.slice_planes.active_planes():
+        if self._never_side_culled(frame) or on_a_gpu(SIDE_ANALYSIS_IN_BACKGROUND) or \
+                self._index_source.shape[0] > EAGER_SIDE_MAX_TRIANGLES:
             return "none"
         return None
+
+    def _never_side_culled(self, frame) -> bool:
+        """Whether this frame draws both sides whatever the mesh's shape: too small to be
+        analyzed, or cut by slice planes."""
+        src = self._index_source
+        return src is None or src.shape[0] < CULL_MIN_TRIANGLES or \
+            bool(frame.scene.slice_planes.active_planes())
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return mesh_pick(self.structure, element, sub)
@@ -295,9 +299,12 @@ class SurfaceMeshRenderer(StructureRenderer):
         indexed = self._vertex_rate("opaque", constants)
         cull = self._cull_mode("opaque", frame)
         splat = self._splats_pixels(frame, constants)
-        rect = screen_rect(frame, *self.structure.bounding_box()) if splat else False
-        dense = splat and n_tri < triangle_cull.CULL_SPLAT_MIN_TRIANGLES and \
-            _dense(n_tri, rect, cull)
+        # Under the sizes culled for every view, only the views in which it is dense: its
+        # screen box decides (False where this frame does not need it).
+        rect = screen_rect(frame, *self.structure.bounding_box()) if splat and \
+            triangle_cull.DENSE_MIN_TRIANGLES <= n_tri < triangle_cull.CULL_SPLAT_MIN_TRIANGLES \
+            else False
+        dense = rect is not False and _dense(n_tri, rect, cull)
         if n_tri < triangle_cull.CULL_STILL_MIN_TRIANGLES and not dense:
             self._culled_frame = (frame, cull, False, indexed, False)  # drawn whole
             return
@@ -325,7 +332,8 @@ class SurfaceMeshRenderer(StructureRenderer):
             self.structure.data_version, corners=not indexed, splat=splat, dense=dense)
         if listed and tc.splatted:
             if tc.runs != runs or self._pixels.rect is False:  # a new list: its view's
-                self._pixels.rect = rect
+                self._pixels.rect = rect if rect is not False else \
+                    screen_rect(frame, *self.structure.bounding_box())
             rect = self._pixels.rect
         else:
             rect = False
@@ -399,8 +407,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         of this mesh (see hidden_side.py), else 'none'."""
         mesh: SurfaceMesh = self.structure
         src = self._index_source
-        if src is None or src.shape[0] < CULL_MIN_TRIANGLES or \
-                frame.scene.slice_planes.active_planes():
+        if self._never_side_culled(frame):
             return "none"
         background = on_a_gpu(SIDE_ANALYSIS_IN_BACKGROUND)
         if self._closed is None or self._closed[0] is not src:

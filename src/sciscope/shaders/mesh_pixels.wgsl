@@ -30,8 +30,9 @@ fn vs_pixels(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4f {
 }
 
 // Corner k of triangle t, at vertex `vertex`: in `clip`, its pixel position (y up) and, in
-// w, its clip w; its normal in model space. Its view x and y follow from its pixel position and view z through the
-// projection, which scales x and y (plus any terms in z and 1) and makes w from z.
+// w, its clip w; its normal in model space. Its view x and y follow from its pixel
+// position and view z through the projection, which scales x and y (plus any terms in z
+// and 1) and makes w from z.
 fn corner_values(t: u32, k: u32, vertex: u32) -> Varyings {
     let s = textureLoad(t_screen, texel(vertex), 0);
     let proj = u_camera.proj;
