@@ -2,7 +2,8 @@
 
 Not color-defining (``dominant = False``): one transparency quantity can be shown beside
 the one color quantity of a structure. At most one transparency quantity is enabled per
-structure; enabling one hides the previous one. While one is shown the structure draws in
+structure; enabling one hides the previous one (and replaces a scalar set by
+``set_transparency_quantity``). While one is shown the structure draws in
 the transparent pass, as polyscope 2 does.
 """
 
@@ -51,6 +52,10 @@ class TransparencyQuantity(Quantity):
             for other in self.structure.quantities.values():
                 if other is not self and isinstance(other, TransparencyQuantity):
                     other.options.set("enabled", False)
+            # It replaces a scalar set by set_transparency_quantity, if any.
+            options = self.structure.options
+            if getattr(options, "transparency_quantity", None) is not None:
+                options.set("transparency_quantity", None)
         self.options.set("enabled", enabled)
         if enabled:  # polyscope: per-element transparency turns mode 'none' into 'pretty'
             from ..core.scene import scene

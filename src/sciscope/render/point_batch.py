@@ -53,7 +53,7 @@ def batchable(r) -> bool:
     pc = r.structure
     o = pc.options
     if (o.point_render_mode != "sphere" or o.transparency < 1.0 or o.radius_quantity is not None
-            or not 0 < len(pc.points) <= MAX_POINTS):
+            or o.transparency_quantity is not None or not 0 < len(pc.points) <= MAX_POINTS):
         return False
     quantities = pc.quantities  # asked of every cloud every frame: skip the empty generator
     return not quantities or not any(q.options.enabled for q in quantities.values())

@@ -17,8 +17,6 @@ from ..core.camera_parameters import CameraParameters
 from ..core.options import Scaled, option
 from ..core.palette import next_unique_color
 from ..core.validation import check_bool, check_name, check_number
-from ..quantities.image import make_image_quantity
-from ..quantities.render_image import make_render_image
 from .structure import Structure, StructureOptions
 
 DEFAULT_FOCAL_LENGTH = 0.05
@@ -125,42 +123,3 @@ class CameraView(Structure):
 
     def get_widget_color(self) -> tuple[float, float, float]:
         return self.options.widget_color
-
-    # --- images -----------------------------------------------------------------------
-    def add_scalar_image_quantity(self, name: str, values: Any, **options: Any):
-        """(H, W) scalar image; options: enabled, image_origin, cmap, vminmax, datatype..."""
-        return make_image_quantity(self, "scalar", name, values,
-                                   "add_scalar_image_quantity", options)
-
-    def add_color_image_quantity(self, name: str, values: Any, **options: Any):
-        """(H, W, 3) color image; options: enabled, image_origin, is_premultiplied."""
-        return make_image_quantity(self, "color", name, values,
-                                   "add_color_image_quantity", options)
-
-    def add_color_alpha_image_quantity(self, name: str, values: Any, **options: Any):
-        """(H, W, 4) color image with alpha; options as add_color_image_quantity."""
-        return make_image_quantity(self, "color_alpha", name, values,
-                                   "add_color_alpha_image_quantity", options)
-
-    # --- render images (composited into the scene with their depth) ----------------------
-    def add_depth_render_image_quantity(self, name: str, depth_values: Any,
-                                        normal_values: Any = None, **options: Any):
-        """As sciscope.add_depth_render_image_quantity, attached to this camera view."""
-        return make_render_image(self, "depth", name, depth_values, normal_values, None,
-                                 "add_depth_render_image_quantity", options)
-
-    def add_color_render_image_quantity(self, name: str, depth_values: Any,
-                                        normal_values: Any, color_values: Any, **options: Any):
-        return make_render_image(self, "color", name, depth_values, normal_values,
-                                 color_values, "add_color_render_image_quantity", options)
-
-    def add_scalar_render_image_quantity(self, name: str, depth_values: Any,
-                                         normal_values: Any, scalar_values: Any,
-                                         **options: Any):
-        return make_render_image(self, "scalar", name, depth_values, normal_values,
-                                 scalar_values, "add_scalar_render_image_quantity", options)
-
-    def add_raw_color_render_image_quantity(self, name: str, depth_values: Any,
-                                            color_values: Any, **options: Any):
-        return make_render_image(self, "raw_color", name, depth_values, None, color_values,
-                                 "add_raw_color_render_image_quantity", options)

@@ -19,6 +19,7 @@ from ..core.validation import (
     check_name,
     fits_float32,
 )
+from .quantity_methods import ScalarTransparencyMethods
 from .radius import RadiusMethods
 from .structure import Structure, StructureOptions
 
@@ -57,9 +58,11 @@ class PointCloudOptions(StructureOptions):
     point_render_mode: str = option("sphere", tier="pipeline", doc="'sphere' or 'quad'")
     radius_quantity: str | None = option(None, tier="pipeline", doc="scalar giving radii")
     radius_autoscale: bool = option(True, doc="scale the radius quantity to max = radius")
+    transparency_quantity: str | None = option(None, tier="pipeline",
+                                               doc="scalar giving per-point opacity")
 
 
-class PointCloud(RadiusMethods, Structure):
+class PointCloud(RadiusMethods, ScalarTransparencyMethods, Structure):
     """A set of points, each drawn as a ray-cast sphere (or a flat disc in 'quad' mode)."""
 
     type_name = "Point Cloud"

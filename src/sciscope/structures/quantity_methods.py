@@ -1,15 +1,21 @@
-"""``add_distance_quantity`` and ``add_transparency_quantity``, shared by structures.
+"""``add_distance_quantity`` and per-element transparency, shared by structures.
 
 A mixin of :class:`~sciscope.structures.structure.Structure`; each structure type says
 where these quantities may live (``distance_locations``, ``transparency_locations``).
+Per-element opacity comes from an enabled transparency quantity
+(``add_transparency_quantity``) or, as in polyscope 2, from a scalar quantity named by
+``set_transparency_quantity`` (structures whose options have a ``transparency_quantity``
+field); at most one of the two applies.
 """
 
 from __future__ import annotations
 
 from typing import Any, ClassVar
 
+import numpy as np
+
 from ..core.validation import check_name
-from ..quantities import DistanceQuantity, TransparencyQuantity
+from ..quantities import DistanceQuantity, Quantity, ScalarQuantity, TransparencyQuantity
 
 
 class StyledQuantityMethods:
@@ -100,9 +106,68 @@ class StyledQuantityMethods:
         enabled = q._configure(dict(options), "add_transparency_quantity")
         return self._attach(q, enabled)
 
-    def transparency_quantity(self) -> TransparencyQuantity | None:
-        """The enabled transparency quantity, if any."""
+    def transparency_quantity(self) -> Quantity | None:
+        """What gives each element its opacity: the scalar quantity set by
+        ``set_transparency_quantity``, else the enabled transparency quantity, else None."""
+        name = getattr(self.options, "transparency_quantity", None)
+        if name is not None and name in self.quantities:
+            return self.quantities[name]
         for q in self.quantities.values():
             if isinstance(q, TransparencyQuantity) and q.is_enabled():
                 return q
         return None
+
+
+class ScalarTransparencyMethods:
+    """polyscope 2's ``set_transparency_quantity``: a scalar quantity as per-element opacity.
+
+    For structures whose options have a ``transparency_quantity`` field (the name).
+    """
+
+    def set_transparency_quantity(self, quantity_name: str) -> None:
+        """Use the scalar quantity ``quantity_name`` as the opacity of each element.
+
+        Its values (in [0, 1], 1 opaque) multiply the structure's transparency; the scalar
+        need not be shown. Later value updates are clamped to [0, 1] when drawn. Any
+        enabled transparency quantity is disabled, and transparency mode 'none' becomes
+        'pretty' (as polyscope does).
+
+        Raises
+        ------
+        ValueError
+            No quantity of that name; not a scalar on one of ``transparency_locations``;
+            values outside [0, 1] or NaN. Nothing is changed then.
+        """
+        check_name("quantity_name", quantity_name)
+        q = self.quantities.get(quantity_name)
+        if q is None:
+            raise ValueError(f"'quantity_name': '{self.name}' has no quantity named "
+                             f"{quantity_name!r}")
+        if not isinstance(q, ScalarQuantity) or q.defined_on not in self.transparency_locations:
+            raise ValueError(f"'quantity_name' {quantity_name!r} must be a scalar quantity on "
+                             f"one of {list(self.transparency_locations)}, got a {q.kind} "
+                             f"quantity on {q.defined_on!r}")
+        vals = np.asarray(q.values)
+        if vals.size and not (np.all(vals >= 0.0) and np.all(vals <= 1.0)):
+            raise ValueError(f"'quantity_name' {quantity_name!r}: its values must lie in "
+                             "[0, 1] without NaN to be used as transparencies")
+        for other in self.quantities.values():
+            if isinstance(other, TransparencyQuantity) and other.is_enabled():
+                other.options.set("enabled", False)
+        self.options.set("transparency_quantity", quantity_name)
+        from ..core.scene import scene
+
+        if scene.options.transparency_mode == "none":
+            scene.options.set("transparency_mode", "pretty")
+
+    def get_transparency_quantity(self) -> str | None:
+        """The name set by ``set_transparency_quantity``, or None."""
+        return self.options.transparency_quantity
+
+    def clear_transparency_quantity(self) -> None:
+        """Stop per-element transparency: forget the scalar set by
+        ``set_transparency_quantity`` and disable any enabled transparency quantity."""
+        self.options.set("transparency_quantity", None)
+        for q in self.quantities.values():
+            if isinstance(q, TransparencyQuantity) and q.is_enabled():
+                q.options.set("enabled", False)

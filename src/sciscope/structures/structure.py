@@ -16,6 +16,7 @@ from ..core.options import Options, option
 from ..core.palette import next_unique_color
 from ..core.validation import as_array, check_bool, check_color, check_name, check_number
 from ..quantities import ColorQuantity, Quantity, ScalarQuantity, VectorQuantity
+from .image_methods import ImageQuantityMethods
 from .quantity_methods import StyledQuantityMethods
 from .slice_plane_methods import SlicePlaneMethods
 
@@ -58,7 +59,7 @@ def _extent_of(pos: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     return low, high, float(np.sqrt(dist2.max()))
 
 
-class Structure(StyledQuantityMethods, SlicePlaneMethods):
+class Structure(StyledQuantityMethods, ImageQuantityMethods, SlicePlaneMethods):
     """Data and options of one registered object. Subclasses define ``LOCATIONS``."""
 
     type_name: ClassVar[str] = "Structure"
@@ -72,6 +73,10 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
         self.data_version = 0
         self.quantity_version = 0
         self._registry = None
+
+    def get_name(self) -> str:
+        """The name this structure is registered under."""
+        return self.name
 
     # --- locations and data -----------------------------------------------------------
     #: names of the locations quantities can be defined on
@@ -233,11 +238,15 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
                 raise ValueError(f"'{self.name}' has no quantity named {name!r}")
             return
         del self._quantities[name]
+        if getattr(self.options, "transparency_quantity", None) == name:
+            self.options.set("transparency_quantity", None)
         self.quantity_version += 1
         self._changed()
 
     def remove_all_quantities(self) -> None:
         self._quantities.clear()
+        if getattr(self.options, "transparency_quantity", None) is not None:
+            self.options.set("transparency_quantity", None)
         self.quantity_version += 1
         self._changed()
 
@@ -312,6 +321,16 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     def get_transform_gizmo_enabled(self) -> bool:
         return bool(getattr(self, "_transform_gizmo", False))
 
+    def get_transformation_gizmo(self):
+        """This structure's gizmo as a TransformationGizmo: its transform is the
+        structure's and enabling it shows the handles (``set_transform_gizmo_enabled``)."""
+        from .structure_gizmo import StructureTransformGizmo
+
+        gizmo = getattr(self, "_gizmo", None)
+        if gizmo is None:
+            gizmo = self._gizmo = StructureTransformGizmo(self)
+        return gizmo
+
     def set_position(self, position: Any) -> None:
         """Place the object-space origin at ``position``."""
         p = as_array("position", position, (3,), np.float64)
@@ -385,6 +404,28 @@ class Structure(StyledQuantityMethods, SlicePlaneMethods):
     def _changed(self) -> None:
         if self._registry is not None:
             self._registry.version += 1
+
+    def add_to_group(self, group: Any) -> None:
+        """Add this (registered) structure to a group, given as the object or by name.
+
+        Raises
+        ------
+        TypeError
+            When ``group`` is neither a Group nor a name.
+        ValueError
+            When no group has that name, or this structure is not registered.
+        """
+        from ..core.groups import Group
+        from ..core.scene import scene
+
+        if isinstance(group, str):
+            if not scene.groups.has(group):
+                raise ValueError(f"'group': no group named {group!r}")
+            group = scene.groups.get(group)
+        elif not isinstance(group, Group):
+            raise TypeError(f"'group' must be a Group or a group name, got "
+                            f"{type(group).__name__}")
+        group.add_child_structure(self)
 
     def remove(self) -> None:
         """Remove this structure from the scene."""

@@ -28,6 +28,7 @@ from .polygons import (
     triangulate,
     vertex_normals_and_volume,
 )
+from .quantity_methods import ScalarTransparencyMethods
 from .structure import Structure, StructureOptions
 from .vertex_mesh import VertexMeshMethods
 
@@ -42,10 +43,13 @@ class SurfaceMeshOptions(StructureOptions):
                                    doc="'identical', 'different', 'custom' or 'cull'")
     back_face_color: tuple[float, float, float] = option((1.0, 0.5, 0.5),
                                                          doc="color of back faces ('custom')")
+    transparency_quantity: str | None = option(None, tier="pipeline",
+                                               doc="scalar giving per-element opacity")
 
 
 class SurfaceMesh(VertexMeshMethods, MeshPermutationMethods, MeshParameterizationMethods,
-                  MeshVectorMethods, MeshGeometryMethods, Structure):
+                  MeshVectorMethods, MeshGeometryMethods, ScalarTransparencyMethods,
+                  Structure):
     """A polygon mesh. Faces may mix degrees; they are fan-triangulated for drawing only."""
 
     type_name = "Surface Mesh"

@@ -1,6 +1,6 @@
 """Floating image windows: every enabled image quantity shown in an imgui window of its own.
 
-Image quantities (floating ones and those of camera views) give their pixels through
+Image quantities (floating ones and those of any structure) give their pixels through
 ``to_rgba()``; each one is uploaded once into an ``rgba8unorm`` texture registered with the
 UI pass (re-uploaded when its pixels or colormap change) and drawn scaled to the window's
 width. The values are sRGB, as the UI's own colors, so they are written as they are.
@@ -27,11 +27,20 @@ def image_quantities() -> list[tuple[str, Any]]:
     for q in floating_images.quantities.values():
         if isinstance(q, kinds) and q.is_enabled():
             found.append((q.name, q))
-    for view in scene.registry.of_type("Camera View"):
-        for q in view.quantities.values():
+    for structure in scene.registry:
+        for q in structure.quantities.values():
             if isinstance(q, kinds) and q.is_enabled():
-                found.append((f"{q.name}##{view.name}", q))
+                found.append((_title(q, structure), q))
     return found
+
+
+def _title(q: Any, structure: Any) -> str:
+    """Window title: the quantity's name, its structure's in the hidden id part (camera
+    views: the name alone there, other types: type and name, as names may repeat across
+    types)."""
+    if structure.type_name == "Camera View":
+        return f"{q.name}##{structure.name}"
+    return f"{q.name}##{structure.type_name}/{structure.name}"
 
 
 def _content_key(q: Any) -> tuple:

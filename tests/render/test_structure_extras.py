@@ -1,0 +1,78 @@
+"""Rendered behaviour of the methods every structure has: render images on a structure,
+and a scalar quantity set as per-element transparency."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sciscope as ps
+
+pytestmark = pytest.mark.render
+
+SIZE = 64
+C = SIZE // 2
+
+
+@pytest.fixture
+def view():
+    ps.set_window_size(SIZE, SIZE)
+    ps.set_ground_plane_mode("none")
+    ps.set_background_color((0.0, 0.0, 1.0))
+
+
+def _shot():
+    return ps.screenshot_to_buffer(transparent_bg=False)[..., :3].astype(int)
+
+
+def test_render_image_on_a_structure_follows_it(view):
+    pc = ps.register_point_cloud("far", np.array([[5.0, 5.0, 5.0]]))
+    ps.look_at((0.0, 0.0, 5.0), (0.0, 0.0, 0.0))
+    red = np.zeros((SIZE, SIZE, 3))
+    red[..., 0] = 1.0
+    pc.add_raw_color_render_image_quantity("plane", np.full((SIZE, SIZE), 5.0), red,
+                                           enabled=True)
+    assert tuple(_shot()[C, C]) == (255, 0, 0)
+    pc.set_enabled(False)  # shown with its structure only
+    assert tuple(_shot()[C, C]) == (0, 0, 255)
+    pc.set_enabled(True)
+    group = ps.create_group("g")
+    pc.add_to_group("g")
+    group.set_enabled(False)
+    assert tuple(_shot()[C, C]) == (0, 0, 255)
+    group.set_enabled(True)
+    assert tuple(_shot()[C, C]) == (255, 0, 0)
+    ps.remove_point_cloud("far")  # removed with it
+    assert tuple(_shot()[C, C]) == (0, 0, 255)
+
+
+def test_scalar_transparency_on_points(view):
+    pc = ps.register_point_cloud("p", np.array([[-0.5, 0.0, 0.0], [0.5, 0.0, 0.0]]),
+                                 material="flat", color=(1.0, 0.0, 0.0))
+    pc.set_radius(0.3, relative=False)
+    ps.look_at((0.0, 0.0, 3.0), (0.0, 0.0, 0.0))
+    pc.add_scalar_quantity("a", np.array([1.0, 0.25]))
+    x_left, x_right = C - 10, C + 10
+    before = _shot()
+    assert tuple(before[C, x_right]) == (255, 0, 0)
+    pc.set_transparency_quantity("a")
+    img = _shot()
+    assert tuple(img[C, x_left]) == (255, 0, 0)  # alpha 1: opaque
+    r, g, b = img[C, x_right]
+    # alpha 0.25 over blue, blended in linear light: 0.25 red, 0.75 blue
+    assert abs(r - 137) <= 3 and g == 0 and abs(b - 225) <= 3
+    pc.clear_transparency_quantity()
+    assert tuple(_shot()[C, x_right]) == (255, 0, 0)
+
+
+def test_scalar_transparency_on_mesh_faces(view):
+    v = np.array([[-1.0, -1.0, 0.0], [0.0, -1.0, 0.0], [1.0, -1.0, 0.0],
+                  [-1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]])
+    f = np.array([[0, 1, 4, 3], [1, 2, 5, 4]])
+    m = ps.register_surface_mesh("m", v, f, material="flat", color=(1.0, 0.0, 0.0))
+    ps.look_at((0.0, 0.0, 3.0), (0.0, 0.0, 0.0))
+    m.add_scalar_quantity("a", np.array([0.0, 1.0]), defined_on="faces")
+    m.set_transparency_quantity("a")
+    img = _shot()
+    assert tuple(img[C, C - 10]) == (0, 0, 255)  # the left face is invisible
+    assert tuple(img[C, C + 10]) == (255, 0, 0)

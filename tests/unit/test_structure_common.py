@@ -1,0 +1,161 @@
+"""Methods every structure has: get_name, add_to_group, its transformation gizmo, image
+quantities, and the scalar-as-transparency API of point clouds and meshes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sciscope as ps
+from sciscope.core.scene import scene
+from sciscope.core.transformation_gizmo import TransformationGizmo
+from sciscope.quantities.image import ColorImageQuantity, ScalarImageQuantity
+from sciscope.ui.image_windows import image_quantities
+
+TRI_V = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]])
+TRI_F = np.array([[0, 1, 2], [1, 3, 2]])
+
+
+def _all_structures():
+    pts = np.random.default_rng(0).random((6, 3))
+    return [
+        ps.register_point_cloud("pc", pts),
+        ps.register_surface_mesh("mesh", TRI_V, TRI_F),
+        ps.register_curve_network("curve", pts, "line"),
+        ps.register_volume_mesh("vol", TRI_V[[0, 1, 2]].tolist() + [[0, 0, 1.0]],
+                                tets=[[0, 1, 2, 3]]),
+        ps.register_volume_grid("grid", (3, 3, 3), (0, 0, 0), (1, 1, 1)),
+        ps.register_sparse_volume_grid("sparse", (0, 0, 0), 0.1, [[0, 0, 0], [1, 0, 0]]),
+        ps.register_camera_view("cam", ps.CameraParameters(
+            ps.CameraIntrinsics(fov_vertical_deg=50, aspect=1.0),
+            ps.CameraExtrinsics(root=(0, 0, 3), look_dir=(0, 0, -1), up_dir=(0, 1, 0)))),
+    ]
+
+
+def test_get_name_on_every_structure():
+    for s in _all_structures():
+        assert s.get_name() == s.name
+
+
+def test_add_to_group_by_object_and_by_name():
+    pc, mesh = _all_structures()[:2]
+    group = ps.create_group("G")
+    pc.add_to_group(group)
+    mesh.add_to_group("G")
+    assert group.child_structures() == [pc, mesh]
+    group.set_enabled(False)  # the group now hides them
+    assert not scene.visibility_rule()(pc)
+    with pytest.raises(ValueError, match="'group': no group named 'H'"):
+        pc.add_to_group("H")
+    with pytest.raises(TypeError, match="'group'"):
+        pc.add_to_group(3)
+    assert group.child_structures() == [pc, mesh]
+
+
+def test_transformation_gizmo_edits_the_structure():
+    pc = _all_structures()[0]
+    gz = pc.get_transformation_gizmo()
+    assert isinstance(gz, TransformationGizmo)
+    assert gz is pc.get_transformation_gizmo()
+    assert not gz.get_enabled()
+    gz.set_enabled(True)
+    assert pc.get_transform_gizmo_enabled()
+    gz.set_position((1.0, 2.0, 3.0))
+    assert np.allclose(pc.get_position(), (1, 2, 3))
+    mat = np.diag([2.0, 2.0, 2.0, 1.0])
+    gz.set_transform(mat)
+    assert np.allclose(pc.get_transform(), mat)
+    pc.translate((1.0, 0.0, 0.0))
+    assert np.allclose(gz.get_transform()[:3, 3], (1, 0, 0))
+    with pytest.raises(ValueError, match="invertible"):
+        gz.set_transform(np.zeros((4, 4)))
+    assert np.allclose(pc.get_transform()[:3, 3], (1, 0, 0))
+    gz.remove()
+    assert not pc.get_transform_gizmo_enabled()
+    assert gz.get_name() not in [g.get_name() for g in ps.get_all_transformation_gizmos()]
+
+
+def test_image_quantities_belong_to_every_structure():
+    rgb = np.zeros((4, 6, 3))
+    depth = np.full((4, 6), 2.0)
+    for s in _all_structures():
+        s.add_color_image_quantity("c", rgb, enabled=True)
+        s.add_color_alpha_image_quantity("ca", np.ones((4, 6, 4)))
+        s.add_scalar_image_quantity("s", np.arange(24.0).reshape(4, 6), "lower_left")
+        s.add_depth_render_image_quantity("d", depth, None, color=(1.0, 0.0, 0.0))
+        s.add_color_render_image_quantity("cr", depth, np.ones((4, 6, 3)), rgb)
+        s.add_scalar_render_image_quantity("sr", depth, np.ones((4, 6, 3)), depth)
+        s.add_raw_color_render_image_quantity("rr", depth, rgb)
+        s.add_raw_color_alpha_render_image_quantity("ra", depth, np.ones((4, 6, 4)))
+        assert set(s.quantities) == {"c", "ca", "s", "d", "cr", "sr", "rr", "ra"}
+        assert isinstance(s.get_quantity("c"), ColorImageQuantity)
+        assert s.get_quantity("s").image_origin == "lower_left"
+        assert s.get_quantity("s").values[0] == 18.0  # row 0 is the top row after flipping
+        assert s.get_quantity("d").get_color() == (1.0, 0.0, 0.0)
+        assert s.dominant_quantity() is None  # images do not color the structure
+        assert not ps.has_floating_quantity("c")
+    titles = [t for t, _ in image_quantities()]
+    assert "c##Point Cloud/pc" in titles and "c##cam" in titles
+    ps.remove_point_cloud("pc")
+    assert "c##Point Cloud/pc" not in [t for t, _ in image_quantities()]
+
+
+def test_image_quantity_errors_leave_the_structure_unchanged():
+    pc = _all_structures()[0]
+    with pytest.raises(ValueError):
+        pc.add_color_image_quantity("c", np.ones((4, 4, 4)))
+    with pytest.raises(ValueError, match="image_origin"):
+        pc.add_scalar_image_quantity("s", np.ones((2, 2)), image_origin="middle")
+    with pytest.raises(ValueError, match="depth_values"):
+        pc.add_raw_color_render_image_quantity("r", np.ones((2, 3)), np.ones((2, 2, 3)))
+    with pytest.raises(TypeError):
+        pc.add_scalar_image_quantity("s", np.ones((2, 2)), bogus=1)
+    assert dict(pc.quantities) == {}
+    q = pc.add_scalar_image_quantity("s", np.ones((2, 2)), enabled=True, cmap="blues")
+    assert isinstance(q, ScalarImageQuantity) and q.get_cmap() == "blues" and q.is_enabled()
+
+
+@pytest.mark.parametrize("kind", ["points", "mesh"])
+def test_set_transparency_quantity_uses_a_scalar(kind):
+    if kind == "points":
+        s = ps.register_point_cloud("p", np.zeros((4, 3)))
+        loc = "points"
+    else:
+        s = ps.register_surface_mesh("m", TRI_V, TRI_F)
+        loc = "vertices"
+    assert ps.get_transparency_mode() == "none"
+    s.add_scalar_quantity("alpha", np.array([0.0, 0.5, 1.0, 0.25]), defined_on=loc)
+    s.add_scalar_quantity("big", np.array([0.0, 2.0, 1.0, 0.25]), defined_on=loc)
+    s.add_color_quantity("col", np.ones((4, 3)), defined_on=loc)
+    with pytest.raises(ValueError, match="no quantity named 'nope'"):
+        s.set_transparency_quantity("nope")
+    with pytest.raises(ValueError, match=r"\[0, 1\]"):
+        s.set_transparency_quantity("big")
+    with pytest.raises(ValueError, match="scalar quantity"):
+        s.set_transparency_quantity("col")
+    assert s.transparency_quantity() is None and s.get_transparency_quantity() is None
+    s.set_transparency_quantity("alpha")
+    assert s.transparency_quantity() is s.get_quantity("alpha")
+    assert s.get_transparency_quantity() == "alpha"
+    assert ps.get_transparency_mode() == "pretty"
+    s.clear_transparency_quantity()
+    assert s.transparency_quantity() is None
+    # A transparency quantity and the scalar replace one another.
+    tq = s.add_transparency_quantity("t", np.full(4, 0.5), defined_on=loc, enabled=True)
+    s.set_transparency_quantity("alpha")
+    assert not tq.is_enabled() and s.transparency_quantity().name == "alpha"
+    tq.set_enabled(True)
+    assert s.get_transparency_quantity() is None and s.transparency_quantity() is tq
+    s.set_transparency_quantity("alpha")
+    s.remove_quantity("alpha")
+    assert s.get_transparency_quantity() is None and s.transparency_quantity() is None
+
+
+def test_mesh_transparency_scalar_must_be_on_a_drawn_location():
+    m = ps.register_surface_mesh("m", TRI_V, TRI_F)
+    m.add_scalar_quantity("e", np.full(m.n_edges(), 0.5), defined_on="edges")
+    with pytest.raises(ValueError, match="'vertices', 'faces', 'corners'"):
+        m.set_transparency_quantity("e")
+    m.add_scalar_quantity("f", np.array([0.2, 0.8]), defined_on="faces")
+    m.set_transparency_quantity("f")
+    assert m.transparency_quantity().defined_on == "faces"
