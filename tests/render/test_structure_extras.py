@@ -76,3 +76,33 @@ def test_scalar_transparency_on_mesh_faces(view):
     img = _shot()
     assert tuple(img[C, C - 10]) == (0, 0, 255)  # the left face is invisible
     assert tuple(img[C, C + 10]) == (255, 0, 0)
+
+
+def test_point_parameterization_colors_each_point_by_its_uv(view):
+    from .pixels import world_to_pixel
+
+    pts = np.array([[-1.5, 0.0, 0.0], [-0.5, 0.0, 0.0], [0.5, 0.0, 0.0], [1.5, 0.0, 0.0]])
+    pc = ps.register_point_cloud("p", pts, material="flat")
+    pc.set_radius(0.3, relative=False)
+    ps.set_window_size(96, 64)
+    ps.look_at((0.0, 0.0, 4.0), (0.0, 0.0, 0.0))
+    # checker cells of 0.02: (0.5, 0.5) and (0.5, 2.5) are even cells, (1.5, 0.5) odd
+    uv = np.array([[0.01, 0.01], [0.03, 0.01], [0.04, 0.0], [0.01, 0.05]])
+    q = pc.add_parameterization_quantity("uv", uv, enabled=True,
+                                         checker_colors=((1, 0, 0), (0, 1, 0)))
+
+    def colors():
+        img = _shot()
+        return [tuple(img[int(round(y)), int(round(x))])
+                for x, y in (world_to_pixel(p) for p in pts)]
+
+    got = colors()
+    assert got[0] == (0, 255, 0) and got[1] == (255, 0, 0) and got[3] == (0, 255, 0)
+    q.set_viz_style("grid")
+    q.set_grid_colors(((1, 1, 1), (0, 0, 0)))
+    got = colors()
+    assert got[2] == (255, 255, 255)  # (2, 0) in cells: on a grid line
+    assert got[0] == got[1] == got[3] == (0, 0, 0)
+    q.set_enabled(False)
+    assert colors()[0] == tuple(
+        int(round(c * 255)) for c in pc.get_color())  # back to the base color

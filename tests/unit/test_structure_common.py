@@ -159,3 +159,28 @@ def test_mesh_transparency_scalar_must_be_on_a_drawn_location():
     m.add_scalar_quantity("f", np.array([0.2, 0.8]), defined_on="faces")
     m.set_transparency_quantity("f")
     assert m.transparency_quantity().defined_on == "faces"
+
+
+def test_point_parameterization_options_and_errors():
+    pc = ps.register_point_cloud("p", np.zeros((3, 3)))
+    q = pc.add_parameterization_quantity("uv", np.zeros((3, 2)), "world", enabled=True,
+                                         viz_style="local_check", checker_size=0.1)
+    assert q.get_coords_type() == "world" and q.get_viz_style() == "local_check"
+    assert q.get_checker_size() == 0.1 and q.defined_on == "points"
+    assert pc.dominant_quantity() is q
+    bad = [
+        ({"viz_style": "checker_islands"}, ValueError, "checker_islands"),
+        ({"island_labels": np.zeros(3)}, TypeError, "island_labels"),
+        ({"create_curve_network_from_seams": "s"}, TypeError, "create_curve_network"),
+        ({"viz_style": "stripes"}, ValueError, "viz_style"),
+    ]
+    for kwargs, err, match in bad:
+        with pytest.raises(err, match=match):
+            pc.add_parameterization_quantity("uv2", np.zeros((3, 2)), **kwargs)
+    with pytest.raises(ValueError):
+        pc.add_parameterization_quantity("uv2", np.zeros((4, 2)))
+    with pytest.raises(ValueError, match="coords_type"):
+        pc.add_parameterization_quantity("uv2", np.zeros((3, 2)), coords_type="polar")
+    with pytest.raises(ValueError, match="no faces"):
+        q.set_island_labels(np.zeros(3))
+    assert set(pc.quantities) == {"uv"}

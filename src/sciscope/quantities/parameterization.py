@@ -291,3 +291,33 @@ class ParameterizationQuantity(Quantity):
         cn = register_curve_network(name, nodes, dense.reshape(-1, 2).astype(np.int64))
         cn.set_transform(self.structure.get_transform())
         return cn
+
+
+class PointParameterizationQuantity(ParameterizationQuantity):
+    """(N, 2) UV coordinates per point of a point cloud, shown as the pattern's color at
+    each point's UV (a point has one UV, so each sphere is one color).
+
+    Points have no faces: no island labels ('checker_islands') and no seams.
+    """
+
+    _KWARG_SETTERS = tuple(k for k in ParameterizationQuantity._KWARG_SETTERS
+                           if k != "island_labels")
+
+    def set_island_labels(self, labels: Any) -> None:
+        """Not available: island labels are per face and points have none."""
+        raise ValueError("'island_labels': a point cloud parameterization has no faces "
+                         "to label")
+
+    def set_viz_style(self, style: str) -> None:
+        """'checker', 'grid', 'local_check' or 'local_rad' ('checker_islands' needs faces)."""
+        style = check_enum("viz_style", style, ParamVizStyle)
+        if style == "checker_islands":
+            raise ValueError("'viz_style' 'checker_islands' needs faces; a point cloud takes "
+                             "'checker', 'grid', 'local_check' or 'local_rad'")
+        super().set_viz_style(style)
+
+    def seam_edges(self) -> np.ndarray:
+        raise ValueError("a point cloud parameterization has no seams")
+
+    def create_curve_network_from_seams(self, structure_name: str = "") -> CurveNetwork:
+        raise ValueError("a point cloud parameterization has no seams")

@@ -1,5 +1,5 @@
 // point_cloud: points as ray-cast sphere impostors (or flat camera-facing squares).
-// Snippets: camera, color, matcap, quantity.
+// Snippets: camera, color, matcap, quantity, parameterization.
 // Bind groups: 0 camera; 1 structure (u_structure, matcap, b_positions, b_radii, u_chunk);
 //              2 quantity (values per point).
 // Clouds bigger than one storage binding are drawn in chunks (render/point_cloud.py): the
@@ -14,6 +14,7 @@
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
 #include "snippets/quantity.wgsl"
+#include "snippets/parameterization.wgsl"
 #include "snippets/pick.wgsl"
 #include "snippets/slice_planes.wgsl"
 #include "snippets/peel.wgsl"
@@ -84,6 +85,10 @@ fn point_color(index: u32) -> vec4f {
     }
     if (QUANTITY_KIND == 2u) {
         return element_rgba(index);
+    }
+    if (QUANTITY_KIND == 3u) {
+        // One UV per point: the whole sphere takes the pattern's color there (no widths).
+        return param_color(element_uv(index), vec2f(0.0), 0.0, 0u);
     }
     return vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
 }

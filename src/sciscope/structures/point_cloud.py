@@ -19,6 +19,7 @@ from ..core.validation import (
     check_name,
     fits_float32,
 )
+from ..quantities.parameterization import PointParameterizationQuantity
 from .quantity_methods import ScalarTransparencyMethods
 from .radius import RadiusMethods
 from .structure import Structure, StructureOptions
@@ -114,6 +115,35 @@ class PointCloud(RadiusMethods, ScalarTransparencyMethods, Structure):
         """
         defined_on = options.pop("defined_on", "points")
         return super().add_vector_quantity(name, values, defined_on, vectortype, **options)
+
+    def add_parameterization_quantity(self, name: str, values: Any, coords_type: str = "unit",
+                                      **options: Any) -> PointParameterizationQuantity:
+        """Add (or replace) (N, 2) UV coordinates per point, each point colored by the
+        pattern at its UV.
+
+        Parameters
+        ----------
+        name : str
+            Quantity name; an existing quantity of that name is replaced.
+        values : (N, 2) float
+            One UV per point.
+        coords_type : {'unit', 'world'}
+            'unit': the checker size is in UV units; 'world': in units of the length scale.
+        **options
+            ``enabled``, ``viz_style`` ('checker', 'grid', 'local_check', 'local_rad'),
+            ``checker_size``, ``checker_colors``, ``grid_colors``, ``cmap``; sciscope adds
+            ``grid_line_width``, ``alt_darkness`` and ``angle_shift``.
+
+        Raises
+        ------
+        ValueError, TypeError
+            Malformed UVs, a bad option or a style that needs faces ('checker_islands',
+            ``island_labels``); the cloud is left unchanged.
+        """
+        check_name("name", name)
+        q = PointParameterizationQuantity(self, name, values, "points", self.n_points(),
+                                          coords_type)
+        return self._attach(q, q._configure(dict(options), "add_parameterization_quantity"))
 
     def set_point_render_mode(self, mode: str) -> None:
         self.options.set("point_render_mode", check_enum("mode", mode, PointRenderMode))
