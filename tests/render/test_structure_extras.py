@@ -106,3 +106,32 @@ def test_point_parameterization_colors_each_point_by_its_uv(view):
     q.set_enabled(False)
     assert colors()[0] == tuple(
         int(round(c * 255)) for c in pc.get_color())  # back to the base color
+
+
+def test_mesh_selection_mode_restricts_what_a_click_picks(offscreen_128):
+    from .pixels import world_to_pixel
+
+    ps.set_ground_plane_mode("none")
+    verts = np.array([(-1, -1, 0), (0, -1, 0), (0, 1, 0), (-1, 1, 0), (1, 0, 0)], float)
+    mesh = ps.register_surface_mesh("m", verts, [[0, 1, 2, 3], [1, 4, 2]])
+    ps.look_at((0.0, 0.0, 4.0), (0.0, 0.0, 0.0))
+    near_vertex = world_to_pixel(verts[4] + (-0.08, 0.0, 0.0))
+    on_edge = world_to_pixel((-0.97, 0.0, 0.0))
+    inside = world_to_pixel((-0.6, -0.5, 0.0))  # in face 0, nearest vertex 0
+
+    def kinds():
+        return [(r.structure_data["element_type"], r.structure_data["index"], r.local_index)
+                for r in (ps.pick(screen_coords=p) for p in (near_vertex, on_edge, inside))]
+
+    assert mesh.get_selection_mode() == "auto"
+    auto = kinds()
+    assert auto[0] == ("vertex", 4, 4) and auto[1][0] == "edge" and auto[2] == ("face", 0, 5)
+    mesh.set_selection_mode("faces_only")
+    assert kinds() == [("face", 1, 6), ("face", 0, 5), ("face", 0, 5)]
+    mesh.set_selection_mode("vertices_only")
+    got = kinds()
+    assert got[0] == ("vertex", 4, 4) and got[2] == ("vertex", 0, 0)
+    assert got[1][0] == "vertex" and got[1][1] in (0, 3)
+    with pytest.raises(ValueError, match="'val'"):
+        mesh.set_selection_mode("edges_only")
+    assert mesh.get_selection_mode() == "vertices_only"

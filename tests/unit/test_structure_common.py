@@ -184,3 +184,39 @@ def test_point_parameterization_options_and_errors():
     with pytest.raises(ValueError, match="no faces"):
         q.set_island_labels(np.zeros(3))
     assert set(pc.quantities) == {"uv"}
+
+
+def test_set_all_permutations_sets_them_together():
+    m = ps.register_surface_mesh("m", TRI_V, TRI_F)
+    n_e, n_c = m.n_edges(), m.n_corners()
+    edge_perm = np.arange(n_e)[::-1]
+    corner_perm = np.roll(np.arange(n_c), 1)
+    m.set_all_permutations(vertex_perm=np.arange(4), face_perm=[1, 0], edge_perm=edge_perm,
+                           corner_perm=corner_perm, halfedge_perm=np.arange(n_c),
+                           edge_perm_size=n_e + 2)
+    assert np.array_equal(m.get_permutation("edges"), edge_perm)
+    assert np.array_equal(m.get_permutation("corners"), corner_perm)
+    assert m.get_permutation("vertices") is None  # checked, not used (as polyscope 2)
+    # Edge values are now read in the user's order (of size n_e + 2).
+    q = m.add_scalar_quantity("e", np.arange(n_e + 2.0), defined_on="edges")
+    assert np.array_equal(q.values, np.arange(n_e + 2.0)[edge_perm])
+    # A bad permutation leaves all of them as they were.
+    with pytest.raises(ValueError, match="'halfedge_perm'"):
+        m.set_all_permutations(edge_perm=np.arange(n_e), halfedge_perm=np.zeros(n_c))
+    assert np.array_equal(m.get_permutation("edges"), edge_perm)
+    with pytest.raises(ValueError, match="'vertex_perm'"):
+        m.set_all_permutations(vertex_perm=[0, 0, 1, 2], edge_perm=np.arange(n_e))
+    with pytest.raises(ValueError, match="'face_perm'"):
+        m.set_all_permutations(face_perm=[0, 1, 2])
+    assert np.array_equal(m.get_permutation("edges"), edge_perm)
+
+
+def test_mark_elements_as_used_builds_their_ids():
+    m = ps.register_surface_mesh("m", TRI_V, TRI_F)
+    for name in ("_edges", "triangle_edges", "_halfedges", "triangulation"):
+        assert name not in vars(m)
+    assert m.mark_edges_as_used() is None
+    assert "_edges" in vars(m) and "triangle_edges" in vars(m)
+    assert m.mark_halfedges_as_used() is None and "_halfedges" in vars(m)
+    assert m.mark_corners_as_used() is None and "triangulation" in vars(m)
+    assert m.n_edges() == 5

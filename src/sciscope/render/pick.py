@@ -98,6 +98,7 @@ def mesh_pick(mesh: SurfaceMesh, tri: int, sub: int) -> tuple[int, dict]:
     """A triangle and barycentrics -> the vertex, edge or face picked, as polyscope does.
 
     ``local_index`` counts vertices, then faces, then edges (polyscope's pick ranges).
+    The mesh's selection mode ('vertices_only', 'faces_only') restricts the kind.
     """
     b1, b2 = unpack_unorm16x2(sub)
     bary = np.array([max(0.0, 1.0 - b1 - b2), b1, b2])
@@ -105,8 +106,11 @@ def mesh_pick(mesh: SurfaceMesh, tri: int, sub: int) -> tuple[int, dict]:
     verts = mesh.triangle_vertices[tri]
     face = int(mesh.triangulation.face[tri])
     n_v, n_f = mesh.n_vertices(), mesh.n_faces()
+    mode = getattr(mesh.options, "selection_mode", "auto")
+    if mode == "faces_only":
+        return n_v + face, {"element_type": "face", "index": face, "bary_coords": bary}
     k = int(np.argmax(bary))
-    if bary[k] >= 1.0 - VERTEX_PICK_RADIUS:
+    if mode == "vertices_only" or bary[k] >= 1.0 - VERTEX_PICK_RADIUS:
         index = int(verts[k])
         return index, {"element_type": "vertex", "index": index, "bary_coords": bary}
     # Distance to side (0,1) is bary[2], to (1,2) bary[0], to (2,0) bary[1]; interior

@@ -22,24 +22,33 @@ _SETTERS = {"edges": "set_edge_permutation", "halfedges": "set_halfedge_permutat
 class MeshPermutationMethods:
     """Mixin of SurfaceMesh: permutations of edges, halfedges and corners."""
 
-    def _set_permutation(self, location: str, perm: Any, expected_size: Any) -> None:
-        n = self.element_count(location)
-        arr = as_array("perm", perm, (None,), np.int64)
-        if arr.shape[0] != n:
-            raise ValueError(f"'perm' must have one entry per {location[:-1]} ({n}), "
-                             f"got {arr.shape[0]}")
-        size = n
-        if expected_size is not None:
-            size = check_int("expected_size", expected_size, low=n)
-        if arr.size and arr.min() < 0:
-            raise ValueError(f"'perm' indices must be >= 0, got min {arr.min()}")
-        if arr.size and arr.max() >= size:
-            raise ValueError(f"'perm' indices must lie in [0, {size}), got max {arr.max()}")
-        if np.unique(arr).shape[0] != n:
-            raise ValueError("'perm' must be a permutation: it repeats an index")
+    def _set_permutation(self, location: str, perm: Any, expected_size: Any,
+                         arg: str = "perm", size_arg: str = "expected_size") -> None:
+        arr, size = self._check_permutation(location, perm, expected_size, arg, size_arg)
         perms = dict(getattr(self, "_permutations", {}))
         perms[location] = (arr, size)
         self._permutations = perms
+
+    def _check_permutation(self, location: str, perm: Any, expected_size: Any,
+                           arg: str = "perm",
+                           size_arg: str = "expected_size") -> tuple[np.ndarray, int]:
+        """(indices, user size) of a valid permutation of ``location``'s elements; errors
+        name the arguments ``arg`` and ``size_arg``."""
+        n = self.element_count(location)
+        arr = as_array(arg, perm, (None,), np.int64)
+        if arr.shape[0] != n:
+            raise ValueError(f"'{arg}' must have one entry per {location[:-1]} ({n}), "
+                             f"got {arr.shape[0]}")
+        size = n
+        if expected_size is not None:
+            size = check_int(size_arg, expected_size, low=n)
+        if arr.size and arr.min() < 0:
+            raise ValueError(f"'{arg}' indices must be >= 0, got min {arr.min()}")
+        if arr.size and arr.max() >= size:
+            raise ValueError(f"'{arg}' indices must lie in [0, {size}), got max {arr.max()}")
+        if np.unique(arr).shape[0] != n:
+            raise ValueError(f"'{arg}' must be a permutation: it repeats an index")
+        return arr, size
 
     def set_edge_permutation(self, perm: Any, expected_size: int | None = None) -> None:
         """Give sciscope's edge ``i`` (``edges[i]``) the user index ``perm[i]``.

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -32,6 +32,9 @@ from .quantity_methods import ScalarTransparencyMethods
 from .structure import Structure, StructureOptions
 from .vertex_mesh import VertexMeshMethods
 
+#: what clicking a mesh picks (polyscope's MeshSelectionMode)
+MeshSelectionMode = Literal["auto", "vertices_only", "faces_only"]
+
 
 @dataclass
 class SurfaceMeshOptions(StructureOptions):
@@ -45,6 +48,8 @@ class SurfaceMeshOptions(StructureOptions):
                                                          doc="color of back faces ('custom')")
     transparency_quantity: str | None = option(None, tier="pipeline",
                                                doc="scalar giving per-element opacity")
+    selection_mode: str = option("auto", doc="'auto', 'vertices_only' or 'faces_only': "
+                                             "what a click picks")
 
 
 class SurfaceMesh(VertexMeshMethods, MeshPermutationMethods, MeshParameterizationMethods,
@@ -184,6 +189,65 @@ class SurfaceMesh(VertexMeshMethods, MeshPermutationMethods, MeshParameterizatio
 
     def get_back_face_policy(self) -> str:
         return self.options.back_face_policy
+
+    def set_selection_mode(self, val: str) -> None:
+        """What picking the mesh returns: 'auto' (the vertex near a corner, the edge near
+        a side, else the face), 'vertices_only' (always the triangle's nearest vertex) or
+        'faces_only' (always the face)."""
+        self.options.set("selection_mode", check_enum("val", val, MeshSelectionMode))
+
+    def get_selection_mode(self) -> str:
+        return self.options.selection_mode
+
+    # --- element ids ---------------------------------------------------------------------
+    def mark_edges_as_used(self) -> None:
+        """Build the edge ids now (sciscope numbers edges itself, on first use otherwise;
+        unlike polyscope no ``set_edge_permutation`` is needed first)."""
+        _ = self._edges
+        _ = self.triangle_edges
+
+    def mark_halfedges_as_used(self) -> None:
+        """Build the halfedge ids now (otherwise built on first use)."""
+        _ = self._halfedges
+
+    def mark_corners_as_used(self) -> None:
+        """Build the drawing triangles' corner ids now (otherwise built on first use)."""
+        _ = self.triangulation
+
+    def set_all_permutations(self, vertex_perm: Any = None, vertex_perm_size: int | None = None,
+                             face_perm: Any = None, face_perm_size: int | None = None,
+                             edge_perm: Any = None, edge_perm_size: int | None = None,
+                             corner_perm: Any = None, corner_perm_size: int | None = None,
+                             halfedge_perm: Any = None,
+                             halfedge_perm_size: int | None = None) -> None:
+        """Set the edge, corner and halfedge permutations given, in one call.
+
+        Each ``*_perm`` / ``*_perm_size`` pair is as in :meth:`set_edge_permutation`.
+        ``vertex_perm`` and ``face_perm`` are checked (distinct indices, one per vertex or
+        face) but not used: vertices and faces keep the order given at registration, as
+        in polyscope 2, which ignores them too.
+
+        Raises
+        ------
+        ValueError, TypeError
+            Any malformed permutation; then none of them is set.
+        """
+        for loc, perm, size in (("vertices", vertex_perm, vertex_perm_size),
+                                ("faces", face_perm, face_perm_size)):
+            if perm is not None:
+                arg = "vertex_perm" if loc == "vertices" else "face_perm"
+                self._check_permutation(loc, perm, size, arg, f"{arg}_size")
+        saved = getattr(self, "_permutations", {})
+        try:
+            for loc, arg, perm, size in (
+                    ("edges", "edge_perm", edge_perm, edge_perm_size),
+                    ("corners", "corner_perm", corner_perm, corner_perm_size),
+                    ("halfedges", "halfedge_perm", halfedge_perm, halfedge_perm_size)):
+                if perm is not None:
+                    self._set_permutation(loc, perm, size, arg, f"{arg}_size")
+        except (ValueError, TypeError):
+            self._permutations = saved
+            raise
 
     def set_back_face_color(self, color) -> None:
         self.options.set("back_face_color", self._check_color("color", color))
