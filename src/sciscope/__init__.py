@@ -74,6 +74,12 @@ from ._gizmos import (
 )
 from ._gpu import GPUError, GPUOutOfMemoryError, render_device_info
 from ._groups import create_group, get_group, has_group, remove_all_groups, remove_group
+from ._implicit import (
+    render_implicit_surface,
+    render_implicit_surface_color,
+    render_implicit_surface_raw_color,
+    render_implicit_surface_scalar,
+)
 from ._logging import set_print_prefix, set_verbosity
 from ._output import init, is_initialized, screenshot, screenshot_to_buffer
 from ._picking import pick, screen_coords_to_world_position
