@@ -205,15 +205,16 @@ _wrap_public(globals(), (PointCloud, SurfaceMesh, CurveNetwork, VolumeMesh, Came
                          VolumeGrid, SparseVolumeGrid,
                          *(getattr(_quantities, n) for n in _quantities.__all__)))
 
-_LAZY_MODULES = {"imgui": "imgui_bundle", "implot": "imgui_bundle"}
+_LAZY_MODULES = ("imgui", "implot")
 
 
 def __getattr__(name: str):
-    """``sciscope.imgui`` / ``sciscope.implot``: imgui-bundle's modules, imported on first use."""
+    """``sciscope.imgui`` / ``sciscope.implot``: imgui-bundle's modules, imported on first use
+    (through the submodules of the same names, so ``import sciscope.imgui`` gives the same)."""
     if name in _LAZY_MODULES:
         import importlib
 
-        module = getattr(importlib.import_module(_LAZY_MODULES[name]), name)
+        module = importlib.import_module(f"{__name__}.{name}")
         globals()[name] = module
         return module
     raise AttributeError(f"module 'sciscope' has no attribute {name!r}")
