@@ -135,3 +135,38 @@ def test_mesh_selection_mode_restricts_what_a_click_picks(offscreen_128):
     with pytest.raises(ValueError, match="'val'"):
         mesh.set_selection_mode("edges_only")
     assert mesh.get_selection_mode() == "vertices_only"
+
+
+def _red(px) -> bool:
+    r, g, b = (int(c) for c in px[:3])
+    return r > 150 and g < 60 and b < 60
+
+
+def test_sparse_grid_wireframe_mode_draws_the_cell_edges(view):
+    from .pixels import world_to_pixel
+
+    ps.set_window_size(96, 96)
+    ps.set_background_color((1.0, 1.0, 1.0))
+    g = ps.register_sparse_volume_grid("g", (-0.5, -0.5, -0.5), 1.0, [[0, 0, 0]],
+                                       color=(0.0, 1.0, 0.0), material="flat")
+    ps.look_at((0.0, 0.0, 4.0), (0.0, 0.0, 0.0))
+    g.add_scalar_quantity("s", np.array([1.0]), enabled=True)
+    center = world_to_pixel((0.0, 0.0, 0.5))
+    edge = world_to_pixel((0.0, -0.5, 0.5))  # middle of the front bottom edge
+    x, y = (int(round(v)) for v in center)
+    ex, ey = (int(round(v)) for v in edge)
+    img = _shot()
+    assert tuple(img[y, x]) != (255, 255, 255)  # the cube's face
+    g.set_render_mode("wireframe")
+    g.set_wireframe_color((1.0, 0.0, 0.0))
+    img = _shot()
+    assert tuple(img[y, x]) == (255, 255, 255)  # seen through: only edges are drawn
+    assert _red(img[ey, ex]) and _red(img[ey - 1, ex])
+    thin = int(sum(_red(p) for p in img[:, ex]))
+    g.set_wireframe_radius(3.0)
+    thick = int(sum(_red(p) for p in _shot()[:, ex]))
+    assert thick > 2 * thin > 0  # the tubes follow the radius
+    r = ps.pick(screen_coords=center)  # clicks still pick the cell
+    assert r.structure_name == "g" and r.structure_data["element_type"] == "cell"
+    g.set_render_mode("gridcube")
+    assert tuple(_shot()[y, x]) != (255, 255, 255)

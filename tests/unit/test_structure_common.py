@@ -220,3 +220,28 @@ def test_mark_elements_as_used_builds_their_ids():
     assert m.mark_halfedges_as_used() is None and "_halfedges" in vars(m)
     assert m.mark_corners_as_used() is None and "triangulation" in vars(m)
     assert m.n_edges() == 5
+
+
+def test_sparse_grid_render_mode_and_wireframe_options():
+    g = ps.register_sparse_volume_grid("g", (0, 0, 0), (0.1, 0.2, 0.3),
+                                       [[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    assert g.get_render_mode() == "gridcube"
+    assert g.get_wireframe_color() == (0.0, 0.0, 0.0) and g.get_wireframe_radius() == 1.0
+    g.set_render_mode("wireframe")
+    g.set_wireframe_color((1.0, 0.5, 0.0))
+    g.set_wireframe_radius(0.5)
+    assert g.get_render_mode() == "wireframe"
+    assert g.get_wireframe_color() == (1.0, 0.5, 0.0)
+    assert g.wireframe_radius_object() == pytest.approx(0.04 * 0.1 * 0.5)
+    for call, arg, match in ((g.set_render_mode, "cubes", "'mode'"),
+                             (g.set_wireframe_radius, 0.0, "'val'"),
+                             (g.set_wireframe_radius, "big", "'val'"),
+                             (g.set_wireframe_color, (2.0, 0.0, 0.0), "'val'")):
+        with pytest.raises((ValueError, TypeError), match=match):
+            call(arg)
+    assert (g.get_render_mode(), g.get_wireframe_radius()) == ("wireframe", 0.5)
+    # three cells in an L: 3 * 12 edges less the 4 of each of the 2 shared faces
+    edges = g.wireframe_edges()
+    assert len({tuple(e) for e in edges.tolist()}) == len(edges) == 28
+    lengths = np.linalg.norm(g.vertices[edges[:, 0]] - g.vertices[edges[:, 1]], axis=1)
+    assert np.all(np.min(np.abs(lengths[:, None] - [0.1, 0.2, 0.3]), axis=1) < 1e-6)

@@ -6,6 +6,11 @@ so no two touch: each cell gets 8 corners of its own and all 6 of its faces are 
 Node quantities then read their values through the corner -> node map (``cells`` ravelled)
 and picking maps a picked corner back to its node. Slice planes still hide whole cells;
 in the per-pixel ('inspect') mode the shrunk cubes are cut but no slice polygons are drawn.
+
+In 'wireframe' render mode the cell edges and nodes are mirrored into a private
+CurveNetwork (never in the registry) whose renderer draws them as tubes and spheres, as
+camera views draw their frustums; the pick pass still draws the cubes, so clicks pick
+cells as in 'gridcube' mode (polyscope does the same).
 """
 
 from __future__ import annotations
@@ -13,8 +18,12 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.blas import affine
+from ..core.options import Scaled
+from ..structures.curve_network import CurveNetwork, CurveNetworkOptions
 from ..structures.sparse_volume_grid import SparseVolumeGrid
+from ..structures.structure import Structure
 from ..structures.volume_slice import cell_topology, kept_cells
+from .curve_network import CurveNetworkRenderer
 from .renderer import register_renderer
 from .surface_mesh import SurfaceMeshRenderer
 from .volume_mesh import VolumeMeshRenderer
@@ -25,12 +34,47 @@ class SparseVolumeGridRenderer(VolumeMeshRenderer):
     def __init__(self, frame, structure: SparseVolumeGrid):
         self._shrunk_key = None  # None: drawn as the shared-node hex mesh
         self._corners = np.zeros((0, 3), np.float32)
+        self._wire: tuple[CurveNetwork, CurveNetworkRenderer] | None = None
         super().__init__(frame, structure)
 
     def _shrunk(self) -> bool:
         return self._shrunk_key is not None
 
+    def _wireframe(self) -> bool:
+        return self.structure.options.render_mode == "wireframe"
+
     def sync(self, frame) -> None:
+        if self._wireframe():
+            self._sync_wireframe(frame)
+        self._sync_cubes(frame)  # the cubes are drawn, or picked in 'wireframe' mode
+
+    def _sync_wireframe(self, frame) -> None:
+        grid: SparseVolumeGrid = self.structure
+        if self._wire is None:
+            # Built by hand: CurveNetwork() would take a palette color from the sequence.
+            cn = CurveNetwork.__new__(CurveNetwork)
+            cn.nodes = grid.vertices
+            cn.edges = grid.wireframe_edges()
+            Structure.__init__(cn, f"{grid.name} wireframe", CurveNetworkOptions())
+            self._wire = (cn, CurveNetworkRenderer(frame, cn))
+        cn, inner = self._wire
+        o, wo = grid.options, cn.options
+        for name, value in (
+            ("color", o.wireframe_color),
+            ("radius", Scaled(grid.wireframe_radius_object(), relative=False)),
+            ("transform", o.transform),
+            ("transparency", o.transparency),
+            ("material", o.material),
+        ):
+            current = getattr(wo, name)
+            same = np.array_equal(current, value) if isinstance(value, np.ndarray) \
+                else current == value
+            if not same:
+                wo.set(name, value)
+        inner.pick_id = 0
+        inner.sync(frame)
+
+    def _sync_cubes(self, frame) -> None:
         grid: SparseVolumeGrid = self.structure
         factor = grid.get_cube_size_factor()
         if factor <= 0.0:
@@ -92,3 +136,31 @@ class SparseVolumeGridRenderer(VolumeMeshRenderer):
             return super().interpret_pick(element, sub)
         finally:
             self._tri_vertices = corners
+
+    # --- 'wireframe' mode -------------------------------------------------------------------
+    def is_transparent(self) -> bool:
+        if self._wireframe():
+            return self.structure.options.transparency < 1.0
+        return super().is_transparent()
+
+    def encode_compute(self, encoder, frame) -> None:
+        if not self._wireframe():  # no cube draws to cull in 'wireframe' mode
+            super().encode_compute(encoder, frame)
+
+    def draw(self, pass_kind: str, rpass, frame) -> None:
+        if self._wireframe() and pass_kind != "pick":
+            self._wire[1].draw(pass_kind, rpass, frame)
+            return
+        super().draw(pass_kind, rpass, frame)
+
+    def draw_with_drawers(self, pass_kind: str, rpass, frame) -> None:
+        if self._wireframe():  # quantities are not drawn in 'wireframe' mode (polyscope)
+            self.draw(pass_kind, rpass, frame)
+            return
+        super().draw_with_drawers(pass_kind, rpass, frame)
+
+    def release(self) -> None:
+        if self._wire is not None:
+            self._wire[1].release()
+            self._wire = None
+        super().release()

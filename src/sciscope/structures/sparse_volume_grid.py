@@ -11,16 +11,28 @@ Node quantities are given as polyscope takes them: ``node_indices`` (N, 3) integ
 coordinates (node ``(i, j, k)`` sits at ``origin + (i, j, k) * grid_cell_width``) and one
 value per row; every corner node of the occupied cells must be listed (extra rows are
 ignored).
+
+Render modes (polyscope's): 'gridcube' draws the cubes; 'wireframe' draws only the cell
+edges as tubes and the nodes as spheres, in ``wireframe_color``, of radius
+``wireframe_radius`` x 0.04 x the smallest cell width (quantities are not drawn then;
+clicks still pick the cells).
 """
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 
-from ..core.validation import as_array, check_name, check_number
-from .volume_mesh import VolumeMesh
+from ..core.options import option
+from ..core.validation import as_array, check_color, check_enum, check_name, check_number
+from .volume_mesh import VolumeMesh, VolumeMeshOptions
+
+SparseGridRenderMode = Literal["gridcube", "wireframe"]
+#: wireframe tube radius per unit of ``wireframe_radius``, as a fraction of the smallest
+#: cell width
+WIREFRAME_RADIUS_SCALE = 0.04
 
 #: corner offsets of a hex cell in the volume mesh's (VTK) vertex order
 _CORNERS = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
@@ -48,10 +60,27 @@ def _keys(ijk: np.ndarray) -> np.ndarray:
     return a.view(np.dtype((np.void, a.dtype.itemsize * 3))).ravel()
 
 
+#: the 12 edges of a hex cell over its corners in the volume mesh's (VTK) vertex order
+_CELL_EDGES = np.array([[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4],
+                        [0, 4], [1, 5], [2, 6], [3, 7]], np.int64)
+
+
+@dataclass
+class SparseVolumeGridOptions(VolumeMeshOptions):
+    render_mode: str = option("gridcube", tier="pipeline",
+                              doc="'gridcube' (cubes) or 'wireframe' (cell edges only)",
+                              choices=("gridcube", "wireframe"))
+    wireframe_color: tuple[float, float, float] = option((0.0, 0.0, 0.0),
+                                                         doc="color of the wireframe")
+    wireframe_radius: float = option(1.0, doc="wireframe tube radius; 1 is 4% of the "
+                                              "smallest cell width")
+
+
 class SparseVolumeGrid(VolumeMesh):
     """Occupied cells of a regular grid; quantities on 'cells' (default) or 'nodes'."""
 
     type_name = "Sparse Volume Grid"
+    options_class = SparseVolumeGridOptions
     default_location = "cells"
     locations = ("nodes", "cells")
 
@@ -156,6 +185,40 @@ class SparseVolumeGrid(VolumeMesh):
 
     def get_cube_size_factor(self) -> float:
         return self._cube_size_factor
+
+    def set_render_mode(self, mode: str) -> None:
+        """'gridcube' (default): the cubes, colored by the shown quantity; 'wireframe':
+        the cell edges as tubes and the nodes as spheres (no quantities, no shrinking)."""
+        self.options.set("render_mode", check_enum("mode", mode, SparseGridRenderMode))
+
+    def get_render_mode(self) -> str:
+        return self.options.render_mode
+
+    def set_wireframe_color(self, val: Any) -> None:
+        """Color of the 'wireframe' mode's tubes and spheres."""
+        self.options.set("wireframe_color", check_color("val", val))
+
+    def get_wireframe_color(self) -> tuple[float, float, float]:
+        return self.options.wireframe_color
+
+    def set_wireframe_radius(self, val: float) -> None:
+        """Tube radius of the 'wireframe' mode, relative: 1 (default) is 4% of the
+        smallest cell width."""
+        self.options.set("wireframe_radius", check_number("val", val, low=0.0, low_open=True))
+
+    def get_wireframe_radius(self) -> float:
+        return self.options.wireframe_radius
+
+    def wireframe_radius_object(self) -> float:
+        """The wireframe tube radius in object units."""
+        return (WIREFRAME_RADIUS_SCALE * float(self.grid_cell_width.min())
+                * self.options.wireframe_radius)
+
+    def wireframe_edges(self) -> np.ndarray:
+        """(E, 2) uint32 node pairs of the occupied cells' edges, each shared edge once."""
+        pairs = self.cells.astype(np.int64)[:, _CELL_EDGES].reshape(-1, 2)
+        pairs.sort(axis=1)
+        return np.unique(pairs, axis=0).astype(np.uint32)
 
 
 __all__ = ["SparseVolumeGrid"]

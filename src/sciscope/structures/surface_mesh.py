@@ -49,7 +49,8 @@ class SurfaceMeshOptions(StructureOptions):
     transparency_quantity: str | None = option(None, tier="pipeline",
                                                doc="scalar giving per-element opacity")
     selection_mode: str = option("auto", doc="'auto', 'vertices_only' or 'faces_only': "
-                                             "what a click picks")
+                                             "what a click picks",
+                                 choices=("auto", "vertices_only", "faces_only"))
 
 
 class SurfaceMesh(VertexMeshMethods, MeshPermutationMethods, MeshParameterizationMethods,

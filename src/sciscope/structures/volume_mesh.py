@@ -49,6 +49,8 @@ class VolumeMesh(VertexMeshMethods, Structure):
     locations = ("vertices", "cells")
     #: slice planes hide whole cells (structures/volume_slice.py), as in polyscope
     default_cull_whole_elements = True
+    #: the options dataclass (subclasses add fields)
+    options_class: ClassVar[type[VolumeMeshOptions]] = VolumeMeshOptions
 
     def __init__(self, name: str, vertices: Any, tets: Any = None, hexes: Any = None,
                  mixed_cells: Any = None, **options: Any):
@@ -62,7 +64,7 @@ class VolumeMesh(VertexMeshMethods, Structure):
         cells.setflags(write=False)
         self.vertices = verts
         self.cells = cells
-        super().__init__(name, VolumeMeshOptions())
+        super().__init__(name, self.options_class())
         self._apply_kwargs(options, "register_volume_mesh")
         # Taken only once the options are valid, so a rejected call leaves the sequence.
         self.options.set_passive("color", next_unique_color())
