@@ -63,7 +63,12 @@ from ._camera_views import (
     remove_floating_quantity,
     set_view_camera_parameters,
 )
-from ._errors import get_errors_throw_exceptions, set_errors_throw_exceptions
+from ._errors import (
+    error,
+    get_errors_throw_exceptions,
+    set_errors_throw_exceptions,
+    terminating_error,
+)
 from ._errors import wrap_public as _wrap_public
 from ._gizmos import (
     add_transformation_gizmo,
@@ -80,8 +85,21 @@ from ._implicit import (
     render_implicit_surface_raw_color,
     render_implicit_surface_scalar,
 )
-from ._logging import set_print_prefix, set_verbosity
-from ._output import init, is_initialized, screenshot, screenshot_to_buffer
+from ._logging import info, set_print_prefix, set_verbosity, set_warn_for_invalid_values, warning
+from ._output import (
+    get_render_engine_backend_name,
+    init,
+    is_headless,
+    is_initialized,
+    screenshot,
+    screenshot_to_buffer,
+    set_allow_headless_backends,
+    set_egl_device_index,
+    set_enable_render_error_checks,
+    set_screenshot_extension,
+    set_use_prefs_file,
+    shutdown,
+)
 from ._picking import pick, screen_coords_to_world_position
 from ._registration import (
     get_all_structures,
@@ -105,13 +123,16 @@ from ._registration import (
     register_volume_mesh,
     remove_all_structures,
     remove_curve_network,
+    remove_everything,
     remove_point_cloud,
     remove_sparse_volume_grid,
     remove_surface_mesh,
     remove_volume_grid,
     remove_volume_mesh,
+    set_autocenter_structures,
+    set_autoscale_structures,
 )
-from ._selection import get_selection, reset_selection
+from ._selection import get_selection, have_selection, reset_selection
 from ._slice_planes import (
     add_scene_slice_plane,
     add_slice_plane,
@@ -122,6 +143,7 @@ from ._slice_planes import (
     remove_slice_plane,
 )
 from ._view import (
+    get_aspect_ratio_width_over_height,
     get_bounding_box,
     get_buffer_size,
     get_camera_view_matrix,
@@ -130,6 +152,7 @@ from ._view import (
     get_up_dir,
     get_vertical_fov_degrees,
     get_view_as_json,
+    get_view_buffer_resolution,
     get_view_camera_position,
     get_view_center,
     get_view_projection_mode,
@@ -147,9 +170,13 @@ from ._view import (
     set_vertical_fov_degrees,
     set_view_as_json,
     set_view_center,
+    set_view_center_and_look_at,
+    set_view_center_and_project,
+    set_view_center_raw,
     set_view_from_json,
     set_view_projection_mode,
     set_window_size,
+    update_scene_extents,
 )
 from .adapters import register, to_pyvista, to_trimesh
 from .app.window import (

@@ -37,6 +37,33 @@ def get_errors_throw_exceptions() -> bool:
     return _state["throw"]
 
 
+def error(message: str) -> None:
+    """Report an error: raises RuntimeError(message) while errors throw exceptions (the
+    default), else prints it (``[ERROR] message``) and returns, as polyscope does."""
+    from ._logging import _check_text, emit
+
+    text = _check_text("message", message)
+    if _state["throw"]:
+        raise RuntimeError(text)
+    if _log.isEnabledFor(logging.ERROR):
+        emit(logging.ERROR, f"[ERROR] {text}")
+
+
+def terminating_error(message: str) -> None:
+    """Report an error that ends the session: sciscope shuts down (see ``shutdown``), then
+    RuntimeError(message) is raised while errors throw exceptions; otherwise the message
+    is printed and the program exits (SystemExit with status 1), as polyscope exits."""
+    from ._logging import _check_text, emit
+    from ._output import shutdown
+
+    text = _check_text("message", message)
+    shutdown(allow_mid_frame_shutdown=True)
+    if _state["throw"]:
+        raise RuntimeError(text)
+    emit(logging.ERROR, f"[ERROR] {text}")
+    raise SystemExit(1)
+
+
 def _report(where: str, exc: BaseException) -> None:
     msg = f"[sciscope] error in {where}: {type(exc).__name__}: {exc}"
     if _log.hasHandlers():

@@ -1,17 +1,23 @@
-"""Initialization and image output: init, screenshot, screenshot_to_buffer."""
+"""Initialization, shutdown, backend options and image output (init, shutdown, screenshot,
+screenshot_to_buffer)."""
 
 from __future__ import annotations
 
 import atexit
 import gc
 import os
+import sys
 
 import numpy as np
 
 from .core.scene import scene
-from .core.validation import check_bool
+from .core.validation import check_bool, check_int
 
-_state = {"initialized": False, "backend": None, "screenshot_index": 0}
+_state = {"initialized": False, "backend": None, "screenshot_index": 0, "at_exit": False,
+          "allow_headless": True, "use_prefs_file": True, "render_error_checks": False,
+          "screenshot_extension": ".png"}
+
+HEADLESS_BACKENDS = ("openGL3_egl", "openGL_mock", "offscreen")
 
 # Polyscope backend strings, mapped onto rendercanvas backends (None: choose automatically).
 BACKENDS = {
@@ -36,10 +42,22 @@ def init(backend: str | None = None) -> None:
     ValueError
         For an unknown backend name.
     RuntimeError
-        When no GPU adapter exists (the message names the driver to install).
+        When no GPU adapter exists (the message names the driver to install), or when
+        there is no display while :func:`set_allow_headless_backends` is off and
+        ``backend`` is not a headless one.
     """
     if backend not in BACKENDS:
         raise ValueError(f"'backend' must be one of {[b for b in BACKENDS if b]}, got {backend!r}")
+    if not _state["allow_headless"] and backend not in HEADLESS_BACKENDS:
+        from .app.window import _display_problem
+
+        problem = _display_problem()
+        if problem is not None:
+            raise RuntimeError(
+                f"sciscope.init() found no display ({problem}) and headless rendering is "
+                "off (set_allow_headless_backends(False)). Call "
+                "set_allow_headless_backends(True), pass backend='openGL3_egl', or run "
+                "under a display (e.g. `xvfb-run`).")
     from .render.device import request_device_in_background
 
     request_device_in_background()  # the driver starts while the render modules import
@@ -47,8 +65,9 @@ def init(backend: str | None = None) -> None:
 
     # While the driver starts on its thread:
     _first_full_collection()
-    if not _state["initialized"]:
+    if not _state["at_exit"]:
         atexit.register(_freeze_objects_at_exit)
+        _state["at_exit"] = True
     _start_worker_threads()
     get_engine()
     _state["initialized"] = True
@@ -91,6 +110,121 @@ def is_initialized() -> bool:
     return _state["initialized"]
 
 
+def shutdown(allow_mid_frame_shutdown: bool = False) -> None:
+    """Close the window, remove everything from the scene (see ``remove_everything``),
+    clear the user callback and release the GPU device; a later :func:`init` (or any call
+    that renders) starts afresh. Scene options and the camera are kept, as in polyscope.
+
+    Raises
+    ------
+    RuntimeError
+        When called during a frame (from a user callback) without
+        ``allow_mid_frame_shutdown=True``; nothing is shut down then.
+    """
+    check_bool("allow_mid_frame_shutdown", allow_mid_frame_shutdown)
+    from .app import flight, window
+    from .app.state import _state as window_state
+
+    win = window_state.window
+    if not allow_mid_frame_shutdown and (window.in_user_callback()
+                                         or (win is not None and win.drawing)):
+        raise RuntimeError("shutdown() was called during a frame (from a user callback); "
+                           "call it after show() returns, or pass "
+                           "allow_mid_frame_shutdown=True")
+    if win is not None and not win.closed:
+        window._close_window(win)  # a frame in progress sees the closed canvas and stops
+    from ._registration import remove_everything
+
+    remove_everything()
+    window.clear_user_callback()
+    flight.cancel()
+    if "sciscope.render.engine" in sys.modules:  # else no device was ever made
+        from .render.engine import reset_engine
+
+        reset_engine()
+    _state["initialized"] = False
+    _state["backend"] = None
+
+
+def set_allow_headless_backends(b: bool) -> None:
+    """Whether :func:`init` may render without a display (default True in sciscope).
+
+    With False, ``init()`` with an automatic backend raises RuntimeError where no window can
+    open (Linux without DISPLAY/WAYLAND_DISPLAY), as polyscope refuses to start there; a
+    headless backend named explicitly ('openGL3_egl', 'openGL_mock', 'offscreen') still
+    works. Screenshots never need a display."""
+    _state["allow_headless"] = check_bool("b", b)
+
+
+def is_headless() -> bool:
+    """Whether sciscope renders without a window: the backend given to :func:`init` is a
+    headless one, or no display exists to open a window on."""
+    if _state["backend"] == "offscreen":
+        return True
+    from .app.window import has_display
+
+    return not has_display()
+
+
+def get_render_engine_backend_name() -> str:
+    """'wgpu', followed by the adapter's graphics API once the device exists, e.g.
+    'wgpu (Vulkan)' (polyscope names its OpenGL backend here)."""
+    if "sciscope.render.device" in sys.modules:
+        from .render import device
+
+        if device._current is not None:
+            return f"wgpu ({device._current.adapter.info.get('backend_type', '?')})"
+    return "wgpu"
+
+
+def set_use_prefs_file(v: bool) -> None:
+    """Accepted for polyscope scripts and stored: sciscope reads and writes no preferences
+    file (polyscope's keeps the window size and position), whatever this says."""
+    _state["use_prefs_file"] = check_bool("v", v)
+
+
+def set_enable_render_error_checks(b: bool) -> None:
+    """Accepted and stored. Polyscope checks OpenGL's error flag after each call when on;
+    wgpu validates every GPU call always, and a failure raises sciscope's GPUError naming
+    the public call, so there is nothing to switch."""
+    _state["render_error_checks"] = check_bool("b", b)
+
+
+def set_egl_device_index(i: int) -> None:
+    """Render on the ``i``-th adapter wgpu lists (``wgpu.gpu.enumerate_adapters_sync()``),
+    the counterpart of polyscope's EGL device index; -1 (the default) picks automatically.
+
+    Call it before :func:`init`: the device, once made, stays until :func:`shutdown`
+    (a warning says so). An index past the list makes init raise RuntimeError naming the
+    adapters found. The index takes precedence over the SCISCOPE_ADAPTER variable."""
+    index = check_int("i", i, low=-1)
+    from .render import device
+
+    device.adapter_index = None if index < 0 else index
+    if device._current is not None:
+        from ._logging import warning
+
+        warning("set_egl_device_index() called after the device was made",
+                "it applies after shutdown() and the next init()")
+
+
+def set_screenshot_extension(ext: str) -> None:
+    """The file type :func:`screenshot` writes when it names the file itself: '.png'
+    (default), '.jpg', '.jpeg', '.bmp' or '.tga' (the leading dot may be left out).
+
+    Raises
+    ------
+    ValueError, TypeError
+        For another extension or a non-string.
+    """
+    if not isinstance(ext, str):
+        raise TypeError(f"'ext' must be a string, got {type(ext).__name__}")
+    norm = ext.lower() if ext.startswith(".") else "." + ext.lower()
+    if norm not in SCREENSHOT_FORMATS:
+        raise ValueError(f"'ext' must be one of {sorted(SCREENSHOT_FORMATS)}, got {ext!r}")
+    _state["screenshot_extension"] = norm
+
+
 def screenshot_to_buffer(transparent_bg: bool = True, vertical_flip: bool = True,
                          include_UI: bool = False) -> np.ndarray:  # noqa: N803
     """Render the scene at the window size: (H, W, 4) uint8 RGBA, top row first."""
@@ -123,17 +257,18 @@ def screenshot(filename: str | os.PathLike | None = None, transparent_bg: bool =
                include_UI: bool = False) -> str:  # noqa: N803
     """Save a PNG (or JPEG, by extension) of the scene; returns the path written.
 
-    Without a filename, writes ``screenshot_000000.png`` and counts up. The file is
-    written to a temporary name and moved into place, so it is never left truncated.
+    Without a filename, writes ``screenshot_000000.png`` and counts up (the extension is
+    :func:`set_screenshot_extension`'s). The file is written to a temporary name and moved
+    into place, so it is never left truncated.
     """
     if filename is None:
-        filename = f"screenshot_{_state['screenshot_index']:06d}.png"
+        filename = f"screenshot_{_state['screenshot_index']:06d}{_state['screenshot_extension']}"
         _state["screenshot_index"] += 1
     if not isinstance(filename, (str, os.PathLike)):
         raise TypeError(f"'filename' must be a path, got {type(filename).__name__}")
     path = os.fspath(filename)
     ext = os.path.splitext(path)[1].lower()
-    formats = {".png": "PNG", ".jpg": "JPEG", ".jpeg": "JPEG", ".bmp": "BMP", ".tga": "TGA"}
+    formats = SCREENSHOT_FORMATS
     if ext not in formats:
         raise ValueError(f"'filename' must end in one of {sorted(formats)}, got {path!r}")
     folder = os.path.dirname(os.path.abspath(path))
@@ -142,6 +277,10 @@ def screenshot(filename: str | os.PathLike | None = None, transparent_bg: bool =
     img = screenshot_to_buffer(transparent_bg=transparent_bg, include_UI=include_UI)
     save_image(img, path, formats[ext])
     return path
+
+
+SCREENSHOT_FORMATS = {".png": "PNG", ".jpg": "JPEG", ".jpeg": "JPEG", ".bmp": "BMP",
+                      ".tga": "TGA"}
 
 
 def save_image(img: np.ndarray, path: str, fmt: str = "PNG") -> None:

@@ -2,17 +2,48 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
+import numpy as np
+
 from .core.scene import scene
-from .core.validation import check_name
+from .core.validation import check_bool, check_name
 from .structures import CurveNetwork, PointCloud, SurfaceMesh, VolumeGrid, VolumeMesh
 from .structures.sparse_volume_grid import SparseVolumeGrid
 from .structures.structure import Structure
 
 
 def _register(structure: Structure) -> Any:
-    return scene.registry.add(structure)
+    scene.registry.add(structure)
+    _place(structure)
+    return structure
+
+
+def _place(structure: Structure) -> None:
+    """Polyscope's automatic placement of a new structure (see set_autocenter_structures)."""
+    if not (scene.autocenter_structures or scene.autoscale_structures):
+        return
+    low, high = structure.bounding_box()
+    if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):
+        return  # no points: nothing to place
+    if scene.autocenter_structures:
+        structure.center_bounding_box()
+    if scene.autoscale_structures and math.isfinite(structure.length_scale()):
+        structure.rescale_to_unit()
+
+
+def set_autocenter_structures(b: bool) -> None:
+    """When on, each structure registered from then on is moved (through its transform) so
+    its bounding box is centered at the origin (default off). Camera views keep their pose.
+    """
+    scene.autocenter_structures = check_bool("b", b)
+
+
+def set_autoscale_structures(b: bool) -> None:
+    """When on, each structure registered from then on is scaled about the origin (through
+    its transform) so its length scale is 1 (default off). Camera views keep their size."""
+    scene.autoscale_structures = check_bool("b", b)
 
 
 def register_point_cloud(name: str, points: Any, **options: Any) -> PointCloud:
@@ -133,3 +164,20 @@ def remove_all_structures() -> None:
 
 def get_all_structures() -> list[Structure]:
     return list(scene.registry)
+
+
+def remove_everything() -> None:
+    """Remove every structure, group, slice plane, floating quantity and transformation
+    gizmo, and clear the selection. Scene options and the camera are kept."""
+    from ._camera_views import remove_all_floating_quantities
+    from ._gizmos import remove_all_transformation_gizmos
+    from ._groups import remove_all_groups
+    from ._selection import reset_selection
+    from ._slice_planes import remove_all_slice_planes
+
+    remove_all_structures()
+    remove_all_groups()
+    remove_all_slice_planes()
+    remove_all_floating_quantities()
+    remove_all_transformation_gizmos()
+    reset_selection()

@@ -31,6 +31,11 @@ def get_selection() -> PickResult | None:
     return _sel.result
 
 
+def have_selection() -> bool:
+    """Whether something is selected (:func:`get_selection` is not None)."""
+    return _sel.result is not None
+
+
 def reset_selection() -> None:
     """Clear the selection."""
     _sel.result = None

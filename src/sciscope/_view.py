@@ -125,6 +125,74 @@ def get_view_center() -> np.ndarray:
     return scene.camera.view_center.copy()
 
 
+def _finite_center(pos: Any) -> np.ndarray:
+    c = as_array("pos", pos, (3,), np.float64)
+    if not np.all(np.isfinite(c)):
+        raise ValueError(f"'pos' must be finite, got {c.tolist()}")
+    return c
+
+
+def _set_center(c: np.ndarray) -> None:
+    scene.camera.view_center = c
+    scene.camera.version += 1
+
+
+def set_view_center_raw(pos: Any) -> None:
+    """Make ``pos`` the view center (what the camera orbits and zooms toward) and leave the
+    camera where it is, even where it does not look at ``pos``."""
+    c = _finite_center(pos)
+    scene.prepare_camera()  # a pending home view would replace the center later
+    _set_center(c)
+
+
+def set_view_center_and_project(pos: Any) -> None:
+    """Set the view center from ``pos``, moved where the navigation style needs it: in
+    'turntable' onto the camera's line of sight, as far from the camera as ``pos`` is
+    (the camera does not move); in the other styles ``pos`` itself."""
+    from .core.navigation import get_navigation_style
+
+    c = _finite_center(pos)
+    scene.prepare_camera()
+    cam = scene.camera
+    if get_navigation_style() == "turntable":
+        eye = cam.position
+        look = cam.look_dir / np.linalg.norm(cam.look_dir)
+        c = eye + look * float(np.linalg.norm(c - eye))
+    _set_center(c)
+
+
+def set_view_center_and_look_at(pos: Any, fly_to: bool = False) -> None:
+    """Make ``pos`` the view center and turn the camera to it: from where it stands
+    ('turntable', 'free', 'arcball', 'first_person'); in 'planar' the camera slides to
+    face ``pos`` along the front direction; in 'none' the camera stays.
+
+    Raises
+    ------
+    ValueError
+        For a non-finite ``pos``, or one at the camera position.
+    """
+    from .core.camera import axis_vector
+    from .core.navigation import get_navigation_style
+
+    check_bool("fly_to", fly_to)
+    c = _finite_center(pos)
+    scene.prepare_camera()
+    style = get_navigation_style()
+    if style == "none":
+        _set_center(c)
+        return
+    eye = scene.camera.position
+    if style == "planar":
+        front = axis_vector(scene.camera.front_dir)
+        eye = c - front * float(np.dot(front, c - eye))
+    if np.linalg.norm(c - eye) < 1e-12:
+        raise ValueError("'pos' must differ from the camera position")
+    start = _start_state(fly_to)
+    scene.camera.look_at(eye, c)
+    _user_view()
+    _fly(fly_to, start)
+
+
 def get_view_as_json() -> str:
     scene.prepare_camera()
     return scene.camera.to_json()
@@ -154,6 +222,19 @@ def get_buffer_size() -> tuple[int, int]:
     return get_window_size()
 
 
+def get_view_buffer_resolution() -> tuple[int, int]:
+    """(width, height) in pixels of the image the view renders (screenshots' size).
+
+    polyscope-py 2.6 returns the view's CameraParameters here (a slip in its wrapper);
+    sciscope returns what the name says."""
+    return scene.camera.width, scene.camera.height
+
+
+def get_aspect_ratio_width_over_height() -> float:
+    """The view's width divided by its height."""
+    return float(scene.camera.aspect)
+
+
 def screen_coords_to_world_ray(screen_coords: Any) -> np.ndarray:
     """Unit world direction of the view ray through a pixel (x, y from the top left)."""
     scene.prepare_camera()
@@ -174,6 +255,15 @@ def set_bounding_box(low: Any, high: Any) -> None:
     if np.any(lo > hi):
         raise ValueError("'low' must be <= 'high' in every coordinate")
     scene._user_bbox = (lo, hi)
+
+
+def update_scene_extents() -> None:
+    """Recompute the scene's bounding box and length scale from the structures now (they
+    are otherwise recomputed when a structure changes). Does nothing while
+    ``set_automatically_compute_scene_extents(False)`` holds, as in polyscope."""
+    if scene.automatically_compute_scene_extents:
+        scene._extents_version = -1
+        scene.extents()
 
 
 def get_bounding_box() -> tuple[np.ndarray, np.ndarray]:

@@ -53,6 +53,8 @@ class Scene:
         self.camera = Camera()
         self.options = SceneOptions()
         self.automatically_compute_scene_extents = True
+        self.autocenter_structures = False  # polyscope's options of the same names
+        self.autoscale_structures = False
         self._extents_version = -1
         self._extents = (-np.ones(3), np.ones(3), 1.0)
         self._home_pending = True

@@ -62,7 +62,7 @@ class ScalarQuantity(Quantity):
     def __init__(self, structure, name: str, values: Any, defined_on: str, count: int,
                  datatype: str = "standard"):
         self.datatype = check_enum("datatype", datatype, ScalarDataType)
-        arr = self._checked_values(values, count)
+        arr = self._checked_values(values, count, name)
         if self.datatype == "categorical":
             finite = arr[np.isfinite(arr)]
             if finite.size and not np.all(finite == np.round(finite)):
@@ -73,15 +73,20 @@ class ScalarQuantity(Quantity):
         self.options.set("cmap", DEFAULT_CMAP[self.datatype], user=False)
         self.options.set("vminmax", self.data_range(), user=False)
 
-    def _checked_values(self, values: Any, count: int) -> np.ndarray:
-        """``values`` as float32, NaN allowed (missing), inf not. An array with every value
-        finite keeps its bounds for :meth:`data_range`, found by the same min and max."""
+    def _checked_values(self, values: Any, count: int, name: str) -> np.ndarray:
+        """``values`` as float32, NaN allowed (missing, with polyscope's invalid-values
+        warning), inf not. An array with every value finite keeps its bounds for
+        :meth:`data_range`, found by the same min and max."""
         arr = as_array("values", values, (None,), np.float32, finite=False, count=count)
         lo, hi = (float(arr.min()), float(arr.max())) if arr.size else (math.nan, math.nan)
         if math.isfinite(lo) and math.isfinite(hi):
             keep(self, "_bounds_cache", arr, (lo, hi))
         elif np.isinf(arr).any():
             raise ValueError("'values' must not hold inf (NaN marks missing values)")
+        elif arr.size:
+            from .._logging import warn_invalid_values
+
+            warn_invalid_values(f"values of quantity {name!r}")
         return arr
 
     # --- range ------------------------------------------------------------------------
@@ -168,7 +173,7 @@ class ScalarQuantity(Quantity):
 
     def update_values(self, values: Any) -> None:
         """Replace the values in place (same element count); keeps the range."""
-        arr = self._checked_values(values, self.values.shape[0])
+        arr = self._checked_values(values, self.values.shape[0], self.name)
         self.values = arr
         self.values.setflags(write=False)
         self.data_version += 1

@@ -40,8 +40,19 @@ class DeviceInfo:
 
 _current: DeviceInfo | None = None
 
+adapter_index: int | None = None
+"""The adapter to use, by its place in wgpu's list (``set_egl_device_index``); None: the
+SCISCOPE_ADAPTER variable, else wgpu's high-performance choice."""
+
 
 def _pick_adapter() -> wgpu.GPUAdapter:
+    if adapter_index is not None:
+        adapters = wgpu.gpu.enumerate_adapters_sync()
+        if adapter_index < len(adapters):
+            return adapters[adapter_index]
+        names = [a.info.get("device", "?") for a in adapters]
+        raise RuntimeError(f"set_egl_device_index({adapter_index}) matches no adapter: "
+                           f"found {len(names)}: {names}")
     wanted = os.environ.get("SCISCOPE_ADAPTER", "").strip().lower()
     if wanted:
         for adapter in wgpu.gpu.enumerate_adapters_sync():
@@ -140,7 +151,7 @@ def _create_device() -> DeviceInfo:
     try:
         adapter = _pick_adapter()
     except RuntimeError as exc:
-        if "SCISCOPE_ADAPTER" in str(exc) and "matches no adapter" in str(exc):
+        if "matches no adapter" in str(exc):
             raise
         raise RuntimeError(f"{NO_ADAPTER_HELP} ({exc})") from None
     features = [f for f in OPTIONAL_FEATURES if f in adapter.features]
