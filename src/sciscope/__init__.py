@@ -180,8 +180,10 @@ from ._view import (
 )
 from .adapters import register, to_pyvista, to_trimesh
 from .app.window import (
+    clear_files_dropped_callback,
     clear_user_callback,
     frame_tick,
+    set_files_dropped_callback,
     set_user_callback,
     show,
     unshow,
@@ -190,12 +192,21 @@ from .app.window import (
 from .app.window_options import (
     get_always_redraw,
     get_enable_vsync,
+    get_frame_tick_limit_fps_mode,
     get_max_fps,
+    get_redraw_requested,
+    get_window_resizable,
     request_redraw,
     set_always_redraw,
+    set_do_default_mouse_interaction,
     set_enable_vsync,
+    set_frame_tick_limit_fps_mode,
+    set_give_focus_on_show,
+    set_hide_window_after_show,
+    set_invoke_user_callback_for_nested_show,
     set_max_fps,
     set_program_name,
+    set_window_resizable,
 )
 from .core.camera_parameters import CameraExtrinsics, CameraIntrinsics, CameraParameters
 from .core.colormaps import known_colormaps
@@ -217,12 +228,22 @@ from .ui import (
     build_pick_gui,
     build_polyscope_gui,
     build_structure_gui,
+    build_user_gui_and_invoke_callback,
+    clear_configure_imgui_style_callback,
+    clear_prepare_imgui_fonts_callback,
     get_build_gui,
+    get_key_code,
+    get_right_gui_pane_width,
     get_ui_scale,
     set_build_default_gui_panels,
     set_build_gui,
+    set_configure_imgui_style_callback,
+    set_display_message_popups,
     set_open_imgui_window_for_user_callback,
+    set_prepare_imgui_fonts_callback,
+    set_right_gui_pane_width,
     set_ui_scale,
+    set_user_gui_is_on_right_side,
 )
 
 __version__ = "0.1.0"

@@ -8,7 +8,8 @@ from typing import Any
 from ..core import navigation
 from ..core.scene import scene
 from . import flight
-from .state import UI_SETTLE_FRAMES, _call_ui, _mark_closed, _Window, log
+from .state import UI_SETTLE_FRAMES, _call_ui, _mark_closed, _state, _Window, log
+from .window_options import window_options
 
 CLICK_SLOP_PX = 3.0  # a press and release closer than this (logical pixels) is a click
 HOME_VIEW_KEY = "Home"  # resets the camera to the home view (polyscope binds none)
@@ -32,10 +33,14 @@ def _attach_handlers(win: _Window) -> None:
                              "wheel", "key_down", "key_up", "resize")
 
     def ui_has_pointer() -> bool:
-        return bool(_call_ui("wants_pointer"))
+        """True when the mouse is not the scene's: over the UI, or default mouse
+        interaction turned off (the UI and the user callback still see the events)."""
+        return (not window_options.do_default_mouse_interaction
+                or bool(_call_ui("wants_pointer")))
 
     def on_pointer_down(event: dict) -> None:
         if ui_has_pointer():
+            win.drag_last = win.press_xy = None
             return
         flight.cancel()
         win.drag_last = (float(event["x"]), float(event["y"]))
@@ -169,3 +174,16 @@ def _center_at(canvas: Any, x: float, y: float) -> None:
     except Exception:
         log.exception("sciscope: setting the view center from a double click failed")
     canvas.request_draw()
+
+
+def files_dropped(win: _Window, paths: list[str]) -> None:
+    """Files were dropped on the window: hand their paths to the files-dropped callback."""
+    func = _state.files_dropped_callback
+    if func is None:
+        return
+    try:
+        func([str(p) for p in paths])
+    except Exception:
+        log.exception("sciscope files-dropped callback raised (the window keeps running)")
+    if not win.closed:
+        win.canvas.request_draw()

@@ -14,6 +14,26 @@ from .state import _canvas_closed, _mark_closed, _state, _Window
 WATCH_INTERVAL_S = 0.1  # how often the blocking loop checks the scene for changes
 
 
+class FrameLimiter:
+    """Paces :func:`frame_tick` to ``max_fps`` the way ``set_frame_tick_limit_fps_mode``
+    asks. ``clock`` and ``sleep`` are injectable for tests."""
+
+    def __init__(self, clock: Any = time.perf_counter, sleep: Any = time.sleep):
+        self.clock, self.sleep = clock, sleep
+        self.last: float | None = None  # when the last admitted tick started its frame
+
+    def admit(self, mode: str, max_fps: float) -> bool:
+        """True when this tick draws a frame (after sleeping, in 'block_to_hit_target')."""
+        if mode != "ignore_limits" and max_fps > 0 and self.last is not None:
+            wait = self.last + 1.0 / max_fps - self.clock()
+            if wait > 0:
+                if mode == "skip_frames_to_hit_target":
+                    return False
+                self.sleep(wait)
+        self.last = self.clock()
+        return True
+
+
 def _process_events(canvas: Any) -> None:
     """Let the backend deliver pending input, then dispatch it to the handlers."""
     process = getattr(canvas, "_process_events", None)  # rendercanvas 2.x

@@ -37,11 +37,13 @@ class _Window:
         self.signature: tuple | None = None
         self.displayed = False  # put into a notebook cell by show()
         self.settle_frames = UI_SETTLE_FRAMES  # frames still drawn after the last input
+        self.limiter: Any = None  # frame_tick's FrameLimiter (see loop.py)
 
 
 class _State:
     window: _Window | None = None
     user_callback: Callable[[], Any] | None = None
+    files_dropped_callback: Callable[[list[str]], Any] | None = None
     ui_layer: Any = None
     ui_layer_chosen = False  # set_ui_layer was called: no default UI at window open
     in_callback = False

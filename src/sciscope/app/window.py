@@ -28,9 +28,9 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..core.scene import scene
-from . import flight
-from .input import _attach_handlers
-from .loop import _pump, _run_blocking, _scene_signature
+from . import flight, native
+from .input import _attach_handlers, files_dropped
+from .loop import FrameLimiter, _process_events, _pump, _run_blocking, _scene_signature
 from .notebook import _in_notebook, _is_notebook_canvas, _refresh_other_views, _show_in_notebook
 from .state import _call_ui, _canvas_closed, _mark_closed, _state, _Window, log
 from .surface import _configure_context, _ensure_surface, _read_texture
@@ -63,7 +63,8 @@ def show(forFrames: int | None = None) -> None:  # noqa: N803  (polyscope's keyw
 
     Without arguments, blocks until the user closes the window (or a callback calls
     :func:`unshow`). With ``forFrames=n``, processes input and draws ``n`` frames, then
-    returns and leaves the window open.
+    returns with the window still open: hidden (see :func:`set_hide_window_after_show`)
+    until the next ``show`` or :func:`frame_tick`.
 
     Raises
     ------
@@ -85,10 +86,15 @@ def show(forFrames: int | None = None) -> None:  # noqa: N803  (polyscope's keyw
     if _is_notebook_canvas(win.canvas):
         _show_in_notebook(win, forFrames)
         return
+    native.set_visible(win, True)
+    if window_options.give_focus_on_show:
+        native.focus(win)
     if forFrames is not None:
         _pump(win, int(forFrames))
-        return
-    _run_blocking(win)
+    else:
+        _run_blocking(win)
+    if window_options.hide_window_after_show:
+        native.set_visible(_state.window, False)
 
 
 def frame_tick() -> None:
@@ -99,10 +105,17 @@ def frame_tick() -> None:
         while not sciscope.window_requests_close():
             update_my_data()
             sciscope.frame_tick()
+
+    A hidden window (after :func:`show`) reappears. :func:`set_max_fps` paces the ticks
+    as :func:`set_frame_tick_limit_fps_mode` says; by default every tick draws.
     """
     win = _ensure_window()
     if win.drawing:
         raise RuntimeError("frame_tick() cannot be called from inside a user callback")
+    native.set_visible(win, True)
+    if not win.limiter.admit(window_options.frame_tick_limit_fps_mode, window_options.max_fps):
+        _process_events(win.canvas)  # a skipped tick still takes the input
+        return
     _pump(win, 1)
     _refresh_other_views(win)
 
@@ -144,6 +157,23 @@ def clear_user_callback() -> None:
 
 def get_user_callback() -> Callable[[], Any] | None:
     return _state.user_callback
+
+
+def set_files_dropped_callback(f: Callable[[list[str]], Any] | None) -> None:
+    """Call ``f(paths)``, a list of path strings, when files are dropped on the window.
+
+    Only the glfw backend (a desktop window) reports drops; in a notebook or Qt ``f`` is
+    never called. Exceptions inside ``f`` are logged and the window keeps running.
+    ``None`` clears it.
+    """
+    if f is not None and not callable(f):
+        raise TypeError(f"'f' must be callable or None, got {type(f).__name__}")
+    _state.files_dropped_callback = f
+
+
+def clear_files_dropped_callback() -> None:
+    """Stop reporting dropped files."""
+    _state.files_dropped_callback = None
 
 
 def set_ui_layer(layer: Any) -> None:
@@ -261,8 +291,11 @@ def _open_window() -> _Window:
             "sciscope.screenshot('image.png')."
         ) from exc
     win = _Window(canvas, loop)
+    win.limiter = FrameLimiter()
     _configure_context(win, engine)
     _attach_handlers(win)
+    native.apply_resizable(win)
+    native.watch_drops(win, lambda paths: files_dropped(win, paths))
     canvas.request_draw(lambda: _draw(win))
     if _state.ui_layer is None and not _state.ui_layer_chosen:
         _state.ui_layer = _default_ui_layer()

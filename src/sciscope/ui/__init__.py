@@ -9,12 +9,20 @@ from __future__ import annotations
 from typing import Any
 
 from .settings import (
+    clear_configure_imgui_style_callback,
+    clear_prepare_imgui_fonts_callback,
     get_build_gui,
+    get_right_gui_pane_width,
     get_ui_scale,
     set_build_default_gui_panels,
     set_build_gui,
+    set_configure_imgui_style_callback,
+    set_display_message_popups,
     set_open_imgui_window_for_user_callback,
+    set_prepare_imgui_fonts_callback,
+    set_right_gui_pane_width,
     set_ui_scale,
+    set_user_gui_is_on_right_side,
     ui_options,
 )
 
@@ -114,6 +122,47 @@ def build_pick_gui(window: bool = True) -> None:
     _draw_panel(_require_frame().selection_panel, window, 0.5, 0.3)
 
 
+def get_key_code(k: str) -> Any:
+    """The ``imgui.Key`` of the key that types the character ``k``: a letter (either
+    case), a digit, a space or one of the punctuation keys of a US keyboard
+    (``' , - . / ; = [ ] \\`` and the backquote).
+
+    Use it in the user callback: ``sciscope.imgui.is_key_pressed(ps.get_key_code('a'))``.
+    For a shifted character such as '@', pass the key's unshifted one ('2'); other keys
+    are ``imgui.Key`` members (``imgui.Key.escape``).
+
+    Raises
+    ------
+    TypeError
+        Unless ``k`` is a string.
+    ValueError
+        Unless ``k`` is one character with a key of its own.
+    """
+    from .input import get_key_code as key_for
+
+    return key_for(k)
+
+
+def build_user_gui_and_invoke_callback() -> None:
+    """Open the user callback's window (unless ``set_open_imgui_window_for_user_callback``
+    is off) and run the user callback once in it, in the imgui frame open now.
+
+    For a script that drives its own imgui frame (``imgui.new_frame()`` ...
+    ``imgui.render()``) and wants sciscope's user callback in it; sciscope's window does
+    this itself every frame. The window's place follows
+    :func:`set_user_gui_is_on_right_side` and :func:`set_right_gui_pane_width`.
+
+    Raises
+    ------
+    RuntimeError
+        Without an open imgui frame, or from inside the user callback (it would call
+        itself).
+    """
+    from .user_window import build_user_gui_and_invoke_callback as build
+
+    build()
+
+
 def _draw_panel(panel, window: bool, top: float | None, height: float | None) -> None:
     """A panel in its own window in the left column (``top``/``height`` as fractions of
     the display height; None: at the top, as tall as it needs), or in the current window."""
@@ -136,13 +185,23 @@ __all__ = [
     "build_pick_gui",
     "build_polyscope_gui",
     "build_structure_gui",
+    "build_user_gui_and_invoke_callback",
+    "clear_configure_imgui_style_callback",
+    "clear_prepare_imgui_fonts_callback",
     "current_layer",
     "get_build_gui",
+    "get_key_code",
     "get_layer",
+    "get_right_gui_pane_width",
     "get_ui_scale",
     "set_build_default_gui_panels",
     "set_build_gui",
+    "set_configure_imgui_style_callback",
+    "set_display_message_popups",
     "set_open_imgui_window_for_user_callback",
+    "set_prepare_imgui_fonts_callback",
+    "set_right_gui_pane_width",
     "set_ui_scale",
+    "set_user_gui_is_on_right_side",
     "ui_options",
 ]

@@ -18,6 +18,12 @@ _KEYS = {
     "PageDown": "page_down", "PageUp": "page_up", "Tab": "tab", " ": "space",
     "Control": "left_ctrl", "Shift": "left_shift", "Alt": "left_alt", "Meta": "left_super",
 }
+#: printable characters with a key of their own on a US keyboard (letters and digits aside)
+_CHAR_KEYS = {
+    " ": "space", "'": "apostrophe", ",": "comma", "-": "minus", ".": "period",
+    "/": "slash", ";": "semicolon", "=": "equal", "[": "left_bracket", "\\": "backslash",
+    "]": "right_bracket", "`": "grave_accent",
+}
 _MODS = {"Control": "mod_ctrl", "Shift": "mod_shift", "Alt": "mod_alt", "Meta": "mod_super"}
 #: rendercanvas buttons (1 left, 2 right, 3 middle) -> imgui's (0, 1, 2)
 _BUTTONS = {1: 0, 2: 1, 3: 2}
@@ -28,14 +34,32 @@ def imgui_key(name: str) -> Any:
     """The ``imgui.Key`` for a rendercanvas key name, or None when imgui has no such key."""
     attr = _KEYS.get(name)
     if attr is None and len(name) == 1:
-        ch = name.lower()
-        if "a" <= ch <= "z":
-            attr = ch
-        elif "0" <= ch <= "9":
-            attr = f"_{ch}"
+        attr = _char_key_attr(name)
     if attr is None and len(name) in (2, 3) and name[0] == "F" and name[1:].isdigit():
         attr = name.lower()
     return getattr(imgui.Key, attr, None) if attr else None
+
+
+def _char_key_attr(ch: str) -> str | None:
+    low = ch.lower()
+    if "a" <= low <= "z":
+        return low
+    if "0" <= ch <= "9":
+        return f"_{ch}"
+    return _CHAR_KEYS.get(ch)
+
+
+def get_key_code(k: str) -> Any:
+    """``sciscope.get_key_code``'s work (see there): the ``imgui.Key`` typing ``k``."""
+    if not isinstance(k, str):
+        raise TypeError(f"'k' must be a one-character string, got {type(k).__name__}")
+    if len(k) != 1:
+        raise ValueError(f"'k' must be a single character, got {k!r}")
+    attr = _char_key_attr(k)
+    if attr is None:
+        raise ValueError(f"'k': no key types {k!r} without shift; pass the key's unshifted "
+                         "character (like '2' for '@') or use an imgui.Key member")
+    return getattr(imgui.Key, attr)
 
 
 class InputBridge:

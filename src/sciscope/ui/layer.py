@@ -24,10 +24,12 @@ from .base import MARGIN, left_width
 from .gizmo import draw_gizmos, gizmo_wants_pointer
 from .image_windows import ImageWindows
 from .input import InputBridge
+from .messages import known_titles, popups
 from .renderer import ImguiRenderPass
 from .selection_panel import SelectionPanel
-from .settings import ui_options
+from .settings import ui_callbacks, ui_options
 from .structure_panel import StructurePanel
+from .user_window import begin_user_window, column_x
 from .view_panel import ViewPanel
 
 log = logging.getLogger("sciscope")
@@ -64,7 +66,13 @@ class ImguiLayer:
         io = imgui.get_io()
         io.config_error_recovery_enable_assert = False  # a broken callback must not stop us
         io.config_error_recovery_enable_tooltip = False
+        self._imgui_sizes = _style_snapshot(imgui.get_style())  # imgui's own defaults
+        self._font: Any = None  # sciscope's font, once loaded
+        self._style_hook: Any = None
+        self._fonts_hook: Any = None
         self._setup_style()
+        self._setup_fonts()
+        self.messages = popups()
         self.pass_ = ImguiRenderPass(device)
         io.set_ini_filename("")  # no imgui.ini in the user's working directory
         io.backend_flags |= (imgui.BackendFlags_.renderer_has_textures
@@ -87,7 +95,7 @@ class ImguiLayer:
         self._user_window_bottom = 0.0
         #: windows already seen (ours, and the user's once placed)
         self._known_windows = {"Debug##Default", "Command UI", ViewPanel.title,
-                               StructurePanel.title}
+                               StructurePanel.title, *known_titles()}
         self._placing: dict[str, int] = {}
         self._last_time: float | None = None
         self._scale: float | None = None
@@ -105,19 +113,62 @@ class ImguiLayer:
         return ctx
 
     def _setup_style(self) -> None:
-        import imgui_bundle
-
-        imgui.style_colors_dark()
+        """sciscope's style from imgui's defaults, then the user's style hook."""
         style = imgui.get_style()
+        for name, value in self._imgui_sizes.items():
+            setattr(style, name, imgui.ImVec2(*value) if isinstance(value, tuple) else value)
+        imgui.style_colors_dark()
         style.window_rounding, style.frame_rounding, style.grab_rounding = 5.0, 3.0, 3.0
         style.window_border_size = 0.0
         bg = style.color_(imgui.Col_.window_bg)
         style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(bg.x, bg.y, bg.z, 0.92))
-        self._base_style = _style_snapshot(style)
-        font = Path(imgui_bundle.__file__).parent / "assets" / FONT_FILE
-        if font.is_file():
-            imgui.get_io().fonts.add_font_from_file_ttf(str(font), FONT_SIZE)
         style.font_size_base = FONT_SIZE
+        self._style_hook = hook = ui_callbacks.style
+        if hook is not None:
+            try:
+                hook()
+            except Exception:
+                log.exception("sciscope: the configure-imgui-style callback raised")
+        self._base_style = _style_snapshot(style)
+        self._scale = None  # sizes are scaled again from the new base at the next frame
+
+    def _setup_fonts(self) -> None:
+        """sciscope's font, or the fonts of the user's prepare-fonts hook."""
+        import imgui_bundle
+
+        io = imgui.get_io()
+        self._fonts_hook = hook = ui_callbacks.fonts
+        if hook is None:
+            if self._font is None:
+                font = Path(imgui_bundle.__file__).parent / "assets" / FONT_FILE
+                if font.is_file():
+                    self._font = io.fonts.add_font_from_file_ttf(str(font), FONT_SIZE)
+            if self._font is not None:
+                io.font_default = self._font
+            return
+        before = io.fonts.fonts.size()
+        try:
+            result = hook(io.fonts)
+        except Exception:
+            log.exception("sciscope: the prepare-imgui-fonts callback raised")
+            return
+        font = result[0] if isinstance(result, (tuple, list)) and result else result
+        if font is None and io.fonts.fonts.size() > before:
+            font = io.fonts.fonts[before]
+        if font is None:
+            return
+        if not isinstance(font, imgui.ImFont):
+            log.error("sciscope: the prepare-imgui-fonts callback must return an ImFont, "
+                      "a (regular, mono) pair of them or None, not %s", type(font).__name__)
+            return
+        io.font_default = font
+
+    def _apply_hooks(self) -> None:
+        """Run a style or fonts hook set (or cleared) since the last frame."""
+        if ui_callbacks.style is not self._style_hook:
+            self._setup_style()
+        if ui_callbacks.fonts is not self._fonts_hook:
+            self._setup_fonts()
 
     def _apply_scale(self) -> None:
         scale = float(ui_options.ui_scale)
@@ -154,6 +205,7 @@ class ImguiLayer:
         if self.frame_open:  # a frame that never got drawn (e.g. the window closed)
             self._close_user_window()
             imgui.end_frame()
+        self._apply_hooks()
         self._apply_scale()
         io = imgui.get_io()
         ratio = self._pixel_ratio()
@@ -172,17 +224,11 @@ class ImguiLayer:
         if window.get_user_callback() is None or not ui_options.open_imgui_window_for_user_callback:
             imgui.internal.error_recovery_store_state(self._recovery)
             return
-        size = imgui.get_io().display_size
-        imgui.set_next_window_pos(imgui.ImVec2(size.x - MARGIN, MARGIN), imgui.Cond_.always,
-                                  imgui.ImVec2(1.0, 0.0))
-        # Fixed width (as polyscope), height fitted to the contents (0 means auto-fit).
-        imgui.set_next_window_size(imgui.ImVec2(min(left_width(), size.x * 0.45), 0.0),
-                                   imgui.Cond_.always)
-        flags = imgui.WindowFlags_.no_saved_settings
+        flags = 0
         if self._user_window_empty:  # nothing was drawn in it last frame: keep it invisible
             flags |= (imgui.WindowFlags_.no_title_bar | imgui.WindowFlags_.no_background
                       | imgui.WindowFlags_.no_inputs)
-        imgui.begin("Command UI", None, flags)
+        begin_user_window(flags)
         self._user_window_top = imgui.get_cursor_pos_y()
         self._user_window_open = True
         imgui.internal.error_recovery_store_state(self._recovery)
@@ -217,6 +263,13 @@ class ImguiLayer:
                 log.exception("sciscope image windows failed")
                 imgui.internal.error_recovery_try_to_recover_state(self._recovery)
         self._place_new_user_windows()
+        imgui.internal.error_recovery_store_state(self._recovery)
+        try:
+            self.messages.draw()
+        except Exception:
+            self.messages.pending.clear()  # a message that cannot be drawn is dropped
+            log.exception("sciscope message popup failed")
+            imgui.internal.error_recovery_try_to_recover_state(self._recovery)
         imgui.render()
         self.frame_open = False
         self.draw_data = imgui.get_draw_data()
@@ -224,8 +277,9 @@ class ImguiLayer:
 
     def _place_new_user_windows(self) -> None:
         """Move the user's new windows that imgui put at its default spot (over the left
-        panels) to the right side, stacked under the 'Command UI' window. A new window gets
-        its size a frame or two late, so it is re-aligned for its first frames."""
+        panels) to the user windows' column (the right side by default), stacked under the
+        'Command UI' window. A new window gets its size a frame or two late, so it is
+        re-aligned for its first frames."""
         try:
             windows = [w for w in imgui.get_current_context().windows if w.active]
         except Exception:
@@ -238,12 +292,11 @@ class ImguiLayer:
             self._known_windows.add(w.name)
             if abs(w.pos.x - DEFAULT_WINDOW_POS) < 0.5 and abs(w.pos.y - DEFAULT_WINDOW_POS) < 0.5:
                 self._placing[w.name] = PLACING_FRAMES
-        right = imgui.get_io().display_size.x - MARGIN
         y = self._user_window_bottom + MARGIN
         for w in windows:
             if self._placing.get(w.name, 0) > 0:
                 self._placing[w.name] -= 1
-                imgui.set_window_pos(w.name, imgui.ImVec2(max(right - w.size.x, MARGIN), y))
+                imgui.set_window_pos(w.name, imgui.ImVec2(column_x(w.size.x), y))
                 y += w.size.y + MARGIN
 
     def build_default_panels(self) -> None:
