@@ -170,3 +170,22 @@ def test_sparse_grid_wireframe_mode_draws_the_cell_edges(view):
     assert r.structure_name == "g" and r.structure_data["element_type"] == "cell"
     g.set_render_mode("gridcube")
     assert tuple(_shot()[y, x]) != (255, 255, 255)
+
+
+def test_structure_image_gets_a_window_of_its_own():
+    from sciscope.ui import current_layer
+
+    ps.set_window_size(480, 320)
+    ps.set_background_color((1.0, 1.0, 1.0))
+    pc = ps.register_point_cloud("pts", np.zeros((2, 3)))
+    red = np.zeros((16, 16, 3))
+    red[..., 0] = 1.0
+    pc.add_color_image_quantity("photo", red, enabled=True)
+    img = ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)
+    rects = current_layer().image_windows.image_rects
+    x0, y0, x1, y1 = (int(round(v)) for v in rects["photo##Point Cloud/pts"])
+    inside = img[y0 + 2:y1 - 2, x0 + 2:x1 - 2, :3].astype(int)
+    assert inside.size and np.all(inside[..., 0] > 200) and np.all(inside[..., 1:] < 40)
+    pc.get_quantity("photo").set_enabled(False)
+    ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)
+    assert "photo##Point Cloud/pts" not in current_layer().image_windows.image_rects
