@@ -31,7 +31,6 @@ BEHAVIOUR_SCRIPT = textwrap.dedent(
 
     # Size lock, applied at once to the open window and to a new one.
     ps.set_window_resizable(False)
-    ps.set_give_focus_on_show(True)
     app.show(forFrames=2)
     win = _state.window
     handle = native.glfw_handle(win)
@@ -44,9 +43,12 @@ BEHAVIOUR_SCRIPT = textwrap.dedent(
     # frame_tick shows the window again; with the option off, show() leaves it visible.
     app.frame_tick()
     out["visible_after_tick"] = native.is_visible(win)
+    out["focused_without_option"] = bool(glfw.get_window_attrib(handle, glfw.FOCUSED))
+    ps.set_give_focus_on_show(True)
     ps.set_hide_window_after_show(False)
     app.show(forFrames=1)
     out["visible_after_show_kept"] = native.is_visible(win)
+    out["focused_with_option"] = bool(glfw.get_window_attrib(handle, glfw.FOCUSED))
     img = app.read_window_pixels()
     out["readback"] = img is not None
 
@@ -170,6 +172,8 @@ def test_window_behaviour_options(xvfb_display, tmp_path):  # noqa: F811
     assert out["hidden_after_show"] is True
     assert out["visible_after_tick"] is True
     assert out["visible_after_show_kept"] is True
+    assert out["focused_without_option"] is False  # shown again, but the focus not taken
+    assert out["focused_with_option"] is True
     assert out["default_mode"] == "ignore_limits"
     assert out["ignore_calls"] == 3
     assert out["skip_calls"] == 0  # each tick came too soon after the last frame

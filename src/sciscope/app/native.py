@@ -40,6 +40,9 @@ def set_visible(win: _Window | None, visible: bool) -> None:
     if bool(glfw.get_window_attrib(handle, glfw.VISIBLE)) == visible:
         return
     if visible:
+        # glfw focuses a window it maps again unless told not to; only the option may.
+        glfw.set_window_attrib(handle, glfw.FOCUS_ON_SHOW,
+                               bool(window_options.give_focus_on_show))
         glfw.show_window(handle)
         win.canvas.request_draw()
     else:
