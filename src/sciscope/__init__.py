@@ -209,7 +209,7 @@ from .app.window_options import (
     set_window_resizable,
 )
 from .core.camera_parameters import CameraExtrinsics, CameraIntrinsics, CameraParameters
-from .core.colormaps import known_colormaps
+from .core.colormaps import known_colormaps, load_color_map
 from .core.groups import Group
 from .core.materials import load_blendable_material, load_static_material
 from .core.navigation import get_navigation_style, set_navigation_style

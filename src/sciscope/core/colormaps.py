@@ -44,22 +44,72 @@ DEFAULT_CMAP = {
 }
 
 
+# Colormaps read from image files by load_color_map, by their exact names.
+_loaded: dict[str, np.ndarray] = {}
+
+
 def known_colormaps() -> list[str]:
-    """The polyscope colormap names (any other ``cmap`` catalog name works too)."""
-    return sorted(POLYSCOPE_NAMES)
+    """The polyscope colormap names and the loaded ones (any other ``cmap`` catalog name
+    works too)."""
+    return sorted(POLYSCOPE_NAMES) + sorted(_loaded)
 
 
-@functools.lru_cache(maxsize=64)
 def colormap_table(name: str) -> np.ndarray:
     """(256, 4) float32 sRGB-encoded RGBA table for a colormap name.
 
     Raises
     ------
     ValueError
-        If neither polyscope nor ``cmap`` knows the name.
+        If neither polyscope, ``cmap`` nor :func:`load_color_map` knows the name.
     """
     if not isinstance(name, str):
         raise TypeError(f"'cmap' must be a colormap name, got {type(name).__name__}")
+    loaded = _loaded.get(name)
+    return loaded if loaded is not None else _catalog_table(name)
+
+
+def load_color_map(cmap_name: str, filename: str | os.PathLike) -> None:
+    """Add a colormap named ``cmap_name`` from an image file whose colors run from left
+    (lowest value) to right; its middle row is resampled to the table's 256 entries.
+
+    Raises
+    ------
+    ValueError
+        If the name is taken (a polyscope, ``cmap`` or loaded name) or the file is not a
+        readable image at least 2 pixels wide.
+    """
+    if not isinstance(cmap_name, str) or not cmap_name:
+        raise TypeError(f"'cmap_name' must be a non-empty string, got {cmap_name!r}")
+    if not isinstance(filename, (str, os.PathLike)):
+        raise TypeError(f"'filename' must be a path, got {type(filename).__name__}")
+    try:
+        colormap_table(cmap_name)
+    except ValueError:
+        pass
+    else:
+        raise ValueError(f"'cmap_name' {cmap_name!r} already names a colormap")
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(filename) as img:
+            pixels = np.asarray(img.convert("RGB"), dtype=np.float32) / 255.0
+    except (OSError, UnidentifiedImageError) as exc:
+        raise ValueError(f"'filename' {os.fspath(filename)!r} is not a readable image: "
+                         f"{exc}") from None
+    if pixels.shape[1] < 2:
+        raise ValueError(f"'filename' image must be at least 2 pixels wide, got "
+                         f"{pixels.shape[1]}")
+    row = pixels[pixels.shape[0] // 2]
+    at = np.linspace(0.0, row.shape[0] - 1.0, LUT_SIZE)
+    table = np.ones((LUT_SIZE, 4), np.float32)
+    for c in range(3):
+        table[:, c] = np.interp(at, np.arange(row.shape[0]), row[:, c])
+    table.setflags(write=False)
+    _loaded[cmap_name] = table
+
+
+@functools.lru_cache(maxsize=64)
+def _catalog_table(name: str) -> np.ndarray:
     key = POLYSCOPE_NAMES.get(name.lower(), name)
     if key in POLYSCOPE_NAMES.values():
         # Importing cmap and building its catalog is most of a cold start's colormap
