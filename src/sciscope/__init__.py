@@ -70,6 +70,12 @@ from ._errors import (
     terminating_error,
 )
 from ._errors import wrap_public as _wrap_public
+from ._gaussian_particles import (
+    get_gaussian_particles,
+    has_gaussian_particles,
+    register_gaussian_particles,
+    remove_gaussian_particles,
+)
 from ._gizmos import (
     add_transformation_gizmo,
     get_all_transformation_gizmos,
@@ -223,6 +229,7 @@ from .structures import (
     VolumeGrid,
     VolumeMesh,
 )
+from .structures.gaussian_particles import GaussianParticles
 from .structures.sparse_volume_grid import SparseVolumeGrid
 from .ui import (
     build_pick_gui,
@@ -250,7 +257,7 @@ __version__ = "0.1.0"
 
 # set_errors_throw_exceptions(False) applies to every public entry: wrapped here, once.
 _wrap_public(globals(), (PointCloud, SurfaceMesh, CurveNetwork, VolumeMesh, CameraView,
-                         VolumeGrid, SparseVolumeGrid,
+                         VolumeGrid, SparseVolumeGrid, GaussianParticles,
                          *(getattr(_quantities, n) for n in _quantities.__all__)))
 
 _LAZY_MODULES = ("imgui", "implot")

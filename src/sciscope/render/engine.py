@@ -12,6 +12,7 @@ from ..core.scene import Scene
 from . import (  # noqa: F401
     curve_network,
     device,
+    gaussian_particles,
     point_cloud,
     sparse_volume_grid,
     surface_mesh,

@@ -279,15 +279,20 @@ class FrameGraph:
         if direct:
             color = direct_target
 
+        last = [r for r in shown if r.blended_last]  # (in every mode: see renderer.py)
+        see_through -= {id(r) for r in last}
         if mode == "none":
             see_through = set()
-        opaque = [r for r in shown if id(r) not in see_through]
+        opaque = [r for r in shown if id(r) not in see_through and not r.blended_last]
         opaque = self.point_batches.apply(opaque)  # batches after the individual draws
         eye = scene.camera.position
-        transparent = sorted(
-            (r for r in shown if id(r) in see_through),
-            key=lambda r: -float(np.linalg.norm(np.mean(r.structure.bounding_box(), 0) - eye)),
-        )
+
+        def back_to_front(renderers):
+            return sorted(renderers, key=lambda r: -float(np.linalg.norm(
+                np.mean(r.structure.bounding_box(), 0) - eye)))
+
+        transparent = back_to_front(r for r in shown if id(r) in see_through)
+        last = back_to_front(last)
         # 'pretty': the ground, translucent render images and drawn slice planes are peeled
         # with the structures.
         peel = mode == "pretty" and (bool(transparent) or (
@@ -318,7 +323,7 @@ class FrameGraph:
             self.slice_plane_widgets.draw(handles, rpass, frame)
         if draw_scene and not peel:
             self.slice_plane_renderer.draw(rpass, frame)
-        for r in [] if peel else transparent:  # 'simple': sorted back to front
+        for r in [] if peel else transparent + last:  # 'simple': sorted back to front
             r.draw_with_drawers("transparent", rpass, frame)
         rpass.end()
         for start in frame.after_draws:
@@ -331,6 +336,15 @@ class FrameGraph:
                                      self.camera_uniform, self.slice_plane_array.buffer,
                                      layers, read_back=then is not None and ui is None)
             self.peel.finish(encoder, color_view)  # (never direct: see above)
+            if last:  # over the peeled layers, behind the opaque scene
+                rpass = encoder.begin_render_pass(
+                    color_attachments=[{"view": color_view, "load_op": "load",
+                                        "store_op": "store"}],
+                    depth_stencil_attachment={"view": depth_view, "depth_load_op": "load",
+                                              "depth_store_op": "store"})
+                for r in last:
+                    r.draw_with_drawers("transparent", rpass, frame)
+                rpass.end()
         occlusion = None
         if ssao:
             occlusion = self.ssao.encode(encoder, frame, depth)

@@ -232,5 +232,21 @@ TRIANGLE_CULL = UniformLayout(
     ],
 )
 
+# One Gaussian particles structure's splats (render/gaussian_particles.py).
+GAUSSIAN = UniformLayout(
+    "GaussianUniforms",
+    [
+        ("model", "mat4x4f"),  # object space -> world space
+        ("camera_object", "vec4f"),  # the eye in object space (SH view directions)
+        ("alpha", "f32"),  # the structure's transparency, times every opacity
+        ("eps2d", "f32"),  # pixels^2 added to the 2D covariance's diagonal
+        ("near_plane", "f32"),  # view depths a center must lie between to be drawn
+        ("far_plane", "f32"),
+        ("radius_clip", "f32"),  # Gaussians of at most this 3-sigma radius (px) are skipped
+        ("antialiased", "u32"),  # 1: opacity times sqrt(det / dilated det) (gsplat's)
+        ("slice_ignore_mask", "u32"),
+    ],
+)
+
 ALL_LAYOUTS = (CAMERA, SLICE_PLANE, SLICE_PLANE_DRAW, STRUCTURE, QUANTITY, GROUND, COMPOSITE,
-               SSAO, VECTOR, RENDER_IMAGE, SPLAT, TRIANGLE_CULL)
+               SSAO, VECTOR, RENDER_IMAGE, SPLAT, TRIANGLE_CULL, GAUSSIAN)

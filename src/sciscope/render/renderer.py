@@ -77,6 +77,10 @@ class StructureRenderer:
     #: location -> code of the elements a transparency quantity may live on; the shader's
     #: ALPHA_LOCATION override is that code + 1 (0: no transparency quantity drawn)
     alpha_location_codes: dict[str, int] = {}
+    #: drawn after every other draw of the scene (after the peeled layers in 'pretty'),
+    #: blended, in every transparency mode and never peeled or drawn opaque (splats that
+    #: sort and blend themselves: render/gaussian_particles.py)
+    blended_last: bool = False
 
     def __init__(self, frame: FrameContext, structure: Structure):
         self.device: wgpu.GPUDevice = frame.device
