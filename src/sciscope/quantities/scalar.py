@@ -31,6 +31,10 @@ class ScalarOptions(Options):
     missing_color: tuple[float, float, float] = option(
         (0.6, 0.6, 0.6), doc="color of NaN values (they are left out of the range)"
     )
+    onscreen_colorbar_enabled: bool = option(
+        False, doc="a colorbar of the colormap and range drawn over the scene in the window")
+    onscreen_colorbar_location: tuple[float, float] = option(
+        (-1.0, -1.0), doc="top-left corner of the colorbar in pixels; (-1, -1): automatic")
 
 
 class ScalarQuantity(Quantity):
@@ -48,6 +52,8 @@ class ScalarQuantity(Quantity):
         "isoline_darkness",
         "isoline_contour_thickness",
         "missing_color",
+        "onscreen_colorbar_enabled",
+        "onscreen_colorbar_location",
     )
 
     def _configure(self, kwargs: dict[str, Any], where: str) -> bool | None:
@@ -170,6 +176,37 @@ class ScalarQuantity(Quantity):
         from ..core.validation import check_color
 
         self.options.set("missing_color", check_color("missing_color", color))
+
+    def set_onscreen_colorbar_enabled(self, enabled: bool) -> None:
+        """Show a colorbar (this quantity's colormap, its range and five value labels)
+        over the scene in the window while the quantity is shown. It is part of the UI:
+        screenshots show it only with ``include_UI=True``, as in polyscope, where it is
+        drawn by imgui too."""
+        self.options.set("onscreen_colorbar_enabled",
+                         check_bool("onscreen_colorbar_enabled", enabled))
+
+    def get_onscreen_colorbar_enabled(self) -> bool:
+        return bool(self.options.onscreen_colorbar_enabled)
+
+    def set_onscreen_colorbar_location(self, location) -> None:
+        """Where the colorbar's top-left corner goes, in pixels from the window's top-left
+        corner (UI units). (-1, -1), the default, places it automatically: at the top
+        right, left of what the UI shows there, bars of several quantities side by side.
+
+        Raises
+        ------
+        ValueError
+            Unless ``location`` is two finite numbers, each >= 0 or both -1.
+        """
+        arr = as_array("onscreen_colorbar_location", location, (2,), np.float64)
+        x, y = float(arr[0]), float(arr[1])
+        if (x, y) != (-1.0, -1.0) and (x < 0.0 or y < 0.0):
+            raise ValueError("'onscreen_colorbar_location' must be (x, y) pixels >= 0, or "
+                             f"(-1, -1) for automatic placement, got {(x, y)}")
+        self.options.set("onscreen_colorbar_location", (x, y))
+
+    def get_onscreen_colorbar_location(self) -> tuple[float, float]:
+        return self.options.onscreen_colorbar_location
 
     def update_values(self, values: Any) -> None:
         """Replace the values in place (same element count); keeps the range."""

@@ -21,6 +21,7 @@ from imgui_bundle import imgui
 
 from ..app import window
 from .base import MARGIN, left_width
+from .colorbar_overlay import ColorbarOverlay
 from .gizmo import draw_gizmos, gizmo_wants_pointer
 from .image_windows import ImageWindows
 from .input import InputBridge
@@ -82,6 +83,7 @@ class ImguiLayer:
         self.structure_panel = StructurePanel()
         self.selection_panel = SelectionPanel()
         self.image_windows = ImageWindows(self.pass_)
+        self.colorbars = ColorbarOverlay()
         self.canvas: Any = None
         self.frame_open = False
         self.window_frame = False  # between the window's begin_frame and end_frame
@@ -262,6 +264,10 @@ class ImguiLayer:
             except Exception:
                 log.exception("sciscope image windows failed")
                 imgui.internal.error_recovery_try_to_recover_state(self._recovery)
+            try:
+                self.colorbars.draw(self._colorbar_top())
+            except Exception:
+                log.exception("sciscope on-screen colorbars failed")
         self._place_new_user_windows()
         imgui.internal.error_recovery_store_state(self._recovery)
         try:
@@ -274,6 +280,13 @@ class ImguiLayer:
         self.frame_open = False
         self.draw_data = imgui.get_draw_data()
         self._from_window = self.window_frame
+
+    def _colorbar_top(self) -> float:
+        """Automatic colorbars start under the user callback's window when it is shown at
+        the top right."""
+        if ui_options.user_gui_is_on_right_side and self._user_window_bottom > 0.0:
+            return self._user_window_bottom + MARGIN
+        return MARGIN
 
     def _place_new_user_windows(self) -> None:
         """Move the user's new windows that imgui put at its default spot (over the left

@@ -4,7 +4,8 @@ A field ``name`` of ``owner.options`` gets a widget when ``owner`` has ``set_<na
 widget reads the current value from the options object and hands a new value to that
 setter, so validation runs exactly as for a script (there is no UI copy of any value).
 The widget kind follows the value: bool -> checkbox, number -> drag (slider when the field
-declares a ``range``), 3/4 floats named like a color -> color edit, two floats -> range,
+declares a ``range``), 3/4 floats named like a color -> color edit, two floats -> range
+(a ``*location``: an x, y pair),
 enum strings -> combo over the field's ``choices`` or its ``Literal`` alias.
 """
 
@@ -160,6 +161,11 @@ def draw_field(owner: Any, field: dataclasses.Field, setter: Callable[..., Any])
             imgui.label_text(label, value)
     elif isinstance(value, tuple) and len(value) in (3, 4) and "color" in name:
         draw_color(label, value, lambda c: apply(key, setter, c))
+    elif isinstance(value, tuple) and len(value) == 2 and name.endswith("location"):
+        changed, xy = imgui.drag_float2(label, [float(value[0]), float(value[1])], 1.0,
+                                        -1.0, 1e5, "%.0f")
+        if changed:  # a drag below 0 asks for automatic placement
+            apply(key, setter, (-1.0, -1.0) if min(xy) < 0 else (xy[0], xy[1]))
     elif isinstance(value, tuple) and len(value) == 2:
         lo, hi = float(value[0]), float(value[1])
         speed = max(abs(hi - lo), 1e-6) * 0.005
