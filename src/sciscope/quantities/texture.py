@@ -152,7 +152,7 @@ class TextureColorQuantity(_TextureMapped, ColorQuantity):
     ``values`` holds the texels as (H * W, 4) RGBA rows; ``image`` is the (H, W, 4) view.
     """
 
-    _KWARG_SETTERS = ("filter_mode",)
+    _KWARG_SETTERS = ("filter_mode", "is_premultiplied")
     options_class = TextureColorOptions
 
     def __init__(self, structure, name: str, values: Any, param: ParameterizationQuantity,
@@ -176,8 +176,8 @@ class TextureColorQuantity(_TextureMapped, ColorQuantity):
                 f"'values' must have {self.image_shape[0]} x {self.image_shape[1]} pixels, "
                 f"got {img.shape[0]} x {img.shape[1]}"
             )
-        self.values = normalize_colors(img.reshape(-1, img.shape[2]), img.shape[0] * img.shape[1])
-        self.values.setflags(write=False)
+        self._set_colors(normalize_colors(img.reshape(-1, img.shape[2]),
+                                          img.shape[0] * img.shape[1]))
         self.has_alpha = img.shape[2] == 4
         self.data_version += 1
 
