@@ -74,14 +74,15 @@ def set_view_camera_parameters(params: CameraParameters) -> None:
 # --- floating images (polyscope's floating quantities) -----------------------------------
 def add_scalar_image_quantity(name: str, values: Any, **options: Any):
     """(H, W) scalar image on no structure. Options: ``enabled``, ``image_origin``
-    ('upper_left' or 'lower_left'), ``datatype``, ``cmap``, ``vminmax``, ``show_fullscreen``."""
+    ('upper_left' or 'lower_left'), ``datatype``, ``cmap``, ``vminmax``, ``show_fullscreen``,
+    ``show_in_imgui_window``, ``transparency`` (of the fullscreen image)."""
     return make_image_quantity(floating_images, "scalar", name, values,
                                "add_scalar_image_quantity", options)
 
 
 def add_color_image_quantity(name: str, values: Any, **options: Any):
     """(H, W, 3) color image on no structure. Options: ``enabled``, ``image_origin``,
-    ``is_premultiplied``, ``show_fullscreen``."""
+    ``is_premultiplied``, ``show_fullscreen``, ``show_in_imgui_window``, ``transparency``."""
     return make_image_quantity(floating_images, "color", name, values,
                                "add_color_image_quantity", options)
 

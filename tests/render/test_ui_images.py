@@ -93,15 +93,28 @@ def test_disabled_and_scalar_images():
     assert _counts(img) == (0, 0)
 
 
-def test_camera_view_image_gets_a_window():
+def test_camera_view_image_gets_a_window_when_asked():
     ps.set_window_size(W, H)
     params = ps.CameraParameters(ps.CameraIntrinsics(fov_vertical_deg=60, aspect=1.0),
                                  ps.CameraExtrinsics(root=(0, 0, 3), look_dir=(0, 0, -1),
                                                      up_dir=(0, 1, 0)))
     cam = ps.register_camera_view("cam", params)
-    cam.add_color_image_quantity("photo", _half_image(), enabled=True)
+    q = cam.add_color_image_quantity("photo", _half_image(), enabled=True)
+    ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)
+    assert _rect("photo##cam") is None  # camera views show images on their frustum
+    q.set_show_in_imgui_window(True)
     ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)
     assert _rect("photo##cam") is not None
+
+
+def test_show_in_imgui_window_off_hides_the_window():
+    ps.set_window_size(W, H)
+    ps.set_background_color((1.0, 1.0, 1.0))
+    q = ps.add_color_image_quantity("halves", _half_image(), enabled=True,
+                                    show_in_imgui_window=False)
+    img = ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)
+    assert _rect("halves") is None and _counts(img) == (0, 0)
+    assert not q.get_show_in_imgui_window()
 
 
 def test_scene_reset_clears_floating_images():

@@ -14,9 +14,9 @@ import numpy as np
 
 from ..core.colormaps import colormap_table
 from ..core.options import option
-from ..core.validation import as_array, check_enum, check_name
+from ..core.validation import as_array, check_bool, check_enum, check_name, check_number
 from .base import Quantity
-from .color import ColorOptions, normalize_colors
+from .color import ColorOptions, normalize_colors, unpremultiply
 from .scalar import ScalarOptions, ScalarQuantity
 
 ImageOrigin = Literal["upper_left", "lower_left"]
@@ -25,11 +25,26 @@ ImageOrigin = Literal["upper_left", "lower_left"]
 @dataclass
 class ImageOptions(ScalarOptions):
     show_fullscreen: bool = option(False, doc="fill the window with the image")
+    show_in_imgui_window: bool = option(True, doc="shown in a UI window of its own")
+    show_in_camera_billboard: bool = option(
+        False, doc="camera views: drawn on the image plane of the frustum")
+    transparency: float = option(1.0, doc="opacity of the fullscreen and billboard image",
+                                 range=(0.0, 1.0))
 
 
 @dataclass
 class ColorImageOptions(ColorOptions):
     show_fullscreen: bool = option(False, doc="fill the window with the image")
+    show_in_imgui_window: bool = option(True, doc="shown in a UI window of its own")
+    show_in_camera_billboard: bool = option(
+        False, doc="camera views: drawn on the image plane of the frustum")
+    transparency: float = option(1.0, doc="opacity of the fullscreen and billboard image",
+                                 range=(0.0, 1.0))
+
+
+#: keyword options every image kind takes (render images: their own, render_image.py)
+_IMAGE_SETTERS = ("show_fullscreen", "show_in_imgui_window", "show_in_camera_billboard",
+                  "transparency")
 
 
 def _origin(image_origin: str) -> str:
@@ -41,17 +56,55 @@ def _to_top_first(arr: np.ndarray, origin: str) -> np.ndarray:
     return np.ascontiguousarray(arr[::-1]) if origin == "lower_left" else arr
 
 
+def _on_camera_view(host) -> bool:
+    return getattr(host, "type_name", None) == "Camera View"
+
+
 class _ImageMixin:
     kind_suffix = "image"
     dominant = False
 
-    def set_show_fullscreen(self, val: bool) -> None:
-        from ..core.validation import check_bool
+    def _image_defaults(self) -> None:
+        """Camera views show their images on the frustum rather than in a window."""
+        if _on_camera_view(self.structure) and not getattr(self, "render_image", False):
+            self.options.set("show_in_camera_billboard", True, user=False)
+            self.options.set("show_in_imgui_window", False, user=False)
 
-        self.options.set("show_fullscreen", check_bool("val", val))
+    def set_show_fullscreen(self, val: bool) -> None:
+        """Draw the image over the whole window (stretched to it, blended with
+        ``transparency``). Turning it on for an enabled image disables the other enabled
+        images shown fullscreen, as in polyscope."""
+        val = check_bool("val", val)
+        if val and self.is_enabled():
+            _disable_other_fullscreen(self)
+        self.options.set("show_fullscreen", val)
 
     def get_show_fullscreen(self) -> bool:
         return bool(self.options.show_fullscreen)
+
+    def set_show_in_imgui_window(self, val: bool) -> None:
+        """Show the image in a UI window of its own (default: on, off for camera views)."""
+        self.options.set("show_in_imgui_window", check_bool("val", val))
+
+    def get_show_in_imgui_window(self) -> bool:
+        return bool(self.options.show_in_imgui_window)
+
+    def set_show_in_camera_billboard(self, val: bool) -> None:
+        """Draw the image on the image rectangle of its camera view's frustum (default on
+        for camera views). Other structures have no frustum: the value stays False."""
+        val = check_bool("val", val)
+        self.options.set("show_in_camera_billboard", val and _on_camera_view(self.structure))
+
+    def get_show_in_camera_billboard(self) -> bool:
+        return bool(self.options.show_in_camera_billboard)
+
+    def set_transparency(self, val: float) -> None:
+        """Opacity in [0, 1] of the fullscreen and billboard image (the UI window shows
+        the image opaque)."""
+        self.options.set("transparency", check_number("val", val, low=0.0, high=1.0))
+
+    def get_transparency(self) -> float:
+        return float(self.options.transparency)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -64,7 +117,7 @@ class ScalarImageQuantity(_ImageMixin, ScalarQuantity):
 
     kind = "scalar_image"
     options_class = ImageOptions
-    _KWARG_SETTERS = ScalarQuantity._KWARG_SETTERS + ("show_fullscreen",)
+    _KWARG_SETTERS = ScalarQuantity._KWARG_SETTERS + _IMAGE_SETTERS
 
     def __init__(self, structure, name: str, values: Any, image_origin: str = "upper_left",
                  datatype: str = "standard"):
@@ -74,6 +127,7 @@ class ScalarImageQuantity(_ImageMixin, ScalarQuantity):
         img = _to_top_first(img, origin)
         super().__init__(structure, name, img.reshape(-1), "image", img.size, datatype)
         self.image_origin = origin
+        self._image_defaults()
 
     def to_rgba(self) -> np.ndarray:
         """(H, W, 4) float32 RGBA in [0, 1] (sRGB), row 0 at the top: the image as shown."""
@@ -93,7 +147,7 @@ class ColorImageQuantity(_ImageMixin, Quantity):
 
     kind = "color_image"
     options_class = ColorImageOptions
-    _KWARG_SETTERS = ("show_fullscreen",)
+    _KWARG_SETTERS = ("is_premultiplied",) + _IMAGE_SETTERS
 
     def __init__(self, structure, name: str, values: Any, channels: int,
                  image_origin: str = "upper_left", is_premultiplied: bool = False):
@@ -107,15 +161,20 @@ class ColorImageQuantity(_ImageMixin, Quantity):
         self.values.setflags(write=False)
         self.image_origin = origin
         self.has_alpha = channels == 4
-        self.is_premultiplied = bool(is_premultiplied)
+        self.is_premultiplied = check_bool("is_premultiplied", is_premultiplied)
+        self._image_defaults()
+
+    def set_is_premultiplied(self, val: bool) -> None:
+        """Whether the RGB of the pixels was already multiplied by their alpha (divided
+        by it for display; RGB images, alpha 1, look the same either way)."""
+        self.is_premultiplied = check_bool("is_premultiplied", val)
+
+    def get_is_premultiplied(self) -> bool:
+        return self.is_premultiplied
 
     def to_rgba(self) -> np.ndarray:
         """(H, W, 4) float32 RGBA in [0, 1], row 0 at the top, straight (not premultiplied)."""
-        out = self.values.copy()
-        if self.is_premultiplied:
-            a = np.maximum(out[..., 3:], 1e-8)
-            out[..., :3] = np.where(out[..., 3:] > 0, out[..., :3] / a, 0.0)
-        return out
+        return unpremultiply(self.values) if self.is_premultiplied else self.values.copy()
 
 
 def make_image_quantity(host, kind: str, name: str, values: Any, where: str,
@@ -126,10 +185,24 @@ def make_image_quantity(host, kind: str, name: str, values: Any, where: str,
     if kind == "scalar":
         q = ScalarImageQuantity(host, name, values, origin, options.pop("datatype", "standard"))
     else:
-        prem = options.pop("is_premultiplied", False)
-        q = ColorImageQuantity(host, name, values, 3 if kind == "color" else 4, origin, prem)
+        q = ColorImageQuantity(host, name, values, 3 if kind == "color" else 4, origin)
     enabled = q._configure(options, where)
     return host._attach(q, enabled)
+
+
+def _shown_hosts():
+    """Floating images, then every registered structure."""
+    from ..core.scene import scene
+
+    return [floating_images, *scene.registry]
+
+
+def _disable_other_fullscreen(keep: Quantity) -> None:
+    for host in _shown_hosts():
+        for q in host.quantities.values():
+            if q is not keep and isinstance(q, _ImageMixin) and q.is_enabled() and \
+                    q.options.show_fullscreen and not getattr(q, "render_image", False):
+                q.set_enabled(False)
 
 
 class FloatingImages:

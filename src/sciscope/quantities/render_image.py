@@ -17,6 +17,7 @@ from ..core.materials import check_material
 from ..core.options import option
 from ..core.validation import as_array, check_color, check_number
 from .image import ColorImageOptions, ColorImageQuantity, ImageOptions, ScalarImageQuantity
+from .scalar import ScalarQuantity
 
 _RENDER_SETTERS = ("material", "transparency", "allow_fullscreen_compositing")
 
@@ -92,7 +93,7 @@ class _RenderImageMixin:
 class ScalarRenderImageQuantity(_RenderImageMixin, ScalarImageQuantity):
     kind = "scalar_render_image"
     options_class = RenderScalarOptions
-    _KWARG_SETTERS = ScalarImageQuantity._KWARG_SETTERS + _RENDER_SETTERS
+    _KWARG_SETTERS = ScalarQuantity._KWARG_SETTERS + ("show_fullscreen",) + _RENDER_SETTERS
 
     def __init__(self, host, name, depth, normals, values, image_origin="upper_left",
                  datatype="standard"):
@@ -103,7 +104,7 @@ class ScalarRenderImageQuantity(_RenderImageMixin, ScalarImageQuantity):
 class ColorRenderImageQuantity(_RenderImageMixin, ColorImageQuantity):
     kind = "color_render_image"
     options_class = RenderColorOptions
-    _KWARG_SETTERS = ColorImageQuantity._KWARG_SETTERS + _RENDER_SETTERS
+    _KWARG_SETTERS = ("show_fullscreen",) + _RENDER_SETTERS
 
     def __init__(self, host, name, depth, normals, values, channels=3,
                  image_origin="upper_left", is_premultiplied=False, lit=True):
@@ -116,7 +117,9 @@ class DepthRenderImageQuantity(ColorRenderImageQuantity):
     """Geometry only: depth (+ normals) shaded in one color."""
 
     kind = "depth_render_image"
-    _KWARG_SETTERS = ColorRenderImageQuantity._KWARG_SETTERS + ("color",)
+    # polyscope's depth images take the color options too; with one flat color,
+    # is_premultiplied is stored and changes nothing.
+    _KWARG_SETTERS = ColorRenderImageQuantity._KWARG_SETTERS + ("color", "is_premultiplied")
 
     def __init__(self, host, name, depth, normals, image_origin="upper_left"):
         d = as_array("depth_values", depth, (None, None), np.float32, finite=False)

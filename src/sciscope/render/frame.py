@@ -21,6 +21,7 @@ from .drawer import sync_drawers
 from .gpu_timer import GpuTimer
 from .ground import GroundRenderer
 from .ground_effects import GroundEffects
+from .image_quad import ImageQuadPass
 from .layout import CAMERA
 from .peel import PeelPass
 from .pick import PickPass, PickSample
@@ -101,6 +102,7 @@ class FrameGraph:
         self.ground_effects = GroundEffects(device, shared, self.slice_plane_array.buffer)
         self.ground = GroundRenderer(device, shared, self.ground_effects)
         self.render_images = RenderImagePass(device, shared)
+        self.image_quads = ImageQuadPass(device, shared)
         self.composite = CompositePass(device)
         self.ssao = SSAOPass(device)
         self.pick_pass = PickPass(device)
@@ -271,8 +273,9 @@ class FrameGraph:
         # (batched clouds are opaque: point_batch.batchable)
         batched = self.point_batches.taken
         see_through = {id(r) for r in shown if id(r) not in batched and r.is_transparent()}
-        if direct and (see_through or
-                       (draw_scene and self.render_images.any_translucent(scene))):
+        images_blend = draw_scene and (self.render_images.any_translucent(scene)
+                                       or self.image_quads.any_translucent(scene))
+        if direct and (see_through or images_blend):
             # Blended over the 8-bit output they would differ from the composite's blend
             # (and 'none' draws translucent structures opaque with their alpha).
             direct, frame.color_format = False, HDR_FORMAT
@@ -295,8 +298,7 @@ class FrameGraph:
         last = back_to_front(last)
         # 'pretty': the ground, translucent render images and drawn slice planes are peeled
         # with the structures.
-        peel = mode == "pretty" and (bool(transparent) or (
-            draw_scene and self.render_images.any_translucent(scene)))
+        peel = mode == "pretty" and (bool(transparent) or images_blend)
 
         encoder = self.device.create_command_encoder(label="frame")
         self.gpu_timer.begin(encoder)
@@ -315,6 +317,7 @@ class FrameGraph:
         draw_renderers(opaque, "opaque", rpass, frame, self.bundles)
         if draw_scene:
             self.render_images.draw(rpass, frame, "opaque")
+            self.image_quads.draw(rpass, frame, "opaque")
         if draw_ground and not peel:
             self.ground.draw(rpass, frame)
         if draw_scene and not peel:  # after the ground, which writes no depth
@@ -325,11 +328,14 @@ class FrameGraph:
             self.slice_plane_renderer.draw(rpass, frame)
         for r in [] if peel else transparent + last:  # 'simple': sorted back to front
             r.draw_with_drawers("transparent", rpass, frame)
+        if draw_scene and not peel:  # fullscreen images blend over everything else
+            self.image_quads.draw(rpass, frame, "translucent")
         rpass.end()
         for start in frame.after_draws:
             start()
         if peel:
-            layers = ([self.render_images, self.slice_plane_renderer] if draw_scene else []) + \
+            layers = ([self.render_images, self.image_quads, self.slice_plane_renderer]
+                      if draw_scene else []) + \
                 ([self.ground] if draw_ground else [])
             encoder = self.peel.peel(encoder, self._submit, frame, transparent,
                                      int(scene.options.transparency_render_passes), depth,

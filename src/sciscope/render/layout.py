@@ -201,6 +201,18 @@ RENDER_IMAGE = UniformLayout(
     ],
 )
 
+# An image quantity drawn as a quad: fullscreen or a camera view billboard
+# (render/image_quad.py).
+IMAGE_QUAD = UniformLayout(
+    "ImageQuadUniforms",
+    [
+        ("corners", "mat4x4f"),  # columns: UL, UR, LL, LR (world points, or NDC fullscreen)
+        ("image_size", "vec2f"),  # width, height in pixels
+        ("alpha", "f32"),
+        ("fullscreen", "u32"),
+    ],
+)
+
 # One splatted structure's compute dispatch and resolve (render/splat.py).
 SPLAT = UniformLayout(
     "SplatUniforms",
@@ -249,4 +261,4 @@ GAUSSIAN = UniformLayout(
 )
 
 ALL_LAYOUTS = (CAMERA, SLICE_PLANE, SLICE_PLANE_DRAW, STRUCTURE, QUANTITY, GROUND, COMPOSITE,
-               SSAO, VECTOR, RENDER_IMAGE, SPLAT, TRIANGLE_CULL, GAUSSIAN)
+               SSAO, VECTOR, RENDER_IMAGE, IMAGE_QUAD, SPLAT, TRIANGLE_CULL, GAUSSIAN)

@@ -25,7 +25,8 @@ class ImageQuantityMethods:
         """Add (or replace) an (H, W) scalar image, shown through a colormap.
 
         ``image_origin`` ('upper_left' or 'lower_left') says where row 0 lies. Options:
-        ``enabled``, ``cmap``, ``vminmax``, ``show_fullscreen``, isolines...
+        ``enabled``, ``cmap``, ``vminmax``, ``show_fullscreen``, ``show_in_imgui_window``,
+        ``show_in_camera_billboard`` (camera views), ``transparency``, isolines...
 
         Raises
         ------
@@ -40,7 +41,9 @@ class ImageQuantityMethods:
                                  image_origin: str = "upper_left", **options: Any):
         """Add (or replace) an (H, W, 3) color image (floats in [0, 1] or uint8).
 
-        Options: ``enabled``, ``is_premultiplied``, ``show_fullscreen``.
+        Options: ``enabled``, ``is_premultiplied``, ``show_fullscreen``,
+        ``show_in_imgui_window``, ``show_in_camera_billboard`` (camera views: on by
+        default, the window off), ``transparency``.
         """
         options = {**options, "image_origin": image_origin}
         return make_image_quantity(self, "color", name, values,

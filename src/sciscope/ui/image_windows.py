@@ -1,4 +1,5 @@
-"""Floating image windows: every enabled image quantity shown in an imgui window of its own.
+"""Floating image windows: every enabled image quantity whose ``show_in_imgui_window`` is on
+(the default, except on camera views) shown in an imgui window of its own.
 
 Image quantities (floating ones and those of any structure) give their pixels through
 ``to_rgba()``; each one is uploaded once into an ``rgba8unorm`` texture registered with the
@@ -21,15 +22,16 @@ INITIAL_WIDTH = 260.0  # a new image window's width in UI units (the user may re
 
 
 def image_quantities() -> list[tuple[str, Any]]:
-    """(window title, quantity) of every enabled image quantity, floating ones first."""
+    """(window title, quantity) of every enabled image quantity shown in a window,
+    floating ones first."""
     found = []
     kinds = (ScalarImageQuantity, ColorImageQuantity)
     for q in floating_images.quantities.values():
-        if isinstance(q, kinds) and q.is_enabled():
+        if isinstance(q, kinds) and q.is_enabled() and q.options.show_in_imgui_window:
             found.append((q.name, q))
     for structure in scene.registry:
         for q in structure.quantities.values():
-            if isinstance(q, kinds) and q.is_enabled():
+            if isinstance(q, kinds) and q.is_enabled() and q.options.show_in_imgui_window:
                 found.append((_title(q, structure), q))
     return found
 
