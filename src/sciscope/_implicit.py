@@ -58,11 +58,13 @@ from .structures.camera_view import CameraView
 # (value, relative) defaults of polyscope's ImplicitRenderOpts
 _SCALED = {"miss_dist": 20.0, "hit_dist": 1e-4, "step_size": 1e-2}
 
+# (make_render_image takes is_premultiplied and the scalar's *_relative flags itself)
 _QUANTITY_KWARGS = {
     "depth": DepthRenderImageQuantity._KWARG_SETTERS,
-    "color": ColorRenderImageQuantity._KWARG_SETTERS,
-    "raw_color": ColorRenderImageQuantity._KWARG_SETTERS,
-    "scalar": ScalarRenderImageQuantity._KWARG_SETTERS + ("datatype",),
+    "color": ColorRenderImageQuantity._KWARG_SETTERS + ("is_premultiplied",),
+    "raw_color": ColorRenderImageQuantity._KWARG_SETTERS + ("is_premultiplied",),
+    "scalar": ScalarRenderImageQuantity._KWARG_SETTERS
+    + ("datatype", "isoline_period_relative", "isoline_width_relative"),
 }
 
 

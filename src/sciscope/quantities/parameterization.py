@@ -300,8 +300,15 @@ class PointParameterizationQuantity(ParameterizationQuantity):
     Points have no faces: no island labels ('checker_islands') and no seams.
     """
 
-    _KWARG_SETTERS = tuple(k for k in ParameterizationQuantity._KWARG_SETTERS
-                           if k != "island_labels")
+    _KWARG_SETTERS = ParameterizationQuantity._KWARG_SETTERS
+
+    def _configure(self, kwargs: dict[str, Any], where: str) -> bool | None:
+        # polyscope's keyword, named here so the error says what a point cloud lacks
+        if kwargs.get("create_curve_network_from_seams") is not None:
+            raise ValueError("'create_curve_network_from_seams': a point cloud "
+                             "parameterization has no seams")
+        kwargs.pop("create_curve_network_from_seams", None)
+        return super()._configure(kwargs, where)
 
     def set_island_labels(self, labels: Any) -> None:
         """Not available: island labels are per face and points have none."""
