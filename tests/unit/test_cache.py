@@ -9,7 +9,7 @@ from sciscope import _cache
 from sciscope.core import colormaps, materials
 from sciscope.core.matcap import render_matcap
 
-MEMOIZED = (materials._builtin_images, materials._builtin_srgb, colormaps.colormap_table)
+MEMOIZED = (materials._builtin_images, materials._builtin_srgb, colormaps._catalog_table)
 
 
 @pytest.fixture
@@ -77,9 +77,9 @@ def test_colormap_tables_come_back_from_the_cache(cache_dir):
     expected = np.asarray(Colormap("bids:viridis").lut(colormaps.LUT_SIZE), np.float32)
     assert np.array_equal(first, expected) and not first.flags.writeable
     entry.write_bytes(b"not an array")
-    colormaps.colormap_table.cache_clear()
+    colormaps._catalog_table.cache_clear()
     assert np.array_equal(colormaps.colormap_table("viridis"), expected)  # rebuilt
-    colormaps.colormap_table.cache_clear()
+    colormaps._catalog_table.cache_clear()
     other = colormaps.colormap_table("cmocean:thermal")  # not a polyscope name
     assert other.shape == (colormaps.LUT_SIZE, 4)
     assert len(list(cache_dir.glob("colormap-*.npy"))) == 1

@@ -95,7 +95,10 @@ def test_image_quantities_belong_to_every_structure():
         assert s.dominant_quantity() is None  # images do not color the structure
         assert not ps.has_floating_quantity("c")
     titles = [t for t, _ in image_quantities()]
-    assert "c##Point Cloud/pc" in titles and "c##cam" in titles
+    # a camera view's image is drawn on its frustum, not in a window, until asked for
+    assert "c##Point Cloud/pc" in titles and "c##cam" not in titles
+    ps.get_camera_view("cam").get_quantity("c").set_show_in_imgui_window(True)
+    assert "c##cam" in [t for t, _ in image_quantities()]
     ps.remove_point_cloud("pc")
     assert "c##Point Cloud/pc" not in [t for t, _ in image_quantities()]
 
@@ -170,8 +173,8 @@ def test_point_parameterization_options_and_errors():
     assert pc.dominant_quantity() is q
     bad = [
         ({"viz_style": "checker_islands"}, ValueError, "checker_islands"),
-        ({"island_labels": np.zeros(3)}, TypeError, "island_labels"),
-        ({"create_curve_network_from_seams": "s"}, TypeError, "create_curve_network"),
+        ({"island_labels": np.zeros(3)}, ValueError, "island_labels"),
+        ({"create_curve_network_from_seams": "s"}, ValueError, "create_curve_network"),
         ({"viz_style": "stripes"}, ValueError, "viz_style"),
     ]
     for kwargs, err, match in bad:
