@@ -71,6 +71,13 @@ class Scene:
         groups, the enabled flag alone (no group lookups per structure)."""
         return self.is_visible if len(self.groups) else is_enabled
 
+    def visible_quantity_hosts(self) -> list:
+        """Visible structures that hold quantities. Asked several times a frame (render
+        images, image quads, colorbars), so the dict itself is tested, not a mapping view
+        made per structure."""
+        visible = self.visibility_rule()
+        return [s for s in self.registry if s._quantities and visible(s)]
+
     def extents(self) -> tuple[np.ndarray, np.ndarray, float]:
         """(bbox_low, bbox_high, length_scale), recomputed when structures changed."""
         if self.automatically_compute_scene_extents and \

@@ -36,14 +36,11 @@ def _is_image(q) -> bool:
 
 def shown_image_quads(scene) -> list[tuple]:
     """(quantity, 'fullscreen' | 'billboard') of every image drawn in the scene this frame."""
-    visible = scene.visibility_rule()
     found = []
     for q in floating_images.quantities.values():
         if _is_image(q) and q.is_enabled() and q.options.show_fullscreen:
             found.append((q, "fullscreen"))
-    for s in scene.registry:
-        if not s.quantities or not visible(s):
-            continue
+    for s in scene.visible_quantity_hosts():
         for q in s.quantities.values():
             if not (_is_image(q) and q.is_enabled()):
                 continue

@@ -30,8 +30,7 @@ SHADER = "render_image.wgsl"
 
 def shown_render_images(scene) -> list:
     """Enabled render images: floating ones, then those of visible structures."""
-    visible = scene.visibility_rule()
-    hosts = [floating_images] + [s for s in scene.registry if s.quantities and visible(s)]
+    hosts = [floating_images, *scene.visible_quantity_hosts()]
     return [q for host in hosts for q in host.quantities.values()
             if getattr(q, "render_image", False) and q.is_enabled()]
 

@@ -37,8 +37,7 @@ def _u32(rgba) -> int:
 
 def colorbar_quantities() -> list[ScalarQuantity]:
     """The shown scalar quantities whose on-screen colorbar is on, floating ones first."""
-    visible = scene.visibility_rule()
-    hosts = [floating_images] + [s for s in scene.registry if s.quantities and visible(s)]
+    hosts = [floating_images, *scene.visible_quantity_hosts()]
     return [q for host in hosts for q in host.quantities.values()
             if isinstance(q, ScalarQuantity) and q.is_enabled()
             and q.options.onscreen_colorbar_enabled]
