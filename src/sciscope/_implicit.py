@@ -190,9 +190,12 @@ def _render(kind: str, where: str, name: str, func: Any, extra: Any, mode: Any,
     if kind == "depth":
         return make_render_image(host, "depth", name, depth_img, normal_img, None, where, opts)
     if kind == "scalar":
-        values = np.full(len(depth), np.nan)
+        # Misses draw nothing; they take the hits' least value, which leaves the range as
+        # it is without the NaN that would warn of invalid data.
+        values = np.zeros(len(depth))
         if points.size:
             values[hit] = implicit.evaluate(extra_arg, extra, points)
+            values[~hit] = values[hit].min()
         return make_render_image(host, "scalar", name, depth_img, normal_img,
                                  values.reshape(shape), where, opts)
     colors = np.zeros((len(depth), 3))

@@ -94,7 +94,7 @@ def test_distances_are_relative_to_the_length_scale_unless_told(view):
     _check_depth(q.depth, _sphere_depth(EYE, rays))
 
 
-def test_color_scalar_and_raw_color_variants(view):
+def test_color_scalar_and_raw_color_variants(view, capsys):
     def red_left_blue_right(p):
         out = np.zeros((len(p), 3))
         out[p[:, 0] < 0, 0] = 1.0
@@ -110,8 +110,10 @@ def test_color_scalar_and_raw_color_variants(view):
 
     q = ps.render_implicit_surface_scalar("s", _sdf, lambda p: p[:, 0], "fixed_step",
                                           cmap="viridis", material="flat", enabled=True)
-    assert np.isnan(q.values.reshape(SIZE, SIZE)[2, 2])  # misses carry no value
     lo, hi = q.get_vminmax()
+    # misses carry the least value (drawn nowhere): no NaN to warn of, the range unchanged
+    assert q.values.reshape(SIZE, SIZE)[2, 2] == lo
+    assert "Invalid" not in capsys.readouterr().err
     assert -1.0 < lo < -0.8 and 0.8 < hi < 1.0  # the range of x over the visible hits
     vals = q.values.reshape(SIZE, SIZE)
     assert vals[C, C - 15] < -0.4 and vals[C, C + 15] > 0.4  # the scalar is x
