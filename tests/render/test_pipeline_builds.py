@@ -183,3 +183,44 @@ def test_a_new_mesh_starts_its_draw_pipeline_before_its_sync(offscreen_128, monk
     monkeypatch.setattr(device, "create_render_pipeline", create)
     assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 300
+
+
+def test_a_new_closed_mesh_starts_its_analysis_before_its_sync(offscreen_128, monkeypatch):
+    """A closed mesh whose first frame finds its hidden side (on a CPU adapter) learns
+    that it is closed and starts its pieces and its facing-out pipeline before its first
+    sync, so both run beside the sync's uploads; the frame still culls its hidden side."""
+    import trimesh
+
+    from sciscope.render import surface_mesh
+    from sciscope.render.device import on_a_gpu
+    from sciscope.render.surface_mesh import SurfaceMeshRenderer
+
+    if on_a_gpu(surface_mesh.SIDE_ANALYSIS_IN_BACKGROUND):
+        pytest.skip("GPU adapters find the hidden side on a worker, after the first frame")
+    shared = get_engine().frame_graph.shared
+    for key in [k for k in shared._pipelines if str(k[0]).startswith("surface_mesh.wgsl")]:
+        del shared._pipelines[key]
+    events = []
+    pieces, sync, asked = (surface_mesh.vertex_pieces_soon, SurfaceMeshRenderer.sync,
+                           type(shared).pipeline)
+
+    def pipeline(self, key, build, soon=False):
+        if str(key[0]).startswith("surface_mesh.wgsl") and not key[5] and soon:
+            events.append(("asked", key[2] if len(key) > 2 else None))
+        return asked(self, key, build, soon)
+
+    monkeypatch.setattr(surface_mesh, "vertex_pieces_soon",
+                        lambda *a: (events.append(("pieces",)), pieces(*a))[1])
+    monkeypatch.setattr(type(shared), "pipeline", pipeline)
+    monkeypatch.setattr(SurfaceMeshRenderer, "sync",
+                        lambda self, frame: (events.append(("sync",)), sync(self, frame))[1])
+    sphere = trimesh.creation.icosphere(subdivisions=5)  # 20,480 faces: analyzed
+    assert len(sphere.faces) >= surface_mesh.CULL_MIN_TRIANGLES
+    ps.register_surface_mesh("sphere", sphere.vertices, sphere.faces)
+    first = ps.screenshot_to_buffer(transparent_bg=False)
+    sync_at = events.index(("sync",))
+    assert events.index(("pieces",)) < sync_at, events
+    assert any(e[0] == "asked" for e in events[:sync_at]), events
+    renderer = get_engine().frame_graph.renderers[id(ps.get_surface_mesh("sphere"))]
+    assert renderer.stats["hidden_side_culls"] >= 1
+    assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))

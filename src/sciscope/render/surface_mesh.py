@@ -225,9 +225,12 @@ class SurfaceMeshRenderer(StructureRenderer):
         """Before the first sync: start the pipeline of the first frame's opaque draw, where
         the side it culls is known before the frame (see _first_side)."""
         cull = self._first_side(frame)
-        if cull is None or self.is_transparent():
+        if self.is_transparent():
             return
         self._matcap, self._matcap_baked = self._draw_matcap()  # (the constants read it)
+        if cull is None:
+            self._find_topology(frame)  # (the frame's analysis needs it first)
+            return
         constants = self.draw_constants("opaque", frame)
         vertex_input = INDEXED_INPUT if self._vertex_rate("opaque", constants) else None
         self.structure_pipeline("opaque", frame, constants, cull, vertex_input, soon=True)
@@ -442,14 +445,8 @@ class SurfaceMeshRenderer(StructureRenderer):
         new shape ``key``; sets ``_closed`` and ``_shape_key``."""
         mesh: SurfaceMesh = self.structure
         src = self._index_source
-        if self._closed[1] is None:
-            closed, pieces = is_closed(src), None
-            if closed:
-                # Both on workers while the orientation below sums the volumes: the
-                # pieces, and the pipeline most closed meshes draw with (facing out).
-                pieces = vertex_pieces_soon(src, mesh.vertices.shape[0])
-                self._start_opaque_pipeline(frame, "back")
-            self._closed = (src, closed, pieces)
+        if self._closed[1] is None:  # (else found before the mesh's first sync)
+            self._find_topology(frame)
         _, closed, pieces = self._closed
         # The terms come with the normals that smooth shading uploads anyway.
         terms = mesh.vertex_volume_terms() if closed and src is mesh.triangle_vertices and \
@@ -457,6 +454,17 @@ class SurfaceMeshRenderer(StructureRenderer):
         sign = hidden_side_sign(src, mesh.vertices, mesh.options.transform, closed, pieces,
                                 terms)[2]
         self._shape_key = (key, sign, mesh.bounding_box())
+
+    def _find_topology(self, frame) -> None:
+        """Whether the mesh is closed; for a closed one, start its connected pieces and the
+        pipeline most closed meshes draw with (facing out) on workers. A new mesh does this
+        before its first sync, so both run beside the sync's uploads."""
+        src = self._index_source
+        closed, pieces = is_closed(src), None
+        if closed:
+            pieces = vertex_pieces_soon(src, self.structure.vertices.shape[0])
+            self._start_opaque_pipeline(frame, "back")
+        self._closed = (src, closed, pieces)
 
     def _side_from_worker(self, key: tuple) -> bool:
         """Whether a worker's analysis of shape ``key`` is in (``_shape_key`` set); starts
