@@ -32,10 +32,16 @@ def register_gaussian_particles(name: str, enabled: bool | None = None,
     ValueError, TypeError
         A missing or malformed array, a negative scale, a bad option or an unknown keyword
         (also the view arguments polyscope sets: ``viewmats``, ``Ks``, ``width``,
-        ``height``, ``render_mode``); nothing is registered then.
+        ``height``, ``render_mode``), or an array bigger than one storage binding of
+        the device; nothing is registered then.
     """
-    return _register(GaussianParticles(name, enabled, transparency, subsample_factor,
-                                       **gaussian_particles_kwargs))
+    from .render.device import get_device
+    from .render.gaussian_particles import check_fits
+
+    particles = GaussianParticles(name, enabled, transparency, subsample_factor,
+                                  **gaussian_particles_kwargs)
+    check_fits(particles, get_device().device)  # before it is registered: never per frame
+    return _register(particles)
 
 
 get_gaussian_particles, has_gaussian_particles, remove_gaussian_particles = _getter(

@@ -165,3 +165,19 @@ def test_depth_tested_against_the_opaque_scene_in_every_mode(view, mode):
     g.remove()
     _gaussians([0, 0, 0.5], 0.1, RED, 0.9)  # in front: blended over it
     np.testing.assert_allclose(_image()[MID, MID], _over(RED, 0.9, plane_px / 255), atol=3)
+
+
+def test_arrays_over_one_storage_binding_are_refused_at_registration(view, monkeypatch):
+    """Refused by register_gaussian_particles, not by every frame: the scene keeps the
+    Gaussians it had and still draws."""
+    from sciscope.render import resources
+
+    _gaussians([0, 0, 0], 0.2, RED, 0.8)
+    before = _image()
+    monkeypatch.setattr(resources, "STORAGE_BINDING_LIMIT", 40 * 32)  # 40 covariances
+    with pytest.raises(ValueError, match="more than this GPU binds at once"):
+        _gaussians(np.zeros((41, 3)), 0.2, RED, 0.8, name="big")
+    assert not ps.has_gaussian_particles("big")
+    _gaussians(np.zeros((40, 3)), 0.2, RED, 0.8, name="fits")
+    ps.remove_gaussian_particles("fits")
+    np.testing.assert_array_equal(_image(), before)

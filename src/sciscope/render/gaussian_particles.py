@@ -37,6 +37,20 @@ def back_to_front(means: np.ndarray, view_from_object: np.ndarray) -> np.ndarray
     return np.argsort(z).astype(np.uint32)
 
 
+def check_fits(gp: GaussianParticles, device: wgpu.GPUDevice) -> None:
+    """Raise ValueError where one of the arrays the draw binds (means with opacities, the
+    covariances, the colors) is bigger than one storage binding of ``device``."""
+    n = gp.n_particles()
+    limit = storage_binding_limit(device)
+    for label, nbytes in (("means", 16 * n), ("covariances", 32 * n),
+                          ("colors", 4 * gp.colors.size)):
+        if nbytes > limit:
+            raise ValueError(
+                f"Gaussian particles '{gp.name}': the {label} of {n:,} Gaussians take "
+                f"{nbytes:,} bytes, more than this GPU binds at once ({limit:,}); "
+                "register fewer Gaussians or a lower sh_degree")
+
+
 @register_renderer(GaussianParticles)
 class GaussianParticlesRenderer(StructureRenderer):
     shader = "gaussian_particles.wgsl"
@@ -101,14 +115,7 @@ class GaussianParticlesRenderer(StructureRenderer):
         covariances = np.zeros((n, 8), np.float32)
         covariances[:, :6] = gp.covariances
         colors = gp.colors.reshape(n, -1)
-        limit = storage_binding_limit(self.device)
-        for label, arr in (("means", centers), ("covariances", covariances),
-                           ("colors", colors)):
-            if arr.nbytes > limit:
-                raise ValueError(
-                    f"Gaussian particles '{gp.name}': the {label} of {n:,} Gaussians take "
-                    f"{arr.nbytes:,} bytes, more than this GPU binds at once ({limit:,}); "
-                    "register fewer Gaussians or a lower sh_degree")
+        check_fits(gp, self.device)
         name = gp.name
         self.centers = write_storage(self.device, self.centers, centers, f"{name} centers")
         self.covariances = write_storage(self.device, self.covariances, covariances,
