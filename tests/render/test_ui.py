@@ -355,3 +355,66 @@ def test_window_clicks_reach_the_panel(xvfb_display, tmp_path):  # noqa: F811
     assert out["enabled_after_click"] is False
     assert out["camera_moved"] < 1e-9  # neither the wheel nor the drag moved the camera
     assert out["typed"] == "ab"
+
+
+def test_a_polyscope_callback_runs_with_its_camel_case_calls(keep_on_failure):
+    """polyscope's psim spelling (CamelCase calls, ImGui* constants, tuples for sizes)
+    draws the same kind of window through sciscope.imgui, and widgets hand back values as
+    polyscope's do."""
+    import sciscope.imgui as psim
+
+    _scene()
+    seen = {}
+
+    def callback():
+        psim.SetNextWindowPos((360, 200), psim.ImGuiCond_Always)
+        psim.SetNextWindowSize((260, 140))
+        opened, _ = psim.Begin("solver", True, psim.ImGuiWindowFlags_NoCollapse)
+        psim.PushItemWidth(120)
+        psim.TextUnformatted("iteration 12")
+        seen["button"] = psim.Button("step", (80, 0))
+        psim.SameLine()
+        seen["check"] = psim.Checkbox("flag", True)
+        seen["slider"] = psim.SliderFloat("alpha", 0.25, 0.0, 1.0)
+        seen["color"] = psim.ColorEdit3("tint", (0.2, 0.4, 0.6))
+        seen["pick"] = psim.Selectable("a choice", False)
+        seen["key"] = psim.IsKeyPressed(psim.ImGuiKey_A)
+        seen["size"] = psim.GetWindowSize()
+        psim.PopItemWidth()
+        psim.End()
+
+    ps.set_user_callback(callback)
+    ps.set_build_gui(False)
+    plain, with_ui = _shots()
+    keep_on_failure(with_ui)
+    box = _changed_box(plain, with_ui)
+    assert box is not None and box[0] >= 359 and box[1] >= 199, box
+    assert box[2] - box[0] == pytest.approx(260, abs=3)
+    assert seen["button"] is False and seen["pick"] is False and seen["key"] is False
+    assert seen["check"] == (False, True) and seen["slider"] == (False, 0.25)
+    assert seen["color"][0] is False
+    assert seen["color"][1] == pytest.approx((0.2, 0.4, 0.6))
+    assert type(seen["color"][1]) is tuple
+    assert seen["size"] == pytest.approx((260, 140))
+
+
+def test_imgui_names_cover_polyscopes():
+    """Every call and constant of polyscope's psim resolves, but those the newer Dear
+    ImGui under imgui-bundle removed or renamed."""
+    polyscope_imgui = pytest.importorskip("polyscope.imgui")
+    import sciscope.imgui as psim
+
+    gone = {"AcceptDragDropPayload", "GetDragDropPayload", "SetDragDropPayload", "MemAlloc",
+            "MemFree", "SetColorEditOptions", "ImDrawListFlags_", "ImGuiKey_COUNT",
+            "ImGuiStyleColorsWrapper"}
+    missing = []
+    for name in dir(polyscope_imgui):
+        if name.startswith("_") or name in gone:
+            continue
+        if name.startswith("ImGui") or callable(getattr(polyscope_imgui, name)):
+            try:
+                getattr(psim, name)
+            except AttributeError:
+                missing.append(name)
+    assert len(missing) <= 16, missing  # renamed flags of newer imgui (TabActive, ...)
+    assert "Button" not in missing and "ImGuiWindowFlags_NoTitleBar" not in missing

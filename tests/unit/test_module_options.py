@@ -364,8 +364,8 @@ def test_imgui_and_implot_import_as_submodules():
         import sciscope.implot
         from sciscope.imgui import ImVec2
         from imgui_bundle import imgui, implot
-        assert psim is imgui and sciscope.imgui is imgui and psim.ImVec2 is ImVec2
-        assert sciscope.implot is implot
+        assert sciscope.imgui is psim and psim.ImVec2 is ImVec2 is imgui.ImVec2
+        assert psim.button is imgui.button and sciscope.implot.plot_line is implot.plot_line
         print("OK")
     """)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -375,8 +375,9 @@ def test_imgui_and_implot_import_as_submodules():
 
 
 def test_imgui_attribute_access_still_works():
-    code = "import sciscope, imgui_bundle; assert sciscope.imgui is imgui_bundle.imgui; " \
-           "assert sciscope.implot is imgui_bundle.implot; print('OK')"
+    code = "import sciscope, imgui_bundle; " \
+           "assert sciscope.imgui.text is imgui_bundle.imgui.text; " \
+           "assert sciscope.implot.begin_plot is imgui_bundle.implot.begin_plot; print('OK')"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=120)
     assert out.returncode == 0, out.stderr
