@@ -12,6 +12,7 @@ not load imgui-bundle.
 
 from __future__ import annotations
 
+import enum
 import functools
 import re
 from typing import Any
@@ -66,6 +67,73 @@ def _plain(value: Any) -> Any:
     return value
 
 
+class _Fields:
+    """An imgui-bundle struct (``IO``, ``Style``) read and written under polyscope's
+    CamelCase field names: ``io.MousePos`` as a tuple, ``style.FramePadding = (4, 4)``,
+    ``style.ScaleAllSizes(2)``; imgui-bundle's own names keep working."""
+
+    __slots__ = ("_target",)
+
+    def __init__(self, target: Any) -> None:
+        object.__setattr__(self, "_target", target)
+
+    def _field(self, name: str) -> str:
+        if hasattr(self._target, name):
+            return name
+        if hasattr(self._target, snake_case(name)):
+            return snake_case(name)
+        raise AttributeError(f"imgui {type(self._target).__name__} has no field {name!r} "
+                             f"(nor {snake_case(name)!r})")
+
+    def __getattr__(self, name: str) -> Any:
+        value = getattr(self._target, self._field(name))
+        if callable(value):
+            return _adapted(name, value) if name[:1].isupper() else value
+        return _plain(value)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        field = self._field(name)
+        current = getattr(self._target, field)
+        if type(current) in (_imgui.ImVec2, _imgui.ImVec4) and type(value) is not type(current):
+            value = type(current)(*(float(v) for v in value))
+        setattr(self._target, field, value)
+
+
+class _StyleFields(_Fields):
+    """``Style`` with polyscope's whole-palette ``GetColors()`` / ``SetColors(colors)``:
+    a list of RGBA tuples indexed by ``ImGuiCol_*``."""
+
+    __slots__ = ()
+
+    def GetColors(self) -> list:  # noqa: N802 (polyscope's spelling)
+        return [_plain(self._target.color_(i)) for i in range(int(_imgui.Col_.count))]
+
+    def SetColors(self, colors: Any) -> None:  # noqa: N802 (polyscope's spelling)
+        for i, rgba in enumerate(colors):
+            self._target.set_color_(i, _imgui.ImVec4(*(float(c) for c in rgba)))
+
+
+def _flags_to_spec(func: Any, args: tuple, kwargs: dict) -> tuple:
+    """implot under imgui-bundle takes an item's flags in ``spec=Spec(flags=...)`` where
+    polyscope's takes ``flags``: a flags enum among the arguments, or ``flags=``, moves
+    into the spec."""
+    if "spec:" not in (getattr(func, "__doc__", "") or "") or "spec" in kwargs:
+        return args, kwargs
+    flags = kwargs.pop("flags", None)
+    kept = []
+    for a in args:
+        if isinstance(a, enum.Flag) and type(a).__name__.endswith("Flags_") \
+                and "implot" in type(a).__module__:
+            flags = a
+        else:
+            kept.append(a)
+    if flags is not None:
+        from imgui_bundle import implot
+
+        kwargs["spec"] = implot.Spec(flags=int(flags))
+    return tuple(kept), kwargs
+
+
 def _adapted(name: str, func: Any) -> Any:
     """``func`` (imgui-bundle's) called the way polyscope's ``name`` is called."""
     params = _vec2_params(func)
@@ -75,9 +143,14 @@ def _adapted(name: str, func: Any) -> Any:
         if params:
             args = tuple(_vec2(a) if i in params else a for i, a in enumerate(args))
             kwargs = {k: _vec2(v) if k in params else v for k, v in kwargs.items()}
+        args, kwargs = _flags_to_spec(func, args, kwargs)
         result = func(*args, **kwargs)
         if name == "Selectable":
             return result[0]  # polyscope's: whether it was clicked
+        if type(result) is _imgui.Style:
+            return _StyleFields(result)
+        if type(result) is _imgui.IO:
+            return _Fields(result)
         if type(result) is tuple and len(result) == 2:
             return result[0], _plain(result[1])  # (changed, vector) as polyscope's tuple
         return _plain(result)

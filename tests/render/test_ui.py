@@ -418,3 +418,74 @@ def test_imgui_names_cover_polyscopes():
                 missing.append(name)
     assert len(missing) <= 16, missing  # renamed flags of newer imgui (TabActive, ...)
     assert "Button" not in missing and "ImGuiWindowFlags_NoTitleBar" not in missing
+
+
+def test_a_polyscope_callback_reads_io_and_edits_the_style_by_camel_case_fields():
+    """psim.GetIO() and psim.GetStyle() answer polyscope's field names: io.MousePos and
+    io.DisplaySize as tuples, io.MouseClicked indexable, style fields assigned from tuples,
+    and the palette read and written whole with GetColors / SetColors."""
+    from imgui_bundle import imgui
+
+    import sciscope.imgui as psim
+
+    _scene()
+    seen = {}
+
+    def callback():
+        io = psim.GetIO()
+        seen["pos"], seen["size"] = io.MousePos, io.DisplaySize
+        seen["clicked"] = bool(io.MouseClicked[0])
+        style = psim.GetStyle()
+        seen["old"] = (style.FramePadding, style.WindowRounding, style.GetColors())
+        style.FramePadding = (style.FramePadding[0], 9)
+        style.WindowRounding = 3
+        colors = style.GetColors()
+        colors[psim.ImGuiCol_Text] = (1.0, 0.0, 0.0, 1.0)
+        style.SetColors(colors)
+        real = imgui.get_style()
+        seen["new"] = (real.frame_padding.y, real.window_rounding,
+                       *(getattr(real.color_(imgui.Col_.text), c) for c in "xyzw"))
+        style.FramePadding, style.WindowRounding = seen["old"][0], seen["old"][1]
+        style.SetColors(seen["old"][2])
+
+    ps.set_user_callback(callback)
+    ps.screenshot_to_buffer(include_UI=True)
+    assert type(seen["pos"]) is tuple and type(seen["size"]) is tuple
+    assert seen["size"] == pytest.approx((W, H))
+    assert seen["clicked"] is False
+    assert seen["new"] == pytest.approx((9.0, 3.0, 1.0, 0.0, 0.0, 1.0))
+    assert len(seen["old"][2]) == int(imgui.Col_.count)
+    with pytest.raises(AttributeError, match="NoSuchField"):
+        psim.GetStyle().NoSuchField  # noqa: B018
+
+
+def test_an_implot_call_takes_polyscopes_flags_argument(keep_on_failure):
+    """psimplot.PlotInfLines(label, values, ImPlotInfLinesFlags_Horizontal) draws horizontal
+    lines, as polyscope's flags argument does: the plot differs from the vertical one."""
+    import sciscope.imgui as psim
+    import sciscope.implot as psimplot
+
+    _scene()
+    ps.set_build_gui(False)
+    done = []
+
+    def plot(*flags, **kw):
+        def callback():
+            psim.SetNextWindowPos((20, 20), psim.ImGuiCond_Always)
+            psim.SetNextWindowSize((300, 300), psim.ImGuiCond_Always)
+            psim.Begin("plot", True)
+            if psimplot.BeginPlot("lines"):
+                psimplot.PlotInfLines("at", np.array([0.3, 0.6]), *flags, **kw)
+                psimplot.EndPlot()
+                done.append(True)
+            psim.End()
+        ps.set_user_callback(callback)
+        return ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)
+
+    vertical = plot()
+    horizontal = plot(psimplot.ImPlotInfLinesFlags_Horizontal)
+    by_keyword = plot(flags=psimplot.ImPlotInfLinesFlags_Horizontal)
+    keep_on_failure(horizontal)
+    assert done
+    assert _changed_box(vertical, horizontal) is not None
+    assert _changed_box(horizontal, by_keyword) is None
