@@ -205,3 +205,40 @@ def test_structure_and_free_gizmos_together(offscreen_128):
     both = _shot(ui=True)
     assert _changed(only_structure, both).sum() > 100
     np.testing.assert_array_equal(pc.get_transform(), np.eye(4))  # drawing edits nothing
+
+
+def test_free_gizmo_draws_only_its_allowed_handles_at_its_scale(offscreen_128):
+    """set_allow_* choose the handles drawn, set_gizmo_scale their size, and
+    build_inline_transform_ui draws editing fields in the user's window."""
+    from sciscope.ui.gizmo import _handles, gz
+
+    ps.set_ground_plane_mode("none")
+    ps.register_point_cloud("pc", np.random.default_rng(0).normal(size=(50, 3)) * 0.1)
+    ps.look_at((0.0, 0.0, 3.0), (0.0, 0.0, 0.0))
+    ps.set_build_default_gui_panels(False)
+    plain = _shot(ui=True)
+    g = ps.add_transformation_gizmo("free")
+    every = _changed(plain, _shot(ui=True)).sum()
+    g.set_allow_rotation(False)
+    g.set_allow_scaling(False)
+    arrows = _changed(plain, _shot(ui=True)).sum()
+    g.set_gizmo_scale(2.0)
+    big_arrows = _changed(plain, _shot(ui=True)).sum()
+    g.set_allow_translation(False)
+    none = _shot(ui=True)
+    assert 50 < arrows < every  # the rings and scale handles are gone
+    assert big_arrows > arrows * 1.5
+    assert np.array_equal(none, plain)  # no handle allowed: nothing drawn
+    g.set_allow_scaling(True)
+    g.set_interact_in_local_space(True)
+    assert _handles(g) == ([gz.OPERATION.scaleu], gz.MODE.local, 2.0)
+    g.set_allow_nonuniform_scaling(True)
+    assert _handles(g)[0] == [gz.OPERATION.scale]
+
+    g.set_enabled(False)
+    ps.set_user_callback(lambda: None)
+    empty_window = _shot(ui=True)
+    ps.set_user_callback(g.build_inline_transform_ui)
+    with_fields = _shot(ui=True)
+    assert _changed(empty_window, with_fields).sum() > 200
+    np.testing.assert_array_equal(g.get_transform(), np.eye(4))  # drawing edits nothing

@@ -83,3 +83,25 @@ def test_remove_transformation_gizmo_by_name_or_object():
     c = ps.add_transformation_gizmo("c")
     c.remove()
     assert ps.get_all_transformation_gizmos() == []
+
+
+def test_gizmo_handle_options_round_trip_and_reject_bad_values():
+    g = ps.add_transformation_gizmo("opts")
+    assert (g.get_allow_translation(), g.get_allow_rotation(), g.get_allow_scaling(),
+            g.get_allow_nonuniform_scaling(), g.get_interact_in_local_space(),
+            g.get_gizmo_scale()) == (True, True, True, False, False, 1.0)
+    g.set_allow_translation(True)
+    g.set_allow_rotation(False)
+    g.set_allow_scaling(True)
+    g.set_allow_nonuniform_scaling(True)
+    g.set_interact_in_local_space(True)
+    g.set_gizmo_scale(0.5)
+    assert (g.get_allow_rotation(), g.get_allow_nonuniform_scaling(),
+            g.get_interact_in_local_space(), g.get_gizmo_scale()) == (False, True, True, 0.5)
+    with pytest.raises(TypeError, match="'val'"):
+        g.set_allow_translation("yes")
+    with pytest.raises(ValueError, match="'val'"):
+        g.set_gizmo_scale(0.0)
+    with pytest.raises(TypeError, match="'val'"):
+        g.set_gizmo_scale(None)
+    assert g.get_allow_translation() is True and g.get_gizmo_scale() == 0.5

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from .validation import as_array, check_bool, check_name
+from .validation import as_array, check_bool, check_name, check_number
 
 
 def _check_transform(transform: Any) -> np.ndarray:
@@ -28,6 +28,11 @@ class TransformationGizmo:
         self._name = name
         self._transform = transform
         self._enabled = True
+        # which handles the UI draws, and how (see ui/gizmo.py)
+        self._allow = {"translation": True, "rotation": True, "scaling": True,
+                       "nonuniform_scaling": False}
+        self._local = False
+        self._scale = 1.0
 
     def __repr__(self) -> str:
         return f"TransformationGizmo({self._name!r})"
@@ -56,6 +61,58 @@ class TransformationGizmo:
 
     def get_enabled(self) -> bool:
         return self._enabled
+
+    def set_allow_translation(self, val: bool) -> None:
+        """Draw the arrows that move the transform (default True)."""
+        self._allow["translation"] = check_bool("val", val)
+
+    def get_allow_translation(self) -> bool:
+        return self._allow["translation"]
+
+    def set_allow_rotation(self, val: bool) -> None:
+        """Draw the rings that rotate the transform (default True)."""
+        self._allow["rotation"] = check_bool("val", val)
+
+    def get_allow_rotation(self) -> bool:
+        return self._allow["rotation"]
+
+    def set_allow_scaling(self, val: bool) -> None:
+        """Draw the handles that scale the transform (default True): one uniform scale
+        handle, or one per axis with :meth:`set_allow_nonuniform_scaling`."""
+        self._allow["scaling"] = check_bool("val", val)
+
+    def get_allow_scaling(self) -> bool:
+        return self._allow["scaling"]
+
+    def set_allow_nonuniform_scaling(self, val: bool) -> None:
+        """Scale each axis on its own handle instead of all three together (default
+        False); has an effect only while scaling is allowed."""
+        self._allow["nonuniform_scaling"] = check_bool("val", val)
+
+    def get_allow_nonuniform_scaling(self) -> bool:
+        return self._allow["nonuniform_scaling"]
+
+    def set_interact_in_local_space(self, val: bool) -> None:
+        """Align the handles with the transform's own axes (True) or the world's (False,
+        default)."""
+        self._local = check_bool("val", val)
+
+    def get_interact_in_local_space(self) -> bool:
+        return self._local
+
+    def set_gizmo_scale(self, val: float) -> None:
+        """Size of the drawn handles relative to the default (1.0); must be positive."""
+        self._scale = check_number("val", val, low=0.0, low_open=True)
+
+    def get_gizmo_scale(self) -> float:
+        return self._scale
+
+    def build_inline_transform_ui(self) -> None:
+        """Draw, in the imgui window being built (a user callback), fields that edit the
+        transform as translation, rotation (degrees) and scale, and a reset button."""
+        from ..ui.gizmo import build_inline_transform_ui
+
+        build_inline_transform_ui(self)
 
     def remove(self) -> None:
         """Remove this gizmo (as :func:`sciscope.remove_transformation_gizmo`)."""

@@ -60,20 +60,64 @@ def draw_gizmos() -> bool:
     proj = _matrix16(gl_projection(cam.projection(scene.length_scale)))
     changed = False
     for i, structure in enumerate(structures):
-        gz.push_id(i)
-        try:
-            obj = _matrix16(structure.get_transform())
-            if gz.manipulate(view, proj, gz.OPERATION.universal, gz.MODE.world, obj):
-                mat = np.array(obj.values, dtype=np.float64).reshape(4, 4).T
-                if np.all(np.isfinite(mat)) and abs(np.linalg.det(mat[:3, :3])) > 1e-12:
-                    structure.set_transform(mat)
-                    changed = True
-        except Exception:
-            log.exception("sciscope: transformation gizmo of %r failed",
-                          getattr(structure, "name", structure))
-        finally:
-            gz.pop_id()
+        options = _handles(structure)
+        gz.set_gizmo_size_clip_space(GIZMO_SIZE * options[2])
+        for j, operation in enumerate(options[0]):
+            gz.push_id(i * 8 + j)  # one ImGuizmo call per kind of handle
+            try:
+                obj = _matrix16(structure.get_transform())
+                if gz.manipulate(view, proj, operation, options[1], obj):
+                    mat = np.array(obj.values, dtype=np.float64).reshape(4, 4).T
+                    if np.all(np.isfinite(mat)) and abs(np.linalg.det(mat[:3, :3])) > 1e-12:
+                        structure.set_transform(mat)
+                        changed = True
+            except Exception:
+                log.exception("sciscope: transformation gizmo of %r failed",
+                              getattr(structure, "name", structure))
+            finally:
+                gz.pop_id()
     return changed
+
+
+def _handles(target: Any) -> tuple[list[Any], Any, float]:
+    """(ImGuizmo operations, mode, size factor) of a gizmo target: a gizmo's allowed
+    handles (ImGuizmo takes no combination of them but ``universal``), all of them on a
+    structure."""
+    if not hasattr(target, "get_allow_translation"):
+        return [gz.OPERATION.universal], gz.MODE.world, 1.0
+    ops = []
+    if target.get_allow_translation():
+        ops.append(gz.OPERATION.translate)
+    if target.get_allow_rotation():
+        ops.append(gz.OPERATION.rotate)
+    if target.get_allow_scaling():
+        ops.append(gz.OPERATION.scale if target.get_allow_nonuniform_scaling()
+                   else gz.OPERATION.scaleu)
+    mode = gz.MODE.local if target.get_interact_in_local_space() else gz.MODE.world
+    return ops, mode, target.get_gizmo_scale()
+
+
+def build_inline_transform_ui(gizmo: Any) -> None:
+    """Translation, rotation (degrees) and scale fields for ``gizmo``'s transform, and a
+    reset button, in the current imgui window."""
+    parts = gz.decompose_matrix_to_components(_matrix16(gizmo.get_transform()))
+    imgui.push_id(f"inline transform {gizmo.get_name()}")
+    edited = False
+    for label, field in (("translation", "translation"), ("rotation", "rotation"),
+                         ("scale", "scale")):
+        values = [float(v) for v in getattr(parts, field).values]
+        moved, values = imgui.input_float3(label, values)
+        if moved:
+            setattr(parts, field, gz.Matrix3([float(v) for v in values]))
+            edited = True
+    if edited:
+        mat = np.array(gz.recompose_matrix_from_components(parts).values,
+                       dtype=np.float64).reshape(4, 4).T
+        if np.all(np.isfinite(mat)) and abs(np.linalg.det(mat[:3, :3])) > 1e-12:
+            gizmo.set_transform(mat)
+    if imgui.button("reset transform"):
+        gizmo.set_transform(np.eye(4))
+    imgui.pop_id()
 
 
 def gizmo_wants_pointer() -> bool:
