@@ -193,3 +193,24 @@ def test_four_million_points_pick_point_three_million(offscreen_128):
         r = ps.pick(screen_coords=_pixel_of(p))
         assert r.is_hit and r.structure_name == "grid"
         assert r.structure_data["index"] == index
+
+
+def test_pick_answers_polyscopes_buffer_inds_and_result_fields(offscreen_128):
+    """pick(buffer_inds=...) picks the same as screen_coords; the result carries
+    polyscope's structure_type_name, quantity_name, screen_coords and buffer_inds."""
+    _points("p", [[0.0, 0.0, 0.0]], radius=0.4)
+    _setup()
+    x, y = _pixel_of((0.0, 0.0, 0.0))
+    by_screen = ps.pick(screen_coords=(x, y))
+    by_inds = ps.pick(buffer_inds=(int(x), int(y)))
+    assert by_inds.is_hit and by_inds.structure_type_name == "Point Cloud"
+    assert by_inds.structure_name == by_screen.structure_name == "p"
+    np.testing.assert_allclose(by_inds.position, by_screen.position)
+    assert by_screen.screen_coords == pytest.approx((x, y))
+    assert by_screen.buffer_inds == (int(x), int(y)) and by_inds.quantity_name == ""
+    miss = ps.pick(buffer_inds=np.array([0, 0]))
+    assert not miss.is_hit and miss.structure_type_name == "" and miss.buffer_inds == (0, 0)
+    with pytest.raises(ValueError, match="'buffer_inds'"):
+        ps.pick(buffer_inds=(1.5, 2.0))
+    with pytest.raises(ValueError, match="exactly one"):
+        ps.pick(screen_coords=(1.0, 2.0), buffer_inds=(1, 2))

@@ -22,7 +22,12 @@ class PickResult:
         Whether any structure covers the pixel.
     structure_name, structure_type : str
         The structure hit (type as polyscope spells it: 'Point Cloud', 'Surface Mesh',
-        'Curve Network'); empty strings on a miss.
+        'Curve Network'); empty strings on a miss. ``structure_type_name`` is polyscope's
+        name for ``structure_type``.
+    quantity_name : str
+        Always '' (quantities are not picked apart from their structure).
+    screen_coords, buffer_inds : tuple
+        The pixel asked about, as (x, y) floats and as the (x, y) integer pixel.
     position : (3,) float
         World-space point hit (transforms applied); inf on a miss.
     depth : float
@@ -44,3 +49,10 @@ class PickResult:
     depth: float = float("inf")
     local_index: int = -1
     structure_data: dict[str, Any] = field(default_factory=dict)
+    quantity_name: str = ""
+    screen_coords: tuple[float, float] | None = None
+    buffer_inds: tuple[int, int] | None = None
+
+    @property
+    def structure_type_name(self) -> str:
+        return self.structure_type
