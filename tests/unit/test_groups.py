@@ -43,7 +43,7 @@ def test_bad_names_and_types():
     with pytest.raises(TypeError, match="'name'"):
         ps.create_group(3)
     g = ps.create_group("g")
-    with pytest.raises(TypeError, match="'child_group'"):
+    with pytest.raises(ValueError, match="'child_group'"):  # no group of that name
         g.add_child_group("other")
     with pytest.raises(TypeError, match="'child_structure'"):
         g.add_child_structure("points")
@@ -154,3 +154,19 @@ def test_ui_flags():
     g.set_hide_descendants_from_structure_lists(True)
     g.set_show_child_details(False)
     assert scene.groups.hidden_from_lists(p) and not g.get_show_child_details()
+
+
+def test_child_groups_are_added_and_removed_by_name_too():
+    parent = ps.create_group("parent by name")
+    child = ps.create_group("child by name")
+    parent.add_child_group("child by name")
+    assert parent.child_groups() == [child] and child.parent is parent
+    with pytest.raises(ValueError, match="'child_group'.*no group named 'nope'"):
+        parent.add_child_group("nope")
+    with pytest.raises(ValueError, match="'child_group'"):
+        parent.remove_child_group("nope")
+    assert parent.child_groups() == [child]
+    parent.remove_child_group("child by name")
+    assert parent.child_groups() == [] and child.parent is None
+    with pytest.raises(TypeError, match="'child_group'"):
+        parent.add_child_group(3)

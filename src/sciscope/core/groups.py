@@ -48,8 +48,9 @@ class Group:
         return self._owner
 
     # --- children ---------------------------------------------------------------------
-    def add_child_group(self, child_group: Group) -> None:
-        """Make ``child_group`` a child of this group (moving it from a previous parent).
+    def add_child_group(self, child_group: Group | str) -> None:
+        """Make ``child_group`` (a group or its name) a child of this group, moving it from
+        a previous parent.
 
         Raises
         ------
@@ -60,8 +61,7 @@ class Group:
             ancestors (a cycle).
         """
         owner = self._live_owner()
-        if not isinstance(child_group, Group):
-            raise TypeError(f"'child_group' must be a Group, got {type(child_group).__name__}")
+        child_group = self._group_arg(child_group)
         if child_group._owner is not owner:
             raise ValueError(f"'child_group' {child_group.name!r} is not a group of this scene")
         node: Group | None = self
@@ -77,6 +77,18 @@ class Group:
         child_group._parent = self
         self._child_groups.append(child_group)
         owner.changed()
+
+    def _group_arg(self, child_group: Any) -> Group:
+        """A child_group argument as a Group: a Group, or the name of one of this scene."""
+        if isinstance(child_group, str):
+            owner = self._live_owner()
+            if not owner.has(child_group):
+                raise ValueError(f"'child_group': no group named {child_group!r}")
+            return owner.get(child_group)
+        if not isinstance(child_group, Group):
+            raise TypeError("'child_group' must be a Group or a group name, got "
+                            f"{type(child_group).__name__}")
+        return child_group
 
     def add_child_structure(self, child_structure: Any) -> None:
         """Add a registered structure to this group (a structure may sit in several groups).
@@ -100,16 +112,15 @@ class Group:
         self._child_structures.append(child_structure)
         owner.changed()
 
-    def remove_child_group(self, child_group: Group) -> None:
-        """Detach a child group (it becomes a root group).
+    def remove_child_group(self, child_group: Group | str) -> None:
+        """Detach a child group, given as a group or its name (it becomes a root group).
 
         Raises
         ------
         ValueError
             When ``child_group`` is not a child of this group.
         """
-        if not isinstance(child_group, Group):
-            raise TypeError(f"'child_group' must be a Group, got {type(child_group).__name__}")
+        child_group = self._group_arg(child_group)
         if child_group._parent is not self:
             raise ValueError(f"'child_group' {child_group.name!r} is not a child of "
                              f"{self._name!r}")
