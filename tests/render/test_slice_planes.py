@@ -218,3 +218,40 @@ def test_volume_mesh_inspect_colors_the_cut_by_the_quantity(offscreen_128, artif
     assert diff.max() <= 12
     col = cut[box][:, cut[box].shape[1] // 2, :3].astype(int)
     assert np.abs(col[0] - col[-1]).sum() > 100  # a gradient, not one interior color
+
+
+def test_set_volume_mesh_to_inspect_draws_the_cut_and_stops(offscreen_128):
+    """polyscope's inspect: the plane stops drawing itself and the mesh is cut through its
+    cells (as cull_whole_elements off draws it); "" gives the mesh its culling back."""
+    verts, hexes = hex_grid(4)
+    vm = ps.register_volume_mesh("v", verts, hexes=hexes)
+    vm.add_scalar_quantity("y", verts[:, 1], enabled=True)
+    ps.set_view_projection_mode("orthographic")
+    _setup()
+    p = _cut_x(0.1)
+    p.set_draw_widget(False)
+    p.set_draw_plane(False)
+    whole = _shot()
+    vm.set_cull_whole_elements(False)
+    cut = _shot()
+    vm.set_cull_whole_elements(True)
+    p.set_draw_plane(True)
+    assert not np.array_equal(whole, cut)
+
+    p.set_volume_mesh_to_inspect("v")
+    assert p.get_volume_mesh_to_inspect() == "v"
+    assert p.get_draw_plane() is False and vm.get_cull_whole_elements() is False
+    assert np.array_equal(_shot(), cut)
+    with pytest.raises(ValueError, match="'mesh_name'"):
+        p.set_volume_mesh_to_inspect("no such mesh")
+    with pytest.raises(TypeError, match="'mesh_name'"):
+        p.set_volume_mesh_to_inspect(None)
+    assert p.get_volume_mesh_to_inspect() == "v" and vm.get_cull_whole_elements() is False
+    p.set_volume_mesh_to_inspect("")
+    assert p.get_volume_mesh_to_inspect() == "" and vm.get_cull_whole_elements() is True
+    assert np.array_equal(_shot(), whole)
+    p.set_volume_mesh_to_inspect("v")
+    ps.remove_volume_mesh("v")
+    assert p.get_volume_mesh_to_inspect() == ""
+    p.set_enabled(False)
+    assert p.get_active() is False and p.get_enabled() is False

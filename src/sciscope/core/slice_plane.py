@@ -37,6 +37,7 @@ class SlicePlane:
         self._color = color
         self._grid_line_color = (0.97, 0.97, 0.97)
         self._transparency = 0.5
+        self._inspected: Any = None  # (volume mesh, its cull_whole_elements before) or None
         #: bumped by every change the renderers must see
         self.version = 0
 
@@ -98,6 +99,55 @@ class SlicePlane:
 
     def get_active(self) -> bool:
         return self._active
+
+    def set_enabled(self, val: bool) -> None:
+        """Same as :meth:`set_active` (polyscope's newer name)."""
+        self.set_active(val)
+
+    def get_enabled(self) -> bool:
+        return self._active
+
+    def set_volume_mesh_to_inspect(self, mesh_name: str) -> None:
+        """Show the cut of the volume mesh named ``mesh_name`` through its cells, colored by
+        its enabled vertex or cell quantity; ``""`` stops inspecting.
+
+        As in polyscope, inspecting stops drawing the plane itself and turns the mesh's
+        ``cull_whole_elements`` off. In sciscope that setting is what draws the cut (for
+        every plane that slices the mesh, not only this one); stopping gives the mesh back
+        the ``cull_whole_elements`` it had before.
+
+        Raises
+        ------
+        TypeError, ValueError
+            When ``mesh_name`` is not a string, or names no registered volume mesh.
+        """
+        if not isinstance(mesh_name, str):
+            raise TypeError(f"'mesh_name' must be a string, got {type(mesh_name).__name__}")
+        mesh = None
+        if mesh_name:
+            from .scene import scene
+
+            if not scene.registry.has("Volume Mesh", mesh_name):
+                raise ValueError(f"'mesh_name': no volume mesh named {mesh_name!r}")
+            mesh = scene.registry.get("Volume Mesh", mesh_name)
+        if self._inspected is not None:
+            old, cull_before = self._inspected
+            self._inspected = None
+            if old is not mesh and getattr(old, "_registry", None) is not None:
+                old.set_cull_whole_elements(cull_before)
+            elif old is mesh:
+                self._inspected = (mesh, cull_before)
+        if mesh is not None and self._inspected is None:
+            self._inspected = (mesh, mesh.get_cull_whole_elements())
+            mesh.set_cull_whole_elements(False)
+            self._draw_plane = False
+        self._bump()
+
+    def get_volume_mesh_to_inspect(self) -> str:
+        """The name of the inspected volume mesh, or "" (also once it was removed)."""
+        if self._inspected is None or getattr(self._inspected[0], "_registry", None) is None:
+            return ""
+        return self._inspected[0].name
 
     def set_draw_plane(self, val: bool) -> None:
         """Draw the plane as a translucent grid (it slices either way)."""
