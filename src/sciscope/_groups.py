@@ -28,9 +28,16 @@ def has_group(name: str) -> bool:
     return scene.groups.has(name)
 
 
-def remove_group(name: str, error_if_absent: bool = True) -> None:
-    """Remove a group; its structures stay registered and its child groups become roots."""
-    scene.groups.remove(name, error_if_absent)
+def remove_group(group: Group | str, error_if_absent: bool = True) -> None:
+    """Remove a group, given as the group or its name; its structures stay registered and
+    its child groups become roots."""
+    if isinstance(group, Group):
+        if not scene.groups.has(group.name) or scene.groups.get(group.name) is not group:
+            if error_if_absent:
+                raise ValueError(f"'group': {group.name!r} is not a group of this scene")
+            return
+        group = group.name
+    scene.groups.remove(group, error_if_absent)
 
 
 def remove_all_groups() -> None:

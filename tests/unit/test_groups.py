@@ -170,3 +170,16 @@ def test_child_groups_are_added_and_removed_by_name_too():
     assert parent.child_groups() == [] and child.parent is None
     with pytest.raises(TypeError, match="'child_group'"):
         parent.add_child_group(3)
+
+
+def test_remove_group_takes_the_group_itself():
+    g = ps.create_group("removed by object")
+    ps.remove_group(g)
+    assert not ps.has_group("removed by object")
+    with pytest.raises(ValueError, match="'group'"):
+        ps.remove_group(g)
+    ps.remove_group(g, error_if_absent=False)
+    again = ps.create_group("removed by object")
+    with pytest.raises(ValueError, match="'group'"):
+        ps.remove_group(g)  # a stale object does not remove its namesake
+    assert ps.get_group("removed by object") is again
