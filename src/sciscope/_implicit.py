@@ -82,6 +82,12 @@ def _settings(opts: dict) -> implicit.MarchSettings:
     for key, default in _SCALED.items():
         val = opts.pop(key, None)
         rel = opts.pop(f"{key}_relative", None)
+        if rel is not None and not isinstance(rel, (bool, np.bool_)):
+            # polyscope's docs also give ``step_size_relative=0.05``: the value itself,
+            # relative to the length scale, in place of ``step_size``
+            if val is not None:
+                raise ValueError(f"pass '{key}' or a number as '{key}_relative', not both")
+            val, rel = check_number(f"{key}_relative", rel, low=0.0, low_open=True), True
         val = default if val is None else check_number(key, val, low=0.0, low_open=True)
         rel = True if rel is None else check_bool(f"{key}_relative", rel)
         scaled[key] = val * ls if rel else val

@@ -93,3 +93,24 @@ def test_bad_func_output_names_the_function():
         implicit.evaluate("func_color", lambda p: np.zeros(len(p)), o, channels=3)
     with pytest.raises(ValueError, match="'func' must return an array of numbers"):
         implicit.evaluate("func", lambda p: ["a"] * len(p), o)
+
+
+def test_relative_march_options_also_take_the_value_itself():
+    """step_size_relative=0.05, as polyscope's docs write it, is a step of 0.05 length
+    scales; a bool keeps meaning whether step_size is relative."""
+    import sciscope as ps
+    from sciscope._implicit import _settings
+    from sciscope.core.scene import scene
+
+    ps.register_point_cloud("extent", np.array([[0.0, 0.0, 0.0], [3.0, 4.0, 0.0]]))
+    ls = scene.length_scale
+    assert _settings({"step_size_relative": 0.05}).step_size == pytest.approx(0.05 * ls)
+    assert _settings({"step_size": 0.05}).step_size == pytest.approx(0.05 * ls)
+    assert _settings({"step_size": 0.05, "step_size_relative": False}).step_size == 0.05
+    assert _settings({"miss_dist_relative": 3}).miss_dist == pytest.approx(3 * ls)
+    assert _settings({}).hit_dist == pytest.approx(1e-4 * ls)
+    with pytest.raises(ValueError, match="not both"):
+        _settings({"step_size": 0.1, "step_size_relative": 0.05})
+    with pytest.raises(ValueError, match="'hit_dist_relative'"):
+        _settings({"hit_dist_relative": -1.0})
+    ps.remove_all_structures()
