@@ -221,6 +221,7 @@ from .core.materials import load_blendable_material, load_static_material
 from .core.navigation import get_navigation_style, set_navigation_style
 from .core.pick import PickResult
 from .core.slice_plane import SlicePlane
+from .core.transformation_gizmo import TransformationGizmo
 from .structures import (
     CameraView,
     CurveNetwork,

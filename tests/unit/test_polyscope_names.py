@@ -6,6 +6,7 @@ from __future__ import annotations
 import importlib
 import inspect
 
+import numpy as np
 import pytest
 
 import sciscope as ps
@@ -48,3 +49,29 @@ def test_every_polyscope_structure_method_exists(cls):
     missing = [n for n in _api(dir(theirs)) if callable(getattr(theirs, n))
                and not callable(getattr(ours, n, None))]
     assert missing == []
+
+
+@pytest.mark.parametrize("cls", ["SlicePlane", "Group", "TransformationGizmo",
+                                 "CameraParameters", "CameraIntrinsics", "CameraExtrinsics"])
+def test_every_method_of_polyscopes_other_classes_exists(cls):
+    theirs = getattr(importlib.import_module("polyscope.core"), cls)
+    ours = getattr(ps, cls)
+    missing = [n for n in _api(dir(theirs)) if callable(getattr(theirs, n))
+               and not callable(getattr(ours, n, None))]
+    assert missing == []
+
+
+def test_group_child_names_and_camera_rotation_translation():
+    a = ps.register_point_cloud("a", np.zeros((2, 3)))
+    top, child = ps.create_group("top"), ps.create_group("child")
+    top.add_child_group(child)
+    top.add_child_structure(a)
+    assert top.get_child_group_names() == ["child"]
+    assert top.get_child_structure_names() == ["a"] and child.get_child_group_names() == []
+    params = ps.CameraParameters(ps.CameraIntrinsics(fov_vertical_deg=50, aspect=1.5),
+                                 ps.CameraExtrinsics(root=(1, 2, 3), look_dir=(0, 0, -1),
+                                                     up_dir=(0, 1, 0)))
+    R, T = params.get_R(), params.get_T()
+    np.testing.assert_allclose(R, np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(R @ [1, 2, 3] + T, 0, atol=1e-12)  # the root maps to 0
+    np.testing.assert_allclose(params.get_E()[:3, :3], R)

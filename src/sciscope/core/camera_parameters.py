@@ -142,6 +142,14 @@ class CameraExtrinsics:
 
     get_view_mat = get_E
 
+    def get_R(self) -> np.ndarray:
+        """(3, 3) rotation of the world-to-camera matrix."""
+        return self._E[:3, :3].copy()
+
+    def get_T(self) -> np.ndarray:
+        """(3,) translation of the world-to-camera matrix."""
+        return self._E[:3, 3].copy()
+
     def get_position(self) -> np.ndarray:
         return -self._E[:3, :3].T @ self._E[:3, 3]
 
@@ -193,6 +201,12 @@ class CameraParameters:
         return self.extrinsics.get_E()
 
     get_view_mat = get_E
+
+    def get_R(self) -> np.ndarray:
+        return self.extrinsics.get_R()
+
+    def get_T(self) -> np.ndarray:
+        return self.extrinsics.get_T()
 
     def get_position(self) -> np.ndarray:
         return self.extrinsics.get_position()

@@ -153,6 +153,14 @@ class Group:
         reg = self._owner.registry if self._owner is not None else None
         return [s for s in self._child_structures if getattr(s, "_registry", None) is reg]
 
+    def get_child_group_names(self) -> list[str]:
+        """The names of the direct child groups (not their descendants)."""
+        return [g.name for g in self._child_groups]
+
+    def get_child_structure_names(self) -> list[str]:
+        """The names of the direct member structures."""
+        return [s.name for s in self.child_structures()]
+
     def get_num_child_structures(self) -> int:
         return len(self.child_structures())
 
