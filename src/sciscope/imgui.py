@@ -170,31 +170,28 @@ def _vec2_params(func: Any) -> set:
     return found
 
 
-def polyscope_names(module: Any, prefix: str):
-    """A module ``__getattr__`` giving ``module``'s own names and polyscope's spellings of
-    them (CamelCase calls, ``prefix``-named constants), each looked up once."""
+def polyscope_names(namespace: dict, module: Any, prefix: str):
+    """A module's ``__getattr__`` and ``__dir__``: ``module``'s own names and polyscope's
+    spellings of them (CamelCase calls, ``prefix``-named constants), each looked up once
+    and kept in ``namespace`` (the module's globals)."""
 
     def lookup(name: str) -> Any:
         if hasattr(module, name):  # imgui-bundle's own names, ImVec2, its enums, ...
-            return getattr(module, name)
-        if name.startswith(prefix):
-            return _constant(module, prefix, name)
-        if name[:1].isupper() and hasattr(module, snake_case(name)):
-            return _adapted(name, getattr(module, snake_case(name)))
-        raise AttributeError(f"module {module.__name__!r} has no attribute {name!r} "
-                             f"(nor {snake_case(name)!r})")
+            value = getattr(module, name)
+        elif name.startswith(prefix):
+            value = _constant(module, prefix, name)
+        elif name[:1].isupper() and hasattr(module, snake_case(name)):
+            value = _adapted(name, getattr(module, snake_case(name)))
+        else:
+            raise AttributeError(f"module {module.__name__!r} has no attribute {name!r} "
+                                 f"(nor {snake_case(name)!r})")
+        namespace[name] = value
+        return value
 
-    return lookup
+    def names() -> list[str]:
+        return sorted(set(namespace) | set(dir(module)))
 
-
-_lookup = polyscope_names(_imgui, "ImGui")
-
-
-def __getattr__(name: str) -> Any:
-    value = _lookup(name)
-    globals()[name] = value
-    return value
+    return lookup, names
 
 
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(dir(_imgui)))
+__getattr__, __dir__ = polyscope_names(globals(), _imgui, "ImGui")
