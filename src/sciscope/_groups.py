@@ -7,7 +7,8 @@ from .core.scene import scene
 
 
 def create_group(name: str) -> Group:
-    """Create an empty, enabled root group.
+    """Create an empty root group. ``Group.set_enabled`` then sets its members' enabled
+    flags, as polyscope's groups do.
 
     Raises
     ------

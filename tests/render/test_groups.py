@@ -1,4 +1,5 @@
-"""Groups in the frame: a disabled group hides its members in the next frame and in picks."""
+"""Groups in the frame: disabling a group disables its members, hiding them in the next frame
+and in picks; a member enabled again is drawn again."""
 
 from __future__ import annotations
 
@@ -41,6 +42,7 @@ def test_disabling_a_group_hides_its_structures(offscreen_128):
     before = _shot()
     assert _count(before, RED) > 50 and _count(before, BLUE) > 50
     g.set_enabled(False)
+    assert not clouds["red"].is_enabled()
     hidden = _shot()
     assert _count(hidden, RED) == 0
     assert _count(hidden, BLUE) == _count(before, BLUE)
@@ -81,3 +83,22 @@ def test_pick_skips_hidden_group_members(offscreen_128):
     assert ps.pick(screen_coords=(64, 64)).structure_name == "p"
     g.set_enabled(False)
     assert not ps.pick(screen_coords=(64, 64)).is_hit
+
+
+def test_a_member_enabled_while_its_group_is_off_is_drawn(offscreen_128):
+    clouds = _scene()
+    g = ps.create_group("all")
+    for pc in clouds.values():
+        g.add_child_structure(pc)
+    full = _shot()
+    g.set_enabled(False)
+    img = _shot()
+    assert _count(img, RED) == _count(img, BLUE) == _count(img, GREEN) == 0
+    clouds["blue"].set_enabled(True)
+    img = _shot()
+    assert _count(img, BLUE) == _count(full, BLUE) > 50
+    assert _count(img, RED) == 0 and _count(img, GREEN) == 0
+    assert ps.pick(screen_coords=(64, 64)).structure_name == "blue"
+    assert g.get_enabled() and g.enabled_state() == "mixed"
+    g.set_enabled(True)
+    np.testing.assert_array_equal(_shot(), full)

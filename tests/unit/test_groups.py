@@ -1,4 +1,4 @@
-"""Groups: API, cascading enable, validation (no GPU)."""
+"""Groups: API, enable setting the members' flags as polyscope does, validation (no GPU)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import sciscope as ps
-from sciscope.core.groups import GroupRegistry, structure_visible
+from sciscope.core.groups import GroupRegistry
 from sciscope.core.registry import Registry
 from sciscope.core.scene import scene
 from sciscope.structures import PointCloud
@@ -21,7 +21,7 @@ def _pc(name: str, offset=(0.0, 0.0, 0.0)) -> ps.PointCloud:
 def test_create_get_remove():
     g = ps.create_group("g")
     assert ps.get_group("g") is g and g.get_name() == "g" and ps.has_group("g")
-    assert g.get_enabled() and g.get_show_child_details()
+    assert not g.get_enabled() and g.enabled_state() == "empty" and g.get_show_child_details()
     assert not g.get_hide_descendants_from_structure_lists()
     with pytest.raises(ValueError, match="already exists"):
         ps.create_group("g")
@@ -47,8 +47,14 @@ def test_bad_names_and_types():
         g.add_child_group("other")
     with pytest.raises(TypeError, match="'child_structure'"):
         g.add_child_structure("points")
+    p = _pc("p")
+    g.add_child_structure(p)
     with pytest.raises(TypeError, match="'new_val'"):
         g.set_enabled("no")
+    with pytest.raises(TypeError, match="'new_val'"):
+        g.set_enabled(0)
+    assert p.is_enabled() and g.get_enabled()  # a rejected value changes nothing
+    g.remove_child_structure(p)
     assert g.get_num_child_structures() == 0 and g.get_num_child_groups() == 0
 
 
@@ -83,26 +89,59 @@ def test_groups_of_another_scene_and_cycles_are_rejected():
         a.remove_child_group(c)
 
 
-def test_cascading_enable_keeps_member_flags():
+def test_set_enabled_sets_every_descendant_structure():
     outer, inner = ps.create_group("outer"), ps.create_group("inner")
     outer.add_child_group(inner)
     p, q, free = _pc("p"), _pc("q"), _pc("free")
     outer.add_child_structure(p)
     inner.add_child_structure(q)
-    assert all(scene.is_visible(s) for s in (p, q, free))
+    assert outer.get_enabled() and outer.enabled_state() == "enabled"
     outer.set_enabled(False)
+    assert not p.is_enabled() and not q.is_enabled() and free.is_enabled()
     assert not scene.is_visible(p) and not scene.is_visible(q) and scene.is_visible(free)
-    assert p.is_enabled() and q.is_enabled()  # the members' own flags are untouched
-    assert not inner.is_visible() and inner.get_enabled()
+    assert not outer.get_enabled() and not inner.is_enabled()
+    assert outer.enabled_state() == inner.enabled_state() == "disabled"
     outer.set_enabled(True)
-    inner.set_enabled(False)
+    assert p.is_enabled() and q.is_enabled() and inner.get_enabled()
+    inner.set_enabled(False)  # only the inner group's members
+    assert p.is_enabled() and not q.is_enabled()
+    assert outer.enabled_state() == "mixed" and outer.get_enabled()
+    assert inner.enabled_state() == "disabled"
+
+
+def test_a_member_enabled_after_its_group_is_shown_and_the_group_follows():
+    g = ps.create_group("g")
+    p, q = _pc("p"), _pc("q")
+    g.add_child_structure(p)
+    g.add_child_structure(q)
+    g.set_enabled(False)
+    assert not g.get_enabled()
+    p.set_enabled(True)
     assert scene.is_visible(p) and not scene.is_visible(q)
-    inner.set_enabled(True)
+    assert g.get_enabled() and g.enabled_state() == "mixed"
+    q.set_enabled(True)
+    assert g.enabled_state() == "enabled"
+    p.set_enabled(False)
     q.set_enabled(False)
-    assert not scene.is_visible(q)  # a disabled structure stays hidden in an enabled group
+    assert not g.get_enabled() and g.enabled_state() == "disabled"
+    g.set_enabled(True)
+    assert p.is_enabled() and q.is_enabled()
 
 
-def test_structure_in_two_groups_needs_both():
+def test_enable_state_ignores_empty_child_groups_and_removed_members():
+    outer, empty = ps.create_group("outer"), ps.create_group("empty")
+    outer.add_child_group(empty)
+    assert outer.enabled_state() == "empty"
+    p = _pc("p")
+    outer.add_child_structure(p)
+    assert outer.enabled_state() == "enabled" and empty.enabled_state() == "empty"
+    p.set_enabled(False)
+    assert outer.enabled_state() == "disabled"
+    p.remove()
+    assert outer.enabled_state() == "empty" and not outer.get_enabled()
+
+
+def test_structure_in_two_groups_follows_the_last_call():
     a, b = ps.create_group("a"), ps.create_group("b")
     p = _pc("p")
     a.add_child_structure(p)
@@ -110,11 +149,24 @@ def test_structure_in_two_groups_needs_both():
     a.add_child_structure(p)  # adding twice is a no-op
     assert a.get_num_child_structures() == 1
     b.set_enabled(False)
-    assert not structure_visible(p, scene.groups)
+    assert not p.is_enabled() and not scene.is_visible(p) and not a.get_enabled()
+    a.set_enabled(True)
+    assert p.is_enabled() and b.get_enabled()
     b.remove_child_structure(p)
+    b.set_enabled(False)  # no longer a member: untouched
     assert scene.is_visible(p)
     with pytest.raises(ValueError, match="not in group"):
         b.remove_child_structure(p)
+
+
+def test_set_enabled_on_a_removed_group_raises_and_changes_nothing():
+    g = ps.create_group("g")
+    p = _pc("p")
+    g.add_child_structure(p)
+    ps.remove_group(g)
+    with pytest.raises(ValueError, match="was removed"):
+        g.set_enabled(False)
+    assert p.is_enabled()
 
 
 def test_member_counts_and_removal():

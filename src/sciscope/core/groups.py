@@ -1,9 +1,10 @@
 """Groups of structures (polyscope's ``create_group``): a tree that shows or hides its members.
 
-A group holds structures and child groups. Disabling a group hides everything below it
-without touching the members' own ``enabled`` flags: a structure is drawn (and picked, and
-counted in the scene extents) only when it is enabled and every group above it is enabled
-(:func:`structure_visible`). Re-enabling the group brings back exactly what was shown before.
+A group holds structures and child groups and has no enabled flag of its own, as in
+polyscope: ``set_enabled(v)`` sets the enabled flag of every structure in the group and in
+all groups below it, and the group's enabled state is read back from those structures
+(:meth:`Group.enabled_state`). A structure is drawn, picked and counted in the scene extents
+when its own flag is on, so enabling one member of a disabled group shows it again.
 
 Plain Python, no numpy and no GPU: the frame graph and the UI read this module.
 """
@@ -22,7 +23,6 @@ class Group:
     def __init__(self, name: str, owner: GroupRegistry):
         self._name = name
         self._owner: GroupRegistry | None = owner
-        self._enabled = True
         self._show_child_details = True
         self._hide_descendants = False
         self._parent: Group | None = None
@@ -169,11 +169,15 @@ class Group:
 
     def get_num_descendant_structures(self) -> int:
         """Distinct structures in this group and all groups below it."""
+        return len(self.descendant_structures())
+
+    def descendant_structures(self) -> list[Any]:
+        """Distinct registered structures in this group and all groups below it."""
         seen: dict[int, Any] = {}
         for group in self.descendants(include_self=True):
             for s in group.child_structures():
-                seen[id(s)] = s
-        return len(seen)
+                seen.setdefault(id(s), s)
+        return list(seen.values())
 
     def descendants(self, include_self: bool = False) -> Iterator[Group]:
         """Every group below this one, depth first."""
@@ -184,26 +188,43 @@ class Group:
 
     # --- options ----------------------------------------------------------------------
     def set_enabled(self, new_val: bool = True) -> None:
-        """Show (True) or hide (False) everything in this group and below it."""
+        """Enable (True) or disable (False) every structure in this group and in all groups
+        below it, by setting each structure's own enabled flag (as polyscope does).
+
+        A member enabled afterwards is shown again; the group keeps no flag of its own.
+
+        Raises
+        ------
+        TypeError
+            When ``new_val`` is not a bool.
+        ValueError
+            When the group was removed.
+        """
         value = check_bool("new_val", new_val)
-        if value != self._enabled:
-            self._enabled = value
-            self._live_owner().changed()
+        self._live_owner()
+        for structure in self.descendant_structures():
+            if structure.is_enabled() != value:
+                structure.set_enabled(value)
+
+    def enabled_state(self) -> str:
+        """What the members say, as the group's checkbox shows it: ``'enabled'`` (every
+        structure below the group is enabled), ``'disabled'`` (none is), ``'mixed'`` or
+        ``'empty'`` (no structure below it)."""
+        flags = {bool(s.options.enabled) for s in self.descendant_structures()}
+        if not flags:
+            return "empty"
+        if len(flags) == 2:
+            return "mixed"
+        return "enabled" if True in flags else "disabled"
 
     def get_enabled(self) -> bool:
-        return self._enabled
+        """True when at least one structure in this group or below it is enabled (so False
+        for an empty group); :meth:`enabled_state` tells a mixed group from a full one."""
+        return any(s.options.enabled for s in self.descendant_structures())
 
     def is_enabled(self) -> bool:
-        return self._enabled
-
-    def is_visible(self) -> bool:
-        """Enabled, and so is every ancestor group."""
-        node: Group | None = self
-        while node is not None:
-            if not node._enabled:
-                return False
-            node = node._parent
-        return True
+        """Same as :meth:`get_enabled`."""
+        return self.get_enabled()
 
     def set_show_child_details(self, new_val: bool) -> None:
         """Whether the structure panel lists the members' options under this group."""
@@ -226,14 +247,14 @@ class Group:
 
 
 class GroupRegistry:
-    """The groups of one scene by name, and the visibility rule the renderers follow."""
+    """The groups of one scene by name."""
 
     def __init__(self, registry: Any):
         self.registry = registry
         self._groups: dict[str, Group] = {}
 
     def changed(self) -> None:
-        # Visibility feeds rendering, picking and extents, which all follow this version.
+        # The structure panel and anything else cached on the registry version redraw.
         self.registry.version += 1
 
     def create(self, name: str) -> Group:
@@ -301,14 +322,3 @@ class GroupRegistry:
                 node = node._parent
         return False
 
-
-def structure_visible(structure: Any, groups: GroupRegistry | None) -> bool:
-    """Whether ``structure`` is drawn: it is enabled and every group above it is enabled.
-
-    The one rule used by rendering, picking and the scene extents.
-    """
-    if not structure.options.enabled:
-        return False
-    if groups is None or not len(groups):
-        return True
-    return all(g.is_visible() for g in groups.groups_of(structure))

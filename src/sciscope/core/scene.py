@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .camera import Camera
-from .groups import GroupRegistry, structure_visible
+from .groups import GroupRegistry
 from .options import Options, option
 from .registry import Registry, is_enabled
 from .slice_plane import SlicePlaneSet
@@ -63,13 +63,13 @@ class Scene:
         self.slice_planes = SlicePlaneSet()
 
     def is_visible(self, structure) -> bool:
-        """Drawn, picked and framed: enabled, and every group above it enabled."""
-        return structure_visible(structure, self.groups)
+        """Drawn, picked and framed: the structure's own enabled flag (a group sets its
+        members' flags rather than hiding them, as polyscope's groups do)."""
+        return is_enabled(structure)
 
     def visibility_rule(self):
-        """``is_visible`` as a function for loops over every structure of a frame: without
-        groups, the enabled flag alone (no group lookups per structure)."""
-        return self.is_visible if len(self.groups) else is_enabled
+        """``is_visible`` as a function for loops over every structure of a frame."""
+        return is_enabled
 
     def visible_quantity_hosts(self) -> list:
         """Visible structures that hold quantities. Asked several times a frame (render

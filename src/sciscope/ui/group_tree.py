@@ -1,5 +1,9 @@
 """The groups section of the structure panel: each group with its enable checkbox, its
 child groups and its structures (with their options unless the group hides child details).
+
+The checkbox shows what the members say: ticked when all are enabled, empty when none is,
+imgui's mixed mark when some are (a click then enables them all); an empty group shows a
+greyed note instead, as polyscope's panel does.
 """
 
 from __future__ import annotations
@@ -15,8 +19,23 @@ SUBTLE = imgui.ImVec4(0.65, 0.65, 0.7, 1.0)
 
 
 def on_group_enabled(group: Any, enabled: bool) -> None:
-    """Show or hide a group (its enable checkbox)."""
+    """Enable or disable every member of a group (its enable checkbox)."""
     apply(f"group/{group.name}/enabled", group.set_enabled, bool(enabled))
+
+
+def group_checkbox(group: Any) -> bool | None:
+    """Draw a group's enable checkbox; the new value when it was clicked, else None.
+
+    A mixed group draws unticked with the mixed flag, so a click asks for True.
+    """
+    state = group.enabled_state()
+    mixed = state == "mixed"
+    if mixed:
+        imgui.push_item_flag(imgui.ItemFlags_.mixed_value, True)
+    changed, enabled = imgui.checkbox("##enabled", state == "enabled")
+    if mixed:
+        imgui.pop_item_flag()
+    return enabled if changed else None
 
 
 def draw_group_tree(panel: Any) -> None:
@@ -36,15 +55,20 @@ def draw_group_tree(panel: Any) -> None:
 def draw_group(panel: Any, group: Any) -> None:
     """One group: checkbox, member count, then its child groups and structures."""
     imgui.push_id(group.name)
-    changed, enabled = imgui.checkbox("##enabled", group.get_enabled())
-    lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-    panel.checkbox_rects[f"group/{group.name}"] = (lo.x, lo.y, hi.x, hi.y)
-    if changed:
-        on_group_enabled(group, enabled)
-    imgui.same_line()
+    count = group.get_num_descendant_structures()
+    if count:
+        clicked = group_checkbox(group)
+        lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        panel.checkbox_rects[f"group/{group.name}"] = (lo.x, lo.y, hi.x, hi.y)
+        if clicked is not None:
+            on_group_enabled(group, clicked)
+        imgui.same_line()
     opened = imgui.tree_node(group.name)
     imgui.same_line()
-    imgui.text_colored(SUBTLE, f"({group.get_num_descendant_structures()})")
+    if count:
+        imgui.text_colored(SUBTLE, f"({count})")
+    else:
+        imgui.text_disabled("(no child structures)")
     if opened:
         for child in group.child_groups():
             draw_group(panel, child)
