@@ -210,8 +210,11 @@ set_view_as_json = set_view_from_json
 
 
 def set_window_size(width: int, height: int) -> None:
-    """Size of the window and of screenshots, in pixels."""
+    """Size of the window and of screenshots, in pixels; an open window is resized to it."""
     scene.camera.set_window_size(width, height)
+    from .app.window import resize_open_window
+
+    resize_open_window(width, height)
 
 
 def get_window_size() -> tuple[int, int]:

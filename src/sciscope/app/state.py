@@ -38,6 +38,10 @@ class _Window:
         self.displayed = False  # put into a notebook cell by show()
         self.settle_frames = UI_SETTLE_FRAMES  # frames still drawn after the last input
         self.limiter: Any = None  # frame_tick's FrameLimiter (see loop.py)
+        # set_window_size asked the open window for this size; until the window reports it
+        # (or pending_frames run out) the camera keeps it instead of following the window.
+        self.pending_size: tuple[int, int] | None = None
+        self.pending_frames = 0
 
 
 class _State:

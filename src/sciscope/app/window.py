@@ -36,6 +36,9 @@ from .state import _call_ui, _canvas_closed, _mark_closed, _state, _Window, log
 from .surface import _configure_context, _ensure_surface, _read_texture
 from .window_options import window_options
 
+# Frames the camera keeps a size set by set_window_size while the window resizes to it.
+RESIZE_WAIT_FRAMES = 30
+
 NO_DISPLAY_HELP = (
     "sciscope.show() needs a display to open a window, but none was found ({why}). "
     "To render without a window, use sciscope.screenshot('image.png') or "
@@ -369,6 +372,37 @@ def run_user_callback() -> None:
         _state.in_callback = False
 
 
+def resize_open_window(width: int, height: int) -> None:
+    """Ask the open window, if any, for ``width`` x ``height`` pixels (set_window_size)."""
+    win = _state.window
+    if win is None or win.closed or _canvas_closed(win.canvas):
+        return
+    win.pending_size = (int(width), int(height))
+    win.pending_frames = RESIZE_WAIT_FRAMES
+    try:
+        ratio = max(float(win.canvas.get_pixel_ratio()), 0.1)
+        win.canvas.set_logical_size(width / ratio, height / ratio)
+    except Exception as exc:  # a backend that can not resize: the window's size wins
+        log.info("sciscope: the window could not be resized (%s)", exc)
+        win.pending_size = None
+    win.canvas.request_draw()
+
+
+def _follow_window_size(win: _Window, width: int, height: int, new_frame: bool = False) -> None:
+    """Give the camera the window's pixel size, unless a size asked by set_window_size is
+    still on its way to the window."""
+    pending = win.pending_size
+    if pending is not None:
+        if (width, height) != pending and win.pending_frames > 0:
+            if new_frame:
+                win.pending_frames -= 1
+            return
+        win.pending_size = None  # arrived, or the window settled on another size
+    cam = scene.camera
+    if (cam.width, cam.height) != (width, height):
+        cam.set_window_size(width, height)
+
+
 def _draw(win: _Window) -> None:
     """The canvas' draw function: user callback, scene, UI, optional readback."""
     from ..render.engine import run_on_engine
@@ -376,12 +410,11 @@ def _draw(win: _Window) -> None:
     win.drawing = True
     try:
         width, height = (int(v) for v in win.canvas.get_physical_size())
-        cam = scene.camera
         # A notebook widget reports 1 x 1 until a browser shows it: keep the scene's size
         # (screenshots use it) and draw nothing, but still run the user callback.
         unseen = min(width, height) <= 1
-        if not unseen and (cam.width, cam.height) != (width, height):
-            cam.set_window_size(width, height)
+        if not unseen:
+            _follow_window_size(win, width, height, new_frame=True)
         flight.advance()  # a fly-to under way moves the camera for this frame
         _call_ui("begin_frame", width, height)
         run_user_callback()
@@ -409,9 +442,7 @@ def _draw_scene(win: _Window, engine: Any) -> None:
     _ensure_surface(win, engine)
     texture = win.context.get_current_texture()
     width, height = int(texture.size[0]), int(texture.size[1])
-    cam = scene.camera
-    if (cam.width, cam.height) != (width, height):
-        cam.set_window_size(width, height)
+    _follow_window_size(win, width, height)
     view = texture.create_view()
     direct = texture.create_view(format=win.direct_format) if win.direct_format else None
     ui = _state.ui_layer if hasattr(_state.ui_layer, "encode") else None
