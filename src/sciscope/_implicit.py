@@ -142,7 +142,7 @@ def _rays(host, opts: dict) -> tuple[np.ndarray, np.ndarray, tuple[int, int]]:
             raise ValueError("'dim' (width, height) is required when rendering from "
                              "'camera_parameters' or a 'camera_view'")
         shape = (dim[1], dim[0])
-        dirs = params.generate_camera_rays(shape).reshape(-1, 3)
+        dirs = params.generate_camera_rays((dim[0], dim[1])).reshape(-1, 3)
         return np.broadcast_to(params.get_position(), dirs.shape), dirs, shape
     scene.prepare_camera()
     cam = scene.camera

@@ -57,13 +57,13 @@ def test_up_is_orthogonalized():
 
 def test_generate_camera_rays():
     p = _params(look=(0.0, -1.0, -1.0), up=(0, 1, 0))
-    rays = p.generate_camera_rays((5, 7))
+    rays = p.generate_camera_rays((7, 5))  # (width, height), as polyscope takes it
     assert rays.shape == (5, 7, 3)
     assert np.allclose(np.linalg.norm(rays, axis=-1), 1.0)
     assert np.allclose(rays[2, 3], p.get_look_dir())  # the center pixel looks along look_dir
     # upper_left: row 0 is above the center, column 0 on the left
     assert rays[0, 3] @ p.get_up_dir() > 0 and rays[2, 0] @ p.get_right_dir() < 0
-    flipped = p.generate_camera_rays((5, 7), image_origin="lower_left")
+    flipped = p.generate_camera_rays((7, 5), image_origin="lower_left")
     assert np.allclose(flipped, rays[::-1])
     corners = p.generate_camera_ray_corners()
     assert corners.shape == (4, 3)
@@ -188,3 +188,14 @@ def test_color_images_and_errors():
     with pytest.raises(TypeError):
         ps.add_scalar_image_quantity("x", np.ones((2, 2)), bogus=1)
     assert not ps.has_floating_quantity("x")
+
+
+def test_generate_camera_rays_takes_width_then_height():
+    # polyscope's order: dims=(width, height) gives an (height, width, 3) image of rays.
+    p = _params(look=(0.0, 0.0, -1.0), up=(0, 1, 0))
+    rays = p.generate_camera_rays((300, 200))
+    assert rays.shape == (200, 300, 3)
+    corners = p.generate_camera_ray_corners()
+    # the outer pixels sit half a pixel inside the image's corners
+    assert np.allclose(rays[0, 0], corners[0], atol=5e-3)
+    assert np.allclose(rays[-1, -1], corners[3], atol=5e-3)

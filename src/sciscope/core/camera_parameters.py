@@ -224,12 +224,13 @@ class CameraParameters:
         return self.extrinsics.get_camera_frame()
 
     def generate_camera_rays(self, dims: Any, image_origin: str = "upper_left") -> np.ndarray:
-        """Unit world directions through pixel centers: (H, W, 3) float64 for ``dims`` (H, W).
+        """Unit world directions through pixel centers: (H, W, 3) float64 for ``dims``
+        (W, H), the image's width and height in pixels as polyscope takes them.
 
         ``image_origin`` 'upper_left' puts row 0 at the top of the image, 'lower_left' at
         the bottom.
         """
-        h, w = _dims(dims)
+        w, h = _dims(dims)
         origin = check_enum("image_origin", image_origin, _ORIGINS)
         th = _tan_half(self.get_fov_vertical_deg())
         tw = th * self.get_aspect()
@@ -264,5 +265,5 @@ _ORIGINS = Literal["upper_left", "lower_left"]
 
 def _dims(dims: Any) -> tuple[int, int]:
     if not isinstance(dims, (tuple, list)) or len(dims) != 2:
-        raise ValueError(f"'dims' must be (height, width), got {dims!r}")
+        raise ValueError(f"'dims' must be (width, height), got {dims!r}")
     return check_int("dims[0]", dims[0], low=1), check_int("dims[1]", dims[1], low=1)
