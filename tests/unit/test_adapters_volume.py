@@ -106,7 +106,7 @@ def test_image_data_to_volume_grid():
     with pytest.warns(UserWarning, match="vec"):
         vg = ps.register(img, "img")
     assert isinstance(vg, ps.VolumeGrid)
-    assert vg.get_grid_node_dim() == (4, 3, 2)
+    assert vg.get_grid_node_dim().tolist() == [4, 3, 2]
     np.testing.assert_allclose(vg.get_bound_min(), [1, 2, 3])
     np.testing.assert_allclose(vg.get_bound_max(), [2.5, 4, 5])
     # VTK and VolumeGrid both put x fastest: node positions match point for point

@@ -16,7 +16,11 @@ def test_counts_dims_and_spacing():
     g = _grid()
     assert g.type_name == "Volume Grid"
     assert g.n_nodes() == 60 and g.n_cells() == 2 * 3 * 4
-    assert g.get_grid_node_dim() == (3, 4, 5) and g.get_grid_cell_dim() == (2, 3, 4)
+    node_dim, cell_dim = g.get_grid_node_dim(), g.get_grid_cell_dim()
+    # numpy arrays as polyscope returns them, so `(dims == (3, 4, 5)).all()` works
+    assert isinstance(node_dim, np.ndarray) and isinstance(cell_dim, np.ndarray)
+    assert node_dim.tolist() == [3, 4, 5] and cell_dim.tolist() == [2, 3, 4]
+    assert (node_dim == (3, 4, 5)).all()
     assert np.allclose(g.grid_spacing(), [1.0, 2 / 3, 0.5])
     assert g.element_counts() == {"nodes": 60, "cells": 24}
     assert np.allclose(g.get_bound_min(), -1) and np.allclose(g.get_bound_max(), 1)

@@ -187,11 +187,13 @@ class VolumeGrid(Structure):
         """(3,) distance between neighbouring nodes along each axis."""
         return (self.bound_high - self.bound_low) / self.cell_dims
 
-    def get_grid_node_dim(self) -> tuple[int, int, int]:
-        return tuple(int(n) for n in self.node_dims)
+    def get_grid_node_dim(self) -> np.ndarray:
+        """(3,) int64 array: the number of nodes along x, y and z."""
+        return np.array(self.node_dims, dtype=np.int64)
 
-    def get_grid_cell_dim(self) -> tuple[int, int, int]:
-        return tuple(int(n) for n in self.cell_dims)
+    def get_grid_cell_dim(self) -> np.ndarray:
+        """(3,) int64 array: the number of cells along x, y and z."""
+        return np.array(self.cell_dims, dtype=np.int64)
 
     def get_bound_min(self) -> np.ndarray:
         return self.bound_low.copy()
