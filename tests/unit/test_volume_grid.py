@@ -140,9 +140,22 @@ def test_register_isosurface_as_mesh_creates_a_surface_mesh():
                                         register_isosurface_as_mesh_with_name="iso2")
     assert ps.has_surface_mesh("iso2")
     far = g.add_scalar_quantity("far", np.ones(16 ** 3))
-    with pytest.raises(ValueError):
-        far.register_isosurface_as_mesh("empty")
-    assert not ps.has_surface_mesh("empty")
+    with pytest.raises(TypeError, match="mesh_name"):
+        far.register_isosurface_as_mesh("")
+    assert not ps.has_surface_mesh("")
+
+
+def test_empty_isosurface_registers_an_empty_mesh_with_a_warning(caplog):
+    # polyscope registers the mesh whatever the level; a level outside the values is no error
+    g = ps.register_volume_grid("g", (8, 8, 8), (0, 0, 0), (1, 1, 1))
+    vals = np.random.default_rng(0).random((8, 8, 8))
+    with caplog.at_level("WARNING", logger="sciscope"):
+        q = g.add_scalar_quantity("v", vals, enable_isosurface_viz=True, isosurface_level=-0.2,
+                                  register_isosurface_as_mesh_with_name="isomesh")
+    assert ps.get_volume_grid("g").get_quantity("v") is q
+    mesh = ps.get_surface_mesh("isomesh")
+    assert mesh.n_faces() == 0
+    assert "empty" in caplog.text and "isomesh" in caplog.text
 
 
 def test_remove_volume_grid():

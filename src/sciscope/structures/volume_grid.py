@@ -107,16 +107,18 @@ class VolumeGridScalarQuantity(ScalarQuantity):
 
     def register_isosurface_as_mesh(self, mesh_name: str | None = None):
         """Register the current isosurface as a SurfaceMesh (named after the grid and the
-        quantity unless ``mesh_name`` is given) and return it."""
+        quantity unless ``mesh_name`` is given) and return it. A level the values never
+        cross gives an empty mesh, with a warning, as polyscope's does."""
+        from .._logging import warning
         from .._registration import register_surface_mesh
 
-        V, F = self.isosurface()
-        if F.shape[0] == 0:
-            raise ValueError(f"the isosurface of '{self.name}' at level "
-                             f"{self.isosurface_level} is empty")
         if mesh_name is None:
             mesh_name = f"{self.structure.name} - {self.name} - isosurface"
         check_name("mesh_name", mesh_name)
+        V, F = self.isosurface()
+        if F.shape[0] == 0:
+            warning(f"the isosurface of '{self.name}' at level {self.isosurface_level} is "
+                    f"empty", f"'{mesh_name}' is registered with no faces")
         mesh = register_surface_mesh(mesh_name, V, F, color=self.isosurface_color)
         mesh.set_transform(self.structure.get_transform())
         return mesh
