@@ -142,7 +142,7 @@ def test_register_isosurface_as_mesh_creates_a_surface_mesh():
     far = g.add_scalar_quantity("far", np.ones(16 ** 3))
     with pytest.raises(TypeError, match="mesh_name"):
         far.register_isosurface_as_mesh("")
-    assert not ps.has_surface_mesh("")
+    assert len(ps.get_all_structures()) == 4  # the grid and three meshes: nothing new
 
 
 def test_empty_isosurface_registers_an_empty_mesh_with_a_warning(caplog):
