@@ -177,11 +177,12 @@ def test_user_cmap_survives_datatype_default(pc):
     assert q.get_cmap() == "viridis"
 
 
-def test_categorical_requires_whole_numbers(pc):
+def test_categorical_takes_any_values(pc):
     q = pc.add_scalar_quantity("c", [0, 1, 2, 1, np.nan], datatype="categorical")
     assert q.datatype == "categorical"
-    with pytest.raises(ValueError, match="'values'"):
-        pc.add_scalar_quantity("c2", [0, 1.5, 2, 1, 0], datatype="categorical")
+    # polyscope takes fractional values too (drawn as their nearest whole number)
+    q2 = pc.add_scalar_quantity("c2", [0, 1.4, 2, 0.6, 0], datatype="categorical")
+    assert q2.values.tolist() == pytest.approx([0, 1.4, 2, 0.6, 0])
 
 
 def test_isoline_defaults_match_polyscope(pc):

@@ -68,11 +68,9 @@ class ScalarQuantity(Quantity):
     def __init__(self, structure, name: str, values: Any, defined_on: str, count: int,
                  datatype: str = "standard"):
         self.datatype = check_enum("datatype", datatype, ScalarDataType)
+        # Categorical values that are not whole numbers are accepted, as polyscope does:
+        # each draws as the category of its nearest whole number (the shader rounds).
         arr = self._checked_values(values, count, name)
-        if self.datatype == "categorical":
-            finite = arr[np.isfinite(arr)]
-            if finite.size and not np.all(finite == np.round(finite)):
-                raise ValueError("'values' of a categorical quantity must be whole numbers")
         super().__init__(structure, name, defined_on, self.options_class())
         self.values = arr
         self.values.setflags(write=False)
