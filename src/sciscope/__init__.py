@@ -54,6 +54,7 @@ from ._camera_views import (
     add_scalar_render_image_quantity,
     get_camera_view,
     get_floating_quantity,
+    get_quantity_buffer,
     get_view_camera_parameters,
     has_camera_view,
     has_floating_quantity,

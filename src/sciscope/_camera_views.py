@@ -97,6 +97,14 @@ def get_floating_quantity(name: str):
     return floating_images.get_quantity(check_name("name", name))
 
 
+def get_quantity_buffer(quantity_name: str, buffer_name: str):
+    """The named array ('values', 'colors') of a floating quantity, to read or replace; a
+    structure's quantities have ``structure.get_quantity_buffer``."""
+    from .structures.buffers import quantity_buffer
+
+    return quantity_buffer(get_floating_quantity(quantity_name), buffer_name)
+
+
 def has_floating_quantity(name: str) -> bool:
     return floating_images.has_quantity(check_name("name", name))
 

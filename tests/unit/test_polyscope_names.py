@@ -17,8 +17,8 @@ polyscope = pytest.importorskip("polyscope")
 # CUDA/OpenGL buffer interop, none of which a script calls.
 NOT_API = {"degrees", "radians", "from_enum", "to_enum", "ensure_device_interop_funcs_resolve",
            "resolve_default_device_interop_funcs", "set_device_interop_funcs",
-           "get_final_scene_color_texture_native_handle", "get_quantity_buffer",
-           "get_buffer", "append_pick_data", "check_shape", "check_index_array"}
+           "get_final_scene_color_texture_native_handle", "append_pick_data",
+           "check_shape", "check_index_array"}
 NOT_API_PREFIXES = ("check_", "process_", "glm")
 
 STRUCTURES = {

@@ -129,6 +129,12 @@ class ScalarImageQuantity(_ImageMixin, ScalarQuantity):
         self.image_origin = origin
         self._image_defaults()
 
+    def update_values(self, values: Any) -> None:
+        """Replace the pixels: an (H, W) array of the same size, rows in the image's
+        origin order as at creation."""
+        img = as_array("values", values, (self.height, self.width), np.float32, finite=False)
+        super().update_values(_to_top_first(img, self.image_origin).reshape(-1))
+
     def to_rgba(self) -> np.ndarray:
         """(H, W, 4) float32 RGBA in [0, 1] (sRGB), row 0 at the top: the image as shown."""
         table = colormap_table(self.options.cmap)
@@ -163,6 +169,18 @@ class ColorImageQuantity(_ImageMixin, Quantity):
         self.has_alpha = channels == 4
         self.is_premultiplied = check_bool("is_premultiplied", is_premultiplied)
         self._image_defaults()
+
+    def update_values(self, values: Any) -> None:
+        """Replace the pixels: an (H, W, channels) array of the same size (floats in [0, 1]
+        or uint8), rows in the image's origin order as at creation."""
+        channels = 4 if self.has_alpha else 3
+        as_array("values", values, (self.height, self.width, channels), np.float32)
+        raw = np.asarray(values)
+        flat = normalize_colors(raw.reshape(-1, channels), self.height * self.width)
+        rows = _to_top_first(flat.reshape(self.height, self.width, 4), self.image_origin)
+        rows.setflags(write=False)
+        self.values = rows
+        self.data_version += 1
 
     def set_is_premultiplied(self, val: bool) -> None:
         """Whether the RGB of the pixels was already multiplied by their alpha (divided

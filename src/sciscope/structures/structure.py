@@ -230,6 +230,20 @@ class Structure(StyledQuantityMethods, ImageQuantityMethods, SlicePlaneMethods):
     def has_quantity(self, name: str) -> bool:
         return name in self._quantities
 
+    def get_buffer(self, buffer_name: str):
+        """The named array of this structure by polyscope's name ('points', 'vertexPositions',
+        'nodePositions'), to read or replace (see structures/buffers.py)."""
+        from .buffers import structure_buffer
+
+        return structure_buffer(self, buffer_name)
+
+    def get_quantity_buffer(self, quantity_name: str, buffer_name: str):
+        """The named array of one of this structure's quantities ('values', 'colors',
+        'vectors', 'coords'), to read or replace."""
+        from .buffers import quantity_buffer
+
+        return quantity_buffer(self.get_quantity(quantity_name), buffer_name)
+
     def remove_quantity(self, name: str, error_if_absent: bool = False) -> None:
         check_name("name", name)
         check_bool("error_if_absent", error_if_absent)
