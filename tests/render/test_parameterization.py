@@ -387,10 +387,12 @@ def test_bunny_lscm_checker_and_spot_texture(offscreen_256, data_dir, artifacts_
     assert len(colors) >= 3
 
 
-def test_categorical_scalars_use_the_same_spacing_as_islands(offscreen_128):
-    """Category k sits at the van der Corput point of k (0 -> 0, 1 -> 0.5), as polyscope."""
+@pytest.mark.parametrize("values", [(0.0, 1.0), (0.3, 1.4)])
+def test_categorical_scalars_use_the_same_spacing_as_islands(offscreen_128, values):
+    """Category k sits at the van der Corput point of k (0 -> 0, 1 -> 0.5), as polyscope;
+    values that are not whole numbers draw as their nearest category (0.3 -> 0, 1.4 -> 1)."""
     mesh = _unit_square()
-    mesh.add_scalar_quantity("c", np.array([0.0, 1.0]), defined_on="faces",
+    mesh.add_scalar_quantity("c", np.array(values), defined_on="faces",
                              datatype="categorical", cmap="viridis", enabled=True)
     px = _front_view(1.0)
     img = ps.screenshot_to_buffer().astype(int)
