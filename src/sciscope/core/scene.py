@@ -61,6 +61,7 @@ class Scene:
         self._user_length_scale: float | None = None
         self._user_bbox: tuple[np.ndarray, np.ndarray] | None = None
         self.slice_planes = SlicePlaneSet()
+        self._quantity_hosts: tuple[int, list] = (-1, [])  # (registry version, hosts)
 
     def is_visible(self, structure) -> bool:
         """Drawn, picked and framed: the structure's own enabled flag (a group sets its
@@ -72,11 +73,15 @@ class Scene:
         return is_enabled
 
     def visible_quantity_hosts(self) -> list:
-        """Visible structures that hold quantities. Asked several times a frame (render
-        images, image quads, colorbars), so the dict itself is tested, not a mapping view
-        made per structure."""
-        visible = self.visibility_rule()
-        return [s for s in self.registry if s._quantities and visible(s)]
+        """Visible structures that hold quantities (do not modify the list). Asked several
+        times a frame (render images, image quads, colorbars): found again only after a
+        registry change (each quantity added or removed and each enabled flag set is one)."""
+        version = self.registry.version
+        if self._quantity_hosts[0] != version:
+            visible = self.visibility_rule()
+            self._quantity_hosts = (version, [s for s in self.registry
+                                              if s._quantities and visible(s)])
+        return self._quantity_hosts[1]
 
     def extents(self) -> tuple[np.ndarray, np.ndarray, float]:
         """(bbox_low, bbox_high, length_scale), recomputed when structures changed."""

@@ -160,27 +160,28 @@ class ColorImageQuantity(_ImageMixin, Quantity):
         origin = _origin(image_origin)
         arr = as_array("values", values, (None, None, channels), np.float32)
         self.height, self.width = arr.shape[:2]
-        raw = np.asarray(values)  # keeps uint8 input recognizable for normalize_colors
-        flat = normalize_colors(raw.reshape(-1, channels), self.height * self.width)
         super().__init__(structure, name, "image", self.options_class())
-        self.values = _to_top_first(flat.reshape(self.height, self.width, 4), origin)
-        self.values.setflags(write=False)
         self.image_origin = origin
         self.has_alpha = channels == 4
+        self._set_pixels(values)
         self.is_premultiplied = check_bool("is_premultiplied", is_premultiplied)
         self._image_defaults()
 
     def update_values(self, values: Any) -> None:
         """Replace the pixels: an (H, W, channels) array of the same size (floats in [0, 1]
         or uint8), rows in the image's origin order as at creation."""
+        self._set_pixels(values)
+        self.data_version += 1
+
+    def _set_pixels(self, values: Any) -> None:
+        """``values`` ((H, W, channels), rows in origin order) as top-first RGBA."""
         channels = 4 if self.has_alpha else 3
         as_array("values", values, (self.height, self.width, channels), np.float32)
-        raw = np.asarray(values)
+        raw = np.asarray(values)  # keeps uint8 input recognizable for normalize_colors
         flat = normalize_colors(raw.reshape(-1, channels), self.height * self.width)
-        rows = _to_top_first(flat.reshape(self.height, self.width, 4), self.image_origin)
-        rows.setflags(write=False)
-        self.values = rows
-        self.data_version += 1
+        self.values = _to_top_first(flat.reshape(self.height, self.width, 4),
+                                    self.image_origin)
+        self.values.setflags(write=False)
 
     def set_is_premultiplied(self, val: bool) -> None:
         """Whether the RGB of the pixels was already multiplied by their alpha (divided
