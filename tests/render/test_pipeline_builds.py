@@ -224,3 +224,48 @@ def test_a_new_closed_mesh_starts_its_analysis_before_its_sync(offscreen_128, mo
     renderer = get_engine().frame_graph.renderers[id(ps.get_surface_mesh("sphere"))]
     assert renderer.stats["hidden_side_culls"] >= 1
     assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
+
+
+def test_a_pretty_first_frame_builds_its_peeling_pipelines_on_workers(offscreen_128,
+                                                                      monkeypatch):
+    """A translucent mesh in 'pretty' mode starts its peeling draw's pipeline before its
+    first sync, and the layers' blends, the peeled ground and the composite are built on
+    workers too: the first frame makes none of them on the drawing thread."""
+    from sciscope.render.surface_mesh import SurfaceMeshRenderer
+
+    device = get_engine().device
+    graph = get_engine().frame_graph
+    graph.composite._pipelines.clear()
+    graph.ground._pipelines.clear()
+    graph.peel._pipelines.clear()
+    for key in [k for k in graph.shared._pipelines if str(k[0]).startswith("surface_mesh.wgsl")]:
+        del graph.shared._pipelines[key]
+    events = []
+    create, sync = device.create_render_pipeline, SurfaceMeshRenderer.sync
+
+    def recording(**kwargs):
+        events.append(("made", str(kwargs.get("label")), threading.current_thread().name))
+        return create(**kwargs)
+
+    monkeypatch.setattr(device, "create_render_pipeline", recording)
+    monkeypatch.setattr(SurfaceMeshRenderer, "sync",
+                        lambda self, frame: (events.append(("sync",)), sync(self, frame))[1])
+    verts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0.2], [0, 1, 0.1]], float)
+    mesh = ps.register_surface_mesh("m", verts, np.array([[0, 1, 2], [0, 2, 3]]))
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    mesh.set_transparency(0.5)
+    ps.set_transparency_mode("pretty")
+    first = ps.screenshot_to_buffer(transparent_bg=False)
+    made = [e for e in events if e[0] == "made"]
+    labels = {label.split("?")[0] for _, label, _ in made}
+    assert {"surface_mesh.wgsl", "peel under", "peel over", "ground peel",
+            "composite"} <= labels, made
+    on_main = [label for _, label, thread in made if not thread.startswith("sciscope-pipeline")]
+    assert on_main == [], made
+    mesh_builds = [i for i, e in enumerate(events) if e[0] == "made"
+                   and e[1].startswith("surface_mesh.wgsl")]
+    assert len(mesh_builds) == 1, events  # the one started before the sync, drawn with
+    assert get_engine().frame_graph.peel.passes_drawn >= 1
+    monkeypatch.setattr(device, "create_render_pipeline", create)
+    assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
+    assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 300

@@ -7,7 +7,7 @@ The window, the notebook widget, ``screenshot()`` and headless runs all call
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -84,6 +84,13 @@ class FrameContext:
     #: builds for later frames, started once the scene pass has asked for its own
     #: pipelines (a first frame's draw should not queue behind them)
     after_draws: list[Callable[[], Any]] = field(default_factory=list)
+
+    def transparent_draws(self) -> FrameContext:
+        """The context this frame's transparent draws get: a frame that blends composites
+        from the HDR target, and 'pretty' draws them in its peeling passes (their
+        pipelines can be started before the frame knows it blends)."""
+        return replace(self, color_format=HDR_FORMAT,
+                       peel=self.scene.options.transparency_mode == "pretty")
 
 
 class FrameGraph:
@@ -281,6 +288,8 @@ class FrameGraph:
             direct, frame.color_format = False, HDR_FORMAT
         if direct:
             color = direct_target
+        elif see_through or images_blend:  # (a first frame's: built while the rest is drawn)
+            self.composite.prefetch(target_format, scene, ssaa, transparent_bg, ssao)
 
         last = [r for r in shown if r.blended_last]  # (in every mode: see renderer.py)
         see_through -= {id(r) for r in last}
@@ -299,6 +308,10 @@ class FrameGraph:
         # 'pretty': the ground, translucent render images and drawn slice planes are peeled
         # with the structures.
         peel = mode == "pretty" and (bool(transparent) or images_blend)
+        if peel:
+            self.peel.prefetch()
+            if draw_ground:
+                self.ground.prefetch(scene, frame.color_format, peel=True)
 
         encoder = self.device.create_command_encoder(label="frame")
         self.gpu_timer.begin(encoder)

@@ -56,9 +56,10 @@ class GroundRenderer:
 
         return pipeline_builds.fetch(self._pipelines, (peel, mode, color_format), build, soon)
 
-    def prefetch(self, scene, color_format: str) -> None:
-        """Start building the scene-pass pipeline of the ground's current mode."""
-        self._get_pipeline(False, GROUND_MODE_CODES[scene.options.ground_plane_mode],
+    def prefetch(self, scene, color_format: str, peel: bool = False) -> None:
+        """Start building the pipeline of the ground's current mode: the scene pass's, or
+        with ``peel`` the depth-peeling layers' one."""
+        self._get_pipeline(peel, GROUND_MODE_CODES[scene.options.ground_plane_mode],
                            color_format, soon=True)
 
     def draw_layer(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:

@@ -35,6 +35,7 @@ import dataclasses
 import numpy as np
 import wgpu
 
+from . import pipeline_builds
 from .device import on_a_gpu
 from .resources import BU, SS, TU
 from .shader import shader_module
@@ -81,18 +82,27 @@ class PeelPass:
         #: without a look at its counts, until :meth:`confirm`
         self.unconfirmed: tuple[int, int, int] | None = None
 
-    def _pipeline(self, mode: str, color_format: str) -> wgpu.GPURenderPipeline:
-        if mode not in self._pipelines:
+    def prefetch(self) -> None:
+        """Start building the pipelines that blend the layers, on worker threads."""
+        for mode in ("under", "over"):
+            self._pipeline(mode, soon=True)
+
+    def _pipeline(self, mode: str, soon: bool = False) -> wgpu.GPURenderPipeline:
+        """The pipeline that blends a layer under the gathered ones ('under'), or these
+        over the scene ('over'); ``soon``: only start building it."""
+
+        def build() -> wgpu.GPURenderPipeline:
             module = shader_module(self.device, "peel_composite.wgsl")
-            self._pipelines[mode] = self.device.create_render_pipeline(
+            return self.device.create_render_pipeline(
                 label=f"peel {mode}",
                 layout=self.device.create_pipeline_layout(bind_group_layouts=[self.layout]),
                 vertex={"module": module, "entry_point": "vs_main"},
                 fragment={"module": module, "entry_point": "fs_main", "targets": [{
-                    "format": color_format, "blend": _UNDER if mode == "under" else _OVER}]},
+                    "format": LAYER_FORMAT, "blend": _UNDER if mode == "under" else _OVER}]},
                 primitive={"topology": "triangle-list"},
             )
-        return self._pipelines[mode]
+
+        return pipeline_builds.fetch(self._pipelines, mode, build, soon)
 
     def _targets(self, frame, camera_uniform, slice_buffer) -> None:
         size = (frame.width, frame.height)
@@ -261,7 +271,7 @@ class PeelPass:
             "clear_value": (0, 0, 0, 0)}])
         if what is not None:
             mode, group = what
-            rpass.set_pipeline(self._pipeline(mode, LAYER_FORMAT))
+            rpass.set_pipeline(self._pipeline(mode))
             rpass.set_bind_group(0, group)
             rpass.draw(3)
         rpass.end()

@@ -222,18 +222,19 @@ class SurfaceMeshRenderer(StructureRenderer):
                                           self.n_triangles())
 
     def prefetch_pipelines(self, frame) -> None:
-        """Before the first sync: start the pipeline of the first frame's opaque draw, where
-        the side it culls is known before the frame (see _first_side)."""
-        cull = self._first_side(frame)
-        if self.is_transparent():
-            return
+        """Before the first sync: start the pipeline of the first frame's draw, the
+        transparent one, or the opaque one where the side it culls is known before the
+        frame (see _first_side)."""
         self._matcap, self._matcap_baked = self._draw_matcap()  # (the constants read it)
+        if self._drawn_transparent(frame):
+            sub = frame.transparent_draws()
+            self._start_pipeline("transparent", sub, self._cull_mode("transparent", sub))
+            return
+        cull = self._first_side(frame)
         if cull is None:
             self._find_topology(frame)  # (the frame's analysis needs it first)
             return
-        constants = self.draw_constants("opaque", frame)
-        vertex_input = INDEXED_INPUT if self._vertex_rate("opaque", constants) else None
-        self.structure_pipeline("opaque", frame, constants, cull, vertex_input, soon=True)
+        self._start_pipeline("opaque", frame, cull)
 
     def _first_side(self, frame) -> str | None:
         """The side a new mesh's first opaque draw culls, or None where the frame's own
@@ -392,9 +393,15 @@ class SurfaceMeshRenderer(StructureRenderer):
         return variant(self.shader, *unread_varyings(pass_kind, constants, indexed))
 
     def prefetch_entry(self, frame) -> str:
-        constants = self.draw_constants("opaque", frame)
-        indexed = self._vertex_rate("opaque", constants)
-        return self.shader_entry("opaque", constants, INDEXED_INPUT if indexed else None)
+        pass_kind = "transparent" if self._drawn_transparent(frame) else "opaque"
+        constants = self.draw_constants(pass_kind, frame)
+        indexed = self._vertex_rate(pass_kind, constants)
+        return self.shader_entry(pass_kind, constants, INDEXED_INPUT if indexed else None)
+
+    def _drawn_transparent(self, frame) -> bool:
+        """Whether this mesh draws in the frame's transparent passes (transparency mode
+        'none' draws it opaque)."""
+        return frame.scene.options.transparency_mode != "none" and self.is_transparent()
 
     def _vertex_rate(self, pass_kind: str, constants: dict) -> bool:
         """Whether this draw's fragments need nothing per triangle or corner: no picking
@@ -435,7 +442,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             return "none"
         side = "back" if sign > 0 else "front"
         if background and self._side_pipeline_ready != side:
-            if isinstance(self._start_opaque_pipeline(frame, side), Future):
+            if isinstance(self._start_pipeline("opaque", frame, side), Future):
                 return "none"  # drawn whole until its culling pipeline is built
             self._side_pipeline_ready = side
         return side
@@ -463,7 +470,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         closed, pieces = is_closed(src), None
         if closed:
             pieces = vertex_pieces_soon(src, self.structure.vertices.shape[0])
-            self._start_opaque_pipeline(frame, "back")
+            self._start_pipeline("opaque", frame, "back")
         self._closed = (src, closed, pieces)
 
     def _side_from_worker(self, key: tuple) -> bool:
@@ -490,12 +497,12 @@ class SurfaceMeshRenderer(StructureRenderer):
             lambda: hidden_side_sign(src, vertices, transform, closed, pieces)))
         return False
 
-    def _start_opaque_pipeline(self, frame, cull_mode: str):
-        """Start building the pipeline of this frame's opaque draw with ``cull_mode``: the
-        pipeline, or a Future of it while a worker builds it."""
-        constants = self.draw_constants("opaque", frame)
-        vertex_input = INDEXED_INPUT if self._vertex_rate("opaque", constants) else None
-        return self.structure_pipeline("opaque", frame, constants, cull_mode, vertex_input,
+    def _start_pipeline(self, pass_kind: str, frame, cull_mode: str):
+        """Start building the pipeline of this frame's ``pass_kind`` draw with
+        ``cull_mode``: the pipeline, or a Future of it while a worker builds it."""
+        constants = self.draw_constants(pass_kind, frame)
+        vertex_input = INDEXED_INPUT if self._vertex_rate(pass_kind, constants) else None
+        return self.structure_pipeline(pass_kind, frame, constants, cull_mode, vertex_input,
                                        soon=True)
 
     def _index_buffer(self) -> wgpu.GPUBuffer:
