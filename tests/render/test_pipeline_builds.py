@@ -269,3 +269,53 @@ def test_a_pretty_first_frame_builds_its_peeling_pipelines_on_workers(offscreen_
     monkeypatch.setattr(device, "create_render_pipeline", create)
     assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 300
+
+
+def test_a_pipeline_built_late_keeps_the_format_it_was_asked_for(offscreen_128, monkeypatch):
+    """A frame first meant to draw straight into the 8-bit output switches to the HDR
+    target once it finds a translucent structure; a pipeline asked for before that and
+    built on a worker after it is still built for the format of its cache key (a bundle
+    of a later frame with that format would otherwise get a pipeline of another)."""
+    from sciscope.render import pipeline_builds
+    from sciscope.render.frame import FrameContext
+
+    device = get_engine().device
+    shared = get_engine().frame_graph.shared
+    for key in [k for k in shared._pipelines if str(k[0]).startswith("surface_mesh.wgsl")]:
+        del shared._pipelines[key]
+    switched = threading.Event()
+    submit, create = pipeline_builds.submit, device.create_render_pipeline
+    built_for = {}
+
+    def late(build):  # every build waits until the frame has switched its format
+        return submit(lambda: (switched.wait(5), build())[1])
+
+    def recording(**kwargs):
+        pipeline = create(**kwargs)
+        built_for[id(pipeline)] = kwargs["fragment"]["targets"][0]["format"]
+        return pipeline
+
+    def setattr_noting_switch(self, name, value):
+        if name == "color_format" and "after_draws" in vars(self):
+            switched.set()
+        object.__setattr__(self, name, value)
+
+    monkeypatch.setattr(pipeline_builds, "submit", late)
+    monkeypatch.setattr(device, "create_render_pipeline", recording)
+    monkeypatch.setattr(FrameContext, "__setattr__", setattr_noting_switch)
+    verts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0.2], [0, 1, 0.1]], float)
+    faces = np.array([[0, 1, 2], [0, 2, 3]])
+    ps.register_surface_mesh("opaque", verts, faces)
+    ps.register_surface_mesh("translucent", verts + 0.5, faces).set_transparency(0.5)
+    ps.set_transparency_mode("simple")
+    image = ps.screenshot_to_buffer(transparent_bg=False)
+    assert switched.is_set()  # (the frame did switch)
+    switched.set()
+    checked = 0
+    for key, pipeline in list(shared._pipelines.items()):
+        if str(key[0]).startswith("surface_mesh.wgsl"):
+            pipeline = pipeline_builds.resolved(pipeline)
+            assert built_for.get(id(pipeline), key[-1]) == key[-1], key
+            checked += id(pipeline) in built_for
+    assert checked >= 2  # the one started before the switch and the one drawn after it
+    assert (np.abs(image[..., :3].astype(int) - image[0, 0, :3]).sum(-1) > 30).sum() > 300

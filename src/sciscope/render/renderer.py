@@ -447,11 +447,13 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
         # layer, written premultiplied (OPAQUE_BLEND) and composited later.
         constants, transparent = {**constants, "PEEL": True}, False
     vertex_input = vertex_input or PULLED
+    # Taken now: a build on a worker thread may run after the frame has changed its format
+    # (FrameGraph.render switches to the HDR target once it finds blended draws).
+    color_format, device = frame.color_format, frame.device
     key = (entry, tuple(id(g) for g in group_layouts), tuple(sorted(constants.items())),
-           transparent, cull_mode, pick, vertex_input, fragment_entry, frame.color_format)
+           transparent, cull_mode, pick, vertex_input, fragment_entry, color_format)
 
     def build():
-        device = frame.device
         module = shader_module(device, entry)
         layout = device.create_pipeline_layout(bind_group_layouts=group_layouts)
         vertex_constants = {k: v for k, v in constants.items() if k not in FRAGMENT_CONSTANTS}
@@ -461,8 +463,8 @@ def build_pipeline(frame: FrameContext, entry: str, group_layouts: list, constan
         else:
             fragment = {
                 "module": module, "entry_point": fragment_entry,
-                "constants": {**constants, "DIRECT_OUTPUT": direct_output(frame.color_format)},
-                "targets": [{"format": frame.color_format,
+                "constants": {**constants, "DIRECT_OUTPUT": direct_output(color_format)},
+                "targets": [{"format": color_format,
                              "blend": ALPHA_BLEND if transparent else OPAQUE_BLEND}],
             }
         return device.create_render_pipeline(
