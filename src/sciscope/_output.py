@@ -69,6 +69,7 @@ def init(backend: str | None = None) -> None:
         atexit.register(_freeze_objects_at_exit)
         _state["at_exit"] = True
     _start_worker_threads()
+    _read_defaults()
     get_engine()
     _state["initialized"] = True
     _state["backend"] = BACKENDS[backend]
@@ -104,6 +105,17 @@ def _start_worker_threads() -> None:
 
     start_workers()
     cast_threads(start=True)
+
+
+def _read_defaults() -> None:
+    """The shader sources, default material and colormap read from files (a first
+    frame's share that no data decides); a failure is left for the frame to meet."""
+    from .render.warm_up import read_defaults
+
+    try:
+        read_defaults()
+    except Exception:  # (a broken user cache entry, an unreadable file): only a head start
+        pass
 
 
 def is_initialized() -> bool:

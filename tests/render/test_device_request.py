@@ -110,3 +110,36 @@ def test_init_starts_the_pipeline_and_cast_threads():
     """)
     assert out.returncode == 0, out.stderr
     assert "THREADS True True" in out.stdout
+
+
+def test_init_reads_the_files_a_first_frame_needs(tmp_path):
+    """While the driver starts, init reads the shader sources, the default material and
+    the default colormap (into a fresh user cache here): the first frame of a mesh with
+    a scalar then opens no file."""
+    out = _run("""
+        import builtins, io, pathlib
+        import numpy as np
+        import sciscope as ps
+
+        ps.init()
+        opened = []
+        def noting(original):
+            def call(*args, **kwargs):
+                opened.append(str(args[0]))
+                return original(*args, **kwargs)
+            return call
+        builtins.open = noting(builtins.open)
+        io.open = noting(io.open)
+        pathlib.Path.open = noting(pathlib.Path.open)
+        ps.set_window_size(96, 64)
+        verts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0.2], [0, 1, 0.1]], float)
+        mesh = ps.register_surface_mesh("m", verts, np.array([[0, 1, 2], [0, 2, 3]]))
+        mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+        img = ps.screenshot_to_buffer(transparent_bg=False)
+        lit = int((np.abs(img[..., :3].astype(int) - img[0, 0, :3]).sum(-1) > 30).sum())
+        print("OPENED", opened, "LIT", lit)
+    """, SCISCOPE_CACHE_DIR=str(tmp_path))
+    assert out.returncode == 0, out.stderr
+    assert "OPENED [] " in out.stdout, out.stdout
+    assert int(out.stdout.split("LIT")[1]) > 300
+    assert any(tmp_path.iterdir())  # the defaults were made and kept for next time

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 import weakref
 from pathlib import Path
 
@@ -301,8 +302,22 @@ _SRGB_U8_LINEAR_F32 = _SRGB_U8_LINEAR.astype(np.float32)
 _SOURCE = Path(__file__).read_bytes()  # part of the key of what the cache keeps for us
 
 
+def matcap_texels(name: str) -> np.ndarray:
+    """The texture layers :meth:`SharedResources.matcap_view` uploads for a material
+    (a built-in one's are kept in the user cache), made once per material version."""
+    constants = material_constants(name)
+    return _matcap_texels_of(name, material_version(), constants["MATCAP_SEPARABLE"],
+                             constants["MATCAP_PACKED"])
+
+
+@functools.lru_cache(maxsize=16)
+def _matcap_texels_of(name: str, version: int, separable: bool, packed: bool) -> np.ndarray:
+    return derived_array("matcap-texels", name,
+                         lambda: _matcap_texels(name, separable, packed),
+                         np.float16 if separable else np.uint8, _SOURCE, bytes([packed]))
+
+
 def _matcap_texels(name: str, separable: bool, packed: bool) -> np.ndarray:
-    """The texture layers of :meth:`SharedResources.matcap_view`."""
     codes = material_srgb_u8(name)
     _, h, w, _ = codes.shape
     if not separable:
@@ -399,12 +414,8 @@ class SharedResources:
         cached = self._matcaps.get(name)
         if cached is not None and cached[0] == version:
             return cached[1]
-        constants = material_constants(name)
-        separable, packed = constants["MATCAP_SEPARABLE"], constants["MATCAP_PACKED"]
-        rgba = derived_array("matcap-texels", name,
-                             lambda: _matcap_texels(name, separable, packed),
-                             np.float16 if separable else np.uint8, _SOURCE, bytes([packed]))
-        fmt, texel = ("rgba16float", 8) if separable else ("rgba8unorm-srgb", 4)
+        rgba = matcap_texels(name)
+        fmt, texel = ("rgba16float", 8) if rgba.dtype == np.float16 else ("rgba8unorm-srgb", 4)
         _, h, w, _ = rgba.shape
         layers = rgba.shape[0]
         tex = self.device.create_texture(

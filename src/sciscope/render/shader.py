@@ -65,6 +65,13 @@ def read_source(path: str) -> str:
     return (_SHADER_DIR / path).read_text()
 
 
+def read_all_sources() -> None:
+    """Read every shader file now (init does, while the driver starts), so that a first
+    frame's compiles on the pipeline threads do not wait for files."""
+    for path in _SHADER_DIR.rglob("*.wgsl"):
+        read_source(path.relative_to(_SHADER_DIR).as_posix())
+
+
 def compose(entry: str, early_depth: bool = False) -> str:
     """Resolve the directives of a shader file (or :func:`variant`) into one WGSL text
     (``early_depth``: the device has the early-depth-test feature)."""

@@ -5,6 +5,9 @@ device buffers and textures, its shader compiler, the first submit. On an NVIDIA
 driver the first mappable buffer took ~45 ms to create and its first map ~85 ms, the
 next ones well under 1 ms. Doing each once here, while the caller goes on, takes that
 time off the first frame.
+
+:func:`read_defaults` does the host's share, which no data decides, on the caller's
+thread while the driver starts.
 """
 
 from __future__ import annotations
@@ -65,3 +68,21 @@ def warm_up(device: wgpu.GPUDevice) -> None:
     readback.unmap()
     for obj in (storage, readback, color, depth):
         obj.destroy()
+
+
+#: what a structure draws with until the user chooses: its material and scalar colormap
+DEFAULT_MATERIAL = "clay"
+DEFAULT_COLORMAP = "viridis"
+
+
+def read_defaults() -> None:
+    """Read what most first frames need from files: the shader sources, the default
+    material's flags and texture layers, the default colormap's table (~5-15 ms of
+    reads, hashing and imports that the first frame would otherwise wait for)."""
+    from ..core.colormaps import colormap_table
+    from .resources import matcap_texels
+    from .shader import read_all_sources
+
+    read_all_sources()
+    matcap_texels(DEFAULT_MATERIAL)
+    colormap_table(DEFAULT_COLORMAP)
