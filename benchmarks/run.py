@@ -93,7 +93,8 @@ def run_scenario(name: str, lib: str, args, cwd: str) -> dict:
     caches off (its first frame is ``first_frame_cold``), then one that fills the caches,
     so that ``first_frame`` does not depend on which scenarios ran before. More
     first-frame-only processes follow, so that ``first_frame`` has
-    ``--first-frame-repeats`` samples (one process's first frame is one sample)."""
+    ``--first-frame-repeats`` samples (one process's first frame is one sample); their
+    registrations join the timed process's."""
     worker_args = ["--lib", lib, "--scenario", name, "--size", args.size,
                    "--repeats", str(args.repeats), "--budget", str(args.budget)]
     cold = None
@@ -107,7 +108,9 @@ def run_scenario(name: str, lib: str, args, cwd: str) -> dict:
     for _ in range(args.first_frame_repeats - 1 if firsts is not None else 0):
         more, _ = run_worker([*worker_args, "--first-frame-only"], cwd, args.timeout)
         if not more.get("error"):
-            firsts.extend(more["metrics"]["first_frame"])
+            for name, samples in more["metrics"].items():
+                if name == "first_frame" or name.startswith("register"):
+                    result["metrics"].setdefault(name, []).extend(samples)
     if cold is not None and not result.get("error"):
         if cold.get("error"):
             result["first_frame_cold_error"] = cold["error"]

@@ -37,11 +37,13 @@ class Settings:
 
 
 class FirstFrameTaken(Exception):
-    """Ends a ``first_frame_only`` scenario; carries the first frame's seconds."""
+    """Ends a ``first_frame_only`` scenario; carries the first frame's seconds and the
+    samples timed before it (the registrations)."""
 
-    def __init__(self, seconds: float):
+    def __init__(self, seconds: float, before: dict[str, list[float]] | None = None):
         super().__init__(seconds)
         self.seconds = seconds
+        self.before = dict(before or {})
 
 
 def random_points(n: int, seed: int = SEED) -> np.ndarray:
@@ -86,13 +88,15 @@ def sample(fn: Callable[[], object], settings: Settings,
     return samples
 
 
-def frame_metrics(ps, settings: Settings) -> dict[str, list[float]]:
+def frame_metrics(ps, settings: Settings,
+                  before: dict[str, list[float]] | None = None) -> dict[str, list[float]]:
     """First frame, further warm-up frames, then the steady screenshot_to_buffer frames,
-    and their GPU times as ``gpu_frame`` where the library measures them."""
+    and their GPU times as ``gpu_frame`` where the library measures them. ``before``: what
+    the scenario timed so far, handed on when a ``first_frame_only`` run stops here."""
     frame = lambda: ps.screenshot_to_buffer(transparent_bg=False)  # noqa: E731
     first = [timed(frame)]
     if settings.first_frame_only:
-        raise FirstFrameTaken(first[0])
+        raise FirstFrameTaken(first[0], before)
     start = time.perf_counter()
     for _ in range(WARMUP_FRAMES - 1):
         timed(frame)
@@ -118,7 +122,7 @@ def run_points(ps, n: int, settings: Settings) -> dict[str, list[float]]:
     t0 = time.perf_counter()
     cloud = ps.register_point_cloud("points", pts)
     metrics = {"register": [time.perf_counter() - t0]}
-    metrics.update(frame_metrics(ps, settings))
+    metrics.update(frame_metrics(ps, settings, metrics))
     targets = [pts, moved]
 
     def update_and_frame():
@@ -137,7 +141,7 @@ def run_curves(ps, n_edges: int, settings: Settings) -> dict[str, list[float]]:
     t0 = time.perf_counter()
     curve = ps.register_curve_network("curves", nodes, edges)
     metrics = {"register": [time.perf_counter() - t0]}
-    metrics.update(frame_metrics(ps, settings))
+    metrics.update(frame_metrics(ps, settings, metrics))
     targets = [nodes, moved]
 
     def update_and_frame():
@@ -158,7 +162,7 @@ def run_vectors(ps, n: int, settings: Settings) -> dict[str, list[float]]:
     cloud = ps.register_point_cloud("points", pts)
     cloud.add_vector_quantity("v", vecs[0], enabled=True)
     metrics = {"register": [time.perf_counter() - t0]}
-    metrics.update(frame_metrics(ps, settings))
+    metrics.update(frame_metrics(ps, settings, metrics))
 
     def update_and_frame():
         vecs.reverse()
@@ -216,7 +220,7 @@ def run_surface(ps, verts: np.ndarray, faces: np.ndarray, settings: Settings,
             mesh.set_transparency(transparency)
 
     metrics = {"register": [timed(register)]}
-    metrics.update(frame_metrics(ps, settings))
+    metrics.update(frame_metrics(ps, settings, metrics))
     metrics["orbit_frame"] = sample(orbit(ps, verts), settings)
     return metrics
 
@@ -254,7 +258,7 @@ def run_volume_mesh(ps, settings: Settings) -> dict[str, list[float]]:
         mesh.add_scalar_quantity("r", values, enabled=True)
 
     metrics = {"register": [timed(register)]}
-    metrics.update(frame_metrics(ps, settings))
+    metrics.update(frame_metrics(ps, settings, metrics))
     return metrics
 
 
@@ -271,7 +275,7 @@ def run_volume_grid(ps, settings: Settings) -> dict[str, list[float]]:
         grid.add_scalar_quantity("r", values, defined_on="nodes", enabled=True)
 
     metrics = {"register": [timed(register)]}
-    metrics.update(frame_metrics(ps, settings))
+    metrics.update(frame_metrics(ps, settings, metrics))
     return metrics
 
 
@@ -309,7 +313,7 @@ def run_many_structures(ps, settings: Settings) -> dict[str, list[float]]:
             samples.append(timed(register))
         metrics[f"register_{count}"] = samples
         have = count
-        for name, samples in frame_metrics(ps, settings).items():
+        for name, samples in frame_metrics(ps, settings, metrics).items():
             metrics[f"{name}_{count}"] = samples
     return metrics
 

@@ -58,6 +58,7 @@ def scenario(lib: str, name: str, size: tuple[int, int], settings: scenarios.Set
     try:
         metrics.update(scenarios.SCENARIOS[name](ps, settings))
     except scenarios.FirstFrameTaken as taken:
+        metrics.update(taken.before)
         metrics["first_frame"] = [taken.seconds]
     return {"metrics": metrics, "adapter": libs.adapter(lib), "versions": libs.versions(lib)}
 
