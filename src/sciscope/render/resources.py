@@ -318,6 +318,7 @@ def _matcap_texels_of(name: str, version: int, separable: bool, packed: bool) ->
 
 
 def _matcap_texels(name: str, separable: bool, packed: bool) -> np.ndarray:
+    """The layers of :func:`matcap_texels`, made from the material's sRGB images."""
     codes = material_srgb_u8(name)
     _, h, w, _ = codes.shape
     if not separable:
