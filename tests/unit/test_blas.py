@@ -41,3 +41,22 @@ def test_affine_matches_the_matrix_product(rows):
     expected = points @ matrix[:3, :3].T + matrix[:3, 3]
     got = blas.affine(points, matrix)
     assert got.shape == (rows, 3) and np.allclose(got, expected, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("rows", [0, 1, blas.LONGEST_CHUNK_ROWS, blas.LONGEST_CHUNK_ROWS + 1,
+                                  100_000])
+def test_longest_row_squared_matches_the_largest_row_sum(rows):
+    arrows = np.random.default_rng(rows).normal(size=(rows, 3)).astype(np.float32)
+    if rows:
+        arrows[rows // 2] *= 10  # the longest, in a middle chunk
+    expected = float(np.square(arrows).sum(axis=1).max()) if rows else 0.0
+    assert blas.longest_row_squared(arrows) == pytest.approx(expected, rel=1e-6)
+
+
+def test_longest_row_squared_reports_overflow_and_nan():
+    arrows = np.ones((20_000, 3), np.float32)
+    arrows[-1] = 3e19  # its square overflows float32
+    with np.errstate(over="ignore"):
+        assert blas.longest_row_squared(arrows) == np.inf
+    arrows[-1] = np.nan
+    assert np.isnan(blas.longest_row_squared(arrows))

@@ -36,6 +36,21 @@ def row_squared_lengths(rows: np.ndarray) -> np.ndarray:
     return np.concatenate([squares[i:i + step] @ ones for i in range(0, rows.shape[0], step)])
 
 
+#: rows a chunk of :func:`longest_row_squared` squares at once: its temporaries (96 KiB)
+#: stay under glibc's mmap threshold, so each chunk reuses the last one's memory where a
+#: whole-array square would be fresh pages (~0.5 ms of 1e5 vectors' registration)
+LONGEST_CHUNK_ROWS = 8192
+
+
+def longest_row_squared(rows: np.ndarray) -> float:
+    """The largest squared length of the rows of an (n, 3) float array (0 for none; inf
+    past the float range)."""
+    ones = _ONES3[rows.dtype]
+    maxima = [(np.square(rows[i:i + LONGEST_CHUNK_ROWS]) @ ones).max()
+              for i in range(0, rows.shape[0], LONGEST_CHUNK_ROWS)]
+    return float(np.max(maxima)) if maxima else 0.0
+
+
 #: rows of an (n, 3) x (3, 3) product below OpenBLAS's threshold for splitting it
 AFFINE_ROWS = 32768
 

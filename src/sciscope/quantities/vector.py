@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..core.blas import row_squared_lengths
+from ..core.blas import longest_row_squared
 from ..core.materials import check_material
 from ..core.options import Options, Scaled, option
 from ..core.typing import VectorType
@@ -89,8 +89,7 @@ class VectorQuantity(Quantity):
         self.arrows = np.ascontiguousarray(arrows, dtype=np.float32)
         self.arrows.setflags(write=False)
         with np.errstate(over="ignore"):  # arrows beyond ~1e19: inf, as the sum would be
-            squares = row_squared_lengths(self.arrows)
-        self.max_length = float(np.sqrt(squares.max())) if squares.size else 0.0
+            self.max_length = float(np.sqrt(longest_row_squared(self.arrows.reshape(-1, 3))))
         self.data_version += 1
 
     @property
