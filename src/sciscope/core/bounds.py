@@ -4,20 +4,66 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._threads import run_bands
 from .array_cache import keep, kept
 from .blas import row_squared_lengths
+from .validation import PARALLEL_CAST_VALUES, cast_threads
+
+#: rows of a big array that its extent passes take at a time (a chunk's copies stay in
+#: the core's cache)
+EXTENT_CHUNK_ROWS = 32_768
 
 
 def column_min_max(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(low, high) over the rows of a 2D array; NaN propagates as in ``min(axis=0)``.
 
     A reduction per column: numpy's ``min(axis=0)`` over a few columns walks the rows one
-    at a time and is about 14 times slower on (N, 3) arrays.
+    at a time and is about 14 times slower on (N, 3) arrays. A big array goes in chunks,
+    each copied transposed: the strided columns read all of its memory once a reduction
+    (six times for three columns), the copies once (10M points: 27 -> 16 ms here).
     """
     a = np.asarray(points)
-    low = np.array([a[:, k].min() for k in range(a.shape[1])], dtype=a.dtype)
-    high = np.array([a[:, k].max() for k in range(a.shape[1])], dtype=a.dtype)
-    return low, high
+    if a.ndim != 2 or a.shape[0] <= EXTENT_CHUNK_ROWS:
+        low = np.array([a[:, k].min() for k in range(a.shape[1])], dtype=a.dtype)
+        high = np.array([a[:, k].max() for k in range(a.shape[1])], dtype=a.dtype)
+        return low, high
+    lows, highs = [], []
+    for i in range(0, a.shape[0], EXTENT_CHUNK_ROWS):
+        columns = np.ascontiguousarray(a[i:i + EXTENT_CHUNK_ROWS].T)
+        lows.append(columns.min(axis=1))
+        highs.append(columns.max(axis=1))
+    return np.min(lows, axis=0), np.max(highs, axis=0)
+
+
+def big_extent(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """(low, high) of big (N, 3) positions as float64 and the largest distance from the
+    box center, each pass in bands on the cast threads (numpy's reductions release the
+    interpreter lock): 10M points' extent was most of their first frame on a GPU host,
+    ~270 ms of single-threaded passes over the memory."""
+    pool, workers = cast_threads() if points.size >= PARALLEL_CAST_VALUES else (None, 1)
+    n = points.shape[0]
+    bands = run_bands(pool, workers, n, lambda rows: column_min_max(points[rows]))
+    low = np.min([b[0] for b in bands], axis=0).astype(np.float64)
+    high = np.max([b[1] for b in bands], axis=0).astype(np.float64)
+    center = 0.5 * (low + high)
+    longest = max(run_bands(pool, workers, n,
+                            lambda rows: _longest_offset(points[rows], center)))
+    return low, high, float(np.sqrt(longest))
+
+
+def _longest_offset(points: np.ndarray, center: np.ndarray) -> float:
+    """The largest squared distance of ``points`` from ``center``: chunks copied
+    transposed as float64 (operations along the short rows of (N, 3) are slow in numpy)
+    and worked in place, so their memory is reused (whole-array temporaries were fresh
+    pages)."""
+    maxima = []
+    column_center = center[:, None]
+    for i in range(0, points.shape[0], EXTENT_CHUNK_ROWS):
+        offsets = np.array(points[i:i + EXTENT_CHUNK_ROWS].T, dtype=np.float64, order="C")
+        offsets -= column_center
+        np.square(offsets, out=offsets)
+        maxima.append(offsets.sum(axis=0).max())
+    return float(np.max(maxima))  # (NaN propagates)
 
 
 # The eight corners of a box as picks of low (0) or high (1) per axis.

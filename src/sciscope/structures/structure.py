@@ -10,7 +10,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..core.array_cache import derived
-from ..core.bounds import EXTENT_SLOT, column_min_max, world_extents
+from ..core.bounds import EXTENT_SLOT, big_extent, world_extents
 from ..core.materials import check_material
 from ..core.options import Options, option
 from ..core.palette import next_unique_color
@@ -52,11 +52,7 @@ def _extent_of(pos: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
         low, high = cols.min(axis=1), cols.max(axis=1)
         offset = cols - (0.5 * (low + high))[:, None]
         return low, high, float(np.sqrt((offset * offset).sum(axis=0).max()))
-    low, high = (b.astype(np.float64) for b in column_min_max(pos))
-    center = 0.5 * (low + high)
-    # Column by column: reductions over the short rows of (N, 3) are slow in numpy.
-    dist2 = sum((pos[:, k] - center[k]) ** 2 for k in range(pos.shape[1]))
-    return low, high, float(np.sqrt(dist2.max()))
+    return big_extent(pos)
 
 
 class Structure(StyledQuantityMethods, ImageQuantityMethods, SlicePlaneMethods):
