@@ -46,8 +46,8 @@ def big_extent(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     low = np.min([b[0] for b in bands], axis=0).astype(np.float64)
     high = np.max([b[1] for b in bands], axis=0).astype(np.float64)
     center = 0.5 * (low + high)
-    longest = max(run_bands(pool, workers, n,
-                            lambda rows: _longest_offset(points[rows], center)))
+    longest = np.max(run_bands(pool, workers, n,
+                               lambda rows: _longest_offset(points[rows], center)))
     return low, high, float(np.sqrt(longest))
 
 
