@@ -298,10 +298,16 @@ def test_check_no_extra_kwargs_names_them():
 
 
 @pytest.mark.parametrize("bad_row", [0, 1234, 99_999])
-def test_as_array_casts_big_arrays_in_parts_and_checks_every_part(monkeypatch, bad_row):
+@pytest.mark.parametrize("threads", [True, False])
+def test_as_array_casts_big_arrays_in_parts_and_checks_every_part(monkeypatch, bad_row,
+                                                                 threads):
+    """In bands on the cast threads or on the caller alone, each in chunks checked as they
+    are cast (here ~100,000 values a chunk)."""
     from sciscope.core import validation
 
-    monkeypatch.setattr(validation, "PARALLEL_CAST_VALUES", 1000)  # split 100k rows
+    if threads:
+        monkeypatch.setattr(validation, "PARALLEL_CAST_VALUES", 1000)  # split 100k rows
+    monkeypatch.setattr(validation, "CAST_CHUNK_VALUES", 100_000)
     values = np.random.default_rng(0).normal(size=(100_000, 3))[:, ::-1]  # not contiguous
     out = as_array("points", values, (None, 3))
     assert out.flags["C_CONTIGUOUS"] and out.dtype == np.float32

@@ -194,10 +194,29 @@ def _cast_floats(arr: np.ndarray, target: np.dtype, finite: bool,
     same = not copy and arr.dtype == target and arr.flags.c_contiguous
     out = arr if same else np.empty(arr.shape, target)
     pool, workers = cast_threads() if arr.size >= PARALLEL_CAST_VALUES else (None, 1)
-    if arr.ndim == 0 or pool is None:
+    if arr.ndim == 0:
         return out, _cast_part(arr, out, same, finite)
+    if pool is None:
+        return out, _cast_chunks(arr, out, same, finite)
     return out, all(run_bands(pool, workers, arr.shape[0],
-                              lambda rows: _cast_part(arr[rows], out[rows], same, finite)))
+                              lambda rows: _cast_chunks(arr[rows], out[rows], same, finite)))
+
+
+#: values a big cast converts, then checks, at a time: the check reads them back from the
+#: core's cache instead of from memory
+CAST_CHUNK_VALUES = 1 << 19
+
+
+def _cast_chunks(src: np.ndarray, out: np.ndarray, same: bool, finite: bool) -> bool:
+    """:func:`_cast_part` over chunks of rows; every chunk is cast even after one fails."""
+    n = out.shape[0]
+    step = max(1, CAST_CHUNK_VALUES // max(1, out.size // max(n, 1)))
+    if n <= step:
+        return _cast_part(src, out, same, finite)
+    ok = True
+    for i in range(0, n, step):
+        ok = _cast_part(src[i:i + step], out[i:i + step], same, finite) and ok
+    return ok
 
 
 def _cast_part(src: np.ndarray, out: np.ndarray, same: bool, finite: bool) -> bool:
