@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import os
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -17,8 +17,7 @@ def trimesh_name(obj: Any) -> str | None:
     for key in ("name", "file_name"):
         value = meta.get(key)
         if isinstance(value, str) and value:
-            return os.path.splitext(os.path.basename(value))[0] if key == "file_name" \
-                else value
+            return Path(value).stem if key == "file_name" else value
     return None
 
 

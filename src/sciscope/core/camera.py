@@ -6,6 +6,7 @@ maps depth to [0, 1] as wgpu expects.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, field
 
@@ -203,8 +204,6 @@ class Camera:
 
     # --- JSON (polyscope 2.6 keys; viewMat is row-major) ---------------------------------
     def to_json(self) -> str:
-        import json  # (here: the module is ~2 ms of `import sciscope`)
-
         return json.dumps(
             {
                 "farClip": self.far_clip_ratio,
@@ -227,8 +226,6 @@ class Camera:
         """Apply a view written by :meth:`to_json` (or polyscope); missing keys are kept."""
         if not isinstance(text, str):
             raise TypeError("'json_str' must be a string")
-        import json
-
         try:
             data = json.loads(text)
         except json.JSONDecodeError as exc:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import os
+from pathlib import Path
 
 import numpy as np
 
@@ -82,8 +83,6 @@ def _builtin_key(name: str) -> tuple:
 @functools.cache
 def _matcap_source() -> bytes:
     """The code that renders the built-in matcaps: part of their cache keys (read once)."""
-    from pathlib import Path  # (not at import: pathlib is ~5 ms of `import sciscope`)
-
     from . import matcap
 
     return Path(matcap.__file__).read_bytes()
