@@ -71,6 +71,9 @@ def test_default_names_from_metadata_and_counter():
     assert ps.register(b).name == "Trimesh 1"
     assert ps.register(trimesh.creation.box()).name == "Trimesh 2"
     assert ps.register(np.zeros((3, 3))).name.startswith("ndarray")
+    c = trimesh.creation.box()
+    c.metadata["file_name"] = "/data/scans/bunny.v2.ply"  # a loaded file: its stem
+    assert ps.register(c).name == "bunny.v2"
 
 
 def test_trimesh_point_cloud_and_path():
