@@ -448,21 +448,28 @@ class SharedResources:
         """1-layer float texture array: the material's matcap blended for one sRGB color.
 
         ``light_surface`` with ``MATCAP_BAKED`` then samples once instead of four times;
-        the blend is the shader's, of the same 8-bit layers, so the result is the same
-        up to half-float rounding (filtering is linear, so blending first is exact).
+        the blend is the shader's, of the layers it would sample (``c * E + K`` for a
+        separable material, whose layers :func:`matcap_texels` keeps), so the result is
+        the same up to half-float rounding (filtering is linear, so blending first is
+        exact).
         """
         version = material_version()
         key = (name, version, tuple(round(float(c), 6) for c in color))
         view = self._baked.get(key)
         if view is not None:
             return view
-        layers = self._linear_layers(name, version)
         c = np.clip(srgb_to_linear(color), 0.0, 1.0)
-        weights = np.array([c[0], c[1], c[2], 1.0 - c.sum()], np.float32)
-        _, h, w, _ = layers.shape
-        # einsum, not a BLAS product: that would split over threads that then spin (see
-        # core/blas.py)
-        blend = np.einsum("k,kn->n", weights, layers.reshape(4, -1)).reshape(h, w, 3)
+        layers = self._linear_layers(name, version)
+        if len(layers) == 2:  # separable: E and K, as the shader blends them
+            tint, black = layers
+            blend = tint * c.astype(np.float32) + black
+        else:
+            weights = np.array([c[0], c[1], c[2], 1.0 - c.sum()], np.float32)
+            # einsum, not a BLAS product: that would split over threads that then spin
+            # (see core/blas.py)
+            blend = np.einsum("k,kn->n", weights, layers.reshape(4, -1)).reshape(
+                *layers.shape[1:])
+        h, w, _ = blend.shape
         rgba = np.ones((h, w, 4), np.float16)
         rgba[..., :3] = blend
         tex = self.device.create_texture(
@@ -480,11 +487,20 @@ class SharedResources:
         return view
 
     def _linear_layers(self, name: str, version: int) -> np.ndarray:
-        """(4, H, W, 3) float32 linear layers of a material, decoded once per version: every
-        new color (each new structure or vector quantity takes one) is a new bake."""
+        """The float32 linear layers a bake blends, made once per material version (every
+        new color, each new structure or vector quantity, is a new bake): a separable
+        material's (2, H, W, 3) ``E`` and ``K`` from its texture layers, else the (4, H,
+        W, 3) R, G, B and K images."""
         cached = self._linear.get(name)
         if cached is None or cached[0] != version:
-            cached = self._linear[name] = (version, _SRGB_U8_LINEAR_F32[material_srgb_u8(name)])
+            texels = matcap_texels(name)
+            if texels.dtype == np.float16:
+                black = texels[0, ..., 3:] if len(texels) == 1 else texels[1, ..., :3]
+                layers = np.empty((2, *texels.shape[1:3], 3), np.float32)
+                layers[0], layers[1] = texels[0, ..., :3], black
+            else:
+                layers = _SRGB_U8_LINEAR_F32[material_srgb_u8(name)]
+            cached = self._linear[name] = (version, layers)
         return cached[1]
 
     def colormap_view(self, name: str) -> wgpu.GPUTextureView:
