@@ -75,5 +75,7 @@ def test_image_buffers_are_pixels_in_the_users_row_order(origin):
     shown = ps.get_floating_quantity("rgb").to_rgba()  # row 0 at the top
     top = 0 if origin == "upper_left" else h - 1
     np.testing.assert_allclose(shown[top, :, :3], np.tile((1.0, 0.0, 0.0), (w, 1)))
+    cbuf.update_data(np.stack([cbuf.get_value(i) for i in range(w * h)]))  # RGBA, back
+    np.testing.assert_allclose(ps.get_floating_quantity("rgb").to_rgba(), shown)
     with pytest.raises(ValueError):
         cbuf.update_data(np.zeros((h, w)))  # no channels

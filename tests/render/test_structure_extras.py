@@ -168,6 +168,14 @@ def test_sparse_grid_wireframe_mode_draws_the_cell_edges(view):
     assert thick > 2 * thin > 0  # the tubes follow the radius
     r = ps.pick(screen_coords=center)  # clicks still pick the cell
     assert r.structure_name == "g" and r.structure_data["element_type"] == "cell"
+    g.set_wireframe_radius(1.0)
+    moved = g.vertices + np.array([0.0, 0.3, 0.0])
+    g.update_vertex_positions(moved)
+    img = _shot()
+    assert not _red(img[ey, ex])  # the wireframe follows the moved vertices
+    x2, y2 = (int(round(v)) for v in world_to_pixel((0.0, -0.2, 0.5)))
+    assert _red(img[y2, x2])
+    g.update_vertex_positions(moved - np.array([0.0, 0.3, 0.0]))
     g.set_render_mode("gridcube")
     assert tuple(_shot()[y, x]) != (255, 255, 255)
 

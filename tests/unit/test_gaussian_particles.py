@@ -56,6 +56,18 @@ def test_sh_coefficients_keep_the_bases_of_the_degree():
     assert g.colors.shape == (3, 4, 3) and g.sh_degree == 1
 
 
+@pytest.mark.parametrize("sh_degree", [None, 1])
+def test_float32_inputs_are_copied_and_stay_the_callers(sh_degree):
+    colors = np.zeros((3, 3), np.float32) if sh_degree is None else \
+        np.zeros((3, 4, 3), np.float32)
+    opacities = np.full(3, 0.5, np.float32)
+    g = ps.register_gaussian_particles("g", sh_degree=sh_degree,
+                                       **_kwargs(colors=colors, opacities=opacities))
+    colors[...] = 1.0  # the caller's arrays stay writable and are not the structure's
+    opacities[...] = 0.25
+    assert not g.colors.any() and np.all(g.opacities == 0.5)
+
+
 def test_extents_are_the_interquartile_box_of_the_means():
     means = np.zeros((101, 3))
     means[:, 0] = np.arange(101)

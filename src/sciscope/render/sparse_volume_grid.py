@@ -58,6 +58,9 @@ class SparseVolumeGridRenderer(VolumeMeshRenderer):
             Structure.__init__(cn, f"{grid.name} wireframe", CurveNetworkOptions())
             self._wire = (cn, CurveNetworkRenderer(frame, cn))
         cn, inner = self._wire
+        if cn.nodes is not grid.vertices:  # (moved by update_vertex_positions)
+            cn.nodes = grid.vertices
+            cn.data_version += 1
         o, wo = grid.options, cn.options
         for name, value in (
             ("color", o.wireframe_color),

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..core.validation import check_int
+from ..quantities.image import _to_top_first
 
 # Structure buffers by polyscope's names: (the array attribute, the update method).
 STRUCTURE_BUFFERS = {
@@ -129,15 +130,18 @@ def quantity_buffer(quantity: Any, buffer_name: str) -> ManagedBuffer:
     width, height = quantity.width, quantity.height
 
     def read() -> np.ndarray:  # pixels row by row, in the order the user gave the rows
-        rows = getattr(quantity, attr).reshape(height, width, -1)
-        rows = rows[::-1] if quantity.image_origin == "lower_left" else rows
-        return rows.reshape(width * height, -1).squeeze(-1) if rows.shape[-1] == 1 else \
-            rows.reshape(width * height, rows.shape[-1])
+        rows = _to_top_first(getattr(quantity, attr).reshape(height, width, -1),
+                             quantity.image_origin)  # (its own inverse)
+        pixels = rows.reshape(width * height, -1)
+        return pixels[:, 0] if pixels.shape[1] == 1 else pixels
 
     def write(values: Any) -> None:
         arr = np.asarray(values)
         if arr.ndim >= 1 and arr.shape[0] == width * height:
             arr = arr.reshape(height, width, *arr.shape[1:])
+        if quantity.kind == "color_image" and not quantity.has_alpha and arr.ndim == 3 \
+                and arr.shape[-1] == 4:
+            arr = arr[..., :3]  # the RGBA pixels read() gives an RGB image
         quantity.update_values(arr)
 
     return ManagedBuffer(buffer_name, read, write, (width, height))

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from ..core.array_cache import derived
 from ..core.options import option
 from ..core.validation import (
     as_array,
@@ -59,6 +60,17 @@ def quaternion_covariances(quats: np.ndarray, scales: np.ndarray) -> np.ndarray:
     ], axis=1).reshape(-1, 3, 3)
     m = rot * scales.astype(np.float64)[:, None, :]  # columns scaled: R S
     return m @ m.transpose(0, 2, 1)
+
+
+def _percentile_box(means: np.ndarray) -> np.ndarray:
+    """(2, 3) float32 corners from the 25th to the 75th percentile of ``means`` per axis
+    ((0, 3) for none), read-only."""
+    if means.shape[0] == 0:
+        box = np.zeros((0, 3), np.float32)
+    else:
+        box = np.percentile(means, [25, 75], axis=0).astype(np.float32)
+    box.setflags(write=False)
+    return box
 
 
 @dataclass
@@ -155,17 +167,18 @@ class GaussianParticles(Structure):
                                  f"{s.min()}")
             cov = quaternion_covariances(q, s)
         opacities = as_array("opacities", to_numpy("opacities", kwargs.pop("opacities")),
-                             (None,), np.float32, count=n)
+                             (None,), np.float32, count=n, copy=True)
         if n and (opacities.min() < 0 or opacities.max() > 1):
             raise ValueError("'opacities' must lie in [0, 1]")
         sh_degree = kwargs.pop("sh_degree", None)
         colors = to_numpy("colors", kwargs.pop("colors"))
         if sh_degree is None:
-            colors = as_array("colors", colors, (None, 3), np.float32, count=n)
+            colors = as_array("colors", colors, (None, 3), np.float32, count=n, copy=True)
         else:
             sh_degree = check_int("sh_degree", sh_degree, low=0, high=MAX_SH_DEGREE)
             bases = (sh_degree + 1) ** 2
-            colors = as_array("colors", colors, (None, None, 3), np.float32, count=n)
+            colors = as_array("colors", colors, (None, None, 3), np.float32, count=n,
+                              copy=True)
             if colors.shape[1] < bases:
                 raise ValueError(f"'colors' must hold at least (sh_degree + 1)^2 = {bases} "
                                  f"coefficients per Gaussian, got shape {colors.shape}")
@@ -224,14 +237,7 @@ class GaussianParticles(Structure):
         """The corners of the box from the 25th to the 75th percentile of the means along
         each axis, as polyscope frames Gaussian particles (stray splats far out do not
         shrink the view)."""
-        if getattr(self, "_box_of", None) is not self.means:
-            if self.n_particles() == 0:
-                box = np.zeros((0, 3), np.float32)
-            else:
-                box = np.percentile(self.means, [25, 75], axis=0).astype(np.float32)
-            box.setflags(write=False)
-            self._box, self._box_of = box, self.means
-        return self._box
+        return derived(self, "_percentile_box", self.means, _percentile_box)
 
     # --- options --------------------------------------------------------------------------
     def set_subsample_factor(self, factor: int) -> None:
