@@ -27,15 +27,9 @@ def set_verbosity(level: int) -> None:
     log.setLevel(logging.ERROR if v == 0 else logging.WARNING if v == 1 else logging.INFO)
 
 
-def get_verbosity() -> int:
-    return _verbosity["level"]
-
-
 def set_print_prefix(prefix: str) -> None:
     """Text that starts each message sciscope prints."""
-    if not isinstance(prefix, str):
-        raise TypeError(f"'prefix' must be a string, got {type(prefix).__name__}")
-    _prefix["text"] = prefix
+    _prefix["text"] = _check_text("prefix", prefix)
     for handler in log.handlers:
         handler.setFormatter(logging.Formatter(prefix + "%(message)s"))
 

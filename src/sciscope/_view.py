@@ -126,10 +126,7 @@ def get_view_center() -> np.ndarray:
 
 
 def _finite_center(pos: Any) -> np.ndarray:
-    c = as_array("pos", pos, (3,), np.float64)
-    if not np.all(np.isfinite(c)):
-        raise ValueError(f"'pos' must be finite, got {c.tolist()}")
-    return c
+    return as_array("pos", pos, (3,), np.float64)  # (finite, or a ValueError naming 'pos')
 
 
 def _set_center(c: np.ndarray) -> None:

@@ -113,11 +113,16 @@ class _StyleFields(_Fields):
             self._target.set_color_(i, _imgui.ImVec4(*(float(c) for c in rgba)))
 
 
-def _flags_to_spec(func: Any, args: tuple, kwargs: dict) -> tuple:
+def _takes_spec(func: Any) -> bool:
+    """Whether imgui-bundle's ``func`` takes an implot ``spec`` (its signature says so)."""
+    return "spec:" in (getattr(func, "__doc__", "") or "")
+
+
+def _flags_to_spec(args: tuple, kwargs: dict) -> tuple:
     """implot under imgui-bundle takes an item's flags in ``spec=Spec(flags=...)`` where
     polyscope's takes ``flags``: a flags enum among the arguments, or ``flags=``, moves
-    into the spec."""
-    if "spec:" not in (getattr(func, "__doc__", "") or "") or "spec" in kwargs:
+    into the spec (for a function that :func:`_takes_spec`)."""
+    if "spec" in kwargs:
         return args, kwargs
     flags = kwargs.pop("flags", None)
     kept = []
@@ -137,13 +142,15 @@ def _flags_to_spec(func: Any, args: tuple, kwargs: dict) -> tuple:
 def _adapted(name: str, func: Any) -> Any:
     """``func`` (imgui-bundle's) called the way polyscope's ``name`` is called."""
     params = _vec2_params(func)
+    takes_spec = _takes_spec(func)
 
     @functools.wraps(func)
     def call(*args: Any, **kwargs: Any) -> Any:
         if params:
             args = tuple(_vec2(a) if i in params else a for i, a in enumerate(args))
             kwargs = {k: _vec2(v) if k in params else v for k, v in kwargs.items()}
-        args, kwargs = _flags_to_spec(func, args, kwargs)
+        if takes_spec:
+            args, kwargs = _flags_to_spec(args, kwargs)
         result = func(*args, **kwargs)
         if name == "Selectable":
             return result[0]  # polyscope's: whether it was clicked

@@ -13,6 +13,12 @@ from sciscope.render.engine import get_engine
 pytestmark = pytest.mark.render
 
 
+def _forget_pipelines(shared, shader: str) -> None:
+    """As in a new process: no pipeline of ``shader`` (or of its variants) made yet."""
+    for key in [k for k in shared._pipelines if str(k[0]).split("?")[0] == shader]:
+        del shared._pipelines[key]
+
+
 def test_first_frame_pipelines_come_from_worker_threads(offscreen_128, monkeypatch):
     device = get_engine().device
     create = device.create_render_pipeline
@@ -26,8 +32,7 @@ def test_first_frame_pipelines_come_from_worker_threads(offscreen_128, monkeypat
     graph = get_engine().frame_graph  # as in a new process: none of these pipelines made
     graph.composite._pipelines.clear()
     graph.ground._pipelines.clear()
-    for key in [k for k in graph.shared._pipelines if k[0] == "curve_network.wgsl"]:
-        del graph.shared._pipelines[key]
+    _forget_pipelines(graph.shared, "curve_network.wgsl")
     nodes = np.array([[0, 0, 0], [1, 0.2, 0], [1, 1, 0.3], [0, 1, 0]], float)
     cn = ps.register_curve_network("c", nodes, "loop", radius=0.07, enabled=True)
     cn.set_material("mud")
@@ -113,8 +118,7 @@ def test_a_new_volume_grid_starts_its_cube_pipeline_before_its_sync(offscreen_12
 
     device = get_engine().device
     shared = get_engine().frame_graph.shared
-    for key in [k for k in shared._pipelines if k[0] == VolumeGridRenderer.shader]:
-        del shared._pipelines[key]
+    _forget_pipelines(shared, VolumeGridRenderer.shader)
     events = []
     create, submit, sync = (device.create_render_pipeline, pipeline_builds.submit,
                             VolumeGridRenderer.sync)
@@ -150,8 +154,7 @@ def test_a_new_mesh_starts_its_draw_pipeline_before_its_sync(offscreen_128, monk
 
     device = get_engine().device
     shared = get_engine().frame_graph.shared
-    for key in [k for k in shared._pipelines if str(k[0]).startswith("surface_mesh.wgsl")]:
-        del shared._pipelines[key]
+    _forget_pipelines(shared, "surface_mesh.wgsl")
     events = []
     create, sync, asked = (device.create_render_pipeline, SurfaceMeshRenderer.sync,
                            type(shared).pipeline)
@@ -198,8 +201,7 @@ def test_a_new_closed_mesh_starts_its_analysis_before_its_sync(offscreen_128, mo
     if on_a_gpu(surface_mesh.SIDE_ANALYSIS_IN_BACKGROUND):
         pytest.skip("GPU adapters find the hidden side on a worker, after the first frame")
     shared = get_engine().frame_graph.shared
-    for key in [k for k in shared._pipelines if str(k[0]).startswith("surface_mesh.wgsl")]:
-        del shared._pipelines[key]
+    _forget_pipelines(shared, "surface_mesh.wgsl")
     events = []
     pieces, sync, asked = (surface_mesh.vertex_pieces_soon, SurfaceMeshRenderer.sync,
                            type(shared).pipeline)
@@ -238,8 +240,7 @@ def test_a_pretty_first_frame_builds_its_peeling_pipelines_on_workers(offscreen_
     graph.composite._pipelines.clear()
     graph.ground._pipelines.clear()
     graph.peel._pipelines.clear()
-    for key in [k for k in graph.shared._pipelines if str(k[0]).startswith("surface_mesh.wgsl")]:
-        del graph.shared._pipelines[key]
+    _forget_pipelines(graph.shared, "surface_mesh.wgsl")
     events = []
     create, sync = device.create_render_pipeline, SurfaceMeshRenderer.sync
 
@@ -281,8 +282,7 @@ def test_a_pipeline_built_late_keeps_the_format_it_was_asked_for(offscreen_128, 
 
     device = get_engine().device
     shared = get_engine().frame_graph.shared
-    for key in [k for k in shared._pipelines if str(k[0]).startswith("surface_mesh.wgsl")]:
-        del shared._pipelines[key]
+    _forget_pipelines(shared, "surface_mesh.wgsl")
     switched = threading.Event()
     submit, create = pipeline_builds.submit, device.create_render_pipeline
     built_for = {}

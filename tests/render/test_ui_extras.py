@@ -171,12 +171,17 @@ def test_slice_plane_section_is_drawn_in_the_view_panel():
 
 
 # --- free-standing transformation gizmos -------------------------------------------------
-def test_free_gizmo_is_drawn_where_its_transform_puts_it(offscreen_128):
+def _free_gizmo_scene() -> np.ndarray:
+    """A small cloud seen head-on without ground or panels; its picture with the UI."""
     ps.set_ground_plane_mode("none")
     ps.register_point_cloud("pc", np.random.default_rng(0).normal(size=(50, 3)) * 0.1)
     ps.look_at((0.0, 0.0, 3.0), (0.0, 0.0, 0.0))
     ps.set_build_default_gui_panels(False)
-    plain = _shot(ui=True)
+    return _shot(ui=True)
+
+
+def test_free_gizmo_is_drawn_where_its_transform_puts_it(offscreen_128):
+    plain = _free_gizmo_scene()
     g = ps.add_transformation_gizmo("free")
     centered = _shot(ui=True)
     g.set_position((0.6, 0.0, 0.0))
@@ -212,11 +217,7 @@ def test_free_gizmo_draws_only_its_allowed_handles_at_its_scale(offscreen_128):
     build_inline_transform_ui draws editing fields in the user's window."""
     from sciscope.ui.gizmo import _handles, gz
 
-    ps.set_ground_plane_mode("none")
-    ps.register_point_cloud("pc", np.random.default_rng(0).normal(size=(50, 3)) * 0.1)
-    ps.look_at((0.0, 0.0, 3.0), (0.0, 0.0, 0.0))
-    ps.set_build_default_gui_panels(False)
-    plain = _shot(ui=True)
+    plain = _free_gizmo_scene()
     g = ps.add_transformation_gizmo("free")
     every = _changed(plain, _shot(ui=True)).sum()
     g.set_allow_rotation(False)

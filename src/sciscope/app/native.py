@@ -32,13 +32,11 @@ def apply_resizable(win: _Window | None) -> None:
 
 def set_visible(win: _Window | None, visible: bool) -> None:
     """Map or unmap the window (nothing when it already is so)."""
-    handle = glfw_handle(win)
-    if handle is None:
+    if is_visible(win) in (None, visible):
         return
     import glfw
 
-    if bool(glfw.get_window_attrib(handle, glfw.VISIBLE)) == visible:
-        return
+    handle = glfw_handle(win)
     if visible:
         # glfw focuses a window it maps again unless told not to; only the option may.
         glfw.set_window_attrib(handle, glfw.FOCUS_ON_SHOW,

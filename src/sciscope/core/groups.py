@@ -80,15 +80,7 @@ class Group:
 
     def _group_arg(self, child_group: Any) -> Group:
         """A child_group argument as a Group: a Group, or the name of one of this scene."""
-        if isinstance(child_group, str):
-            owner = self._live_owner()
-            if not owner.has(child_group):
-                raise ValueError(f"'child_group': no group named {child_group!r}")
-            return owner.get(child_group)
-        if not isinstance(child_group, Group):
-            raise TypeError("'child_group' must be a Group or a group name, got "
-                            f"{type(child_group).__name__}")
-        return child_group
+        return group_argument(self._live_owner(), child_group, "child_group")
 
     def add_child_structure(self, child_structure: Any) -> None:
         """Add a registered structure to this group (a structure may sit in several groups).
@@ -244,6 +236,26 @@ class Group:
 
     def __repr__(self) -> str:
         return f"<Group {self._name!r}>"
+
+
+def group_argument(groups: GroupRegistry, value: Any, argname: str) -> Group:
+    """An argument ``argname`` as a Group: a Group, or the name of one in ``groups``.
+
+    Raises
+    ------
+    TypeError
+        When ``value`` is neither.
+    ValueError
+        When no group has that name.
+    """
+    if isinstance(value, str):
+        if not groups.has(value):
+            raise ValueError(f"'{argname}': no group named {value!r}")
+        return groups.get(value)
+    if not isinstance(value, Group):
+        raise TypeError(f"'{argname}' must be a Group or a group name, got "
+                        f"{type(value).__name__}")
+    return value
 
 
 class GroupRegistry:

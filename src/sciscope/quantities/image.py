@@ -56,6 +56,16 @@ def _to_top_first(arr: np.ndarray, origin: str) -> np.ndarray:
     return np.ascontiguousarray(arr[::-1]) if origin == "lower_left" else arr
 
 
+def pixels_key(q) -> tuple:
+    """What an image quantity's shown pixels depend on (its values arrays are replaced,
+    never edited, and each replacement is a new data version)."""
+    if isinstance(q, ScalarImageQuantity):
+        o = q.options
+        return (id(q.values), q.data_version, o.cmap, tuple(np.ravel(o.vminmax)),
+                tuple(o.missing_color))
+    return (id(q.values), q.data_version, q.is_premultiplied)
+
+
 def _on_camera_view(host) -> bool:
     return getattr(host, "type_name", None) == "Camera View"
 

@@ -13,7 +13,12 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from ..quantities.image import ColorImageQuantity, ScalarImageQuantity, floating_images
+from ..quantities.image import (
+    ColorImageQuantity,
+    ScalarImageQuantity,
+    floating_images,
+    pixels_key,
+)
 from .layout import IMAGE_QUAD
 from .renderer import build_pipeline
 from .resources import (
@@ -57,14 +62,6 @@ def billboard_corners(camera_view, length_scale: float) -> np.ndarray:
     homogeneous = np.concatenate([nodes[1:5], np.ones((4, 1), np.float32)], axis=1)
     world = homogeneous.astype(np.float64) @ np.asarray(camera_view.options.transform).T
     return (world / world[:, 3:]).astype(np.float32)
-
-
-def _pixels_key(q) -> tuple:
-    """What the shown pixels depend on (values arrays are replaced, never edited)."""
-    if isinstance(q, ScalarImageQuantity):
-        o = q.options
-        return (id(q.values), o.cmap, tuple(np.ravel(o.vminmax)), tuple(o.missing_color))
-    return (id(q.values), q.is_premultiplied)
 
 
 class _QuadGPU:
@@ -119,7 +116,7 @@ class ImageQuadPass:
             rpass.draw(6)
 
     def _texture(self, q):
-        key = _pixels_key(q)
+        key = pixels_key(q)
         entry = self.textures.get(id(q))
         if entry is not None and entry[0] is q and entry[1] == key:
             return entry[2]

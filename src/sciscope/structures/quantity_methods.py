@@ -151,9 +151,7 @@ class ScalarTransparencyMethods:
         if vals.size and not (np.all(vals >= 0.0) and np.all(vals <= 1.0)):
             raise ValueError(f"'quantity_name' {quantity_name!r}: its values must lie in "
                              "[0, 1] without NaN to be used as transparencies")
-        for other in self.quantities.values():
-            if isinstance(other, TransparencyQuantity) and other.is_enabled():
-                other.options.set("enabled", False)
+        self._disable_transparency_quantities()
         self.options.set("transparency_quantity", quantity_name)
         from ..core.scene import scene
 
@@ -168,6 +166,9 @@ class ScalarTransparencyMethods:
         """Stop per-element transparency: forget the scalar set by
         ``set_transparency_quantity`` and disable any enabled transparency quantity."""
         self.options.set("transparency_quantity", None)
+        self._disable_transparency_quantities()
+
+    def _disable_transparency_quantities(self) -> None:
         for q in self.quantities.values():
             if isinstance(q, TransparencyQuantity) and q.is_enabled():
                 q.options.set("enabled", False)

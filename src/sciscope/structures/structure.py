@@ -425,17 +425,10 @@ class Structure(StyledQuantityMethods, ImageQuantityMethods, SlicePlaneMethods):
         ValueError
             When no group has that name, or this structure is not registered.
         """
-        from ..core.groups import Group
+        from ..core.groups import group_argument
         from ..core.scene import scene
 
-        if isinstance(group, str):
-            if not scene.groups.has(group):
-                raise ValueError(f"'group': no group named {group!r}")
-            group = scene.groups.get(group)
-        elif not isinstance(group, Group):
-            raise TypeError(f"'group' must be a Group or a group name, got "
-                            f"{type(group).__name__}")
-        group.add_child_structure(self)
+        group_argument(scene.groups, group, "group").add_child_structure(self)
 
     def remove(self) -> None:
         """Remove this structure from the scene."""

@@ -19,6 +19,7 @@ from ..core.scene import scene
 from ..quantities.image import floating_images
 from ..quantities.scalar import ScalarQuantity
 from .base import MARGIN
+from .colormap import gradient_colors, u32
 from .settings import get_ui_scale
 
 BAR_WIDTH = 24.0  # the gradient's width at UI scale 1
@@ -29,10 +30,6 @@ TICKS = 5
 SEGMENTS = 64  # gradient pieces
 BACKGROUND = (1.0, 1.0, 1.0, 0.7)
 INK = (0.0, 0.0, 0.0, 1.0)
-
-
-def _u32(rgba) -> int:
-    return imgui.color_convert_float4_to_u32(imgui.ImVec4(*(float(c) for c in rgba)))
 
 
 def colorbar_quantities() -> list[ScalarQuantity]:
@@ -65,44 +62,42 @@ class ColorbarOverlay:
         draw = imgui.get_background_draw_list()
         right = imgui.get_io().display_size.x - MARGIN
         for q in shown:
-            width, height = self._size(q)
+            labels = tick_labels(q)
+            width, height = self._size(q, labels)
             x, y = q.options.onscreen_colorbar_location
             if (x, y) == (-1.0, -1.0):
                 x, y = right - width, top
                 right = x - MARGIN
-            self._draw_one(draw, q, x, y, width, height)
+            self._draw_one(draw, q, labels, x, y, width, height)
 
     @staticmethod
-    def _size(q: ScalarQuantity) -> tuple[float, float]:
+    def _size(q: ScalarQuantity, labels: list[str]) -> tuple[float, float]:
         s = get_ui_scale()
-        labels = max(imgui.calc_text_size(t).x for t in tick_labels(q))
+        labels = max(imgui.calc_text_size(t).x for t in labels)
         name = imgui.calc_text_size(q.name).x
         line = imgui.get_text_line_height()
         width = max((BAR_WIDTH + 2 * TICK) * s + labels, name) + 2 * PAD * s
         height = BAR_HEIGHT * s + line + 2 * PAD * s + line * 0.5
         return width, height
 
-    def _draw_one(self, draw: Any, q: ScalarQuantity, x: float, y: float, width: float,
-                  height: float) -> None:
+    def _draw_one(self, draw: Any, q: ScalarQuantity, labels: list[str], x: float, y: float,
+                  width: float, height: float) -> None:
         s = get_ui_scale()
         pad, line = PAD * s, imgui.get_text_line_height()
         draw.add_rect_filled(imgui.ImVec2(x, y), imgui.ImVec2(x + width, y + height),
-                             _u32(BACKGROUND), 4.0 * s)
-        ink = _u32(INK)
+                             u32(BACKGROUND), 4.0 * s)
+        ink = u32(INK)
         draw.add_text(imgui.ImVec2(x + pad, y + pad * 0.5), ink, q.name)
         x0, y0 = x + pad, y + pad * 0.5 + line + line * 0.5
         x1, y1 = x0 + BAR_WIDTH * s, y0 + BAR_HEIGHT * s
-        table = colormap_table(q.options.cmap)
-        last = table.shape[0] - 1
+        colors = gradient_colors(colormap_table(q.options.cmap), SEGMENTS)
         for i in range(SEGMENTS):  # top segment first: high values at the top
-            hi_t, lo_t = 1.0 - i / SEGMENTS, 1.0 - (i + 1) / SEGMENTS
-            top_c = _u32((*table[round(hi_t * last), :3], 1.0))
-            bottom_c = _u32((*table[round(lo_t * last), :3], 1.0))
+            top_c, bottom_c = colors[SEGMENTS - i], colors[SEGMENTS - i - 1]
             ya, yb = y0 + (y1 - y0) * i / SEGMENTS, y0 + (y1 - y0) * (i + 1) / SEGMENTS
             draw.add_rect_filled_multi_color(imgui.ImVec2(x0, ya), imgui.ImVec2(x1, yb),
                                              top_c, top_c, bottom_c, bottom_c)
         draw.add_rect(imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1), ink, 0.0, 1.5 * s)
-        for i, label in enumerate(tick_labels(q)):
+        for i, label in enumerate(labels):
             ty = y0 + (y1 - y0) * i / (TICKS - 1)
             draw.add_line(imgui.ImVec2(x1, ty), imgui.ImVec2(x1 + TICK * s, ty), ink, 1.5 * s)
             draw.add_text(imgui.ImVec2(x1 + 2 * TICK * s, ty - line * 0.5), ink, label)

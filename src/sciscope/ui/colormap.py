@@ -14,8 +14,16 @@ from ..core.colormaps import colormap_table, known_colormaps
 PREVIEW_SEGMENTS = 32
 
 
-def _u32(rgba) -> int:
+def u32(rgba) -> int:
+    """An RGBA color (floats in [0, 1]) packed as imgui's draw lists take it."""
     return imgui.color_convert_float4_to_u32(imgui.ImVec4(*(float(c) for c in rgba)))
+
+
+def gradient_colors(table, segments: int) -> list[int]:
+    """The packed colors of a colormap table at ``segments + 1`` evenly spaced stops,
+    the low end first: the corners of a gradient drawn in ``segments`` pieces."""
+    last = table.shape[0] - 1
+    return [u32((*table[round(k * last / segments), :3], 1.0)) for k in range(segments + 1)]
 
 
 def draw_colormap_bar(name: str, width: float, height: float) -> None:
@@ -28,10 +36,9 @@ def draw_colormap_bar(name: str, width: float, height: float) -> None:
     pos = imgui.get_cursor_screen_pos()
     draw = imgui.get_window_draw_list()
     n = PREVIEW_SEGMENTS
-    last = table.shape[0] - 1
+    colors = gradient_colors(table, n)
     for i in range(n):
-        left = _u32((*table[round(i * last / n), :3], 1.0))
-        right = _u32((*table[round((i + 1) * last / n), :3], 1.0))
+        left, right = colors[i], colors[i + 1]
         x0 = pos.x + width * i / n
         x1 = pos.x + width * (i + 1) / n
         draw.add_rect_filled_multi_color(imgui.ImVec2(x0, pos.y), imgui.ImVec2(x1, pos.y + height),

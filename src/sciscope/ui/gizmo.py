@@ -55,28 +55,34 @@ def draw_gizmos() -> bool:
     gz.set_rect(0.0, 0.0, io.display_size.x, io.display_size.y)
     gz.set_orthographic(cam.projection_mode == "orthographic")
     gz.set_drawlist(imgui.get_background_draw_list())
-    gz.set_gizmo_size_clip_space(GIZMO_SIZE)
     view = _matrix16(cam.view)
     proj = _matrix16(gl_projection(cam.projection(scene.length_scale)))
     changed = False
     for i, structure in enumerate(structures):
-        options = _handles(structure)
-        gz.set_gizmo_size_clip_space(GIZMO_SIZE * options[2])
-        for j, operation in enumerate(options[0]):
+        operations, mode, size = _handles(structure)
+        gz.set_gizmo_size_clip_space(GIZMO_SIZE * size)
+        for j, operation in enumerate(operations):
             gz.push_id(i * 8 + j)  # one ImGuizmo call per kind of handle
             try:
                 obj = _matrix16(structure.get_transform())
-                if gz.manipulate(view, proj, operation, options[1], obj):
-                    mat = np.array(obj.values, dtype=np.float64).reshape(4, 4).T
-                    if np.all(np.isfinite(mat)) and abs(np.linalg.det(mat[:3, :3])) > 1e-12:
-                        structure.set_transform(mat)
-                        changed = True
+                if gz.manipulate(view, proj, operation, mode, obj):
+                    changed = _apply_matrix16(structure, obj) or changed
             except Exception:
                 log.exception("sciscope: transformation gizmo of %r failed",
                               getattr(structure, "name", structure))
             finally:
                 gz.pop_id()
     return changed
+
+
+def _apply_matrix16(target: Any, m16: Any) -> bool:
+    """Set ``target``'s transform from ImGuizmo's column-major matrix, if it is finite
+    and invertible; whether it was set."""
+    mat = np.array(m16.values, dtype=np.float64).reshape(4, 4).T
+    if np.all(np.isfinite(mat)) and abs(np.linalg.det(mat[:3, :3])) > 1e-12:
+        target.set_transform(mat)
+        return True
+    return False
 
 
 def _handles(target: Any) -> tuple[list[Any], Any, float]:
@@ -111,10 +117,7 @@ def build_inline_transform_ui(gizmo: Any) -> None:
             setattr(parts, field, gz.Matrix3([float(v) for v in values]))
             edited = True
     if edited:
-        mat = np.array(gz.recompose_matrix_from_components(parts).values,
-                       dtype=np.float64).reshape(4, 4).T
-        if np.all(np.isfinite(mat)) and abs(np.linalg.det(mat[:3, :3])) > 1e-12:
-            gizmo.set_transform(mat)
+        _apply_matrix16(gizmo, gz.recompose_matrix_from_components(parts))
     if imgui.button("reset transform"):
         gizmo.set_transform(np.eye(4))
     imgui.pop_id()

@@ -16,7 +16,7 @@ import wgpu
 from imgui_bundle import imgui
 
 from ..core.scene import scene
-from ..quantities.image import ColorImageQuantity, ScalarImageQuantity, floating_images
+from ..quantities.image import ColorImageQuantity, ScalarImageQuantity, floating_images, pixels_key
 
 INITIAL_WIDTH = 260.0  # a new image window's width in UI units (the user may resize it)
 
@@ -45,14 +45,6 @@ def _title(q: Any, structure: Any) -> str:
     return f"{q.name}##{structure.type_name}/{structure.name}"
 
 
-def _content_key(q: Any) -> tuple:
-    """What the shown pixels depend on (the values arrays are replaced, never edited)."""
-    if isinstance(q, ScalarImageQuantity):
-        o = q.options
-        return (id(q.values), o.cmap, tuple(np.ravel(o.vminmax)), tuple(o.missing_color))
-    return (id(q.values), q.is_premultiplied)
-
-
 class ImageWindows:
     """The textures and windows of the image quantities; drawn inside an open UI frame."""
 
@@ -64,7 +56,7 @@ class ImageWindows:
         self.image_rects: dict[str, tuple[float, float, float, float]] = {}
 
     def _texture(self, q: Any) -> Any:
-        key = _content_key(q)
+        key = pixels_key(q)
         entry = self._entries.get(id(q))
         if entry is not None and entry[0] is q and entry[1] == key:
             return entry[2]

@@ -30,7 +30,7 @@ from .renderer import ImguiRenderPass
 from .selection_panel import SelectionPanel
 from .settings import ui_callbacks, ui_options
 from .structure_panel import StructurePanel
-from .user_window import begin_user_window, column_x
+from .user_window import TITLE, begin_user_window, column_x
 from .view_panel import ViewPanel
 
 log = logging.getLogger("sciscope")
@@ -55,6 +55,12 @@ def _style_snapshot(style: Any) -> dict[str, Any]:
         elif isinstance(value, (int, float)) and not isinstance(value, bool):
             values[name] = value
     return values
+
+
+def _restore_style(style: Any, snapshot: dict[str, Any]) -> None:
+    """Set the size fields of ``style`` back to a :func:`_style_snapshot`."""
+    for name, value in snapshot.items():
+        setattr(style, name, imgui.ImVec2(*value) if isinstance(value, tuple) else value)
 
 
 class ImguiLayer:
@@ -96,7 +102,7 @@ class ImguiLayer:
         self._user_window_top = 0.0
         self._user_window_bottom = 0.0
         #: windows already seen (ours, and the user's once placed)
-        self._known_windows = {"Debug##Default", "Command UI", ViewPanel.title,
+        self._known_windows = {"Debug##Default", TITLE, ViewPanel.title,
                                StructurePanel.title, *known_titles()}
         self._placing: dict[str, int] = {}
         self._last_time: float | None = None
@@ -117,8 +123,7 @@ class ImguiLayer:
     def _setup_style(self) -> None:
         """sciscope's style from imgui's defaults, then the user's style hook."""
         style = imgui.get_style()
-        for name, value in self._imgui_sizes.items():
-            setattr(style, name, imgui.ImVec2(*value) if isinstance(value, tuple) else value)
+        _restore_style(style, self._imgui_sizes)
         imgui.style_colors_dark()
         style.window_rounding, style.frame_rounding, style.grab_rounding = 5.0, 3.0, 3.0
         style.window_border_size = 0.0
@@ -177,8 +182,7 @@ class ImguiLayer:
         if scale == self._scale:
             return
         style = imgui.get_style()
-        for name, value in self._base_style.items():
-            setattr(style, name, imgui.ImVec2(*value) if isinstance(value, tuple) else value)
+        _restore_style(style, self._base_style)
         style.scale_all_sizes(scale)
         style.font_scale_main = scale
         self._scale = scale
