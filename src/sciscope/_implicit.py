@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from ._camera_views import get_camera_view
 from .core import implicit
 from .core.camera import ortho_half_height
 from .core.camera_parameters import CameraParameters
@@ -119,7 +120,7 @@ def _host(camera_view: Any):
     if camera_view is None:
         return floating_images
     if isinstance(camera_view, str):
-        return scene.registry.get(CameraView.type_name, camera_view)
+        return get_camera_view(camera_view)
     if not isinstance(camera_view, CameraView):
         raise TypeError("'camera_view' must be a CameraView (or its name), got "
                         f"{type(camera_view).__name__}")

@@ -109,13 +109,17 @@ def get_view_camera_position() -> np.ndarray:
 def set_view_center(center: Any, fly_to: bool = False) -> None:
     """Turn the camera (in place) to look at ``center``, which becomes the view center."""
     check_bool("fly_to", fly_to)
-    c = as_array("center", center, (3,), np.float64)
-    if not np.all(np.isfinite(c)):
-        raise ValueError(f"'center' must be finite, got {c.tolist()}")
+    c = as_array("center", center, (3,), np.float64)  # (finite, or a ValueError)
     start = _start_state(fly_to)
-    eye = scene.camera.position
+    _look_from(scene.camera.position, c, "center", fly_to, start)
+
+
+def _look_from(eye: np.ndarray, c: np.ndarray, name: str, fly_to: bool,
+               start: tuple[np.ndarray, np.ndarray] | None) -> None:
+    """Turn the camera at ``eye`` to the view center ``c`` (the argument ``name``), then
+    fly there from ``start`` where asked."""
     if np.linalg.norm(c - eye) < 1e-12:
-        raise ValueError("'center' must differ from the camera position")
+        raise ValueError(f"'{name}' must differ from the camera position")
     scene.camera.look_at(eye, c)
     _user_view()
     _fly(fly_to, start)
@@ -182,12 +186,7 @@ def set_view_center_and_look_at(pos: Any, fly_to: bool = False) -> None:
     if style == "planar":
         front = axis_vector(scene.camera.front_dir)
         eye = c - front * float(np.dot(front, c - eye))
-    if np.linalg.norm(c - eye) < 1e-12:
-        raise ValueError("'pos' must differ from the camera position")
-    start = _start_state(fly_to)
-    scene.camera.look_at(eye, c)
-    _user_view()
-    _fly(fly_to, start)
+    _look_from(eye, c, "pos", fly_to, _start_state(fly_to))
 
 
 def get_view_as_json() -> str:

@@ -180,13 +180,15 @@ class ColorImageQuantity(_ImageMixin, Quantity):
     def update_values(self, values: Any) -> None:
         """Replace the pixels: an (H, W, channels) array of the same size (floats in [0, 1]
         or uint8), rows in the image's origin order as at creation."""
+        as_array("values", values, (self.height, self.width, 4 if self.has_alpha else 3),
+                 np.float32)
         self._set_pixels(values)
         self.data_version += 1
 
     def _set_pixels(self, values: Any) -> None:
-        """``values`` ((H, W, channels), rows in origin order) as top-first RGBA."""
+        """``values`` ((H, W, channels), rows in origin order, their shape checked) as
+        top-first RGBA."""
         channels = 4 if self.has_alpha else 3
-        as_array("values", values, (self.height, self.width, channels), np.float32)
         raw = np.asarray(values)  # keeps uint8 input recognizable for normalize_colors
         flat = normalize_colors(raw.reshape(-1, channels), self.height * self.width)
         self.values = _to_top_first(flat.reshape(self.height, self.width, 4),
