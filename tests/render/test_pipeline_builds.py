@@ -144,6 +144,40 @@ def test_a_new_volume_grid_starts_its_cube_pipeline_before_its_sync(offscreen_12
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 500
 
 
+def test_a_point_batch_builds_its_pipeline_on_a_worker_before_its_upload(offscreen_128,
+                                                                        monkeypatch):
+    """Many small clouds share one draw (point_batch.py): its pipeline is started on a worker
+    before the batch uploads its points, not built on the drawing thread in the draw."""
+    from sciscope.render import pipeline_builds, point_batch
+
+    device = get_engine().device
+    _forget_pipelines(get_engine().frame_graph.shared, "point_batch.wgsl")
+    events = []
+    create, submit, upload = (device.create_render_pipeline, pipeline_builds.submit,
+                              point_batch.PointBatch._upload_geometry)
+
+    def recording(**kwargs):
+        events.append(("made", kwargs.get("label"), threading.current_thread().name))
+        return create(**kwargs)
+
+    monkeypatch.setattr(device, "create_render_pipeline", recording)
+    monkeypatch.setattr(pipeline_builds, "submit",
+                        lambda build: (events.append(("submitted",)), submit(build))[1])
+    monkeypatch.setattr(point_batch.PointBatch, "_upload_geometry",
+                        lambda self, *a: (events.append(("upload",)), upload(self, *a))[1])
+    rng = np.random.default_rng(3)
+    for i in range(point_batch.MIN_CLOUDS + 2):
+        ps.register_point_cloud(f"c{i}", rng.normal(size=(30, 3)) * 0.2 + [i - 5, 0, 0])
+    first = ps.screenshot_to_buffer(transparent_bg=False)
+    made = [e for e in events if e[0] == "made" and e[1] == "point_batch.wgsl"]
+    assert len(made) == 1 and made[0][2].startswith("sciscope-pipeline"), events
+    assert events.index(("submitted",)) < events.index(("upload",)), events
+    assert get_engine().frame_graph.point_batches.taken  # drawn by the batch
+    monkeypatch.setattr(device, "create_render_pipeline", create)
+    assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
+    assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 200
+
+
 @pytest.mark.parametrize("what", ["vertex scalar", "face scalar", "one color"])
 def test_a_new_mesh_starts_its_draw_pipeline_before_its_sync(offscreen_128, monkeypatch,
                                                              what):
@@ -186,6 +220,58 @@ def test_a_new_mesh_starts_its_draw_pipeline_before_its_sync(offscreen_128, monk
     monkeypatch.setattr(device, "create_render_pipeline", create)
     assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 300
+
+
+@pytest.mark.parametrize("what", ["cloud", "cloud with a scalar", "tubes", "lines",
+                                  "tubes with an edge scalar"])
+def test_new_clouds_and_curves_start_their_draw_pipelines_before_their_sync(
+        offscreen_128, monkeypatch, what):
+    """A small (rasterized) opaque cloud or curve network starts its draws' pipelines on
+    workers before its first sync, and draws with exactly those: none other is built."""
+    from sciscope.render.curve_network import CurveNetworkRenderer
+    from sciscope.render.point_cloud import PointCloudRenderer
+
+    kind = PointCloudRenderer if what.startswith("cloud") else CurveNetworkRenderer
+    device = get_engine().device
+    shared = get_engine().frame_graph.shared
+    _forget_pipelines(shared, kind.shader)
+    events = []
+    create, sync, asked = device.create_render_pipeline, kind.sync, type(shared).pipeline
+
+    def recording(**kwargs):
+        events.append(("made", str(kwargs.get("label")), threading.current_thread().name))
+        return create(**kwargs)
+
+    def pipeline(self, key, build, soon=False):
+        if str(key[0]).startswith(kind.shader) and not key[5]:  # not the pick pass
+            events.append(("asked", "soon" if soon else "now"))
+        return asked(self, key, build, soon)
+
+    monkeypatch.setattr(device, "create_render_pipeline", recording)
+    monkeypatch.setattr(type(shared), "pipeline", pipeline)
+    monkeypatch.setattr(kind, "sync",
+                        lambda self, frame: (events.append(("sync",)), sync(self, frame))[1])
+    nodes = np.array([[0, 0, 0], [1, 0.2, 0], [1, 1, 0.3], [0, 1, 0], [0.5, 0.5, 0.5]], float)
+    if kind is PointCloudRenderer:
+        cloud = ps.register_point_cloud("p", nodes, radius=0.08)
+        if what.endswith("scalar"):
+            cloud.add_scalar_quantity("z", nodes[:, 2], enabled=True)
+        draws = 1
+    else:
+        curve = ps.register_curve_network("c", nodes, "loop", radius=0.03)
+        if what == "lines":
+            curve.set_render_mode("line")
+        if what.endswith("scalar"):
+            curve.add_scalar_quantity("e", np.arange(5.0), defined_on="edges", enabled=True)
+        draws = 1 if what == "lines" else 2
+    first = ps.screenshot_to_buffer(transparent_bg=False)
+    made = [e for e in events if e[0] == "made" and e[1].startswith(kind.shader)]
+    assert len(made) == draws, events  # the ones started before the sync, drawn with
+    assert all(thread.startswith("sciscope-pipeline") for _, _, thread in made), events
+    assert events.index(("asked", "soon")) < events.index(("sync",)), events
+    monkeypatch.setattr(device, "create_render_pipeline", create)
+    assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
+    assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 100
 
 
 def test_a_new_closed_mesh_starts_its_analysis_before_its_sync(offscreen_128, monkeypatch):

@@ -136,11 +136,24 @@ class CurveNetworkRenderer(StructureRenderer):
             edge_width=LINE_WIDTH_PX * max(1, frame.scene.options.ssaa_factor),
             element_count=cn.n_edges(),
         )
-        # Without a quantity one color lights every tube: its matcap is blended once.
-        color = cn.options.color if q is None else None
-        matcap, self._matcap_baked = self.shared.surface_matcap(cn.options.material, color,
-                                                                self.splat_elements())
+        matcap, self._matcap_baked = self.shared.surface_matcap(*self._matcap_arguments())
         self.bind_structure_group(matcap, [self.buffers[k] for k in BUFFERS])
+
+    def _matcap_arguments(self) -> tuple:
+        cn: CurveNetwork = self.structure
+        # Without a quantity one color lights every tube: its matcap is blended once.
+        color = cn.options.color if self.shown_quantity() is None else None
+        return cn.options.material, color, self.splat_elements()
+
+    def first_draw_constants(self, frame) -> list[dict]:
+        """The edge and node draws of rasterized opaque tubes without radius quantities (a
+        splatted network's pipelines start after its sync: Splats.prefetch)."""
+        o = self.structure.options
+        if self.is_transparent() or self.can_splat(frame) or \
+                o.node_radius_quantity is not None or o.edge_radius_quantity is not None:
+            return []
+        self._matcap_baked = self.shared.matcap_baked(*self._matcap_arguments())
+        return [constants for constants, _, _ in self._raster_draws(self.scene_constants(frame))]
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return curve_pick(self.structure, element, sub)
@@ -179,14 +192,21 @@ class CurveNetworkRenderer(StructureRenderer):
         if splat.splatted(self, pass_kind, frame):
             frame.splats.draw(self, rpass, frame, constants)
             return
-        # Edges: a quad (6 vertices) each; node spheres: one triangle around the disc. No
-        # instancing: the vertex index tells the element (see curve_network.wgsl).
+        for draw_constants, vertices, first in self._raster_draws(constants):
+            self.draw_structure(pass_kind, rpass, frame, draw_constants, vertices,
+                                first_vertex=first)
+
+    def _raster_draws(self, constants: dict) -> list[tuple[dict, int, int]]:
+        """(constants, vertices, first vertex) of the edge and node draws. Edges: a quad (6
+        vertices) each; node spheres: one triangle around the disc. No instancing: the
+        vertex index tells the element (see curve_network.wgsl)."""
+        cn: CurveNetwork = self.structure
+        draws = []
         if cn.n_edges():
-            self.draw_structure(pass_kind, rpass, frame, {**constants, "ELEMENTS": 1},
-                                6 * cn.n_edges())
-        if not line and cn.n_nodes():
-            self.draw_structure(pass_kind, rpass, frame, {**constants, "ELEMENTS": 2},
-                                3 * cn.n_nodes(), first_vertex=6 * cn.n_edges())
+            draws.append(({**constants, "ELEMENTS": 1}, 6 * cn.n_edges(), 0))
+        if cn.options.render_mode != "line" and cn.n_nodes():
+            draws.append(({**constants, "ELEMENTS": 2}, 3 * cn.n_nodes(), 6 * cn.n_edges()))
+        return draws
 
     def release(self) -> None:
         for buf in self.buffers.values():

@@ -139,6 +139,7 @@ class PointBatch:
                 break
             count += 1
         members = members[:count]
+        self._pipeline(frame, soon=True)  # compiled on a worker while the points upload
         ls = frame.length_scale
         geometry_key = [(r, r.structure.data_version, r.structure.options.transform.tobytes(),
                          r.structure.options.radius.resolve(ls)) for r in members]
@@ -207,14 +208,7 @@ class PointBatch:
     def draw_with_drawers(self, pass_kind: str, rpass, frame) -> None:
         if pass_kind != "opaque" or not self.points:
             return
-        constants = {
-            **material_constants(self.material),
-            "ORTHO": frame.scene.camera.projection_mode == "orthographic",
-        }
-        pipeline = build_pipeline(frame, "point_batch.wgsl",
-                                  [self.shared.camera_layout, self.layout], constants,
-                                  transparent=False)
-        rpass.set_pipeline(pipeline)
+        rpass.set_pipeline(self._pipeline(frame))
         rpass.set_bind_group(0, frame.camera_bind_group)
         rpass.set_bind_group(1, self.bind_group)
         if not frame.main_view:  # the ground's mirror and light views: every cloud
@@ -223,6 +217,15 @@ class PointBatch:
         self._visible_runs_drawn = self._visible_runs(frame)
         for first, count in self._visible_runs_drawn:
             rpass.draw(BILLBOARD_VERTICES * count, 1, BILLBOARD_VERTICES * first)
+
+    def _pipeline(self, frame, soon: bool = False):
+        """The batch's scene-pass pipeline (``soon``: a Future while a worker builds it)."""
+        constants = {
+            **material_constants(self.material),
+            "ORTHO": frame.scene.camera.projection_mode == "orthographic",
+        }
+        return build_pipeline(frame, "point_batch.wgsl", [self.shared.camera_layout, self.layout],
+                              constants, transparent=False, soon=soon)
 
     def _visible_runs(self, frame) -> list[tuple[int, int]]:
         """(first point, points) of each run of consecutive clouds whose bounding sphere

@@ -79,11 +79,22 @@ class PointCloudRenderer(StructureRenderer):
             radius=pc.options.radius.resolve(frame.length_scale),
             element_count=pc.n_points(),
         )
+        matcap, self._matcap_baked = self.shared.surface_matcap(*self._matcap_arguments())
+        self._bind_groups(matcap, radii is not None)
+
+    def _matcap_arguments(self) -> tuple:
+        pc: PointCloud = self.structure
         # Without a quantity, one color lights every point: blend its matcap once.
         color = pc.options.color if self.shown_quantity() is None else None
-        matcap, self._matcap_baked = self.shared.surface_matcap(pc.options.material, color,
-                                                                   pc.n_points())
-        self._bind_groups(matcap, radii is not None)
+        return pc.options.material, color, pc.n_points()
+
+    def first_draw_constants(self, frame) -> list[dict]:
+        """The one draw of a rasterized opaque cloud (a splatted cloud's pipelines start
+        after its sync: Splats.prefetch)."""
+        if self.is_transparent() or self.can_splat(frame) or not self.structure.n_points():
+            return []
+        self._matcap_baked = self.shared.matcap_baked(*self._matcap_arguments())
+        return [self.scene_constants(frame)]
 
     def _strides(self, has_radii: bool) -> tuple[int, int, int]:
         """Bytes per point of the radii, quantity values and alpha buffers (0: not per point)."""

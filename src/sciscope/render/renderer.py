@@ -248,8 +248,15 @@ class StructureRenderer:
 
     def prefetch_pipelines(self, frame: FrameContext) -> None:
         """Before a new renderer's first sync: start building, on the pipeline threads, the
-        pipelines its first frame sets with :meth:`begin_direct_draws` (the draws of
-        ``draw_structure`` are built together when their pass flushes). None by default."""
+        pipelines of its first frame's opaque draws (:meth:`first_draw_constants`), so they
+        compile while the structure uploads."""
+        for constants in self.first_draw_constants(frame):
+            self.structure_pipeline("opaque", frame, constants, soon=True)
+
+    def first_draw_constants(self, frame: FrameContext) -> list[dict]:
+        """The constants of the opaque scene-pass draws a new renderer's first frame makes
+        with its shader, where they are known before its first sync ([]: not known)."""
+        return []
 
     def begin_direct_draws(self, pass_kind: str, rpass, frame: FrameContext,
                            constants: dict) -> None:

@@ -439,10 +439,14 @@ class SharedResources:
         are then blended once here, not per pixel (about a third of a point cloud's
         frame on lavapipe).
         """
-        small = count is not None and count < BAKE_MIN_ELEMENTS
-        if color is None or is_flat(material) or small or not self.bake_matcaps:
+        if not self.matcap_baked(material, color, count):
             return self.matcap_view(material), False
         return self.baked_matcap_view(material, color), True
+
+    def matcap_baked(self, material: str, color=None, count: int | None = None) -> bool:
+        """Whether :meth:`surface_matcap` of these arguments hands out a baked matcap."""
+        small = count is not None and count < BAKE_MIN_ELEMENTS
+        return not (color is None or is_flat(material) or small or not self.bake_matcaps)
 
     def baked_matcap_view(self, name: str, color) -> wgpu.GPUTextureView:
         """1-layer float texture array: the material's matcap blended for one sRGB color.
