@@ -173,6 +173,24 @@ def test_check_indices_bounds():
     check_indices("faces", np.array([], dtype=np.int64), 0)
 
 
+@pytest.mark.parametrize("dtype", [np.int64, np.int32, np.int16, np.uint32, np.uint64])
+def test_check_indices_finds_either_bound_in_every_dtype(dtype):
+    """Signed 32/64-bit indices are checked as unsigned (one pass): a negative one is
+    still caught, wherever it is, as is the largest too-large one."""
+    ok = np.arange(12, dtype=dtype).reshape(6, 2)
+    check_indices("edges", ok, 12, "node")
+    for spot in (0, 5, 11):
+        high = ok.copy()
+        high.flat[spot] = 12
+        with pytest.raises(ValueError, match=r"'edges' holds node indices outside \[0, 12\)"):
+            check_indices("edges", high, 12, "node")
+        if np.issubdtype(dtype, np.signedinteger):
+            low = ok.copy()
+            low.flat[spot] = np.iinfo(dtype).min
+            with pytest.raises(ValueError, match=f"min {np.iinfo(dtype).min}"):
+                check_indices("edges", low, 12, "node")
+
+
 # --- enums --------------------------------------------------------------------------------
 
 Mode = Literal["sphere", "quad"]

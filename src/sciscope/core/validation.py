@@ -120,7 +120,7 @@ def as_array(
                 raise ValueError(f"'{name}' must hold finite integer indices")
             if arr.size and not np.all(arr == np.round(arr)):
                 raise ValueError(f"'{name}' must hold whole numbers, got fractional values")
-        if arr.size and arr.min() < 0 and target.kind == "u":
+        if target.kind == "u" and arr.size and arr.min() < 0:
             raise ValueError(f"'{name}' must not hold negative indices (min is {arr.min()})")
         if arr.size and not np.can_cast(arr.dtype, target) and arr.max() > np.iinfo(target).max:
             raise ValueError(f"'{name}' holds an index too large for {target} ({arr.max()})")
@@ -265,12 +265,23 @@ def cast_threads(start: bool = False):
     return _cast_pool
 
 
-def check_indices(name: str, indices: np.ndarray, upper: int) -> None:
-    """Check that every index lies in ``[0, upper)``."""
-    if indices.size and (indices.min() < 0 or indices.max() >= upper):
-        raise ValueError(
-            f"'{name}' holds indices outside [0, {upper}): min {indices.min()}, max {indices.max()}"
-        )
+_UNSIGNED = {np.dtype(np.int64): np.dtype(np.uint64), np.dtype(np.int32): np.dtype(np.uint32)}
+
+
+def check_indices(name: str, indices: np.ndarray, upper: int, kind: str = "") -> None:
+    """Check that every index lies in ``[0, upper)`` (``kind``: 'node', 'vertex', ... for
+    the message)."""
+    if not indices.size:
+        return
+    unsigned = _UNSIGNED.get(indices.dtype)
+    if unsigned is not None:  # read as unsigned, a negative index is huge: one pass
+        inside = int(indices.view(unsigned).max()) < upper
+    else:
+        inside = indices.min() >= 0 and indices.max() < upper
+    if not inside:
+        what = f"{kind} indices" if kind else "indices"
+        raise ValueError(f"'{name}' holds {what} outside [0, {upper}): "
+                         f"min {indices.min()}, max {indices.max()}")
 
 
 def check_enum(name: str, value: Any, alias: Any) -> str:

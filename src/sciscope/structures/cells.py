@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.validation import as_array
+from ..core.validation import as_array, check_indices
 from .polygons import Polygons
 
 PAD = -1
@@ -38,14 +38,14 @@ def read_cells(tets: Any, hexes: Any, mixed_cells: Any, n_vertices: int) -> np.n
         raise ValueError("a volume mesh needs cells: pass 'tets', 'hexes' or 'mixed_cells'")
     if mixed_cells is not None:
         cells = _read_mixed(mixed_cells)
-        _check_range("mixed_cells", cells[cells >= 0], n_vertices)
+        check_indices("mixed_cells", cells[cells >= 0], n_vertices, "vertex")
         return cells
     parts = []
     for arg, value, width in (("tets", tets, 4), ("hexes", hexes, 8)):
         if value is None:
             continue
         arr = as_array(arg, value, (None, width), np.int64)
-        _check_range(arg, arr, n_vertices)
+        check_indices(arg, arr, n_vertices, "vertex")
         parts.append(np.pad(arr, ((0, 0), (0, 8 - width)), constant_values=PAD))
     return np.ascontiguousarray(np.concatenate(parts))
 
@@ -65,12 +65,6 @@ def _read_mixed(values: Any) -> np.ndarray:
         raise ValueError(f"'mixed_cells' rows need 4 (tet), 5 (pyramid), 6 (prism) or 8 (hex) "
                          f"valid indices; row {row} has {counts[row]}")
     return np.ascontiguousarray(arr)
-
-
-def _check_range(name: str, indices: np.ndarray, n_vertices: int) -> None:
-    if indices.size and (indices.min() < 0 or indices.max() >= n_vertices):
-        raise ValueError(f"'{name}' holds vertex indices outside [0, {n_vertices}): "
-                         f"min {indices.min()}, max {indices.max()}")
 
 
 def cell_sizes(cells: np.ndarray) -> np.ndarray:

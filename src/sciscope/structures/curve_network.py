@@ -10,7 +10,7 @@ import numpy as np
 from ..core.options import Scaled, option
 from ..core.palette import next_unique_color
 from ..core.typing import CurveRenderMode
-from ..core.validation import as_array, check_bool, check_enum, check_name
+from ..core.validation import as_array, check_bool, check_enum, check_indices, check_name
 from .point_cloud import as_positions
 from .radius import RadiusMethods
 from .structure import Structure, StructureOptions
@@ -39,10 +39,8 @@ def read_edges(edges: Any, n_nodes: int) -> np.ndarray:
             return np.ascontiguousarray(np.stack([ids[:-1], ids[1:]], axis=1))
         return np.ascontiguousarray(np.stack([ids, np.roll(ids, -1)], axis=1))
     arr = as_array("edges", edges, (None, 2), np.int64)
-    if arr.size and (arr.min() < 0 or arr.max() >= n_nodes):
-        raise ValueError(f"'edges' holds node indices outside [0, {n_nodes}): "
-                         f"min {arr.min()}, max {arr.max()}")
-    return np.ascontiguousarray(arr, dtype=np.uint32)
+    check_indices("edges", arr, n_nodes, "node")
+    return arr.astype(np.uint32)
 
 
 def incident_mean(edges: np.ndarray, n_nodes: int, edge_values: np.ndarray) -> np.ndarray:
