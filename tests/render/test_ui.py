@@ -121,6 +121,30 @@ def test_toggling_enable_through_the_panel_hides_the_structure():
     assert _red_pixels(ps.screenshot_to_buffer(transparent_bg=False)) > 200
 
 
+def test_long_structure_lists_draw_only_the_rows_the_panel_shows(monkeypatch,
+                                                                   keep_on_failure):
+    """300 clouds: the rows below the panel's edge are stepped over, not drawn, and the
+    panel looks the same as when every row is drawn, with one structure opened midway."""
+    from sciscope.ui import get_layer, structure_panel
+
+    ps.set_window_size(W, H)
+    rng = np.random.default_rng(5)
+    clouds = [ps.register_point_cloud(f"cloud {i:03d}", rng.normal(size=(20, 3)) * 0.1 + (i, 0, 0))
+              for i in range(300)]
+    panel = get_layer().structure_panel
+    panel.expand(clouds[3])  # opened: drawn outside the clipped runs from then on
+    clipped = [ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)
+               for _ in range(2)][-1]
+    keep_on_failure(clipped)
+    drawn = {k for k in panel.checkbox_rects if k.startswith("Point Cloud/")}
+    assert "Point Cloud/cloud 000" in drawn and "Point Cloud/cloud 003" in drawn
+    assert "Point Cloud/cloud 299" not in drawn and len(drawn) < 60, sorted(drawn)
+    monkeypatch.setattr(structure_panel, "CLIP_MIN_ROWS", 10**9)
+    every_row = ps.screenshot_to_buffer(transparent_bg=False, include_UI=True)
+    assert len([k for k in panel.checkbox_rects if k.startswith("Point Cloud/")]) == 300
+    assert np.array_equal(clipped, every_row)
+
+
 def test_set_build_gui_false_removes_the_panels():
     _scene()
     ps.set_build_gui(False)

@@ -454,3 +454,18 @@ def test_world_extents_of_moved_and_turned_objects_match_their_transformed_corne
         np.testing.assert_allclose(highs[i], world.max(axis=0), rtol=0, atol=1e-12)
         expected = 2.0 * radius * (2.0 if i % 3 == 0 else 1.0)
         assert scales[i] == pytest.approx(expected)
+
+
+def test_quantity_hosts_follow_quantities_and_visibility():
+    """The cached host lists: every structure holding quantities, and the shown ones; both
+    follow a quantity added, a structure hidden and a structure removed."""
+    a = ps.register_point_cloud("a", TWO_POINTS)
+    b = ps.register_point_cloud("b", TWO_POINTS)
+    assert scene.quantity_hosts() == [] and scene.visible_quantity_hosts() == []
+    a.add_scalar_quantity("s", [0.0, 1.0])
+    assert scene.quantity_hosts() == [a] and scene.visible_quantity_hosts() == [a]
+    b.add_scalar_quantity("s", [0.0, 1.0])
+    a.set_enabled(False)
+    assert scene.quantity_hosts() == [a, b] and scene.visible_quantity_hosts() == [b]
+    ps.remove_point_cloud("b")
+    assert scene.quantity_hosts() == [a] and scene.visible_quantity_hosts() == []

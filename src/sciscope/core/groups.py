@@ -324,6 +324,10 @@ class GroupRegistry:
         return [g for g in self._groups.values()
                 if any(s is structure for s in g._child_structures)]
 
+    def hide_any(self) -> bool:
+        """Whether some group hides its descendants from the structure lists."""
+        return any(g._hide_descendants for g in self._groups.values())
+
     def hidden_from_lists(self, structure: Any) -> bool:
         """True when a group holding ``structure`` (or one above it) hides its descendants."""
         for group in self.groups_of(structure):

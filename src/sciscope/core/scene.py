@@ -61,7 +61,8 @@ class Scene:
         self._user_length_scale: float | None = None
         self._user_bbox: tuple[np.ndarray, np.ndarray] | None = None
         self.slice_planes = SlicePlaneSet()
-        self._quantity_hosts: tuple[int, list] = (-1, [])  # (registry version, hosts)
+        #: (registry version, (structures holding quantities, the visible ones))
+        self._quantity_hosts: tuple[int, tuple[list, list]] = (-1, ([], []))
 
     def is_visible(self, structure) -> bool:
         """Drawn, picked and framed: the structure's own enabled flag (a group sets its
@@ -76,11 +77,19 @@ class Scene:
         """Visible structures that hold quantities (do not modify the list). Asked several
         times a frame (render images, image quads, colorbars): found again only after a
         registry change (each quantity added or removed and each enabled flag set is one)."""
+        return self._hosts()[1]
+
+    def quantity_hosts(self) -> list:
+        """Every structure that holds quantities, shown or not (as visible_quantity_hosts;
+        the image windows ask every UI frame)."""
+        return self._hosts()[0]
+
+    def _hosts(self) -> tuple[list, list]:
         version = self.registry.version
         if self._quantity_hosts[0] != version:
             visible = self.visibility_rule()
-            self._quantity_hosts = (version, [s for s in self.registry
-                                              if s._quantities and visible(s)])
+            hosts = [s for s in self.registry if s._quantities]
+            self._quantity_hosts = (version, (hosts, [s for s in hosts if visible(s)]))
         return self._quantity_hosts[1]
 
     def extents(self) -> tuple[np.ndarray, np.ndarray, float]:

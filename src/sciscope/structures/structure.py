@@ -61,6 +61,7 @@ class Structure(StyledQuantityMethods, ImageQuantityMethods, SlicePlaneMethods):
     type_name: ClassVar[str] = "Structure"
     #: default ``defined_on`` of ``add_*_quantity``
     default_location: ClassVar[str] = "vertices"
+    _transform_gizmo = False  # set_transform_gizmo_enabled
 
     def __init__(self, name: str, options: StructureOptions):
         self.name = check_name("name", name)
@@ -329,7 +330,7 @@ class Structure(StyledQuantityMethods, ImageQuantityMethods, SlicePlaneMethods):
         self._transform_gizmo = check_bool("enabled", enabled)
 
     def get_transform_gizmo_enabled(self) -> bool:
-        return bool(getattr(self, "_transform_gizmo", False))
+        return self._transform_gizmo
 
     def get_transformation_gizmo(self):
         """This structure's gizmo as a TransformationGizmo: its transform is the

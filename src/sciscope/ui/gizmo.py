@@ -22,9 +22,7 @@ GIZMO_SIZE = 0.2
 
 def gizmo_structures() -> list[Any]:
     """The registered, enabled structures whose gizmo is on."""
-    return [s for s in scene.registry
-            if getattr(s, "get_transform_gizmo_enabled", lambda: False)()
-            and s.is_enabled()]
+    return [s for s in scene.registry if s.get_transform_gizmo_enabled() and s.is_enabled()]
 
 
 def gizmo_targets() -> list[Any]:

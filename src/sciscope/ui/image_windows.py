@@ -29,7 +29,7 @@ def image_quantities() -> list[tuple[str, Any]]:
     for q in floating_images.quantities.values():
         if isinstance(q, kinds) and q.is_enabled() and q.options.show_in_imgui_window:
             found.append((q.name, q))
-    for structure in scene.registry:
+    for structure in scene.quantity_hosts():
         for q in structure.quantities.values():
             if isinstance(q, kinds) and q.is_enabled() and q.options.show_in_imgui_window:
                 found.append((_title(q, structure), q))

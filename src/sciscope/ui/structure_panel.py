@@ -17,6 +17,9 @@ from .group_tree import draw_group_tree
 from .widgets import apply, draw_options
 
 SUBTLE = imgui.ImVec4(0.65, 0.65, 0.7, 1.0)
+#: runs of at least this many closed structure rows are clipped to the rows the window
+#: shows (1,000 clouds drawn row by row cost ~6 ms of every UI frame)
+CLIP_MIN_ROWS = 32
 
 
 def structures_by_type() -> dict[str, list[Any]]:
@@ -37,6 +40,8 @@ class StructurePanel(Panel):
         #: by "type/name" (lets tests and tools click a structure's checkbox)
         self.checkbox_rects: dict[str, tuple[float, float, float, float]] = {}
         self._to_open: set[int] = set()
+        #: ids of the structures whose tree node was open when last drawn
+        self._open: set[int] = set()
 
     def expand(self, item: Any) -> None:
         """Open the tree node of a structure or quantity (and its structure) next frame."""
@@ -73,8 +78,10 @@ class StructurePanel(Panel):
             imgui.text_disabled("no structures registered")
             return
         draw_group_tree(self)
+        hiding = scene.groups.hide_any()
         for type_name, structures in groups.items():
-            structures = [s for s in structures if not scene.groups.hidden_from_lists(s)]
+            if hiding:
+                structures = [s for s in structures if not scene.groups.hidden_from_lists(s)]
             if not structures:
                 continue
             header = f"{type_name} ({len(structures)})###{type_name}"
@@ -87,9 +94,33 @@ class StructurePanel(Panel):
                 imgui.same_line()
                 if imgui.small_button("disable all"):
                     self.on_all_enabled(structures, False)
-            for structure in structures:
-                self.draw_structure(structure)
+            self._draw_rows(structures)
             imgui.pop_id()
+
+    def _draw_rows(self, structures: list[Any]) -> None:
+        """Each structure's row; long runs of closed rows are drawn only where the window
+        shows them (the clipper steps over the rest at the rows' height)."""
+        closed: list[Any] = []
+        for structure in structures:
+            if id(structure) in self._open or id(structure) in self._to_open:
+                self._draw_closed(closed)
+                closed = []
+                self.draw_structure(structure)
+            else:
+                closed.append(structure)
+        self._draw_closed(closed)
+
+    def _draw_closed(self, rows: list[Any]) -> None:
+        if len(rows) < CLIP_MIN_ROWS:
+            for structure in rows:
+                self.draw_structure(structure)
+            return
+        clipper = imgui.ListClipper()
+        clipper.begin(len(rows))  # the first row drawn gives the height
+        while clipper.step():
+            for i in range(clipper.display_start, clipper.display_end):
+                self.draw_structure(rows[i])
+        clipper.end()
 
     def draw_structure(self, structure: Any) -> None:
         """One structure: enable checkbox and tree node with options and quantities."""
@@ -102,6 +133,7 @@ class StructurePanel(Panel):
         imgui.same_line()
         self._open_if_asked(structure)
         if imgui.tree_node(structure.name):
+            self._open.add(id(structure))
             draw_options(structure)
             quantities = list(structure.quantities.values())
             if quantities:
@@ -109,6 +141,8 @@ class StructurePanel(Panel):
             for quantity in quantities:
                 self.draw_quantity(quantity)
             imgui.tree_pop()
+        else:
+            self._open.discard(id(structure))
         imgui.pop_id()
 
     def draw_quantity(self, quantity: Any) -> None:
