@@ -206,3 +206,16 @@ def test_datatype_default_cmap_is_passive():
     assert "cmap" not in q.options._user_set
     q2 = pc.add_scalar_quantity("t", np.arange(3.0), cmap="reds")
     assert "cmap" in q2.options._user_set
+
+
+def test_options_repr_lists_every_field_and_compares_by_identity():
+    """Options classes share the base's repr (dataclasses generate none for them)."""
+    from sciscope.structures.point_cloud import PointCloudOptions
+
+    opts = PointCloudOptions()
+    opts.set("radius_quantity", "r")
+    text = repr(opts)
+    assert text.startswith("PointCloudOptions(enabled=True, ")
+    assert "radius_quantity='r'" in text and "point_render_mode='sphere'" in text
+    assert all(f"{name}=" in text for name in PointCloudOptions.field_names())
+    assert opts == opts and opts != PointCloudOptions() and len({opts, opts}) == 1

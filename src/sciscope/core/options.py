@@ -48,9 +48,17 @@ class Scaled:
         return self.value * length_scale if self.relative else self.value
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class Options:
-    """Base class: tracked option fields with per-tier versions."""
+    """Base class: tracked option fields with per-tier versions.
+
+    Subclasses are ``@dataclass(eq=False, repr=False)``: options objects compare by
+    identity, and this repr is shared (generating both for each of the ~25 classes was
+    ~7 ms of ``import sciscope``)."""
+
+    def __repr__(self) -> str:
+        values = ", ".join(f"{name}={getattr(self, name)!r}" for name in self.field_names())
+        return f"{type(self).__name__}({values})"
 
     def __post_init__(self) -> None:
         self._versions = dict.fromkeys(TIERS, 0)

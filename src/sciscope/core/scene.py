@@ -13,8 +13,10 @@ from .registry import Registry, is_enabled
 from .slice_plane import SlicePlaneSet
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class SceneOptions(Options):
+    """Scene-wide settings: background, ground, transparency, tone mapping, SSAO, SSAA."""
+
     background_color: tuple[float, float, float, float] = option(
         (1.0, 1.0, 1.0, 0.0), doc="RGBA clear color (alpha used for transparent screenshots)"
     )

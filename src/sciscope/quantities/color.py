@@ -12,8 +12,10 @@ from ..core.validation import as_array, check_bool
 from .base import Quantity
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class ColorOptions(Options):
+    """Options of a color quantity."""
+
     enabled: bool = option(False, doc="drawn on the structure")
 
 

@@ -16,8 +16,10 @@ from ..core.validation import check_bool, check_number
 from .scalar import ScalarOptions, ScalarQuantity
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class DistanceOptions(ScalarOptions):
+    """Options of a distance quantity: a scalar with stripes."""
+
     isolines_enabled: bool = option(True, doc="distance stripes")
     stripe_size: float = option(0.02, doc="width of one stripe (a length)")
     stripe_size_relative: bool = option(True, doc="stripe_size is relative to the length scale")

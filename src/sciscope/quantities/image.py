@@ -22,8 +22,10 @@ from .scalar import ScalarOptions, ScalarQuantity
 ImageOrigin = Literal["upper_left", "lower_left"]
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class ImageOptions(ScalarOptions):
+    """Options of a scalar image quantity."""
+
     show_fullscreen: bool = option(False, doc="fill the window with the image")
     show_in_imgui_window: bool = option(True, doc="shown in a UI window of its own")
     show_in_camera_billboard: bool = option(
@@ -32,8 +34,10 @@ class ImageOptions(ScalarOptions):
                                  range=(0.0, 1.0))
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class ColorImageOptions(ColorOptions):
+    """Options of a color image quantity."""
+
     show_fullscreen: bool = option(False, doc="fill the window with the image")
     show_in_imgui_window: bool = option(True, doc="shown in a UI window of its own")
     show_in_camera_billboard: bool = option(

@@ -29,8 +29,10 @@ CHECKER_LIGHT: Color3 = (0.976, 0.856, 0.885)
 WHITE: Color3 = (1.0, 1.0, 1.0)
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class ParameterizationOptions(Options):
+    """Options of a parameterization (UV) quantity."""
+
     enabled: bool = option(False, doc="drawn on the structure")
     viz_style: ParamVizStyle = option(
         "checker", doc="'checker', 'checker_islands', 'grid', 'local_check' or 'local_rad'")

@@ -22,15 +22,19 @@ from .scalar import ScalarQuantity
 _RENDER_SETTERS = ("material", "transparency", "allow_fullscreen_compositing")
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class RenderScalarOptions(ImageOptions):
+    """Options of a scalar render image."""
+
     material: str = option("clay", tier="pipeline", doc="matcap material")
     transparency: float = option(1.0, doc="opacity in [0, 1]", range=(0.0, 1.0))
     allow_fullscreen_compositing: bool = option(False, doc="accepted for polyscope parity")
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class RenderColorOptions(ColorImageOptions):
+    """Options of a color render image."""
+
     material: str = option("clay", tier="pipeline", doc="matcap material")
     transparency: float = option(1.0, doc="opacity in [0, 1]", range=(0.0, 1.0))
     allow_fullscreen_compositing: bool = option(False, doc="accepted for polyscope parity")

@@ -16,8 +16,10 @@ from ..core.validation import as_array, check_bool, check_enum, check_number
 from .base import Quantity
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class ScalarOptions(Options):
+    """Options of a scalar quantity: colormap, range, isolines."""
+
     enabled: bool = option(False, doc="drawn on the structure")
     cmap: str = option("viridis", tier="pipeline", doc="colormap name (polyscope or cmap)")
     vminmax: tuple[float, float] = option((0.0, 1.0), doc="values mapped to the colormap ends")

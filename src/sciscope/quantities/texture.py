@@ -23,13 +23,17 @@ from .scalar import ScalarOptions, ScalarQuantity
 MAX_IMAGE_SIDE = 8192
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class TextureScalarOptions(ScalarOptions):
+    """Options of a scalar texture quantity."""
+
     filter_mode: str = option("linear", doc="'linear' or 'nearest' texel lookup")
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class TextureColorOptions(ColorOptions):
+    """Options of a color texture quantity."""
+
     filter_mode: str = option("linear", doc="'linear' or 'nearest' texel lookup")
 
 

@@ -19,8 +19,10 @@ from ..core.validation import as_array, check_bool
 from .base import Quantity
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class TransparencyOptions(Options):
+    """Options of a transparency quantity."""
+
     enabled: bool = option(False, doc="applied to the structure")
 
 

@@ -37,8 +37,10 @@ DEFAULT_RADIUS = 0.0025
 MAX_SYMMETRY = 64
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class VectorOptions(Options):
+    """Options of a vector quantity: length, radius, color."""
+
     enabled: bool = option(False, doc="drawn on the structure")
     length: Scaled = option(Scaled(STANDARD_LENGTH),
                             doc="length of the longest arrow (ignored by ambient vectors)")

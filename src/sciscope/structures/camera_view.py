@@ -29,8 +29,10 @@ WIDGET_EDGES = np.array(
 )
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class CameraViewOptions(StructureOptions):
+    """Options of a camera view."""
+
     widget_color: tuple[float, float, float] = option((0.0, 0.0, 0.0), doc="frustum color")
     widget_focal_length: Scaled = option(Scaled(DEFAULT_FOCAL_LENGTH),
                                          doc="distance from the root to the drawn image plane")

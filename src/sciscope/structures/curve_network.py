@@ -61,8 +61,10 @@ def incident_mean(edges: np.ndarray, n_nodes: int, edge_values: np.ndarray) -> n
     return out.reshape((n_nodes,) + vals.shape[1:]).astype(np.float32)
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class CurveNetworkOptions(StructureOptions):
+    """Options of a curve network."""
+
     color: tuple[float, float, float] = option((0.5, 0.5, 0.5), doc="base color")
     radius: Scaled = option(Scaled(DEFAULT_CURVE_RADIUS), doc="tube radius")
     render_mode: str = option("tube", tier="pipeline",

@@ -73,8 +73,10 @@ def _percentile_box(means: np.ndarray) -> np.ndarray:
     return box
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class GaussianParticlesOptions(StructureOptions):
+    """Options of a Gaussian particle set."""
+
     subsample_factor: int = option(1, doc="polyscope's render-resolution divisor (stored)")
 
 

@@ -52,8 +52,10 @@ def as_positions(name: str, values: Any, count: int | None = None) -> np.ndarray
     return arr
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class PointCloudOptions(StructureOptions):
+    """Options of a point cloud."""
+
     color: tuple[float, float, float] = option((0.5, 0.5, 0.5), doc="base color")
     radius: Scaled = option(Scaled(DEFAULT_POINT_RADIUS), doc="point radius")
     point_render_mode: str = option("sphere", tier="pipeline", doc="'sphere' or 'quad'")

@@ -65,8 +65,10 @@ _CELL_EDGES = np.array([[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], 
                         [0, 4], [1, 5], [2, 6], [3, 7]], np.int64)
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class SparseVolumeGridOptions(VolumeMeshOptions):
+    """Options of a sparse volume grid."""
+
     render_mode: str = option("gridcube", tier="pipeline",
                               doc="'gridcube' (cubes) or 'wireframe' (cell edges only)",
                               choices=("gridcube", "wireframe"))

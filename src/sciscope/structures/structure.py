@@ -25,8 +25,10 @@ _IDENTITY = np.eye(4)
 _IDENTITY.setflags(write=False)
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class StructureOptions(Options):
+    """Options every structure has."""
+
     enabled: bool = option(True, doc="drawn in the scene")
     transparency: float = option(1.0, tier="pipeline", doc="opacity in [0, 1]; 1 is opaque",
                                  range=(0.0, 1.0))

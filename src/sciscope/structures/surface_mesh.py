@@ -36,8 +36,10 @@ from .vertex_mesh import VertexMeshMethods
 MeshSelectionMode = Literal["auto", "vertices_only", "faces_only"]
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class SurfaceMeshOptions(StructureOptions):
+    """Options of a surface mesh."""
+
     color: tuple[float, float, float] = option((0.5, 0.5, 0.5), doc="surface color")
     edge_color: tuple[float, float, float] = option((0.0, 0.0, 0.0), doc="wireframe color")
     edge_width: float = option(0.0, doc="wireframe width in pixels; 0 hides edges")

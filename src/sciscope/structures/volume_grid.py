@@ -26,8 +26,10 @@ _GRID_SCALAR_ARGS = ("enable_gridcube_viz", "enable_isosurface_viz", "isosurface
                      "register_isosurface_as_mesh_with_name")
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class VolumeGridOptions(StructureOptions):
+    """Options of a volume grid."""
+
     color: tuple[float, float, float] = option((0.5, 0.5, 0.5), doc="cube color")
     edge_color: tuple[float, float, float] = option((0.0, 0.0, 0.0), doc="grid line color")
     edge_width: float = option(0.0, doc="grid line width in pixels; 0 hides the lines")

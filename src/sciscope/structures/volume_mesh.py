@@ -19,8 +19,10 @@ from .structure import Structure, StructureOptions
 from .vertex_mesh import VertexMeshMethods
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class VolumeMeshOptions(StructureOptions):
+    """Options of a volume mesh."""
+
     color: tuple[float, float, float] = option((0.5, 0.5, 0.5), doc="exterior color")
     interior_color: tuple[float, float, float] = option(
         (0.5, 0.5, 0.5), doc="color of the inside (faces seen from within)")

@@ -10,7 +10,7 @@ from ..core.options import Options, option
 from ..core.validation import check_bool, check_number
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class UIOptions(Options):
     """Options of the UI, read by the imgui layer every frame."""
 
