@@ -13,7 +13,7 @@ from ..core.validation import as_array
 NO_EDGE = np.uint32(0xFFFFFFFF)
 
 
-@dataclass(frozen=True, eq=False)  # (holds arrays: compared by identity)
+@dataclass(frozen=True, eq=False, repr=False)  # (holds arrays: compared by identity)
 class Polygons:
     """Faces in compressed form: ``corner_vertex[face_start[f]:face_start[f+1]]``.
 
@@ -110,7 +110,7 @@ def _is_rectangular(faces: Any) -> bool:
     return len(lengths) <= 1
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Triangulation:
     """Fan triangulation of polygons, keeping the map back to faces, corners and edges."""
 
