@@ -19,6 +19,43 @@ def _forget_pipelines(shared, shader: str) -> None:
         del shared._pipelines[key]
 
 
+def _record_builds(monkeypatch, events: list) -> None:
+    """Append ("made", label, thread) for each render pipeline made and ("submitted",) for
+    each build handed to a worker."""
+    from sciscope.render import pipeline_builds
+
+    device = get_engine().device
+    create, submit = device.create_render_pipeline, pipeline_builds.submit
+
+    def recording(**kwargs):
+        events.append(("made", kwargs.get("label"), threading.current_thread().name))
+        return create(**kwargs)
+
+    monkeypatch.setattr(device, "create_render_pipeline", recording)
+    monkeypatch.setattr(pipeline_builds, "submit",
+                        lambda build: (events.append(("submitted",)), submit(build))[1])
+
+
+def _record_asks(monkeypatch, events: list, shader: str) -> None:
+    """Append ("asked", "soon" | "now") for each scene-pass pipeline of ``shader`` asked
+    for (built or not)."""
+    shared = get_engine().frame_graph.shared
+    asked = type(shared).pipeline
+
+    def pipeline(self, key, build, soon=False):
+        if str(key[0]).startswith(shader) and not key[5]:  # not the pick pass
+            events.append(("asked", "soon" if soon else "now"))
+        return asked(self, key, build, soon)
+
+    monkeypatch.setattr(type(shared), "pipeline", pipeline)
+
+
+def _record_calls(monkeypatch, events: list, owner, name: str) -> None:
+    """Append (name,) each time ``owner.name`` is called."""
+    original = getattr(owner, name)
+    monkeypatch.setattr(owner, name, lambda *args: (events.append((name,)), original(*args))[1])
+
+
 def test_first_frame_pipelines_come_from_worker_threads(offscreen_128, monkeypatch):
     device = get_engine().device
     create = device.create_render_pipeline
@@ -113,25 +150,12 @@ def test_a_new_volume_grid_starts_its_cube_pipeline_before_its_sync(offscreen_12
                                                                     monkeypatch):
     """The grid draws its cubes outside the pass's gathered draws: its pipeline is started
     on a worker before the first sync instead of being built in the draw."""
-    from sciscope.render import pipeline_builds
     from sciscope.render.volume_grid import VolumeGridRenderer
 
-    device = get_engine().device
-    shared = get_engine().frame_graph.shared
-    _forget_pipelines(shared, VolumeGridRenderer.shader)
+    _forget_pipelines(get_engine().frame_graph.shared, VolumeGridRenderer.shader)
     events = []
-    create, submit, sync = (device.create_render_pipeline, pipeline_builds.submit,
-                            VolumeGridRenderer.sync)
-
-    def recording(**kwargs):
-        events.append(("made", kwargs.get("label"), threading.current_thread().name))
-        return create(**kwargs)
-
-    monkeypatch.setattr(device, "create_render_pipeline", recording)
-    monkeypatch.setattr(pipeline_builds, "submit",
-                        lambda build: (events.append(("submitted",)), submit(build))[1])
-    monkeypatch.setattr(VolumeGridRenderer, "sync",
-                        lambda self, frame: (events.append(("sync",)), sync(self, frame))[1])
+    _record_builds(monkeypatch, events)
+    _record_calls(monkeypatch, events, VolumeGridRenderer, "sync")
     grid = ps.register_volume_grid("g", (6, 6, 6), (-1, -1, -1), (1, 1, 1))
     grid.add_scalar_quantity("x", np.linspace(0, 1, 216).reshape(6, 6, 6),
                              defined_on="nodes", enabled=True)
@@ -139,7 +163,7 @@ def test_a_new_volume_grid_starts_its_cube_pipeline_before_its_sync(offscreen_12
     made = [e for e in events if e[0] == "made" and e[1] == VolumeGridRenderer.shader]
     assert made and all(thread.startswith("sciscope-pipeline") for _, _, thread in made)
     assert events.index(("submitted",)) < events.index(("sync",)), events
-    monkeypatch.setattr(device, "create_render_pipeline", create)
+    monkeypatch.undo()
     assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 500
 
@@ -148,32 +172,21 @@ def test_a_point_batch_builds_its_pipeline_on_a_worker_before_its_upload(offscre
                                                                         monkeypatch):
     """Many small clouds share one draw (point_batch.py): its pipeline is started on a worker
     before the batch uploads its points, not built on the drawing thread in the draw."""
-    from sciscope.render import pipeline_builds, point_batch
+    from sciscope.render import point_batch
 
-    device = get_engine().device
     _forget_pipelines(get_engine().frame_graph.shared, "point_batch.wgsl")
     events = []
-    create, submit, upload = (device.create_render_pipeline, pipeline_builds.submit,
-                              point_batch.PointBatch._upload_geometry)
-
-    def recording(**kwargs):
-        events.append(("made", kwargs.get("label"), threading.current_thread().name))
-        return create(**kwargs)
-
-    monkeypatch.setattr(device, "create_render_pipeline", recording)
-    monkeypatch.setattr(pipeline_builds, "submit",
-                        lambda build: (events.append(("submitted",)), submit(build))[1])
-    monkeypatch.setattr(point_batch.PointBatch, "_upload_geometry",
-                        lambda self, *a: (events.append(("upload",)), upload(self, *a))[1])
+    _record_builds(monkeypatch, events)
+    _record_calls(monkeypatch, events, point_batch.PointBatch, "_upload_geometry")
     rng = np.random.default_rng(3)
     for i in range(point_batch.MIN_CLOUDS + 2):
         ps.register_point_cloud(f"c{i}", rng.normal(size=(30, 3)) * 0.2 + [i - 5, 0, 0])
     first = ps.screenshot_to_buffer(transparent_bg=False)
     made = [e for e in events if e[0] == "made" and e[1] == "point_batch.wgsl"]
     assert len(made) == 1 and made[0][2].startswith("sciscope-pipeline"), events
-    assert events.index(("submitted",)) < events.index(("upload",)), events
+    assert events.index(("submitted",)) < events.index(("_upload_geometry",)), events
     assert get_engine().frame_graph.point_batches.taken  # drawn by the batch
-    monkeypatch.setattr(device, "create_render_pipeline", create)
+    monkeypatch.undo()
     assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 200
 
@@ -186,26 +199,11 @@ def test_a_new_mesh_starts_its_draw_pipeline_before_its_sync(offscreen_128, monk
     is the one its draw uses: no other one is built for it."""
     from sciscope.render.surface_mesh import SurfaceMeshRenderer
 
-    device = get_engine().device
-    shared = get_engine().frame_graph.shared
-    _forget_pipelines(shared, "surface_mesh.wgsl")
+    _forget_pipelines(get_engine().frame_graph.shared, "surface_mesh.wgsl")
     events = []
-    create, sync, asked = (device.create_render_pipeline, SurfaceMeshRenderer.sync,
-                           type(shared).pipeline)
-
-    def recording(**kwargs):
-        events.append(("made", str(kwargs.get("label"))))
-        return create(**kwargs)
-
-    def pipeline(self, key, build, soon=False):
-        if str(key[0]).startswith("surface_mesh.wgsl") and not key[5]:  # not the pick pass
-            events.append(("asked", "soon" if soon else "now"))
-        return asked(self, key, build, soon)
-
-    monkeypatch.setattr(device, "create_render_pipeline", recording)
-    monkeypatch.setattr(type(shared), "pipeline", pipeline)
-    monkeypatch.setattr(SurfaceMeshRenderer, "sync",
-                        lambda self, frame: (events.append(("sync",)), sync(self, frame))[1])
+    _record_builds(monkeypatch, events)
+    _record_asks(monkeypatch, events, "surface_mesh.wgsl")
+    _record_calls(monkeypatch, events, SurfaceMeshRenderer, "sync")
     verts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0.2], [0, 1, 0.1]], float)
     faces = np.array([[0, 1, 2], [0, 2, 3]])
     mesh = ps.register_surface_mesh("m", verts, faces)
@@ -214,10 +212,10 @@ def test_a_new_mesh_starts_its_draw_pipeline_before_its_sync(offscreen_128, monk
     elif what == "face scalar":
         mesh.add_scalar_quantity("f", np.array([0.0, 1.0]), defined_on="faces", enabled=True)
     first = ps.screenshot_to_buffer(transparent_bg=False)
-    made = [e for e in events if e[0] == "made" and e[1].startswith("surface_mesh.wgsl")]
+    made = [e for e in events if e[0] == "made" and str(e[1]).startswith("surface_mesh.wgsl")]
     assert len(made) == 1, events  # the one started before the sync, drawn with
     assert events.index(("asked", "soon")) < events.index(("sync",)), events
-    monkeypatch.setattr(device, "create_render_pipeline", create)
+    monkeypatch.undo()
     assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 300
 
@@ -232,25 +230,11 @@ def test_new_clouds_and_curves_start_their_draw_pipelines_before_their_sync(
     from sciscope.render.point_cloud import PointCloudRenderer
 
     kind = PointCloudRenderer if what.startswith("cloud") else CurveNetworkRenderer
-    device = get_engine().device
-    shared = get_engine().frame_graph.shared
-    _forget_pipelines(shared, kind.shader)
+    _forget_pipelines(get_engine().frame_graph.shared, kind.shader)
     events = []
-    create, sync, asked = device.create_render_pipeline, kind.sync, type(shared).pipeline
-
-    def recording(**kwargs):
-        events.append(("made", str(kwargs.get("label")), threading.current_thread().name))
-        return create(**kwargs)
-
-    def pipeline(self, key, build, soon=False):
-        if str(key[0]).startswith(kind.shader) and not key[5]:  # not the pick pass
-            events.append(("asked", "soon" if soon else "now"))
-        return asked(self, key, build, soon)
-
-    monkeypatch.setattr(device, "create_render_pipeline", recording)
-    monkeypatch.setattr(type(shared), "pipeline", pipeline)
-    monkeypatch.setattr(kind, "sync",
-                        lambda self, frame: (events.append(("sync",)), sync(self, frame))[1])
+    _record_builds(monkeypatch, events)
+    _record_asks(monkeypatch, events, kind.shader)
+    _record_calls(monkeypatch, events, kind, "sync")
     nodes = np.array([[0, 0, 0], [1, 0.2, 0], [1, 1, 0.3], [0, 1, 0], [0.5, 0.5, 0.5]], float)
     if kind is PointCloudRenderer:
         cloud = ps.register_point_cloud("p", nodes, radius=0.08)
@@ -265,11 +249,11 @@ def test_new_clouds_and_curves_start_their_draw_pipelines_before_their_sync(
             curve.add_scalar_quantity("e", np.arange(5.0), defined_on="edges", enabled=True)
         draws = 1 if what == "lines" else 2
     first = ps.screenshot_to_buffer(transparent_bg=False)
-    made = [e for e in events if e[0] == "made" and e[1].startswith(kind.shader)]
+    made = [e for e in events if e[0] == "made" and str(e[1]).startswith(kind.shader)]
     assert len(made) == draws, events  # the ones started before the sync, drawn with
     assert all(thread.startswith("sciscope-pipeline") for _, _, thread in made), events
     assert events.index(("asked", "soon")) < events.index(("sync",)), events
-    monkeypatch.setattr(device, "create_render_pipeline", create)
+    monkeypatch.undo()
     assert np.array_equal(first, ps.screenshot_to_buffer(transparent_bg=False))
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 100
 
