@@ -469,3 +469,15 @@ def test_quantity_hosts_follow_quantities_and_visibility():
     assert scene.quantity_hosts() == [a, b] and scene.visible_quantity_hosts() == [b]
     ps.remove_point_cloud("b")
     assert scene.quantity_hosts() == [a] and scene.visible_quantity_hosts() == []
+
+
+def test_by_type_lists_each_type_in_registration_order():
+    ps.register_point_cloud("b", TWO_POINTS)
+    ps.register_surface_mesh("m", TRI_V, TRI_F)
+    ps.register_point_cloud("a", TWO_POINTS)
+    ps.register_point_cloud("b", TWO_POINTS)  # replaced: keeps its place
+    groups = scene.registry.by_type()
+    assert list(groups) == ["Point Cloud", "Surface Mesh"]
+    assert [s.name for s in groups["Point Cloud"]] == ["b", "a"]
+    ps.remove_surface_mesh("m")
+    assert list(scene.registry.by_type()) == ["Point Cloud"]

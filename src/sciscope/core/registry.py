@@ -76,6 +76,10 @@ class Registry:
     def of_type(self, type_name: str) -> list[Structure]:
         return list(self._by_type.get(type_name, {}).values())
 
+    def by_type(self) -> dict[str, list[Structure]]:
+        """The structures of each type that has any, in registration order."""
+        return {t: list(group.values()) for t, group in self._by_type.items() if group}
+
     # --- extents ----------------------------------------------------------------------
     def extents(self, visible: Callable[[Structure], bool] | None = None
                 ) -> tuple[np.ndarray, np.ndarray, float]:

@@ -24,10 +24,7 @@ CLIP_MIN_ROWS = 32
 
 def structures_by_type() -> dict[str, list[Any]]:
     """Registered structures grouped by type name, in registration order."""
-    groups: dict[str, list[Any]] = {}
-    for structure in scene.registry:
-        groups.setdefault(structure.type_name, []).append(structure)
-    return groups
+    return scene.registry.by_type()
 
 
 class StructurePanel(Panel):
