@@ -143,3 +143,32 @@ def test_init_reads_the_files_a_first_frame_needs(tmp_path):
     assert "OPENED [] " in out.stdout, out.stdout
     assert int(out.stdout.split("LIT")[1]) > 300
     assert any(tmp_path.iterdir())  # the defaults were made and kept for next time
+
+
+def test_init_runs_the_registration_readers_and_registers_nothing():
+    """While the driver starts, init runs the readers of positions, edges and faces once
+    on tiny inputs (their first calls in a process are the slow ones); nothing is
+    registered and the first structure still gets the palette's first color."""
+    out = _run("""
+        import colorsys
+        import sciscope as ps
+        from sciscope.core import palette
+        from sciscope.structures import curve_network, point_cloud, polygons
+
+        calls = []
+        for module, name in ((point_cloud, "as_positions"), (curve_network, "read_edges"),
+                             (polygons, "read_faces")):
+            def counted(*args, _original=getattr(module, name), _name=name, **kwargs):
+                calls.append(_name)
+                return _original(*args, **kwargs)
+            setattr(module, name, counted)
+        ps.init()
+        from sciscope.core.scene import scene
+        at_init, empty = sorted(calls), len(scene.registry) == 0
+        cloud = ps.register_point_cloud("p", [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]])
+        first = colorsys.hsv_to_rgb(*palette._BASE_HSV)
+        print("WARM", at_init, empty, tuple(cloud.get_color()) == first)
+    """)
+    assert out.returncode == 0, out.stderr
+    assert "WARM ['as_positions', 'read_edges', 'read_faces'] True True" in out.stdout, \
+        out.stdout

@@ -7,11 +7,12 @@ next ones well under 1 ms. Doing each once here, while the caller goes on, takes
 time off the first frame.
 
 :func:`read_defaults` does the host's share, which no data decides, on the caller's
-thread while the driver starts.
+thread while the driver starts (the first registration's share too).
 """
 
 from __future__ import annotations
 
+import numpy as np
 import wgpu
 
 _SHADER = """
@@ -78,7 +79,8 @@ DEFAULT_COLORMAP = "viridis"
 def read_defaults() -> None:
     """Read what most first frames need from files: the shader sources, the default
     material's flags and texture layers, the default colormap's table (~5-15 ms of
-    reads, hashing and imports that the first frame would otherwise wait for)."""
+    reads, hashing and imports that the first frame would otherwise wait for); then run
+    the registration readers once (:func:`warm_readers`)."""
     from ..core.colormaps import colormap_table
     from .resources import matcap_texels
     from .shader import read_all_sources
@@ -86,3 +88,23 @@ def read_defaults() -> None:
     read_all_sources()
     matcap_texels(DEFAULT_MATERIAL)
     colormap_table(DEFAULT_COLORMAP)
+    warm_readers()
+
+
+def warm_readers() -> None:
+    """Run the registration readers once on tiny inputs (positions, edges, faces, values
+    and each structure's options): a process's first call of each paid numpy's and the
+    interpreter's first-use set-up, 3-4x its later calls."""
+    from ..core.validation import as_array
+    from ..structures.curve_network import CurveNetworkOptions, read_edges
+    from ..structures.point_cloud import PointCloudOptions, as_positions
+    from ..structures.polygons import read_faces
+    from ..structures.surface_mesh import SurfaceMeshOptions
+
+    points = np.zeros((4, 3))
+    as_positions("points", points)
+    read_edges(np.array([[0, 1], [1, 2]]), 4)
+    read_faces(np.array([[0, 1, 2]]), 4)
+    as_array("values", points[:, 0], (None,), np.float32)
+    for options in (PointCloudOptions, CurveNetworkOptions, SurfaceMeshOptions):
+        options().set_passive("color", (0.5, 0.5, 0.5))
