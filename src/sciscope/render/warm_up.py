@@ -93,7 +93,7 @@ def read_defaults() -> None:
 
 def warm_readers() -> None:
     """Run the registration readers once on tiny inputs (positions, edges, faces, values
-    and each structure's options): a process's first call of each paid numpy's and the
+    and each structure's options): a process's first call of each pays numpy's and the
     interpreter's first-use set-up, 3-4x its later calls."""
     from ..core.validation import as_array
     from ..structures.curve_network import CurveNetworkOptions, read_edges
