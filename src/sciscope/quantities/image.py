@@ -55,8 +55,9 @@ def _origin(image_origin: str) -> str:
     return check_enum("image_origin", image_origin, ImageOrigin)
 
 
-def _to_top_first(arr: np.ndarray, origin: str) -> np.ndarray:
-    """Images are stored with row 0 at the top."""
+def to_top_first(arr: np.ndarray, origin: str) -> np.ndarray:
+    """Rows given in ``origin`` order as stored, row 0 at the top (the flip is its own
+    inverse, so it also turns stored rows back into the user's order)."""
     return np.ascontiguousarray(arr[::-1]) if origin == "lower_left" else arr
 
 
@@ -138,7 +139,7 @@ class ScalarImageQuantity(_ImageMixin, ScalarQuantity):
         origin = _origin(image_origin)
         img = as_array("values", values, (None, None), np.float32, finite=False)
         self.height, self.width = img.shape
-        img = _to_top_first(img, origin)
+        img = to_top_first(img, origin)
         super().__init__(structure, name, img.reshape(-1), "image", img.size, datatype)
         self.image_origin = origin
         self._image_defaults()
@@ -147,7 +148,7 @@ class ScalarImageQuantity(_ImageMixin, ScalarQuantity):
         """Replace the pixels: an (H, W) array of the same size, rows in the image's
         origin order as at creation."""
         img = as_array("values", values, (self.height, self.width), np.float32, finite=False)
-        super().update_values(_to_top_first(img, self.image_origin).reshape(-1))
+        super().update_values(to_top_first(img, self.image_origin).reshape(-1))
 
     def to_rgba(self) -> np.ndarray:
         """(H, W, 4) float32 RGBA in [0, 1] (sRGB), row 0 at the top: the image as shown."""
@@ -195,7 +196,7 @@ class ColorImageQuantity(_ImageMixin, Quantity):
         channels = 4 if self.has_alpha else 3
         raw = np.asarray(values)  # keeps uint8 input recognizable for normalize_colors
         flat = normalize_colors(raw.reshape(-1, channels), self.height * self.width)
-        self.values = _to_top_first(flat.reshape(self.height, self.width, 4),
+        self.values = to_top_first(flat.reshape(self.height, self.width, 4),
                                     self.image_origin)
         self.values.setflags(write=False)
 

@@ -136,13 +136,14 @@ class CurveNetworkRenderer(StructureRenderer):
             edge_width=LINE_WIDTH_PX * max(1, frame.scene.options.ssaa_factor),
             element_count=cn.n_edges(),
         )
-        matcap, self._matcap_baked = self.shared.surface_matcap(*self._matcap_arguments())
+        matcap, self._matcap_baked = self.shared.surface_matcap(*self._matcap_arguments(q))
         self.bind_structure_group(matcap, [self.buffers[k] for k in BUFFERS])
 
-    def _matcap_arguments(self) -> tuple:
+    def _matcap_arguments(self, shown) -> tuple:
+        """surface_matcap's arguments with ``shown`` the shown quantity (or None)."""
         cn: CurveNetwork = self.structure
         # Without a quantity one color lights every tube: its matcap is blended once.
-        color = cn.options.color if self.shown_quantity() is None else None
+        color = cn.options.color if shown is None else None
         return cn.options.material, color, self.splat_elements()
 
     def first_draw_constants(self, frame) -> list[dict]:
@@ -152,7 +153,8 @@ class CurveNetworkRenderer(StructureRenderer):
         if self.is_transparent() or self.can_splat(frame) or \
                 o.node_radius_quantity is not None or o.edge_radius_quantity is not None:
             return []
-        self._matcap_baked = self.shared.matcap_baked(*self._matcap_arguments())
+        self._matcap_baked = self.shared.matcap_baked(
+            *self._matcap_arguments(self.shown_quantity()))
         return [constants for constants, _, _ in self._raster_draws(self.scene_constants(frame))]
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:

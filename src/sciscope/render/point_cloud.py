@@ -71,21 +71,22 @@ class PointCloudRenderer(StructureRenderer):
         elif radii_key != self._radii_key:
             self.radii = write_storage(self.device, self.radii, radii, f"{pc.name} radii")
             self._radii_key = radii_key
-        self.quantity.sync(self.shown_quantity(), frame.length_scale,
-                           alpha=self.alpha_quantity())
+        shown = self.shown_quantity()
+        self.quantity.sync(shown, frame.length_scale, alpha=self.alpha_quantity())
         self.write_structure_uniform(
             frame,
             color=(*pc.options.color, 1.0),
             radius=pc.options.radius.resolve(frame.length_scale),
             element_count=pc.n_points(),
         )
-        matcap, self._matcap_baked = self.shared.surface_matcap(*self._matcap_arguments())
+        matcap, self._matcap_baked = self.shared.surface_matcap(*self._matcap_arguments(shown))
         self._bind_groups(matcap, radii is not None)
 
-    def _matcap_arguments(self) -> tuple:
+    def _matcap_arguments(self, shown) -> tuple:
+        """surface_matcap's arguments with ``shown`` the shown quantity (or None)."""
         pc: PointCloud = self.structure
         # Without a quantity, one color lights every point: blend its matcap once.
-        color = pc.options.color if self.shown_quantity() is None else None
+        color = pc.options.color if shown is None else None
         return pc.options.material, color, pc.n_points()
 
     def first_draw_constants(self, frame) -> list[dict]:
@@ -93,7 +94,8 @@ class PointCloudRenderer(StructureRenderer):
         after its sync: Splats.prefetch)."""
         if self.is_transparent() or self.can_splat(frame) or not self.structure.n_points():
             return []
-        self._matcap_baked = self.shared.matcap_baked(*self._matcap_arguments())
+        self._matcap_baked = self.shared.matcap_baked(
+            *self._matcap_arguments(self.shown_quantity()))
         return [self.scene_constants(frame)]
 
     def _strides(self, has_radii: bool) -> tuple[int, int, int]:

@@ -176,9 +176,10 @@ class VolumeGridRenderer(StructureRenderer):
         constants["WIREFRAME"] = self.structure.options.edge_width > 0
         return constants
 
-    def prefetch_pipelines(self, frame) -> None:
-        if self._cubes_shown() and not self.is_transparent():
-            self.structure_pipeline("opaque", frame, self._cube_constants(), soon=True)
+    def first_draw_constants(self, frame) -> list[dict]:
+        """The cubes' draw, where the grid shows them opaque."""
+        return [self._cube_constants()] if self._cubes_shown() and not self.is_transparent() \
+            else []
 
     def draw(self, pass_kind: str, rpass, frame) -> None:
         if self._cubes_shown():

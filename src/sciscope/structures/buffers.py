@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..core.validation import check_int
-from ..quantities.image import _to_top_first
+from ..quantities.image import to_top_first
 
 # Structure buffers by polyscope's names: (the array attribute, the update method).
 STRUCTURE_BUFFERS = {
@@ -130,7 +130,7 @@ def quantity_buffer(quantity: Any, buffer_name: str) -> ManagedBuffer:
     width, height = quantity.width, quantity.height
 
     def read() -> np.ndarray:  # pixels row by row, in the order the user gave the rows
-        rows = _to_top_first(getattr(quantity, attr).reshape(height, width, -1),
+        rows = to_top_first(getattr(quantity, attr).reshape(height, width, -1),
                              quantity.image_origin)  # (its own inverse)
         pixels = rows.reshape(width * height, -1)
         return pixels[:, 0] if pixels.shape[1] == 1 else pixels
