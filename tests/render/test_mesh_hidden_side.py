@@ -289,12 +289,15 @@ def test_a_worker_finds_an_open_mesh_has_no_hidden_side(offscreen_128, monkeypat
         np.testing.assert_array_equal(img, first)
 
 
-@pytest.mark.parametrize("how", ["hooking", "search"])
-def test_vertex_pieces_label_each_piece_alone(how):
+@pytest.mark.parametrize("how", ["hooking", "hooking in small chunks", "search"])
+def test_vertex_pieces_label_each_piece_alone(how, monkeypatch):
     """Three spheres with their vertex ids shuffled together, and a vertex no triangle
     uses: one label a piece (by hooking, its smallest vertex id), four labels in all."""
     from sciscope.render import hidden_side
 
+    if how.endswith("chunks"):  # chunks that end mid-sphere, packed in place each round
+        monkeypatch.setattr(hidden_side, "SUM_CHUNK_TRIANGLES", 37)
+        how = "hooking"
     verts, faces = _sphere()
     n = len(verts)
     faces = np.concatenate([faces, faces + n, faces + 2 * n])

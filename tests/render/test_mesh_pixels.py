@@ -11,6 +11,7 @@ import pytest
 import trimesh
 
 import sciscope as ps
+from sciscope.render import frame as frame_graph
 from sciscope.render import mesh_pixels, surface_mesh, triangle_cull
 from sciscope.render.engine import get_engine
 from tests.render.test_triangle_cull import _height_field, _renderer
@@ -253,6 +254,48 @@ def test_a_mesh_culled_for_splatting_draws_whole_until_its_resolve_is_built(
     img = ps.screenshot_to_buffer()
     assert r.stats["pixel_resolves"] == 2
     assert r._triangle_cull.kept_triangles() < 0.05 * mesh.n_faces()
+    diff = np.abs(img.astype(int) - whole.astype(int)).max(-1)
+    assert (diff > 3).sum() <= 4
+
+
+def test_a_frame_drawn_whole_asks_for_its_resolve_once_read_back(offscreen_128,
+                                                                  monkeypatch):
+    """On a CPU rasterizer a frame that does not wait for the resolve starts its build
+    only once its pixels are read back (its draw runs in lavapipe's threads until then),
+    and the frames after it splat."""
+    monkeypatch.setattr(triangle_cull, "CULL_MIN_TRIANGLES", 10**9)
+    monkeypatch.setattr(triangle_cull, "CULL_SPLAT_MIN_TRIANGLES", 0)
+    monkeypatch.setattr(frame_graph, "on_a_gpu", lambda choice: False)
+    engine = get_engine()
+    events = []
+    real_pipeline, real_take = type(engine.frame_graph.shared).pipeline, engine.reader.take
+
+    def pipeline(self, key, build, soon=False):
+        if str(key[0]).startswith(mesh_pixels.SHADER):
+            events.append("resolve")
+        return real_pipeline(self, key, build, soon)
+
+    def take(*args):
+        events.append("read back")
+        return real_take(*args)
+
+    monkeypatch.setattr(type(engine.frame_graph.shared), "pipeline", pipeline)
+    monkeypatch.setattr(engine.reader, "take", take)
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    whole = ps.screenshot_to_buffer()
+    assert events[:2] == ["read back", "resolve"], events
+    r = _renderer(mesh)
+    assert r.stats["pixel_resolves"] == 0
+    deadline = time.monotonic() + 30
+    while r.stats["pixel_resolves"] == 0 and time.monotonic() < deadline:
+        ps.look_at((0.4, -2.2, 2.2 + 1e-3 * (len(events) % 2)), (0, 0, 0))
+        ps.screenshot_to_buffer()
+    assert r.stats["pixel_resolves"] >= 1
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    img = ps.screenshot_to_buffer()
     diff = np.abs(img.astype(int) - whole.astype(int)).max(-1)
     assert (diff > 3).sum() <= 4
 

@@ -366,7 +366,7 @@ def test_a_pipeline_built_late_keeps_the_format_it_was_asked_for(offscreen_128, 
         return pipeline
 
     def setattr_noting_switch(self, name, value):
-        if name == "color_format" and "after_draws" in vars(self):
+        if name == "color_format" and "after_submit" in vars(self):
             switched.set()
         object.__setattr__(self, name, value)
 

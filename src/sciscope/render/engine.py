@@ -68,6 +68,7 @@ class Engine:
                                     then=lambda encoder: self.reader.encode_copy(encoder, tex,
                                                                                  w, h))
             pixels = self.reader.take(w, h)
+            self.frame_graph.start_later_builds()
             # False where 'pretty' found layers behind those it drew; each time, its
             # layer count grows, up to transparency_render_passes, where it is True.
             if self.frame_graph.peel.confirm():

@@ -81,9 +81,9 @@ class FrameContext:
     #: the format of the scene pass's color target: the HDR target, or the 8-bit sRGB
     #: output itself where the frame needs no composite (see FrameGraph.render)
     color_format: str = HDR_FORMAT
-    #: builds for later frames, started once the scene pass has asked for its own
-    #: pipelines (a first frame's draw should not queue behind them)
-    after_draws: list[Callable[[], Any]] = field(default_factory=list)
+    #: builds for later frames (FrameGraph.start_later_builds): a first frame's draw
+    #: does not queue behind them, nor on a CPU rasterizer share its cores
+    after_submit: list[Callable[[], Any]] = field(default_factory=list)
 
     def transparent_draws(self) -> FrameContext:
         """The context this frame's transparent draws get: a frame that blends composites
@@ -119,6 +119,7 @@ class FrameGraph:
         #: (width, height, color, depth, and a view of each) of the scene pass
         self._targets: tuple | None = None
         self.frames_rendered = 0
+        self._later_builds: list[Callable[[], Any]] = []  # (start_later_builds)
         self.bundles: dict = {}  # the opaque draws' render bundle (draw_renderers)
         self.point_batches = PointBatches(device, shared)  # small plain clouds, one draw
         self.splats = Splats(device, shared)  # big opaque impostor structures
@@ -251,6 +252,7 @@ class FrameGraph:
                 width: int, height: int, transparent_bg: bool, ui: Any,
                 direct_target: wgpu.GPUTextureView | None,
                 then: Callable[[wgpu.GPUCommandEncoder], None] | None = None) -> None:
+        self.start_later_builds()
         scene.prepare_camera()
         # Left by a frame that failed before its pixels were read; peeling sets it anew.
         self.peel.unconfirmed = None
@@ -344,8 +346,6 @@ class FrameGraph:
         if draw_scene and not peel:  # fullscreen images blend over everything else
             self.image_quads.draw(rpass, frame, "translucent")
         rpass.end()
-        for start in frame.after_draws:
-            start()
         if peel:
             layers = ([self.render_images, self.image_quads, self.slice_plane_renderer]
                       if draw_scene else []) + \
@@ -376,7 +376,18 @@ class FrameGraph:
         if then is not None:
             then(encoder)
         self._submit(encoder)
+        self._later_builds = frame.after_submit
+        if on_a_gpu(None):
+            self.start_later_builds()
         self.frames_rendered += 1
+
+    def start_later_builds(self) -> None:
+        """Start the builds the last frame left for later frames (see
+        FrameContext.after_submit): on a GPU once it is submitted, on a CPU rasterizer once
+        its pixels are read back (or when the next frame starts)."""
+        builds, self._later_builds = self._later_builds, []
+        for start in builds:
+            start()
 
     def _submit(self, encoder: wgpu.GPUCommandEncoder) -> None:
         commands = encoder.finish()

@@ -86,28 +86,38 @@ def pieces_by_hooking(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
 
     Each round hooks the roots of a triangle's three vertices onto the smallest of them,
     then jumps every vertex to its root; a triangle whose vertices share a root keeps it
-    and leaves the rounds (~10 for a sphere; the 327k-face one in ~28 ms, scipy's search
-    ~25)."""
+    and leaves the rounds (~9 for a sphere). The triangles go in chunks (see
+    SUM_CHUNK_TRIANGLES), the ones left packed in place and the jumps into a spare array:
+    a fresh process's first search of the 327k-face sphere took 56-69 ms with whole-mesh
+    temporaries, 34-38 so."""
     t = np.asarray(triangles)
-    root = np.arange(n_vertices, dtype=np.int32 if n_vertices < 2**31 else np.int64)
-    c0, c1, c2 = (np.ascontiguousarray(t[:, c], np.intp) for c in range(3))
-    while c0.size:
-        r0, r1, r2 = root[c0], root[c1], root[c2]
-        low = np.minimum(np.minimum(r0, r1), r2)
-        split = (r0 != low) | (r1 != low) | (r2 != low)
-        if not split.all():  # triangles whose vertices share a root keep sharing it
-            keep = np.flatnonzero(split)
-            if keep.size == 0:
+    dtype = np.int32 if n_vertices < 2**31 else np.int64
+    root = np.arange(n_vertices, dtype=dtype)
+    spare = np.empty_like(root)
+    corners = [np.ascontiguousarray(t[:, c], dtype) for c in range(3)]
+    left = t.shape[0]
+    while left:
+        kept = 0
+        for start in range(0, left, SUM_CHUNK_TRIANGLES):
+            stop = min(start + SUM_CHUNK_TRIANGLES, left)
+            part = [c[start:stop] for c in corners]
+            r0, r1, r2 = (root.take(p) for p in part)
+            low = np.minimum(np.minimum(r0, r1), r2)
+            split = np.flatnonzero((r0 != low) | (r1 != low) | (r2 != low))
+            if split.size == 0:
+                continue
+            low = low.take(split)
+            for r in (r0, r1, r2):
+                np.minimum.at(root, r.take(split), low)
+            for c, p in zip(corners, part, strict=True):
+                c[kept:kept + split.size] = p.take(split)
+            kept += split.size
+        left = kept
+        while left:  # each vertex to its root
+            np.take(root, root, out=spare)
+            if np.array_equal(spare, root):
                 break
-            c0, c1, c2, r0, r1, r2, low = (a.take(keep) for a in (c0, c1, c2, r0, r1, r2,
-                                                                   low))
-        for r in (r0, r1, r2):
-            np.minimum.at(root, r, low)
-        while True:  # each vertex to its root
-            jumped = root[root]
-            if np.array_equal(jumped, root):
-                break
-            root = jumped
+            root, spare = spare, root
     return root
 
 

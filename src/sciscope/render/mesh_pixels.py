@@ -24,6 +24,8 @@ not with slice planes (a sliced-away nearest triangle would hide the one behind 
 
 from __future__ import annotations
 
+from concurrent.futures import Future
+
 import numpy as np
 import wgpu
 
@@ -80,6 +82,7 @@ class MeshPixels:
         self._group: tuple | None = None  # (hits, the two textures, bind group)
         #: the screen rectangle of the pixels splatted for the list held (False: none yet)
         self.rect: tuple | None | bool = False
+        self._asked: set = set()  # the pipelines' keys whose build has been asked for
 
     def pipeline(self, frame, constants: dict, soon: bool = False):
         """The resolve's pipeline for the mesh's draw ``constants`` (``soon``: a Future of
@@ -87,6 +90,22 @@ class MeshPixels:
         return self.renderer.structure_pipeline(
             "opaque", frame, constants, vertex_input=RESOLVE_INPUT, soon=soon,
             fragment_entry="fs_pixels", extra_layouts=(self.layout,))
+
+    def ready(self, frame, constants: dict, wait: bool) -> bool:
+        """Whether this frame splats: the resolve's pipeline is built, or ``wait``, it
+        will be waited for. Else the frame draws the mesh whole, and the build starts
+        once it is submitted (on lavapipe a build beside the first frame's draw took
+        ~25 ms of the 327k-face sphere's first frame)."""
+        if wait:
+            self.pipeline(frame, constants, soon=True)
+            return True
+        key = (frame.color_format, frame.peel, *constants.items())
+        if key not in self._asked:
+            self._asked.add(key)
+            frame.after_submit.append(lambda: self.pipeline(frame, constants, soon=True))
+            return False
+        resolve = self.pipeline(frame, constants, soon=True)
+        return not isinstance(resolve, Future) or resolve.done()
 
     def draw(self, rpass, frame, constants: dict, cull,
              rect: tuple[int, int, int, int] | None) -> None:

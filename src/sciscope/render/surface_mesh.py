@@ -319,14 +319,13 @@ class SurfaceMeshRenderer(StructureRenderer):
         if splat:
             if self._pixels is None:
                 self._pixels = MeshPixels(self)
-            resolve = self._pixels.pipeline(frame, constants, soon=True)
             # A mesh culled for new views only because it splats, and any mesh where
             # frames do not wait for pipelines (GPUs), draws as before while a worker
             # builds the resolve (a 327k-face sphere's first frame waited ~90 ms for it
             # and the cull's pipelines on lavapipe).
-            splat = not isinstance(resolve, Future) or resolve.done() or (
+            splat = self._pixels.ready(frame, constants, wait=(
                 n_tri >= triangle_cull.CULL_MIN_TRIANGLES and
-                triangle_cull.waits_for_pipelines())
+                triangle_cull.waits_for_pipelines()))
         dense = dense and splat  # (drawn whole, not culled, until the resolve is built)
         tc = self._triangle_cull
         runs = tc.runs

@@ -230,7 +230,7 @@ class TriangleCull:
         wait = waits_for_pipelines()
         if not (every_view or (repeated and triangles >= CULL_STILL_MIN_TRIANGLES)):
             if not wait:  # for the list of the view that may hold still next frame
-                frame.after_draws.append(lambda: self._pipelines(True, soon=True))
+                frame.after_submit.append(lambda: self._pipelines(True, soon=True))
             return False
         pipelines = self._pipelines(repeated, soon=not wait, splat=splat)
         if not wait and any(isinstance(p, Future) for p in pipelines):
