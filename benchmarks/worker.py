@@ -8,13 +8,22 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 import traceback
 
-import libs
-import numpy as np
-import scenarios
+# Some scenarios' data comes from OpenBLAS products (trimesh's icosphere normalizes its
+# vertices with a matrix-vector product on every core), and OpenBLAS's threads then spin
+# for ~0.1 s, taking a core from the registration and first frame timed right after. On
+# the two-core machine that cost sciscope's 327k-face first frame ~20 ms (its
+# registration takes 2 ms, polyscope's 40, which sits out most of the spin). Neither
+# library runs BLAS on big arrays itself, so one BLAS thread leaves both as they are.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import libs  # noqa: E402
+import numpy as np  # noqa: E402
+import scenarios  # noqa: E402
 
 RESULT_PREFIX = "BENCH_RESULT "
 
