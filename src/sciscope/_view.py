@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
 import numpy as np
@@ -211,6 +212,9 @@ def set_window_size(width: int, height: int) -> None:
     from .app.window import resize_open_window
 
     resize_open_window(width, height)
+    engine = sys.modules.get("sciscope.render.engine")  # (no engine before it is imported)
+    if engine is not None:
+        engine.prepare_first_targets()
 
 
 def get_window_size() -> tuple[int, int]:

@@ -172,3 +172,27 @@ def test_init_runs_the_registration_readers_and_registers_nothing():
     assert out.returncode == 0, out.stderr
     assert "WARM ['as_positions', 'read_edges', 'read_faces'] True True" in out.stdout, \
         out.stdout
+
+
+def test_init_prepares_the_first_frames_targets_on_a_cpu_rasterizer():
+    """On a CPU rasterizer init makes the offscreen target, depth and readback buffer at
+    the window size and clears them (Engine.prepare_targets); the first screenshot at that
+    size draws into that very target."""
+    out = _run("""
+        import numpy as np
+        import sciscope as ps
+        ps.init()
+        from sciscope.render.engine import get_engine
+        engine = get_engine()
+        software = engine.info.software
+        prepared = engine._offscreen
+        target = prepared[2] if prepared else None
+        ps.register_point_cloud("p", np.zeros((1, 3)))
+        ps.screenshot_to_buffer()
+        print("PREPARED", software, prepared is not None and prepared[:2] == (1280, 720),
+              engine._offscreen[2] is target)
+    """)
+    assert out.returncode == 0, out.stderr
+    software = "PREPARED True" in out.stdout
+    assert ("PREPARED True True True" if software else "PREPARED False False False") in \
+        out.stdout, out.stdout

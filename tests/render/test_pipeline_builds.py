@@ -168,15 +168,19 @@ def test_a_new_volume_grid_starts_its_cube_pipeline_before_its_sync(offscreen_12
     assert (np.abs(first[..., :3].astype(int) - first[0, 0, :3]).sum(-1) > 30).sum() > 500
 
 
-def test_a_point_batch_builds_its_pipeline_on_a_worker_before_its_upload(offscreen_128,
-                                                                        monkeypatch):
-    """Many small clouds share one draw (point_batch.py): its pipeline is started on a worker
-    before the batch uploads its points, not built on the drawing thread in the draw."""
+def test_a_point_batch_builds_its_pipeline_on_a_worker_before_its_clouds_sync(offscreen_128,
+                                                                            monkeypatch):
+    """Many small clouds share one draw (point_batch.py): its pipeline is asked for before
+    the clouds' renderers are made and built on a worker, not on the drawing thread in the
+    draw."""
     from sciscope.render import point_batch
+    from sciscope.render.point_cloud import PointCloudRenderer
 
     _forget_pipelines(get_engine().frame_graph.shared, "point_batch.wgsl")
     events = []
     _record_builds(monkeypatch, events)
+    _record_asks(monkeypatch, events, "point_batch.wgsl")
+    _record_calls(monkeypatch, events, PointCloudRenderer, "__init__")
     _record_calls(monkeypatch, events, point_batch.PointBatch, "_upload_geometry")
     rng = np.random.default_rng(3)
     for i in range(point_batch.MIN_CLOUDS + 2):
@@ -184,6 +188,7 @@ def test_a_point_batch_builds_its_pipeline_on_a_worker_before_its_upload(offscre
     first = ps.screenshot_to_buffer(transparent_bg=False)
     made = [e for e in events if e[0] == "made" and e[1] == "point_batch.wgsl"]
     assert len(made) == 1 and made[0][2].startswith("sciscope-pipeline"), events
+    assert events.index(("asked", "soon")) < events.index(("__init__",)), events
     assert events.index(("submitted",)) < events.index(("_upload_geometry",)), events
     assert get_engine().frame_graph.point_batches.taken  # drawn by the batch
     monkeypatch.undo()

@@ -51,3 +51,53 @@ def test_the_readback_buffer_is_kept_and_grown():
     ps.set_window_size(300, 200)
     ps.screenshot_to_buffer()
     assert reader._buffer is not kept and reader._buffer.size >= 200 * 1280
+
+
+def _drop_targets(engine) -> None:
+    engine._offscreen = engine._prepared = None
+    engine.frame_graph._targets = None
+    engine.reader.release()
+
+
+def test_a_window_size_set_before_the_first_frame_prepares_its_targets(monkeypatch):
+    """Before the first frame (here: the frame count set back to 0) a window size makes
+    the frame's targets and readback buffer at that size and clears them
+    (Engine.prepare_targets); the first frame draws into those very textures, with the
+    picture of fresh ones."""
+    from sciscope.render import engine as engine_module
+
+    engine = get_engine()
+    monkeypatch.setattr(engine_module, "PREPARE_TARGETS", True)
+    monkeypatch.setattr(engine.frame_graph, "frames_rendered", 0)
+    _drop_targets(engine)
+    ps.set_window_size(90, 70)
+    w, h, tex = engine._offscreen
+    depth = engine.frame_graph._targets[3]
+    buffer = engine.reader._buffer
+    assert (w, h) == (90, 70) and engine.frame_graph._targets[:2] == (90, 70)
+    assert buffer is not None and buffer.size >= 90 * 4 * 70
+    ps.register_point_cloud("p", np.random.default_rng(1).normal(size=(300, 3)))
+    ps.look_at((0, 1, 4), (0, 0, 0))
+    img = ps.screenshot_to_buffer(transparent_bg=False)
+    assert engine._offscreen[2] is tex and engine.frame_graph._targets[3] is depth
+    assert engine.reader._buffer is buffer
+    _drop_targets(engine)
+    np.testing.assert_array_equal(img, ps.screenshot_to_buffer(transparent_bg=False))
+    assert (np.abs(img[..., :3].astype(int) - img[0, 0, :3]).sum(-1) > 30).sum() > 100
+
+
+@pytest.mark.parametrize("why", ["a frame was drawn", "switched off"])
+def test_targets_are_not_prepared_after_the_first_frame_or_when_off(why, monkeypatch):
+    from sciscope.render import engine as engine_module
+
+    engine = get_engine()
+    if why == "switched off":
+        monkeypatch.setattr(engine_module, "PREPARE_TARGETS", False)
+        monkeypatch.setattr(engine.frame_graph, "frames_rendered", 0)
+    else:
+        monkeypatch.setattr(engine_module, "PREPARE_TARGETS", True)
+        monkeypatch.setattr(engine.frame_graph, "frames_rendered", 1)
+    _drop_targets(engine)
+    ps.set_window_size(90, 70)
+    assert engine._offscreen is None and engine.frame_graph._targets is None
+    assert engine.reader._buffer is None

@@ -42,6 +42,7 @@ class Engine:
         self._offscreen: tuple[int, int, wgpu.GPUTexture] | None = None
         self._offscreen_views: tuple = ()  # its plain and its DIRECT_FORMAT view
         self.reader = TextureReader(self.device)
+        self._prepared: tuple[int, int] | None = None  # the size prepare_targets made
 
     def _offscreen_target(self, width: int, height: int) -> wgpu.GPUTexture:
         if self._offscreen is None or self._offscreen[:2] != (width, height):
@@ -52,6 +53,23 @@ class Engine:
             self._offscreen = (width, height, tex)
             self._offscreen_views = (tex.create_view(), tex.create_view(format=DIRECT_FORMAT))
         return self._offscreen[2]
+
+    def prepare_targets(self, scene: Scene) -> None:
+        """Make a frame's targets at the window size (the offscreen color, the depth, the
+        readback buffer) and clear them once, without waiting. On a CPU rasterizer the
+        first write to each page of new memory is a page fault: ~4,400 of them at
+        1280x720, some 10 ms of a first frame, which the driver's threads take here while
+        the caller goes on (init does this; so does a window size set before the first
+        frame)."""
+        w, h = scene.camera.width, scene.camera.height
+        if self._prepared == (w, h):
+            return
+        self._prepared = (w, h)
+        tex = self._offscreen_target(w, h)
+        encoder = self.device.create_command_encoder(label="first targets")
+        self.frame_graph.clear_targets(encoder, self._offscreen_views[0], w, h)
+        self.reader.encode_copy(encoder, tex, w, h)
+        self.device.queue.submit([encoder.finish()])
 
     def render_to_array(self, scene: Scene, transparent_bg: bool = True,
                         ui: Any = None) -> np.ndarray:
@@ -83,6 +101,23 @@ def get_engine() -> Engine:
     if _engine is None:
         _engine = Engine(get_device())
     return _engine
+
+
+#: whether init and a window size set before the first frame prepare the frame's targets
+#: (Engine.prepare_targets); None: on CPU rasterizers, where new memory costs page faults
+PREPARE_TARGETS: bool | None = None
+
+
+def prepare_first_targets() -> None:
+    """Engine.prepare_targets for the scene, where the engine exists, has drawn no frame
+    yet, and PREPARE_TARGETS says so."""
+    from ..core.scene import scene
+
+    engine = _engine
+    if engine is None or engine.frame_graph.frames_rendered:
+        return
+    if PREPARE_TARGETS if PREPARE_TARGETS is not None else engine.info.software:
+        engine.prepare_targets(scene)
 
 
 def reset_engine() -> None:

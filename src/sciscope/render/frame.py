@@ -142,6 +142,13 @@ class FrameGraph:
                              depth.create_view())
         return self._targets[2:]
 
+    def clear_targets(self, encoder: wgpu.GPUCommandEncoder, color: wgpu.GPUTextureView,
+                      width: int, height: int) -> None:
+        """Record a pass that clears ``color`` and the scene pass's depth target of this
+        size (made if missing): Engine.prepare_targets."""
+        depth_view = self._scene_targets(width, height)[3]
+        begin_cleared_pass(encoder, color, depth_view).end()
+
     # --- renderers --------------------------------------------------------------------
     def _sync_renderers(self, frame: FrameContext,
                         batch: bool = False) -> list[StructureRenderer]:
@@ -276,6 +283,8 @@ class FrameGraph:
             self.composite.prefetch(target_format, scene, ssaa, transparent_bg, ssao)
         if draw_ground and mode != "pretty":
             self.ground.prefetch(scene, frame.color_format)
+        if draw_scene:
+            self.point_batches.prefetch(frame)
         shown = self._sync_renderers(frame, batch=True) if draw_scene else []
         handles = self.slice_plane_widgets.sync(frame)
         color, depth, color_view, depth_view = self._scene_targets(sw, sh)

@@ -24,6 +24,7 @@ from ..core.blas import affine
 from ..core.bounds import extents_together, object_extents
 from ..core.matcap import srgb_to_linear
 from ..core.materials import material_constants
+from ..structures.point_cloud import PointCloud
 from .point_cloud import BILLBOARD_VERTICES, PointCloudRenderer
 from .renderer import build_pipeline
 from .resources import (
@@ -67,6 +68,27 @@ class PointBatches:
         self.shared = shared
         self.batches: dict[str, PointBatch] = {}
         self._taken: set[int] = set()
+        self._prefetched = -1  # the registry version prefetch last looked at
+
+    def prefetch(self, frame) -> None:
+        """Before the renderers are made: start the pipeline of each material that enough
+        small clouds of a changed registry draw with (:meth:`sync` asks for it only once
+        every renderer exists: ~7 ms into the first frame of 200 clouds)."""
+        registry = frame.scene.registry
+        if not ENABLED or registry.version == self._prefetched:
+            return
+        self._prefetched = registry.version
+        counts: dict[str, int] = {}
+        for pc in registry.by_type().get(PointCloud.type_name, ()):
+            if 0 < len(pc.points) <= MAX_POINTS:
+                counts[pc.options.material] = counts.get(pc.options.material, 0) + 1
+        for material, count in counts.items():
+            if count >= MIN_CLOUDS:
+                batch = self.batches.get(material)
+                if batch is None:
+                    batch = self.batches[material] = PointBatch(self.device, self.shared,
+                                                                material)
+                batch._pipeline(frame, soon=True)
 
     def sync(self, frame, shown: list) -> set[int]:
         """Gather this frame's batches from the ``shown`` renderers and upload what changed.
