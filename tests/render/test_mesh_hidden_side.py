@@ -289,26 +289,25 @@ def test_a_worker_finds_an_open_mesh_has_no_hidden_side(offscreen_128, monkeypat
         np.testing.assert_array_equal(img, first)
 
 
-@pytest.mark.parametrize("how", ["hooking", "hooking in small chunks", "search"])
-def test_vertex_pieces_label_each_piece_alone(how, monkeypatch):
+@pytest.mark.parametrize("chunk", [None, 37])
+def test_vertex_pieces_label_each_piece_alone(chunk, monkeypatch):
     """Three spheres with their vertex ids shuffled together, and a vertex no triangle
-    uses: one label a piece (by hooking, its smallest vertex id), four labels in all."""
+    uses: one label a piece (its smallest vertex id), four labels in all; also with
+    chunks that end mid-sphere, packed in place each round."""
     from sciscope.render import hidden_side
 
-    if how.endswith("chunks"):  # chunks that end mid-sphere, packed in place each round
-        monkeypatch.setattr(hidden_side, "SUM_CHUNK_TRIANGLES", 37)
-        how = "hooking"
+    if chunk is not None:
+        monkeypatch.setattr(hidden_side, "SUM_CHUNK_TRIANGLES", chunk)
     verts, faces = _sphere()
     n = len(verts)
     faces = np.concatenate([faces, faces + n, faces + 2 * n])
     order = np.random.default_rng(7).permutation(3 * n + 1)  # new id of each old vertex
-    labels = getattr(hidden_side, f"pieces_by_{how}")(order[faces], 3 * n + 1)
+    labels = hidden_side.vertex_pieces(order[faces], 3 * n + 1)
     firsts = []
     for k in range(3):
         ids = order[k * n:(k + 1) * n]
         assert np.all(labels[ids] == labels[ids[0]])
         firsts.append(labels[ids[0]])
-        if how == "hooking":
-            assert labels[ids[0]] == ids.min()
+        assert labels[ids[0]] == ids.min()
     assert len(set(firsts) | {labels[order[3 * n]]}) == 4
     assert labels.max() < 3 * n + 1

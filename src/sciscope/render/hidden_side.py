@@ -9,7 +9,6 @@ plane (nothing is clipped away to open the surface).
 
 from __future__ import annotations
 
-import sys
 from concurrent.futures import Future
 
 import numpy as np
@@ -60,36 +59,16 @@ def vertex_keys(n: int) -> np.ndarray:
 
 def vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
     """A label (below ``n_vertices``) for the connected piece of each vertex (depends on
-    the topology only: callers keep it while positions change): by scipy's search where
-    scipy.sparse is loaded already (by trimesh, say), else by :func:`pieces_by_hooking`
-    (about as fast, without the ~250 ms of importing scipy.sparse)."""
-    if "scipy.sparse.csgraph" in sys.modules:
-        return pieces_by_search(triangles, n_vertices)
-    return pieces_by_hooking(triangles, n_vertices)
-
-
-def pieces_by_search(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
-    """:func:`vertex_pieces` by scipy's breadth-first search over two sides a triangle."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    t = np.asarray(triangles)
-    i, j, k = (np.ascontiguousarray(t[:, c], np.int32) for c in range(3))
-    graph = coo_matrix((np.ones(2 * i.shape[0], np.int8),
-                        (np.concatenate([i, j]), np.concatenate([j, k]))),
-                       shape=(n_vertices, n_vertices)).tocsr()
-    return connected_components(graph, directed=False)[1]
-
-
-def pieces_by_hooking(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
-    """:func:`vertex_pieces` in numpy, each piece labeled by its smallest vertex id.
+    the topology only: callers keep it while positions change), each piece labeled by its
+    smallest vertex id.
 
     Each round hooks the roots of a triangle's three vertices onto the smallest of them,
     then jumps every vertex to its root; a triangle whose vertices share a root keeps it
     and leaves the rounds (~9 for a sphere). The triangles go in chunks (see
-    SUM_CHUNK_TRIANGLES), the ones left packed in place and the jumps into a spare array:
-    a fresh process's first search of the 327k-face sphere took 56-69 ms with whole-mesh
-    temporaries, 34-38 so."""
+    SUM_CHUNK_TRIANGLES), the ones left packed in place and the jumps into a spare array,
+    so the temporaries come back from the allocator instead of being new pages: a fresh
+    process's first search of the 327k-face sphere takes 28-41 ms (56-69 with whole-mesh
+    temporaries; scipy's breadth-first search, with scipy imported, 40-55)."""
     t = np.asarray(triangles)
     dtype = np.int32 if n_vertices < 2**31 else np.int64
     root = np.arange(n_vertices, dtype=dtype)
@@ -123,9 +102,8 @@ def pieces_by_hooking(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
 
 def vertex_pieces_soon(triangles: np.ndarray, n_vertices: int) -> Future | np.ndarray:
     """:func:`vertex_pieces` started on a worker thread (a Future of it), for a caller
-    that has other work meanwhile: much of either search runs outside the GIL (scipy's
-    loops, numpy's gathers), so on two cores the pieces and the triangles' volumes are
-    found side by side. Computed now on one core."""
+    that has other work meanwhile: numpy's gathers run outside the GIL, so on two cores
+    the pieces and the triangles' volumes are found side by side. Computed now on one core."""
     pool, _ = cast_threads()
     if pool is None:
         return vertex_pieces(triangles, n_vertices)
