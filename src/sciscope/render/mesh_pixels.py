@@ -94,8 +94,8 @@ class MeshPixels:
     def ready(self, frame, constants: dict, wait: bool) -> bool:
         """Whether this frame splats: the resolve's pipeline is built, or ``wait``, it
         will be waited for. Else the frame draws the mesh whole, and the build starts
-        once it is submitted (on lavapipe a build beside the first frame's draw took
-        ~25 ms of the 327k-face sphere's first frame)."""
+        after it (FrameContext.after_submit: on lavapipe a build beside the first frame's
+        draw took ~25 ms of the 327k-face sphere's first frame)."""
         if wait:
             self.pipeline(frame, constants, soon=True)
             return True
