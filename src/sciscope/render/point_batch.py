@@ -218,11 +218,11 @@ class PointBatch:
     def _upload_records(self, record_key: list) -> None:
         rec = np.zeros((len(record_key), CLOUD_VEC4, 4), np.float32)
         bits = rec.view(np.uint32)
-        for i, (color, pick_id, mask) in enumerate(record_key):
-            rec[i, 0, :3] = color[:3]
-            bits[i, 1, :3] = (mask, pick_id, self._first[i])
-        # Linear colors: decoded once here, not in every fragment.
-        rec[:, 0, :3] = srgb_to_linear(rec[:, 0, :3])
+        if record_key:
+            colors, pick_ids, masks = zip(*record_key, strict=True)
+            # Linear colors: decoded once here, not in every fragment.
+            rec[:, 0, :3] = srgb_to_linear(np.array([c[:3] for c in colors], np.float32))
+            bits[:, 1, 0], bits[:, 1, 1], bits[:, 1, 2] = masks, pick_ids, self._first
         rec[:, 0, 3] = 1.0
         self.records = write_storage(self.device, self.records, rec, "batch clouds")
         self.stats["record_uploads"] += 1
