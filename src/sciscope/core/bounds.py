@@ -143,7 +143,7 @@ def extents_together(arrays: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndar
     starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
     low, high, radius = segment_extents(np.concatenate(arrays, axis=0, dtype=np.float64),
                                         starts, counts)
-    return list(zip(low, high, radius.tolist()))  # (rows of low and high: views)
+    return list(zip(low, high, radius.tolist(), strict=True))  # (rows: views)
 
 
 #: rows of the temporaries segment_extents makes at a time: small arrays reuse freed
