@@ -61,7 +61,7 @@ def init(backend: str | None = None) -> None:
     from .render.device import request_device_in_background
 
     request_device_in_background()  # the driver starts while the render modules import
-    from .render.engine import get_engine, prepare_first_targets
+    from .render.engine import get_engine, prepare_first_frame
 
     # While the driver starts on its thread:
     _first_full_collection()
@@ -71,7 +71,7 @@ def init(backend: str | None = None) -> None:
     _start_worker_threads()
     _read_defaults()
     get_engine()
-    prepare_first_targets()
+    prepare_first_frame()
     _state["initialized"] = True
     _state["backend"] = BACKENDS[backend]
 

@@ -214,7 +214,7 @@ def set_window_size(width: int, height: int) -> None:
     resize_open_window(width, height)
     engine = sys.modules.get("sciscope.render.engine")  # (no engine before it is imported)
     if engine is not None:
-        engine.prepare_first_targets()
+        engine.prepare_first_frame()
 
 
 def get_window_size() -> tuple[int, int]:

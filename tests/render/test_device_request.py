@@ -174,25 +174,32 @@ def test_init_runs_the_registration_readers_and_registers_nothing():
         out.stdout
 
 
-def test_init_prepares_the_first_frames_targets_on_a_cpu_rasterizer():
-    """On a CPU rasterizer init makes the offscreen target, depth and readback buffer at
-    the window size and clears them (Engine.prepare_targets); the first screenshot at that
-    size draws into that very target."""
+def test_init_prepares_the_first_frames_targets_and_ground_pipelines():
+    """init starts the ground's pipelines for both outputs of a first frame, and on a CPU
+    rasterizer makes the offscreen target, depth and readback buffer at the window size
+    and clears them (Engine.prepare_targets); the first screenshot at that size draws
+    into that very target with the ground pipeline built then."""
     out = _run("""
         import numpy as np
         import sciscope as ps
+        from sciscope.render import frame
         ps.init()
         from sciscope.render.engine import get_engine
         engine = get_engine()
+        ground = engine.frame_graph.ground
+        asked = sorted(key[2] for key in ground._pipelines)
         software = engine.info.software
         prepared = engine._offscreen
         target = prepared[2] if prepared else None
         ps.register_point_cloud("p", np.zeros((1, 3)))
-        ps.screenshot_to_buffer()
+        ps.screenshot_to_buffer(transparent_bg=False)
+        print("GROUND", asked == sorted([frame.DIRECT_FORMAT, frame.HDR_FORMAT]),
+              len(ground._pipelines))
         print("PREPARED", software, prepared is not None and prepared[:2] == (1280, 720),
               engine._offscreen[2] is target)
     """)
     assert out.returncode == 0, out.stderr
+    assert "GROUND True 2" in out.stdout, out.stdout
     software = "PREPARED True" in out.stdout
     assert ("PREPARED True True True" if software else "PREPARED False False False") in \
         out.stdout, out.stdout

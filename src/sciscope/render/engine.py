@@ -108,14 +108,16 @@ def get_engine() -> Engine:
 PREPARE_TARGETS: bool | None = None
 
 
-def prepare_first_targets() -> None:
-    """Engine.prepare_targets for the scene, where the engine exists, has drawn no frame
-    yet, and PREPARE_TARGETS says so."""
+def prepare_first_frame() -> None:
+    """Where the engine exists and has drawn no frame yet: start building the ground's
+    pipelines (FrameGraph.prefetch_ground), and Engine.prepare_targets where
+    PREPARE_TARGETS says so."""
     from ..core.scene import scene
 
     engine = _engine
     if engine is None or engine.frame_graph.frames_rendered:
         return
+    engine.frame_graph.prefetch_ground(scene)
     if PREPARE_TARGETS if PREPARE_TARGETS is not None else engine.info.software:
         engine.prepare_targets(scene)
 

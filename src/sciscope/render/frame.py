@@ -142,6 +142,15 @@ class FrameGraph:
                              depth.create_view())
         return self._targets[2:]
 
+    def prefetch_ground(self, scene: Scene) -> None:
+        """Start building the ground's scene-pass pipeline of its current mode for both
+        outputs a first frame may draw into (the 8-bit target of an opaque screenshot,
+        the HDR target of the composite), before any frame: ~10-20 ms of a CPU
+        rasterizer's first frame otherwise."""
+        if scene.options.ground_plane_mode != "none":
+            for color_format in (DIRECT_FORMAT, HDR_FORMAT):
+                self.ground.prefetch(scene, color_format)
+
     def clear_targets(self, encoder: wgpu.GPUCommandEncoder, color: wgpu.GPUTextureView,
                       width: int, height: int) -> None:
         """Record a pass that clears ``color`` and the scene pass's depth target of this
