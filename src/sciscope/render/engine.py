@@ -109,17 +109,18 @@ PREPARE_TARGETS: bool | None = None
 
 
 def prepare_first_frame() -> None:
-    """Where the engine exists and has drawn no frame yet: start building the ground's
-    pipelines (FrameGraph.prefetch_ground), and Engine.prepare_targets where
-    PREPARE_TARGETS says so."""
+    """Where the engine exists and has drawn no frame yet: Engine.prepare_targets where
+    PREPARE_TARGETS says so, then start building the ground's pipelines
+    (FrameGraph.prefetch_ground; last, since the workers' Python then competes with the
+    caller's for the interpreter lock)."""
     from ..core.scene import scene
 
     engine = _engine
     if engine is None or engine.frame_graph.frames_rendered:
         return
-    engine.frame_graph.prefetch_ground(scene)
     if PREPARE_TARGETS if PREPARE_TARGETS is not None else engine.info.software:
         engine.prepare_targets(scene)
+    engine.frame_graph.prefetch_ground(scene)
 
 
 def reset_engine() -> None:
