@@ -78,6 +78,27 @@ def test_bad_edges_raise_naming_edges(edges, exc):
     assert not ps.has_curve_network("bad")
 
 
+@pytest.mark.parametrize("layout", ["int64", "int32", "int32 columns", "int64 columns",
+                                    "list", "uint64", "float"])
+def test_edges_of_every_integer_layout_read_alike(layout):
+    """Integer arrays (read as they are), column-major ones, lists and other types (read
+    by the general conversion) give the same C-ordered uint32 edges, and int32 indices
+    out of range or negative raise as int64 ones do."""
+    ref = np.array([[0, 1], [1, 2], [2, 3], [3, 0]])
+    edges = {"int64": ref, "int32": ref.astype(np.int32),
+             "int32 columns": np.asfortranarray(ref.astype(np.int32)),
+             "int64 columns": np.asfortranarray(ref), "list": ref.tolist(),
+             "uint64": ref.astype(np.uint64), "float": ref.astype(float)}[layout]
+    cn = ps.register_curve_network("c", NODES, edges)
+    assert cn.edges.dtype == np.uint32 and cn.edges.flags.c_contiguous
+    np.testing.assert_array_equal(cn.edges, ref)
+    if layout.startswith("int"):
+        for bad in (np.array([[0, 4]]), np.array([[-1, 1]])):
+            with pytest.raises(ValueError, match="'edges' holds node indices outside"):
+                ps.register_curve_network("bad", NODES, bad.astype(edges.dtype))
+        assert not ps.has_curve_network("bad")
+
+
 def test_segments_need_an_even_node_count():
     with pytest.raises(ValueError, match="'edges'"):
         ps.register_curve_network("bad", NODES[:3], "segments")
