@@ -284,6 +284,22 @@ def check_indices(name: str, indices: np.ndarray, upper: int, kind: str = "") ->
                          f"min {indices.min()}, max {indices.max()}")
 
 
+def as_indices(name: str, values: Any, shape: tuple[int | None, ...], upper: int,
+               kind: str = "", dtype: type | np.dtype = np.int64) -> np.ndarray:
+    """Index array ``values`` of ``shape`` (``(None, ...)``: any count, then exact sizes)
+    checked to lie in ``[0, upper)`` (:func:`check_indices`), as a C-contiguous ``dtype``
+    array. An int64 or int32 ndarray of that shape skips as_array's general conversion (a
+    process's first 1e4-edge curve network registered ~270 -> ~202 us)."""
+    if type(values) is np.ndarray and values.dtype in _UNSIGNED and \
+            values.ndim == len(shape) and values.shape[1:] == shape[1:]:
+        check_array_bytes(name, values.size, values.dtype.itemsize)
+        arr = values
+    else:
+        arr = as_array(name, values, shape, np.int64)
+    check_indices(name, arr, upper, kind)
+    return arr.astype(dtype, order="C", copy=False)
+
+
 def check_enum(name: str, value: Any, alias: Any) -> str:
     """Check that ``value`` is one of the strings of a ``Literal`` alias."""
     allowed = typing.get_args(alias)

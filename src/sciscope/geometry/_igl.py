@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.validation import as_array, check_indices
+from ..core.validation import as_array, as_indices
 
 
 def _igl():
@@ -26,10 +26,9 @@ def check_triangle_mesh(V: Any, F: Any, *, manifold: bool = False) -> tuple[np.n
     when ``manifold``, non-edge-manifold input.
     """
     verts = as_array("V", V, (None, 3), np.float64)
-    faces = as_array("F", F, (None, 3), np.int64)
+    faces = as_indices("F", F, (None, 3), verts.shape[0])
     if faces.shape[0] == 0:
         raise ValueError("'F' must hold at least one triangle")
-    check_indices("F", faces, verts.shape[0])
     a, b, c = verts[faces[:, 0]], verts[faces[:, 1]], verts[faces[:, 2]]
     area2 = np.linalg.norm(np.cross(b - a, c - a), axis=1)
     scale = max(float(np.ptp(verts, axis=0).max()), 1e-300)
@@ -99,10 +98,9 @@ def heat_geodesic(V: Any, F: Any, sources: Any, t: float | None = None) -> np.nd
     ``t`` is the heat time; libigl's default (mean edge length squared) when None.
     """
     verts, faces = check_triangle_mesh(V, F)
-    src = as_array("sources", np.atleast_1d(sources), (None,), np.int64)
+    src = as_indices("sources", np.atleast_1d(sources), (None,), verts.shape[0])
     if src.size == 0:
         raise ValueError("'sources' must name at least one vertex")
-    check_indices("sources", src, verts.shape[0])
     igl = _igl()
     data = igl.HeatGeodesicsData()
     if t is None:

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.validation import as_array, check_indices
+from ..core.validation import as_array, as_indices, check_indices
 from .polygons import Polygons
 
 PAD = -1
@@ -44,8 +44,7 @@ def read_cells(tets: Any, hexes: Any, mixed_cells: Any, n_vertices: int) -> np.n
     for arg, value, width in (("tets", tets, 4), ("hexes", hexes, 8)):
         if value is None:
             continue
-        arr = as_array(arg, value, (None, width), np.int64)
-        check_indices(arg, arr, n_vertices, "vertex")
+        arr = as_indices(arg, value, (None, width), n_vertices, "vertex")
         parts.append(np.pad(arr, ((0, 0), (0, 8 - width)), constant_values=PAD))
     return np.ascontiguousarray(np.concatenate(parts))
 

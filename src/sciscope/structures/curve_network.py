@@ -10,23 +10,13 @@ import numpy as np
 from ..core.options import Scaled, option
 from ..core.palette import next_unique_color
 from ..core.typing import CurveRenderMode
-from ..core.validation import (
-    as_array,
-    check_array_bytes,
-    check_bool,
-    check_enum,
-    check_indices,
-    check_name,
-)
+from ..core.validation import as_indices, check_bool, check_enum, check_name
 from .point_cloud import as_positions
 from .radius import RadiusMethods
 from .structure import Structure, StructureOptions
 
 DEFAULT_CURVE_RADIUS = 0.005
 EDGE_PATTERNS = ("line", "loop", "segments")
-#: integer edge arrays read as they are, without as_array's general conversion (a process's
-#: first 1e4-edge registration ~10% shorter): checked by one reduction, cast once
-_INDEX_DTYPES = (np.dtype(np.int64), np.dtype(np.int32))
 
 
 def read_edges(edges: Any, n_nodes: int) -> np.ndarray:
@@ -48,14 +38,7 @@ def read_edges(edges: Any, n_nodes: int) -> np.ndarray:
         if edges == "line":
             return np.ascontiguousarray(np.stack([ids[:-1], ids[1:]], axis=1))
         return np.ascontiguousarray(np.stack([ids, np.roll(ids, -1)], axis=1))
-    if type(edges) is np.ndarray and edges.dtype in _INDEX_DTYPES and edges.ndim == 2 and \
-            edges.shape[1] == 2:
-        check_array_bytes("edges", edges.size, edges.dtype.itemsize)
-        arr = edges
-    else:
-        arr = as_array("edges", edges, (None, 2), np.int64)
-    check_indices("edges", arr, n_nodes, "node")
-    return arr.astype(np.uint32, order="C")
+    return as_indices("edges", edges, (None, 2), n_nodes, "node", np.uint32)
 
 
 def incident_mean(edges: np.ndarray, n_nodes: int, edge_values: np.ndarray) -> np.ndarray:
