@@ -61,10 +61,12 @@ def init(backend: str | None = None) -> None:
     from .render.device import request_device_in_background
 
     request_device_in_background()  # the driver starts while the render modules import
+    from .core.host_memory import keep_freed_memory
     from .render.engine import get_engine, prepare_first_frame
 
     # While the driver starts on its thread:
     _first_full_collection()
+    keep_freed_memory()
     if not _state["at_exit"]:
         atexit.register(_freeze_objects_at_exit)
         _state["at_exit"] = True
