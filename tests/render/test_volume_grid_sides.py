@@ -41,9 +41,8 @@ def test_culled_sides_leave_the_picture_unchanged(offscreen_128, monkeypatch, vi
     renderer = next(r for r in get_engine().frame_graph.renderers.values()
                     if r.structure is grid)
     drawn = sum(n for _, n in renderer._quad_ranges("opaque", _frame()))
-    assert 0 < drawn < renderer.n_quads()
-    if not rotated and view != "face_on":
-        assert drawn <= renderer.n_quads() // 2 + max(9 * 7, 7 * 5, 9 * 5)
+    assert renderer.n_quads() == 6  # one quad a side
+    assert 0 < drawn <= 3  # an eye outside a box sees at most one side per axis
     monkeypatch.setattr(VolumeGridRenderer, "_quad_ranges",
                         lambda self, kind, frame: [(0, self.n_quads())])
     everything = ps.screenshot_to_buffer()
@@ -75,3 +74,25 @@ def _frame():
     fg = get_engine().frame_graph
     return FrameContext(fg.device, fg.shared, scene, fg.camera_bind_group,
                         scene.length_scale, 128, 128)
+
+
+def test_each_cell_of_a_side_picks_as_itself(offscreen_128):
+    """Head on, the front side (z+) is one quad: the pick at each cell's center on the
+    screen names that cell, its (i, j) from the position and k the last layer."""
+    ps.set_ground_plane_mode("none")
+    dims = (9, 7, 5)  # nodes: 8 x 6 x 4 cells
+    ps.register_volume_grid("g", dims, (-1.0, -0.75, -0.5), (1.0, 0.75, 0.5))
+    ps.set_length_scale(2.0)
+    ps.set_view_projection_mode("orthographic")
+    ps.look_at((0.0, 0.0, 5.0), (0.0, 0.0, 0.0))
+    img = ps.screenshot_to_buffer(transparent_bg=True)
+    cols = np.nonzero(img[..., 3].any(axis=0))[0]
+    rows = np.nonzero(img[..., 3].any(axis=1))[0]
+    cell_px = (cols[-1] - cols[0] + 1) / 8
+    for i in range(8):
+        for j in range(6):
+            x = cols[0] + (i + 0.5) * cell_px
+            y = rows[-1] + 1 - (j + 0.5) * cell_px  # screen y grows downwards
+            hit = ps.pick(screen_coords=(x, y))
+            assert hit.is_hit
+            assert hit.structure_data["cell_index"] == (i, j, 3), (i, j)

@@ -1,9 +1,10 @@
 """Volume grid renderer: gridcubes generated on the GPU from the dims, and isosurfaces.
 
 The cubes need no per-cell data on the CPU: the shader derives every quad from a 12-float
-description of the grid (dims, bounds, shrink, layout mode). With cubes at full size only
-the grid's outer boundary can be seen, so only its quads are drawn
-(2 (cx cy + cy cz + cx cz) of them); shrunk cubes draw all six faces of every cell.
+description of the grid (dims, bounds, shrink). With cubes at full size only the grid's
+outer boundary can be seen, so its six sides are drawn as one quad each and the fragment
+finds the cell it lies on (a CPU rasterizer then sets up 12 triangles instead of two per
+boundary cell face); shrunk cubes draw all six faces of every cell.
 
 An enabled node scalar with its isosurface shown adds a triangle mesh, drawn by an
 internal (unregistered) SurfaceMesh and its renderer, so the mesh path exists once.
@@ -84,7 +85,7 @@ class VolumeGridRenderer(StructureRenderer):
         cx, cy, cz = (int(c) for c in grid.cell_dims)
         if grid.options.cube_size_factor > 0.0:
             return 6 * cx * cy * cz
-        return 2 * (cy * cz + cz * cx + cx * cy)
+        return 6  # the sides
 
     def _quad_ranges(self, pass_kind: str, frame) -> list[tuple[int, int]]:
         """(first quad, count) runs to draw: of the boundary layout, only the sides that
@@ -106,22 +107,13 @@ class VolumeGridRenderer(StructureRenderer):
             if np.all((eye > low) & (eye < high)):
                 return everything
             outside = [(eye[a] < low[a], eye[a] > high[a]) for a in range(3)]
-        cx, cy, cz = (int(c) for c in grid.cell_dims)
-        per_side = (cy * cz, cz * cx, cx * cy)  # quads of one side of axis x, y, z
-        ranges, start = [], 0
-        for a in range(3):
-            for side in range(2):
-                if outside[a][side]:
-                    ranges.append((start + side * per_side[a], per_side[a]))
-            start += 2 * per_side[a]
-        return ranges
+        return [(2 * a + side, 1) for a in range(3) for side in range(2) if outside[a][side]]
 
     def sync(self, frame) -> None:
         grid: VolumeGrid = self.structure
         o = grid.options
-        desc = np.array([*grid.node_dims, 1.0 if o.cube_size_factor > 0.0 else 0.0,
-                         *grid.bound_low, o.cube_size_factor, *grid.bound_high, 0.0],
-                        np.float32)
+        desc = np.array([*grid.node_dims, 0.0, *grid.bound_low, o.cube_size_factor,
+                         *grid.bound_high, 0.0], np.float32)
         if desc.tobytes() != self._grid_bytes:
             self.grid_buf = write_storage(self.device, self.grid_buf, desc, f"{grid.name} grid")
             self._grid_bytes = desc.tobytes()
@@ -174,6 +166,7 @@ class VolumeGridRenderer(StructureRenderer):
             constants["QUANTITY_KIND"] = 0
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
         constants["WIREFRAME"] = self.structure.options.edge_width > 0
+        constants["SIDES"] = self.structure.options.cube_size_factor <= 0.0
         return constants
 
     def first_draw_constants(self, frame) -> list[dict]:

@@ -1,11 +1,12 @@
 // volume_grid: the cells of a regular grid drawn as cubes ("gridcube"), generated here from
-// the grid's dims by vertex pulling (no mesh on the CPU). Two layouts (u32 mode word):
-//   0 the outer boundary only: one quad per boundary cell face, 6 sides of the grid;
-//   1 every face of every cell, each cube shrunk about its center (cube_size_factor > 0).
+// the grid's dims by vertex pulling (no mesh on the CPU). Two layouts (override SIDES):
+//   true  the outer boundary only, one quad per side of the grid (6); the fragment finds
+//         the cell it lies on (full-size cubes: only the boundary can be seen);
+//   false every face of every cell, each cube shrunk about its center (cube_size_factor > 0).
 // Node scalars interpolate trilinearly across each face, cell scalars stay flat.
 // Snippets: camera, color, matcap, quantity, pick, slice_planes (cut per fragment).
 // Bind groups: 0 camera (+ slice planes); 1 structure (u_structure, matcap, b_grid); 2 quantity.
-// b_grid (f32): [nx, ny, nz, mode, low.xyz, shrink, high.xyz, 0] with n* the NODE counts.
+// b_grid (f32): [nx, ny, nz, 0, low.xyz, shrink, high.xyz, 0] with n* the NODE counts.
 #include "snippets/camera.wgsl"
 #include "snippets/color.wgsl"
 #include "snippets/matcap.wgsl"
@@ -19,6 +20,8 @@
 
 // Where the quantity lives: 0 nodes, 1 cells.
 override QUANTITY_LOCATION: u32 = 0u;
+// The layout (see the top): whole sides, or shrunk cubes.
+override SIDES: bool = true;
 // edge_width > 0: a constant, since lavapipe runs both sides of a branch on a uniform,
 // and the lines' second lighting cost every cube fragment without them.
 override WIREFRAME: bool = true;
@@ -27,9 +30,18 @@ struct VertexOut {
     @builtin(position) clip: vec4f,
     @location(0) view_pos: vec3f,
     @location(1) normal: vec3f,
-    @location(2) local: vec3f,  // position in the cell, [0, 1]^3
-    @location(3) face_uv: vec2f,  // position on the face quad, [0, 1]^2
-    @location(4) @interpolate(flat) cell: u32,
+    // SIDES: the position in the grid in cells, [0, cell dims], and on the side in
+    // cells; else the position in the cell, [0, 1]^3, and on the face, [0, 1]^2.
+    @location(2) local: vec3f,
+    @location(3) face_uv: vec2f,
+    @location(4) @interpolate(flat) cell: u32,  // SIDES: the side's axis
+};
+
+// Where a fragment lies: its cell, the position in the cell and on the cell's face.
+struct CellPoint {
+    cell: u32,
+    local: vec3f,
+    face_uv: vec2f,
 };
 
 fn cell_dims() -> vec3u {
@@ -48,26 +60,12 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     let corner_of_quad = array<vec2f, 6>(vec2f(0.0, 0.0), vec2f(1.0, 0.0), vec2f(1.0, 1.0),
                                          vec2f(0.0, 0.0), vec2f(1.0, 1.0), vec2f(0.0, 1.0));
     let uv = corner_of_quad[vi % 6u];
-    var axis = 0u;
-    var side = 0u;
+    var axis: u32;
+    var side: u32;
     var cell3 = vec3u(0u);
-    if (u32(b_grid[3]) == 0u) {
-        // Boundary quads: side pairs x-, x+, y-, y+, z-, z+, each (cells_b x cells_c).
-        var rest = quad;
-        for (var a = 0u; a < 3u; a++) {
-            let ax = face_axes(a);
-            let per_side = cd[ax.x] * cd[ax.y];
-            if (rest < 2u * per_side || a == 2u) {
-                axis = a;
-                side = rest / per_side;
-                let k = rest % per_side;
-                cell3[ax.x] = k % cd[ax.x];
-                cell3[ax.y] = k / cd[ax.x];
-                cell3[a] = side * (cd[a] - 1u);
-                break;
-            }
-            rest -= 2u * per_side;
-        }
+    if (SIDES) {
+        axis = quad / 2u;  // sides x-, x+, y-, y+, z-, z+
+        side = quad % 2u;
     } else {
         let c = quad / 6u;
         let face = quad % 6u;
@@ -87,10 +85,16 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     local[ax.y] = u.y;
     let low = vec3f(b_grid[4], b_grid[5], b_grid[6]);
     let high = vec3f(b_grid[8], b_grid[9], b_grid[10]);
-    let spacing = (high - low) / vec3f(cd);
-    let scale = 1.0 - b_grid[7];
-    let center = low + (vec3f(cell3) + vec3f(0.5)) * spacing;
-    let p = center + (local - vec3f(0.5)) * spacing * scale;
+    var p: vec3f;
+    if (SIDES) {
+        p = low + local * (high - low);
+        local *= vec3f(cd);  // in cells
+        u = vec2f(local[ax.x], local[ax.y]);
+    } else {
+        let spacing = (high - low) / vec3f(cd);
+        let center = low + (vec3f(cell3) + vec3f(0.5)) * spacing;
+        p = center + (local - vec3f(0.5)) * spacing * (1.0 - b_grid[7]);
+    }
     var n_obj = vec3f(0.0);
     n_obj[axis] = select(-1.0, 1.0, side == 1u);
     let world = u_structure.model * vec4f(p, 1.0);
@@ -102,8 +106,19 @@ fn vs_main(@builtin(vertex_index) vi: u32) -> VertexOut {
     out.normal = (u_camera.view * vec4f(n_world, 0.0)).xyz;
     out.local = local;
     out.face_uv = u;
-    out.cell = cell3.x + cd.x * (cell3.y + cd.y * cell3.z);
+    out.cell = select(cell3.x + cd.x * (cell3.y + cd.y * cell3.z), axis, SIDES);
     return out;
+}
+
+fn cell_point(in: VertexOut) -> CellPoint {
+    if (!SIDES) {
+        return CellPoint(in.cell, clamp(in.local, vec3f(0.0), vec3f(1.0)), in.face_uv);
+    }
+    let cd = cell_dims();
+    let c = min(vec3u(max(floor(in.local), vec3f(0.0))), cd - vec3u(1u));
+    let t = clamp(in.local - vec3f(c), vec3f(0.0), vec3f(1.0));
+    let ax = face_axes(in.cell);
+    return CellPoint(c.x + cd.x * (c.y + cd.y * c.z), t, vec2f(t[ax.x], t[ax.y]));
 }
 
 // Trilinear interpolation of the 8 node values of a cell at `t` in [0, 1]^3.
@@ -127,14 +142,14 @@ fn node_value(cell: u32, t: vec3f) -> f32 {
     return mix(x0, x1, t.z);
 }
 
-fn frag_value(in: VertexOut) -> f32 {
+fn frag_value(at: CellPoint) -> f32 {
     if (QUANTITY_KIND != 1u) {
         return 0.0;
     }
     if (QUANTITY_LOCATION == 1u) {
-        return scalar_value(in.cell);
+        return scalar_value(at.cell);
     }
-    return node_value(in.cell, clamp(in.local, vec3f(0.0), vec3f(1.0)));
+    return node_value(at.cell, at.local);
 }
 
 @fragment
@@ -143,8 +158,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
         discard;
     }
     peel_discard(in.clip.xy, in.clip.z);
-    let value = frag_value(in);
-    // Derivatives in uniform control flow (the branches below depend on overrides only).
+    let at = cell_point(in);
+    let value = frag_value(at);
+    // Derivatives in uniform control flow (the branches below depend on overrides only);
+    // SIDES: of the side's coordinates in cells, which run on across the cells.
     let value_width = fwidth(value);
     let uv_width = max(fwidth(in.face_uv), vec2f(1e-6));
     var n = normalize(in.normal);
@@ -162,7 +179,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     var rgb = light_surface(color.rgb, n);
     let width = u_structure.edge_width;
     if (WIREFRAME && width > 0.0) {
-        let px = min(in.face_uv, vec2f(1.0) - in.face_uv) / uv_width;
+        let px = min(at.face_uv, vec2f(1.0) - at.face_uv) / uv_width;
         let d = min(px.x, px.y);
         let wire = 1.0 - smoothstep(width * 0.5 - 0.5, width * 0.5 + 0.5, d);
         rgb = mix(rgb, light_surface(srgb_to_linear(u_structure.edge_color.rgb), n), wire);
@@ -176,5 +193,5 @@ fn fs_pick(in: VertexOut) -> PickOut {
     if (slice_discard_view(in.view_pos, u_structure.slice_ignore_mask)) {
         discard;
     }
-    return pick_out(in.cell, 0u, in.view_pos);
+    return pick_out(cell_point(in).cell, 0u, in.view_pos);
 }
