@@ -42,9 +42,12 @@ def _color_block(b: int) -> list[tuple[float, float, float]]:
     return list(map(tuple, rgb.T.tolist()))
 
 
-#: the first colors are computed one at a time: a script showing a few structures does
-#: not wait for a block (its first one took ~130 us, numpy's first calls included)
+#: the first colors are made at import with colorsys: a script showing a few structures
+#: does not wait for a block (its first one took ~130 us, numpy's first calls included),
+#: nor its first registration for colorsys's first call (~20 us)
 _ONE_BY_ONE = 8
+_FIRST_COLORS = [colorsys.hsv_to_rgb((_BASE_HSV[0] + _van_der_corput(i)) % 1.0, *_BASE_HSV[1:])
+                 for i in range(_ONE_BY_ONE)]
 
 
 def next_unique_color() -> tuple[float, float, float]:
@@ -52,8 +55,7 @@ def next_unique_color() -> tuple[float, float, float]:
     i = _counter["i"]
     _counter["i"] = i + 1
     if i < _ONE_BY_ONE:
-        h0, s, v = _BASE_HSV
-        return colorsys.hsv_to_rgb((h0 + _van_der_corput(i)) % 1.0, s, v)
+        return _FIRST_COLORS[i]
     while len(_colors) <= i:
         _colors.extend(_color_block(len(_colors) // _BLOCK))
     return _colors[i]
