@@ -100,14 +100,48 @@ def vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
     return root
 
 
+#: meshes from this many triangles keep their pieces in the user cache (sciscope/_cache.py)
+#: under the digest of their triangles: hashing a 327k-face sphere's takes ~3 ms, its
+#: search 16-50 (a first frame's share of two busy cores)
+CACHED_PIECES_MIN_TRIANGLES = 50_000
+
+
+def known_vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
+    """:func:`vertex_pieces`, read from the user cache where a run before searched the same
+    triangles (stored there otherwise). A mesh of one piece stores no labels."""
+    t = np.ascontiguousarray(triangles)
+    if t.shape[0] < CACHED_PIECES_MIN_TRIANGLES:
+        return vertex_pieces(t, n_vertices)
+    from .. import _cache
+
+    dtype = np.dtype(np.int32 if n_vertices < 2**31 else np.int64)
+    found = []
+
+    def search() -> np.ndarray:
+        labels = vertex_pieces(t, n_vertices)
+        found.append(labels)
+        return labels[:0] if labels.size and not labels.any() else labels  # one piece
+
+    parts = (str(n_vertices), t.dtype.str, str(t.shape), memoryview(t).cast("B"))
+    stored = _cache.cached_array("pieces", parts, search, dtype)
+    if found:
+        return found[0]
+    if stored.size == 0:
+        return np.zeros(n_vertices, dtype)
+    if stored.shape != (n_vertices,) or stored.min() < 0 or stored.max() >= n_vertices:
+        return vertex_pieces(t, n_vertices)  # (an entry damaged on disk)
+    return stored
+
+
 def vertex_pieces_soon(triangles: np.ndarray, n_vertices: int) -> Future | np.ndarray:
-    """:func:`vertex_pieces` started on a worker thread (a Future of it), for a caller
-    that has other work meanwhile: numpy's gathers run outside the GIL, so on two cores
-    the pieces and the triangles' volumes are found side by side. Computed now on one core."""
+    """:func:`known_vertex_pieces` started on a worker thread (a Future of it), for a
+    caller that has other work meanwhile: numpy's gathers run outside the GIL, so on two
+    cores the pieces and the triangles' volumes are found side by side. Computed now on
+    one core."""
     pool, _ = cast_threads()
     if pool is None:
-        return vertex_pieces(triangles, n_vertices)
-    return pool.submit(vertex_pieces, triangles, n_vertices)
+        return known_vertex_pieces(triangles, n_vertices)
+    return pool.submit(known_vertex_pieces, triangles, n_vertices)
 
 
 def orientation(triangles: np.ndarray, positions: np.ndarray,
@@ -162,7 +196,7 @@ def hidden_side_sign(triangles: np.ndarray, positions: np.ndarray, transform: np
     if not closed:
         return False, None, 0
     if pieces is None:
-        pieces = vertex_pieces(triangles, positions.shape[0])
+        pieces = known_vertex_pieces(triangles, positions.shape[0])
     sign = orientation(triangles, positions, pieces, volume_terms) * \
         int(np.sign(np.linalg.det(transform[:3, :3])))
     return True, pieces, sign
