@@ -13,8 +13,10 @@ pytestmark = pytest.mark.skipif(platform.libc_ver()[0] != "glibc",
                                 reason="the thresholds are glibc's")
 
 # A fresh interpreter, so glibc's thresholds start at their defaults: the page faults of
-# writing a new 3 MiB array (under numpy's huge-page size), with and without
-# keep_freed_memory first.
+# writing a new 3 MiB array (under numpy's huge-page size) after one of the same size was
+# written and freed, with and without keep_freed_memory (or init) first. By default the
+# first is unmapped when freed and the second takes fresh pages; kept, the second reuses
+# the first's. The faults are the main thread's: init's workers build pipelines meanwhile.
 _PROBE = """
 import json, resource, sys
 import numpy as np
@@ -23,11 +25,12 @@ kept = keep_freed_memory() if sys.argv[1] == "kept" else None
 if sys.argv[1] == "init":
     import sciscope
     sciscope.init("offscreen")
-before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+np.ones(3 << 20, np.uint8)
+before = resource.getrusage(resource.RUSAGE_THREAD).ru_minflt
 a = np.empty(3 << 20, np.uint8)
 a.fill(1)
 print(json.dumps({"kept": kept,
-                  "faults": resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before}))
+                  "faults": resource.getrusage(resource.RUSAGE_THREAD).ru_minflt - before}))
 """
 
 
@@ -37,7 +40,7 @@ def _probe(mode: str) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def test_a_new_array_after_keep_freed_memory_takes_no_fresh_pages():
+def test_freed_memory_is_reused_after_keep_freed_memory():
     plain, kept = _probe("plain"), _probe("kept")
     assert kept["kept"] is True
     assert plain["faults"] >= 600  # 768 pages of fresh memory
@@ -45,5 +48,5 @@ def test_a_new_array_after_keep_freed_memory_takes_no_fresh_pages():
 
 
 def test_init_keeps_freed_memory():
-    """A fresh process's init sets the thresholds (and draws nothing yet)."""
+    """A fresh process's init sets the thresholds."""
     assert _probe("init")["faults"] < 100
