@@ -1,4 +1,4 @@
-"""A closed mesh's connected pieces kept in the user cache under its triangles' digest."""
+"""Whether a closed mesh is one piece, kept in the user cache under its triangles' digest."""
 
 from __future__ import annotations
 
@@ -16,58 +16,75 @@ def cache_dir(tmp_path, monkeypatch):
     return tmp_path
 
 
-def _two_spheres() -> tuple[np.ndarray, int]:
-    a = trimesh.creation.icosphere(subdivisions=2)
-    n = len(a.vertices)
-    return np.concatenate([a.faces, a.faces + n]).astype(np.uint32), 2 * n
-
-
-def _searched_never(monkeypatch):
-    def fail(*args):
-        raise AssertionError("searched again")
-
-    monkeypatch.setattr(hidden_side, "vertex_pieces", fail)
-
-
-def test_pieces_are_read_back_from_the_cache(cache_dir, monkeypatch):
-    faces, n = _two_spheres()
-    searched = hidden_side.known_vertex_pieces(faces, n)
-    np.testing.assert_array_equal(searched, hidden_side.vertex_pieces(faces, n))
-    assert len(np.unique(searched)) == 2
-    assert len(list(cache_dir.glob("pieces-*.npy"))) == 1
-    _searched_never(monkeypatch)
-    np.testing.assert_array_equal(hidden_side.known_vertex_pieces(faces, n), searched)
-
-
-def test_one_piece_is_stored_without_labels(cache_dir, monkeypatch):
+def _sphere() -> tuple[np.ndarray, int]:
     sphere = trimesh.creation.icosphere(subdivisions=3)
-    faces, n = sphere.faces.astype(np.uint32), len(sphere.vertices)
-    assert not hidden_side.known_vertex_pieces(faces, n).any()
+    return sphere.faces.astype(np.uint32), len(sphere.vertices)
+
+
+def _two_spheres() -> tuple[np.ndarray, int]:
+    faces, n = _sphere()
+    return np.concatenate([faces, faces + n]), 2 * n
+
+
+def _count_searches(monkeypatch) -> list:
+    calls = []
+    search = hidden_side.vertex_pieces
+
+    def counted(*args):
+        calls.append(1)
+        return search(*args)
+
+    monkeypatch.setattr(hidden_side, "vertex_pieces", counted)
+    return calls
+
+
+def _entry(cache_dir):
     (entry,) = cache_dir.glob("pieces-*.npy")
-    assert np.load(entry).size == 0
-    _searched_never(monkeypatch)
+    return entry
+
+
+def test_one_piece_is_known_without_a_search_the_next_time(cache_dir, monkeypatch):
+    faces, n = _sphere()
+    searches = _count_searches(monkeypatch)
+    assert not hidden_side.known_vertex_pieces(faces, n).any()
+    np.testing.assert_array_equal(np.load(_entry(cache_dir)), [1])
     labels = hidden_side.known_vertex_pieces(faces, n)
     assert labels.shape == (n,) and not labels.any()
+    assert len(searches) == 1
+
+
+def test_several_pieces_are_searched_each_time(cache_dir, monkeypatch):
+    faces, n = _two_spheres()
+    searches = _count_searches(monkeypatch)
+    first = hidden_side.known_vertex_pieces(faces, n)
+    assert len(np.unique(first)) == 2
+    np.testing.assert_array_equal(np.load(_entry(cache_dir)), [0])  # no labels stored
+    np.testing.assert_array_equal(hidden_side.known_vertex_pieces(faces, n), first)
+    assert len(searches) == 2
 
 
 def test_other_triangles_or_counts_are_other_entries(cache_dir):
-    faces, n = _two_spheres()
-    hidden_side.known_vertex_pieces(faces, n)
-    hidden_side.known_vertex_pieces(faces, n + 1)  # an unused vertex: a piece of its own
+    faces, n = _sphere()
+    assert not hidden_side.known_vertex_pieces(faces, n).any()
+    # An unused vertex is a piece of its own.
+    assert hidden_side.known_vertex_pieces(faces, n + 1)[-1] == n
     hidden_side.known_vertex_pieces(faces[::-1].copy(), n)
     assert len(list(cache_dir.glob("pieces-*.npy"))) == 3
 
 
-def test_a_damaged_entry_is_searched_again(cache_dir):
+@pytest.mark.parametrize("damage", [b"not an array", np.array([1, 1], np.int8),
+                                    np.array([1], np.int32)])
+def test_a_damaged_entry_means_a_search(cache_dir, monkeypatch, damage):
     faces, n = _two_spheres()
     expected = hidden_side.known_vertex_pieces(faces, n)
-    (entry,) = cache_dir.glob("pieces-*.npy")
-    np.save(entry, np.full(n, n + 5, np.int32))  # labels out of range
+    entry = _entry(cache_dir)
+    if isinstance(damage, bytes):
+        entry.write_bytes(damage)
+    else:
+        np.save(entry, damage)  # (a wrong shape, or a wrong type that claims one piece)
+    searches = _count_searches(monkeypatch)
     np.testing.assert_array_equal(hidden_side.known_vertex_pieces(faces, n), expected)
-    np.save(entry, np.zeros(3, np.int32))  # the wrong length
-    np.testing.assert_array_equal(hidden_side.known_vertex_pieces(faces, n), expected)
-    entry.write_bytes(b"not an array")
-    np.testing.assert_array_equal(hidden_side.known_vertex_pieces(faces, n), expected)
+    assert len(searches) == 1
 
 
 def test_small_meshes_are_searched_without_the_cache(tmp_path, monkeypatch):

@@ -100,37 +100,35 @@ def vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
     return root
 
 
-#: meshes from this many triangles keep their pieces in the user cache (sciscope/_cache.py)
-#: under the digest of their triangles: hashing a 327k-face sphere's takes ~3 ms, its
-#: search 16-50 (a first frame's share of two busy cores)
+#: meshes from this many triangles note in the user cache (sciscope/_cache.py), under the
+#: digest of their triangles, whether they are one piece: hashing a 327k-face sphere's
+#: triangles takes ~3 ms, its search 16-50 (a first frame's share of two busy cores)
 CACHED_PIECES_MIN_TRIANGLES = 50_000
 
 
 def known_vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
-    """:func:`vertex_pieces`, read from the user cache where a run before searched the same
-    triangles (stored there otherwise). A mesh of one piece stores no labels."""
+    """:func:`vertex_pieces`, without the search where a run before found the same
+    triangles to be one piece (the cache entry holds only that answer, so entries stay
+    small: meshes of several pieces are searched each time)."""
     t = np.ascontiguousarray(triangles)
     if t.shape[0] < CACHED_PIECES_MIN_TRIANGLES:
         return vertex_pieces(t, n_vertices)
     from .. import _cache
 
-    dtype = np.dtype(np.int32 if n_vertices < 2**31 else np.int64)
     found = []
 
     def search() -> np.ndarray:
         labels = vertex_pieces(t, n_vertices)
         found.append(labels)
-        return labels[:0] if labels.size and not labels.any() else labels  # one piece
+        return np.array([labels.size > 0 and not labels.any()], np.int8)  # one piece
 
     parts = (str(n_vertices), t.dtype.str, str(t.shape), memoryview(t).cast("B"))
-    stored = _cache.cached_array("pieces", parts, search, dtype)
+    one_piece = _cache.cached_array("pieces", parts, search, np.int8)
     if found:
         return found[0]
-    if stored.size == 0:
-        return np.zeros(n_vertices, dtype)
-    if stored.shape != (n_vertices,) or stored.min() < 0 or stored.max() >= n_vertices:
-        return vertex_pieces(t, n_vertices)  # (an entry damaged on disk)
-    return stored
+    if one_piece.shape == (1,) and one_piece[0] == 1:
+        return np.zeros(n_vertices, np.int32 if n_vertices < 2**31 else np.int64)
+    return vertex_pieces(t, n_vertices)
 
 
 def vertex_pieces_soon(triangles: np.ndarray, n_vertices: int) -> Future | np.ndarray:
