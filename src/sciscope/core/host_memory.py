@@ -5,7 +5,9 @@ they are freed, so every float32 copy a registration makes (1.2 MB for 1e5 point
 memory whose first write to each 4 KiB page is a page fault (~2.2 us each on a small
 virtual machine: half of a 1e5-point registration with vectors). glibc raises these
 thresholds by itself after the first big block is freed; :func:`keep_freed_memory` sets
-them at init and touches a first reserve, so the first registrations find it.
+them at init to the ceiling glibc's own adaptation reaches and touches a first reserve, so
+the first registrations find it. The cost is memory: each malloc arena may keep up to
+TRIM_THRESHOLD of freed memory mapped, as it does once glibc has adapted.
 """
 
 from __future__ import annotations
