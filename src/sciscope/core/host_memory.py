@@ -27,12 +27,20 @@ MMAP_THRESHOLD = 32 << 20
 TRIM_THRESHOLD = 64 << 20
 #: memory written once at init, freed, and so mapped for the first arrays
 RESERVE_BYTES = 16 << 20
+_kept: list[bool] = []  # the answer of the first call (init may run again)
 
 
 def keep_freed_memory(reserve: int = RESERVE_BYTES) -> bool:
     """Where the C library is glibc: set its thresholds (above) and touch ``reserve``
     bytes of heap. Returns whether the thresholds were set (False elsewhere: other
-    allocators keep their own policy)."""
+    allocators keep their own policy). Done once a process: later calls return the first
+    answer."""
+    if not _kept:
+        _kept.append(_set_thresholds(reserve))
+    return _kept[0]
+
+
+def _set_thresholds(reserve: int) -> bool:
     if not sys.platform.startswith("linux"):
         return False
     try:

@@ -80,12 +80,16 @@ class VolumeGridRenderer(StructureRenderer):
         q = self.shown_quantity()
         return not (isinstance(q, VolumeGridScalarQuantity) and not q.gridcube_viz_enabled)
 
+    def _whole_sides(self) -> bool:
+        """The layout: the boundary's six sides (full-size cubes), else every face of
+        every shrunk cube (volume_grid.wgsl SIDES)."""
+        return self.structure.options.cube_size_factor <= 0.0
+
     def n_quads(self) -> int:
-        grid: VolumeGrid = self.structure
-        cx, cy, cz = (int(c) for c in grid.cell_dims)
-        if grid.options.cube_size_factor > 0.0:
-            return 6 * cx * cy * cz
-        return 6  # the sides
+        if self._whole_sides():
+            return 6
+        cx, cy, cz = (int(c) for c in self.structure.cell_dims)
+        return 6 * cx * cy * cz
 
     def _quad_ranges(self, pass_kind: str, frame) -> list[tuple[int, int]]:
         """(first quad, count) runs to draw: of the boundary layout, only the sides that
@@ -93,7 +97,7 @@ class VolumeGridRenderer(StructureRenderer):
         outside the box, no slice plane cutting it open)."""
         grid: VolumeGrid = self.structure
         everything = [(0, self.n_quads())]
-        if (grid.options.cube_size_factor > 0.0 or pass_kind == "transparent"
+        if (not self._whole_sides() or pass_kind == "transparent"
                 or not frame.main_view or frame.scene.slice_planes.active_planes()):
             return everything
         cam = frame.scene.camera
@@ -166,7 +170,7 @@ class VolumeGridRenderer(StructureRenderer):
             constants["QUANTITY_KIND"] = 0
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.defined_on, 0) if q else 0
         constants["WIREFRAME"] = self.structure.options.edge_width > 0
-        constants["SIDES"] = self.structure.options.cube_size_factor <= 0.0
+        constants["SIDES"] = self._whole_sides()
         return constants
 
     def first_draw_constants(self, frame) -> list[dict]:
