@@ -146,8 +146,8 @@ def test_init_reads_the_files_a_first_frame_needs(tmp_path):
 
 
 def test_init_runs_the_registration_readers_and_registers_nothing():
-    """While the driver starts, init runs the readers of positions, edges and faces once
-    on tiny inputs (their first calls in a process are the slow ones); nothing is
+    """Last, init runs the readers of positions, edges and faces once on tiny inputs
+    (their first calls in a process are the slow ones); nothing is
     registered and the first structure still gets the palette's first color."""
     out = _run("""
         import colorsys

@@ -79,8 +79,7 @@ DEFAULT_COLORMAP = "viridis"
 def read_defaults() -> None:
     """Read what most first frames need from files: the shader sources, the default
     material's flags and texture layers, the default colormap's table (~5-15 ms of
-    reads, hashing and imports that the first frame would otherwise wait for); then run
-    the registration readers once (:func:`warm_readers`)."""
+    reads, hashing and imports that the first frame would otherwise wait for)."""
     from ..core.colormaps import colormap_table
     from .resources import matcap_texels
     from .shader import read_all_sources
@@ -88,7 +87,6 @@ def read_defaults() -> None:
     read_all_sources()
     matcap_texels(DEFAULT_MATERIAL)
     colormap_table(DEFAULT_COLORMAP)
-    warm_readers()
 
 
 def warm_readers() -> None:
