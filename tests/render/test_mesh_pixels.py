@@ -174,14 +174,16 @@ def test_values_per_face_corner_or_edge_splat_with_the_listed_picture(
     _assert_splatted_picture(mesh, monkeypatch)
 
 
-@pytest.mark.parametrize("what", ["slice plane", "isolines", "transparency", "wireframe"])
+@pytest.mark.parametrize("what", ["five slice planes", "isolines", "transparency",
+                                  "wireframe"])
 def test_draws_the_resolve_cannot_shade_stay_listed(offscreen_128, monkeypatch, what):
     verts, faces = _height_field()
     mesh = ps.register_surface_mesh("field", verts, faces)
     q = mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
     ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
-    if what == "slice plane":
-        ps.add_scene_slice_plane()
+    if what == "five slice planes":  # more than the cull tests
+        for i in range(triangle_cull.MAX_CULL_PLANES + 1):
+            ps.add_scene_slice_plane().set_pose((-2.0 - i, 0.0, 0.0), (1.0, 0.0, 0.0))
     elif what == "isolines":
         q.set_isolines_enabled(True)
     elif what == "transparency":
@@ -191,6 +193,43 @@ def test_draws_the_resolve_cannot_shade_stay_listed(offscreen_128, monkeypatch, 
     for _ in range(2):
         ps.screenshot_to_buffer()
     assert _renderer(mesh).stats["pixel_resolves"] == 0
+
+
+@pytest.mark.parametrize("cut", ["part", "ignored"])
+def test_a_sliced_mesh_splats_what_no_plane_may_cut(offscreen_256, monkeypatch, cut):
+    """With slice planes the cull still splats: the triangles a plane may cut are listed
+    (the draw's fragments test them), those it cuts whole dropped, the rest splatted. The
+    picture is the whole sliced draw's, seen into the cut (triangles of 2-4 pixels, so
+    that one splatted across the plane would show)."""
+    m = trimesh.creation.icosphere(subdivisions=5)
+    mesh = ps.register_surface_mesh("sphere", np.asarray(m.vertices), np.asarray(m.faces))
+    mesh.add_scalar_quantity("y", np.asarray(m.vertices)[:, 1], enabled=True)
+    ps.look_at((2.2, 1.2, 2.6), (0, 0, 0))
+    plane = ps.add_scene_slice_plane()
+    plane.set_draw_plane(False)
+    plane.set_draw_widget(False)
+    plane.set_pose((0.1, 0.0, 0.0), (1.0, 0.0, 0.4))
+    if cut == "ignored":
+        mesh.set_ignore_slice_plane(plane, True)
+    ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    resolves = r.stats["pixel_resolves"]
+    img = ps.screenshot_to_buffer()
+    assert r.stats["pixel_resolves"] == resolves + 1
+    cull = r._triangle_cull
+    listed = cull.kept_triangles()
+    hits = np.frombuffer(get_engine().device.queue.read_buffer(cull.hits), np.uint64)
+    with monkeypatch.context() as whole:
+        whole.setattr(triangle_cull, "SPLAT_PIXELS", False)
+        for name in SIZE_THRESHOLDS:
+            whole.setattr(triangle_cull, name, 10**12)
+        ref = ps.screenshot_to_buffer()
+    covered = int((ref[..., 3] > 0).sum())
+    assert covered > 2000
+    assert (hits != 0).sum() > 0.3 * covered
+    assert listed < 0.2 * mesh.n_faces(), listed
+    diff = np.abs(img.astype(int) - ref.astype(int)).max(-1)
+    assert (diff > 3).sum() <= max(2, covered // 500), (diff > 3).sum()
 
 
 def test_screen_rect_holds_the_box_image(offscreen_128):

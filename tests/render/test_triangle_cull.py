@@ -273,3 +273,34 @@ def test_draws_per_corner_cull_by_corner_ids(offscreen_128, monkeypatch, what):
     indexed = r.stats["indexed_draws"]
     _assert_culled_picture(mesh, monkeypatch)
     assert r.stats["indexed_draws"] == indexed  # drawn per corner
+
+
+def test_a_slice_plane_leaves_out_the_triangles_it_cuts_whole(offscreen_128, monkeypatch):
+    """The cull drops the triangles whose three vertices a slice plane cuts and lists the
+    ones it may cut, for the draw's fragments to test: the whole sliced draw's picture
+    from far fewer triangles; a moved plane culls again, one cutting everything keeps
+    nothing, one the mesh ignores keeps the list of no plane."""
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    cull = _renderer(mesh)._triangle_cull
+    unsliced = cull.kept_triangles()
+    plane = ps.add_scene_slice_plane()
+    plane.set_draw_plane(False)
+    plane.set_draw_widget(False)
+    plane.set_pose((0.3, 0.0, 0.0), (1.0, 0.2, 0.0))  # keeps a third of the grid
+    ps.screenshot_to_buffer()
+    kept = _assert_culled_picture(mesh, monkeypatch, most_culled=False)
+    assert kept < 0.5 * unsliced, (kept, unsliced)
+    runs = cull.runs
+    plane.set_pose((5.0, 0.0, 0.0), (1.0, 0.0, 0.0))  # cuts all of it
+    img = ps.screenshot_to_buffer()
+    assert cull.runs == runs + 1 and cull.kept_triangles() == 0
+    ref = _whole_draw(monkeypatch)
+    np.testing.assert_array_equal(img, ref)
+    mesh.set_ignore_slice_plane(plane, True)
+    ps.screenshot_to_buffer()
+    assert _assert_culled_picture(mesh, monkeypatch, most_culled=False) == unsliced
+

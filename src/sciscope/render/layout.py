@@ -241,6 +241,11 @@ TRIANGLE_CULL = UniformLayout(
         ("row_threads", "u32"),  # threads per row of workgroups (2D dispatches)
         ("cull_sign", "i32"),  # +1 drop back faces, -1 front faces, 0 neither
         ("emit_corners", "u32"),  # 1: the list holds corner ids 3t + k, 0: vertex ids
+        ("slice_count", "u32"),  # slice planes in slice_planes (SLICE_CULL)
+        ("slice_margin", "f32"),  # world distances from a plane within it are unsure
+        # up to MAX_CULL_PLANES slice planes cutting the mesh, in model space, one a column:
+        # the normal, then the offset; a point p is cut when dot(normal, p) < offset
+        ("slice_planes", "mat4x4f"),
     ],
 )
 

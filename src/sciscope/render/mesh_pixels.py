@@ -18,8 +18,9 @@ The coverage test is watertight (each edge's function is evaluated from its lowe
 id, so two triangles sharing it agree); where the rasterizer's fill rule gives a center
 on an edge to one side, the nearer triangle takes it here, and a center within its
 1/256-pixel snapping of a mesh's outline may fall the other way. Only the vertex-rate draw
-(vertex values; no wireframe, isolines, picking or per-triangle values) is splatted, and
-not with slice planes (a sliced-away nearest triangle would hide the one behind it).
+(vertex values; no wireframe, isolines, picking or per-triangle values) is splatted. With
+slice planes, only triangles that no plane may cut (a sliced-away nearest triangle would
+hide the one behind it): the cull lists the others, and the draw's fragments test them.
 """
 
 from __future__ import annotations

@@ -29,7 +29,7 @@ from .resources import (
     write_storage,
 )
 from .shader import variant
-from .triangle_cull import TriangleCull
+from .triangle_cull import MAX_CULL_PLANES, TriangleCull, model_planes
 
 LOCATION_CODES = {"vertices": 0, "faces": 1, "corners": 2, "edges": 3, "halfedges": 4}
 BACK_POLICY_CODES = {"identical": 0, "different": 1, "custom": 2, "cull": 0}
@@ -316,23 +316,30 @@ class SurfaceMeshRenderer(StructureRenderer):
             self._ensure_topology()
         if self._triangle_cull is None:
             self._triangle_cull = TriangleCull(self.device, self.shared, self.structure.name)
+        planes = self._cutting_planes(frame)
         if splat:
             if self._pixels is None:
                 self._pixels = MeshPixels(self)
             # A mesh culled for new views only because it splats, and any mesh where
             # frames do not wait for pipelines (GPUs), draws as before while a worker
             # builds the resolve (a 327k-face sphere's first frame waited ~90 ms for it
-            # and the cull's pipelines on lavapipe).
-            splat = self._pixels.ready(frame, constants, wait=(
-                n_tri >= triangle_cull.CULL_MIN_TRIANGLES and
-                triangle_cull.waits_for_pipelines()))
+            # and the cull's pipelines on lavapipe). Not one that slice planes cut: its
+            # whole draw tests every fragment before depth, both sides (the 327k sphere
+            # cut in half, first frames ~280 -> ~235 ms waiting).
+            big = n_tri >= (triangle_cull.CULL_SPLAT_MIN_TRIANGLES if planes else
+                            triangle_cull.CULL_MIN_TRIANGLES)
+            splat = self._pixels.ready(frame, constants,
+                                       wait=big and triangle_cull.waits_for_pipelines())
         dense = dense and splat  # (drawn whole, not culled, until the resolve is built)
         tc = self._triangle_cull
         runs = tc.runs
+        transform = self.structure.options.transform
         listed = tc.encode(
             encoder, frame, self.buffers["positions"], self._index_buffer(),
-            self.structure.n_vertices(), n_tri, self.structure.options.transform, cull,
-            self.structure.data_version, corners=not indexed, splat=splat, dense=dense)
+            self.structure.n_vertices(), n_tri, transform, cull,
+            self.structure.data_version, corners=not indexed, splat=splat, dense=dense,
+            slice_planes=model_planes(planes, transform)
+            if len(planes) <= MAX_CULL_PLANES else None)
         if listed and tc.splatted:
             if tc.runs != runs or self._pixels.rect is False:  # a new list: its view's
                 self._pixels.rect = rect if rect is not False else \
@@ -342,15 +349,26 @@ class SurfaceMeshRenderer(StructureRenderer):
             rect = False
         self._culled_frame = (frame, cull, listed, indexed, rect)
 
+    def _cutting_planes(self, frame) -> list:
+        """The active slice planes the draw's fragments are cut by (slice_planes.wgsl
+        tests the first 32; the ignore mask leaves out the rest)."""
+        planes = frame.scene.slice_planes.active_planes()[:32]
+        if not planes:
+            return planes
+        mask = self.slice_ignore_mask(frame)
+        return [p for i, p in enumerate(planes) if not (mask >> i) & 1]
+
     def _splats_pixels(self, frame, constants: dict) -> bool:
         """Whether this frame's cull splats the small triangles (mesh_pixels.py): on CPU
         rasterizers (on GPUs from GPU_SPLAT_MIN_TRIANGLES), for opaque meshes without
-        slice planes or isolines (whose widths are screen derivatives)."""
+        isolines (whose widths are screen derivatives) cut by no more slice planes than
+        the cull tests (it lists the triangles they may cut)."""
         choice = triangle_cull.SPLAT_PIXELS
         if choice is None:
             choice = not on_a_gpu(None) or \
                 self.n_triangles() >= triangle_cull.GPU_SPLAT_MIN_TRIANGLES
-        return choice and not self.is_transparent() and not constants["SLICED"] and \
+        return choice and not self.is_transparent() and \
+            len(self._cutting_planes(frame)) <= MAX_CULL_PLANES and \
             not constants.get("ISOLINES") and not constants["WIREFRAME"] and \
             constants["QUANTITY_KIND"] != KIND_PARAM and \
             can_splat(self.device, frame.width, frame.height)

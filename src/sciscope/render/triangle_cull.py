@@ -21,6 +21,11 @@ there, yet with the passes reading texels a fresh list still pays on lavapipe (1
 sphere, new views: 130-153 ms drawn whole, 118-135 culled). A mesh under
 CULL_MIN_TRIANGLES is culled once the view has stayed the same for a frame, for the
 frames that then draw the same list again.
+
+Slice planes that cut the mesh (up to MAX_CULL_PLANES) are tested too: a triangle one of
+them cuts whole is left out, one it may cut is listed (never splatted), and the draw's
+fragments cut it as before. A 327k-face sphere cut in half, 1280x720 on lavapipe: steady
+frames 103-139 -> 26-35 ms.
 """
 
 from __future__ import annotations
@@ -76,6 +81,12 @@ INITIAL_ARGS = np.array([0, 1, 0, 0, 0, 0, 0, 0], np.uint32)
 #: the vertex stage projects in its own order of float operations
 MARGIN = 1.0 / 128.0
 CULL_SIGNS = {"none": 0, "back": 1, "front": -1}
+#: slice planes the cull tests (triangle_cull.wgsl SLICE_CULL): a mesh cut by more is
+#: culled without them, its triangles then never splatted
+MAX_CULL_PLANES = 4
+#: the world distance from a slice plane within which a vertex's side is unsure, per unit
+#: of the scene's length scale (the draw's fragments test interpolated positions)
+SLICE_MARGIN = 1e-5
 #: whether a frame waits for the cull's pipelines to be built. None: on a CPU rasterizer
 #: (its builds share the frame's cores), while on a GPU the frames draw the mesh whole
 #: until workers have built them (a 327k-face sphere's first still frame waited ~55 ms
@@ -92,6 +103,8 @@ INDEX_FORMAT = "rgba32uint"
 #: each vertex's pixel position (triangle_cull.wgsl cs_project); with its depth and
 #: view-space z where the cull splats (the resolve's corners, mesh_pixels.wgsl)
 SCREEN_FORMATS = {False: "rg32float", True: "rgba32float"}
+#: each vertex's sides of the slice planes (triangle_cull.wgsl t_cut_out)
+CUT_FORMAT = "r32uint"
 #: whether triangles whose box holds up to 4 x 4 pixel centers are splatted instead of
 #: listed (None: on CPU rasterizers, where each drawn triangle costs ~100 ns of setup and
 #: binning, and on GPUs for meshes from GPU_SPLAT_MIN_TRIANGLES; needs 64-bit atomics,
@@ -118,13 +131,17 @@ def _stage_entries(stage: str, splat: bool = False) -> list[dict]:
     if stage == "cs_pack":
         return [{"binding": 8, "visibility": c, "buffer": read},
                 _written_texels(9, INDEX_FORMAT)]
+    # The vertices' sides of the slice planes (binding 10 written, 11 read) are bound
+    # always, to a 1 x 1 texture where the cull tests no plane (the variant without
+    # SLICE_CULL reads nothing there).
     if stage == "cs_project":
         return [{"binding": 0, "visibility": c, "buffer": read},
-                _written_texels(1, SCREEN_FORMATS[splat])]
+                _written_texels(1, SCREEN_FORMATS[splat]), _written_texels(10, CUT_FORMAT)]
     return [texture_entry(2, sample_type="uint", visibility=c),
             texture_entry(3, sample_type="unfilterable-float", visibility=c),
             {"binding": 4, "visibility": c, "buffer": {"type": "storage"}},
-            {"binding": 5, "visibility": c, "buffer": {"type": "storage"}}] + \
+            {"binding": 5, "visibility": c, "buffer": {"type": "storage"}},
+            texture_entry(11, sample_type="uint", visibility=c)] + \
         ([{"binding": 6, "visibility": c, "buffer": {"type": "storage"}}] if splat else [])
 
 
@@ -165,6 +182,8 @@ class TriangleCull:
                                          usage=BU.STORAGE | BU.INDIRECT | BU.COPY_DST |
                                          BU.COPY_SRC)
         self.screen: wgpu.GPUTexture | None = None  # each vertex's pixel position
+        #: each vertex's sides of the slice planes tested (1 x 1 where none is)
+        self.cut: wgpu.GPUTexture | None = None
         #: the mesh's triangles as texels, and the (texture, index buffer) they were
         #: packed for
         self.index_texels: wgpu.GPUTexture | None = None
@@ -194,14 +213,18 @@ class TriangleCull:
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, positions: wgpu.GPUBuffer,
                indices: wgpu.GPUBuffer, vertices: int, triangles: int, model: np.ndarray,
                cull_mode: str, data_version: int, corners: bool = False,
-               splat: bool = False, dense: bool = False) -> bool:
+               splat: bool = False, dense: bool = False,
+               slice_planes: np.ndarray | None = None) -> bool:
         """Cull for this frame's scene view (before the scene pass), unless the list held
         was made from the same inputs. ``corners``: list corner ids (3t + k) for a draw
         that pulls its vertices, not vertex ids. ``splat``: small triangles (mesh_pixels.py)
         go to ``hits`` instead of the list (``splatted`` tells whether the list held
         was made so); ``dense``: culled for every new view whatever its size (see
-        DENSE_MIN_TRIANGLES). Returns whether the scene pass draws the list (False: a
-        side-culled mesh whose view changed since the last frame)."""
+        DENSE_MIN_TRIANGLES); ``slice_planes``: up to MAX_CULL_PLANES rows (normal,
+        offset) of the slice planes cutting the mesh, in model space with world units (see
+        :func:`model_planes`): triangles one of them cuts whole are left out, and those it
+        may cut are listed, not splatted. Returns whether the scene pass draws the list
+        (False: a side-culled mesh whose view changed since the last frame)."""
         cam = frame.scene.camera
         view = cam.view @ np.asarray(model, np.float64)
         clip = cam.projection(frame.length_scale) @ view
@@ -214,6 +237,13 @@ class TriangleCull:
         u["row_threads"] = MAX_GROUPS * WORKGROUP
         u["cull_sign"] = CULL_SIGNS[cull_mode]
         u["emit_corners"] = int(corners)
+        sliced = slice_planes is not None and len(slice_planes) > 0
+        if sliced:
+            u["slice_count"] = len(slice_planes)
+            u["slice_margin"] = SLICE_MARGIN * frame.length_scale
+            planes = np.zeros((4, 4), np.float32)
+            planes[:len(slice_planes)] = slice_planes
+            u["slice_planes"] = planes  # a row each: the mat4x4f's columns
         key = (u.tobytes(), data_version, indices, splat)
         repeated, self._last_key = key == self._last_key, key
         every_view = dense or \
@@ -232,13 +262,13 @@ class TriangleCull:
             if not wait:  # for the list of the view that may hold still next frame
                 frame.after_submit.append(lambda: self._pipelines(True, soon=True))
             return False
-        pipelines = self._pipelines(repeated, soon=not wait, splat=splat)
+        pipelines = self._pipelines(repeated, soon=not wait, splat=splat, sliced=sliced)
         if not wait and any(isinstance(p, Future) for p in pipelines):
             return False  # drawn whole while a worker builds them
         # Only a frame that culls makes and fills the textures (a first frame that draws
         # whole spares lavapipe their allocation and packing).
         pack = self._bind(positions, indices, vertices, triangles,
-                          (frame.width, frame.height) if splat else None)
+                          (frame.width, frame.height) if splat else None, sliced)
         write_if_changed(self.device, self.uniform, key[0])
         self.device.queue.write_buffer(self.args, 0, INITIAL_ARGS)
         if splat:
@@ -263,15 +293,17 @@ class TriangleCull:
         return int(np.frombuffer(self.device.queue.read_buffer(self.args), np.uint32)[0]) // 3
 
     def _pipelines(self, several_centers: bool, soon: bool = False,
-                   splat: bool = False) -> list:
+                   splat: bool = False, sliced: bool = False) -> list:
         """The stages' pipelines (``soon``: Futures of those still being built)."""
-        return [self._pipeline(stage, several_centers, soon, splat) for stage in STAGES]
+        return [self._pipeline(stage, several_centers, soon, splat, sliced)
+                for stage in STAGES]
 
     def _pipeline(self, stage: str, several_centers: bool, soon: bool = False,
-                  splat: bool = False) -> wgpu.GPUComputePipeline:
+                  splat: bool = False, sliced: bool = False) -> wgpu.GPUComputePipeline:
         constants = {"SEVERAL_CENTERS": several_centers} if stage == "cs_cull" else {}
         splat = _splat_variant(stage, splat)
-        shader = variant("triangle_cull.wgsl", *(("SPLAT_PIXELS",) if splat else ()))
+        defines = ("SPLAT_PIXELS",) * splat + ("SLICE_CULL",) * (sliced and stage != "cs_pack")
+        shader = variant("triangle_cull.wgsl", *defines)
         group_layout = self.layouts[stage, splat]
 
         def build():
@@ -288,7 +320,8 @@ class TriangleCull:
         return self.shared.pipeline(key, build, soon)
 
     def _bind(self, positions: wgpu.GPUBuffer, indices: wgpu.GPUBuffer, vertices: int,
-              triangles: int, splat_size: tuple[int, int] | None = None) -> bool:
+              triangles: int, splat_size: tuple[int, int] | None = None,
+              sliced: bool = False) -> bool:
         """Make the textures and buffers the stages write and their bind groups; returns
         whether the index texels need packing (new indices or a new texture)."""
         TU = wgpu.TextureUsage
@@ -298,6 +331,9 @@ class TriangleCull:
                                          SCREEN_FORMATS[splat], vertices, written)
         self.index_texels = self._rows_texture(self.index_texels, "index texels",
                                                INDEX_FORMAT, triangles, written)
+        # A vertex's sides of the planes where they are tested, else one texel to bind.
+        self.cut = self._rows_texture(self.cut, "slice sides", CUT_FORMAT,
+                                      vertices if sliced else 1, written)
         pack = self._packed != (self.index_texels, indices)
         self._packed = (self.index_texels, indices)
         if self.kept is None or self.kept.size < 12 * triangles:
@@ -315,14 +351,15 @@ class TriangleCull:
                                                       size=size,
                                                       usage=BU.STORAGE | BU.COPY_DST | BU.COPY_SRC)
         key = (positions, indices, self.screen, self.index_texels, self.kept,
-               self.hits if splat else None)
+               self.hits if splat else None, self.cut)
         if key != self._group_key:
             screen, index_texels = self.screen.create_view(), self.index_texels.create_view()
+            cut = self.cut.create_view()
             resources = {
                 "cs_pack": [{"buffer": indices, "size": 12 * triangles}, index_texels],
-                "cs_project": [{"buffer": positions, "size": 12 * vertices}, screen],
+                "cs_project": [{"buffer": positions, "size": 12 * vertices}, screen, cut],
                 "cs_cull": [index_texels, screen, {"buffer": self.kept},
-                            {"buffer": self.args}] + ([{"buffer": self.hits}] * splat),
+                            {"buffer": self.args}, cut] + ([{"buffer": self.hits}] * splat),
             }
             self._groups = {stage: self.device.create_bind_group(
                 layout=self.layouts[stage, _splat_variant(stage, splat)],
@@ -336,18 +373,33 @@ class TriangleCull:
 
     def _rows_texture(self, texture: wgpu.GPUTexture | None, what: str, fmt: str,
                       texels: int, usage: int) -> wgpu.GPUTexture:
-        """``texture`` if its rows hold ``texels`` in format ``fmt``, else a new one."""
-        if texture is not None and texture.height >= _texture_rows(texels) and \
+        """``texture`` if its rows hold ``texels`` in format ``fmt``, else a new one (one
+        texel: a 1 x 1 texture)."""
+        rows = _texture_rows(texels)
+        width = TEXTURE_ROW if texels > 1 else 1
+        if texture is not None and texture.height >= rows and texture.width >= width and \
                 texture.format == fmt:
             return texture
         if texture is not None:
             texture.destroy()
         return self.device.create_texture(label=f"{self.name} {what}", format=fmt,
-                                          size=(TEXTURE_ROW, _texture_rows(texels), 1),
-                                          usage=usage)
+                                          size=(width, rows, 1), usage=usage)
 
     def release(self) -> None:
         for b in (self.uniform, self.args, self.screen, self.index_texels,
-                  self.kept, self.hits):
+                  self.kept, self.hits, self.cut):
             if b is not None:
                 b.destroy()
+
+
+def model_planes(planes, model: np.ndarray) -> np.ndarray:
+    """(k, 4) rows (normal, offset) of world slice planes (a point is cut where
+    dot(normal, point) < offset) for points in the model space of the 4x4 ``model``: the
+    same test of the world point, its value still the world distance."""
+    linear, shift = np.asarray(model, np.float64)[:3, :3], np.asarray(model, np.float64)[:3, 3]
+    rows = np.zeros((len(planes), 4), np.float64)
+    for i, plane in enumerate(planes):
+        normal = np.asarray(plane.get_normal(), np.float64)
+        rows[i, :3] = linear.T @ normal
+        rows[i, 3] = plane.offset() - normal @ shift
+    return rows.astype(np.float32)

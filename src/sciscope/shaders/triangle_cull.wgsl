@@ -19,6 +19,11 @@
 // splatted: b_hits keeps each pixel's nearest such triangle covering its center (its depth
 // key above its id, one 64-bit atomicMax) for the scene pass's resolve (mesh_pixels.wgsl),
 // which shades it there.
+// With SLICE_CULL, cs_project also writes each vertex's sides of the slice planes cutting
+// the mesh (t_cut_out: bit i when plane i surely cuts it, bit 8 + i when it is not surely
+// kept), and cs_cull drops a triangle whose three vertices one plane surely cuts (its
+// fragments would all be discarded); one that a plane may cut is listed, never splatted,
+// so that the draw's per-fragment test cuts it.
 #include "snippets/texel_rows.wgsl"
 #include "snippets/cross2.wgsl"
 #struct TriangleCullUniforms
@@ -38,6 +43,22 @@
 #if SPLAT_PIXELS
 // Rows of the scene target from the top, as the resolve's fragments count them.
 @group(1) @binding(6) var<storage, read_write> b_hits: array<atomic<u64>>;
+#endif
+#if SLICE_CULL
+@group(1) @binding(10) var t_cut_out: texture_storage_2d<r32uint, write>;
+@group(1) @binding(11) var t_cut: texture_2d<u32>;
+
+// Model-space point p's sides of the slice planes (see t_cut_out).
+fn slice_sides(p: vec3f) -> u32 {
+    var sides = 0u;
+    for (var i = 0u; i < u_cull.slice_count; i++) {
+        let plane = u_cull.slice_planes[i];
+        let d = dot(plane.xyz, p) - plane.w;  // its world distance from the plane
+        sides |= select(0u, 1u << i, d < -u_cull.slice_margin) |
+            select(0u, 256u << i, d < u_cull.slice_margin);
+    }
+    return sides;
+}
 #endif
 
 // A vertex's pixel position (y up) and, with SPLAT_PIXELS, depth; see cs_project.
@@ -87,6 +108,9 @@ fn cs_project(@builtin(global_invocation_id) gid: vec3u) {
         out = vec4f(-1.0, f32(code), 0.0, 0.0);
     }
     textureStore(t_screen_out, texel(i), out);
+#if SLICE_CULL
+    textureStore(t_cut_out, texel(i), vec4u(slice_sides(p), 0u, 0u, 0u));
+#endif
 }
 
 fn l1(v: vec2f) -> f32 {
@@ -221,7 +245,18 @@ fn cs_cull(@builtin(global_invocation_id) gid: vec3u) {
     let a = screen(i0);
     let b = screen(i1);
     let c = screen(i2);
-    let v = verdict(a.xy, b.xy, c.xy);
+    var v = verdict(a.xy, b.xy, c.xy);
+#if SLICE_CULL
+    let s0 = textureLoad(t_cut, texel(i0), 0).x;
+    let s1 = textureLoad(t_cut, texel(i1), 0).x;
+    let s2 = textureLoad(t_cut, texel(i2), 0).x;
+    if ((s0 & s1 & s2 & 255u) != 0u) {
+        return;  // one plane cuts all of it
+    }
+    if (v == SPLAT && ((s0 | s1 | s2) >> 8u) != 0u) {
+        v = LIST;  // a plane may cut it: the draw's fragments are tested
+    }
+#endif
 #if SPLAT_PIXELS
     if (v == SPLAT && splat_centers(t, vec3u(i0, i1, i2), a, b, c)) {
         return;
