@@ -97,7 +97,8 @@ def _assert_listed_and_splatted(monkeypatch, vertices: int, elements: int) -> No
     _assert_same_picture(raster, again, min_covered=20000)
 
 
-@pytest.mark.parametrize("case", ["plain", "scalar", "color", "radii", "ortho", "ground"])
+@pytest.mark.parametrize("case", ["plain", "scalar", "color", "radii", "ortho", "ground",
+                                  "quads", "quads_ortho", "quads_radii"])
 def test_splatted_cloud_draws_the_raster_picture(offscreen_256, monkeypatch, case):
     pc = _cloud()
     rng = np.random.default_rng(5)
@@ -112,7 +113,31 @@ def test_splatted_cloud_draws_the_raster_picture(offscreen_256, monkeypatch, cas
         pc.set_point_radius_quantity("r", autoscale=False)
     elif case == "ortho":
         ps.set_view_projection_mode("orthographic")
+    elif case.startswith("quads"):  # flat squares facing the view, at one depth each
+        pc.set_point_render_mode("quad")
+        if case == "quads_ortho":
+            ps.set_view_projection_mode("orthographic")
+        elif case == "quads_radii":
+            pc.add_scalar_quantity("r", rng.uniform(0.01, 0.06, 3000))
+            pc.set_point_radius_quantity("r", autoscale=False)
     _assert_same_picture(*_raster_and_splat(monkeypatch))
+
+
+def test_quads_are_squares(offscreen_256):
+    """A 'quad' point is a square of side two radii facing the view: big ones seen head on
+    cover their whole squares, corners too."""
+    ps.set_ground_plane_mode("none")
+    pc = ps.register_point_cloud("q", np.array([[-0.6, 0.0, 0.0], [0.6, 0.0, 0.0]]),
+                                 point_render_mode="quad")
+    pc.set_radius(0.25, relative=False)
+    ps.set_view_projection_mode("orthographic")
+    ps.look_at((0.0, 0.0, 3.0), (0.0, 0.0, 0.0))
+    img = ps.screenshot_to_buffer(transparent_bg=False)
+    drawn = np.abs(img.astype(int) - img[0, 0]).max(-1) > 8
+    for half in (drawn[:, :128], drawn[:, 128:]):
+        rows, cols = np.nonzero(half)
+        box = (rows.max() - rows.min() + 1) * (cols.max() - cols.min() + 1)
+        assert half.sum() > 0.98 * box > 400  # the box filled: no corner cut off
 
 
 def test_wide_and_near_points_are_rasterized_from_the_list(offscreen_256, monkeypatch):
@@ -232,9 +257,9 @@ def test_a_transparent_cloud_is_not_splatted(offscreen_256, splat_all):
     pc.set_transparency(1.0)
     ps.screenshot_to_buffer()
     assert _splats().active
-    pc.set_point_render_mode("quad")  # squares: rasterized
+    pc.set_point_render_mode("quad")  # squares splat too
     ps.screenshot_to_buffer()
-    assert not _splats().active
+    assert _splats().active
 
 
 def _walk(n_edges: int = 1500, seed: int = 0) -> ps.CurveNetwork:

@@ -151,12 +151,12 @@ class PointCloudRenderer(StructureRenderer):
     def can_splat(self, frame) -> bool:
         """Whether this (opaque) cloud may be splatted in the scene pass (render/splat.py)."""
         pc: PointCloud = self.structure
-        return (splat.splat_wanted(pc.n_points()) and not self.chunks
-                and pc.options.point_render_mode == "sphere")
+        return splat.splat_wanted(pc.n_points()) and not self.chunks
 
     def splat_constants(self, frame) -> dict:
         pc: PointCloud = self.structure
         return {"HAS_RADII": pc.options.radius_quantity is not None,
+                "QUAD_MODE": pc.options.point_render_mode == "quad",
                 "SPLAT_ORTHO": frame.scene.camera.projection_mode == "orthographic"}
 
     def scene_constants(self, frame) -> dict:

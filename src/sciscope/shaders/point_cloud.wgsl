@@ -27,6 +27,9 @@
 
 override HAS_RADII: bool = false;
 override QUAD_MODE: bool = false;
+// The billboard triangle's scale in QUAD_MODE: it holds the square of side 2 (its corners
+// (+-1, 1) lie on the two upper edges) where it holds the unit disc at scale 1.
+const QUAD_GROW = 1.3660254;  // (1 + sqrt(3)) / 2
 override ORTHO: bool = false;  // the camera projection (vertex stage; see point_vertex)
 
 struct VertexOut {
@@ -61,7 +64,7 @@ fn point_radius(point: u32) -> f32 {
 fn point_vertex(point: u32, vi: u32) -> VertexOut {
     let center = point_center(point);
     let radius = point_radius(point);
-    let corner = BILLBOARD_CORNERS[vi];
+    let corner = BILLBOARD_CORNERS[vi] * select(1.0, QUAD_GROW, QUAD_MODE);
     let pos = billboard_corner(center, radius, corner, !(QUAD_MODE || ORTHO));
     var out: VertexOut;
     out.clip = billboard_clip(pos, center, radius);  // at the sphere's nearest depth

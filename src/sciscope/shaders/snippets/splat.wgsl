@@ -136,6 +136,28 @@ fn rect_add_sphere(r: Rect, c: vec3f, radius: f32) -> Rect {
         lo = scale * (-c.xy * c.z - root) / den - shift;
         hi = scale * (-c.xy * c.z + root) / den - shift;
     }
+    return rect_add_ndc(r, lo, hi);
+}
+
+// The rectangle with the image of a view-aligned square (center c, half side `half`), as
+// point_cloud.wgsl's QUAD_MODE billboards.
+fn rect_add_quad(r: Rect, c: vec3f, half: f32) -> Rect {
+    let p = u_camera.proj;
+    let scale = vec2f(p[0][0], p[1][1]);
+    if (SPLAT_ORTHO) {
+        let shift = vec2f(p[3][0], p[3][1]);
+        return rect_add_ndc(r, scale * (c.xy - half) + shift, scale * (c.xy + half) + shift);
+    }
+    if (c.z >= 0.0) {
+        return Rect(r.lo, r.hi, true);
+    }
+    let shift = vec2f(p[2][0], p[2][1]);
+    return rect_add_ndc(r, scale * (c.xy - half) / -c.z - shift,
+                        scale * (c.xy + half) / -c.z - shift);
+}
+
+// The rectangle grown by the NDC box lo..hi.
+fn rect_add_ndc(r: Rect, lo: vec2f, hi: vec2f) -> Rect {
     let size = vec2f(f32(u_splat.width), f32(u_splat.height));
     // NDC y grows up, pixel rows down.
     let px_lo = vec2f(lo.x + 1.0, 1.0 - hi.y) * 0.5 * size;
