@@ -86,7 +86,7 @@ def test_splatted_height_field_is_the_listed_picture(offscreen_128, monkeypatch,
         assert (shown[:, 0].astype(int) - shown[:, 2] > 60).mean() > 0.8  # the red back
 
 
-@pytest.mark.parametrize("shading", ["flat", "colors"])
+@pytest.mark.parametrize("shading", ["flat", "colors", "wireframe", "wide wireframe"])
 def test_splatted_sphere_shades_as_its_draw(offscreen_128, monkeypatch, shading):
     m = trimesh.creation.icosphere(subdivisions=6)
     verts = np.asarray(m.vertices)
@@ -94,8 +94,11 @@ def test_splatted_sphere_shades_as_its_draw(offscreen_128, monkeypatch, shading)
     if shading == "flat":
         mesh.set_smooth_shade(False)
         mesh.add_scalar_quantity("x", verts[:, 0], enabled=True, cmap="coolwarm")
-    else:
+    elif shading == "colors":
         mesh.add_color_quantity("rgb", 0.5 + 0.5 * verts, enabled=True)
+    else:  # the resolve works out each pixel's distance from the sides
+        mesh.set_edge_width(1.0 if shading == "wireframe" else 2.5)
+        mesh.set_edge_color((0.9, 0.2, 0.1))
     ps.look_at((0.5, 0.8, 4.0), (0, 0, 0))
     for _ in range(2):  # its far side is culled from the second frame
         ps.screenshot_to_buffer()
@@ -174,8 +177,7 @@ def test_values_per_face_corner_or_edge_splat_with_the_listed_picture(
     _assert_splatted_picture(mesh, monkeypatch)
 
 
-@pytest.mark.parametrize("what", ["five slice planes", "isolines", "transparency",
-                                  "wireframe"])
+@pytest.mark.parametrize("what", ["five slice planes", "isolines", "transparency"])
 def test_draws_the_resolve_cannot_shade_stay_listed(offscreen_128, monkeypatch, what):
     verts, faces = _height_field()
     mesh = ps.register_surface_mesh("field", verts, faces)
@@ -186,10 +188,8 @@ def test_draws_the_resolve_cannot_shade_stay_listed(offscreen_128, monkeypatch, 
             ps.add_scene_slice_plane().set_pose((-2.0 - i, 0.0, 0.0), (1.0, 0.0, 0.0))
     elif what == "isolines":
         q.set_isolines_enabled(True)
-    elif what == "transparency":
-        mesh.set_transparency(0.5)
     else:
-        mesh.set_edge_width(1.0)
+        mesh.set_transparency(0.5)
     for _ in range(2):
         ps.screenshot_to_buffer()
     assert _renderer(mesh).stats["pixel_resolves"] == 0

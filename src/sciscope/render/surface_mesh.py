@@ -369,7 +369,7 @@ class SurfaceMeshRenderer(StructureRenderer):
                 self.n_triangles() >= triangle_cull.GPU_SPLAT_MIN_TRIANGLES
         return choice and not self.is_transparent() and \
             len(self._cutting_planes(frame)) <= MAX_CULL_PLANES and \
-            not constants.get("ISOLINES") and not constants["WIREFRAME"] and \
+            not constants.get("ISOLINES") and \
             constants["QUANTITY_KIND"] != KIND_PARAM and \
             can_splat(self.device, frame.width, frame.height)
 

@@ -47,6 +47,10 @@ fn corner_values(t: u32, k: u32, vertex: u32) -> Varyings {
     return with_vertex_quantities(out, vertex, t, k);
 }
 
+fn l1(v: vec2f) -> f32 {
+    return abs(v.x) + abs(v.y);
+}
+
 @fragment
 fn fs_pixels(@builtin(position) frag: vec4f) -> PixelOut {
     let pixel = vec2u(frag.xy);
@@ -89,8 +93,12 @@ fn fs_pixels(@builtin(position) frag: vec4f) -> PixelOut {
     } else if (!front) {
         n = -n;
     }
+    // The wireframe's distances: each weight over its screen-space gradient's L1 length
+    // (what the rasterizer's fwidth of the barycentrics gives), the gradient of the one
+    // opposite corner a being the side bc's normal over the doubled area.
+    let grad = vec3f(l1(c - b), l1(a - c), l1(b - a)) / abs(area);
     var out: PixelOut;
-    out.color = surface_color(in, n, front);
+    out.color = surface_color(in, n, front, w / max(grad, vec3f(1e-6)));
     out.depth = 1.0 - bitcast<f32>(hit.y);
     return out;
 }

@@ -306,9 +306,15 @@ fn base_color(in: Varyings, f: FragValues) -> vec4f {
     return element_rgba(element);
 }
 
-// Pixel distance to the nearest real (non-interior) side, from screen-space derivatives.
-fn wire_distance(tri: u32, bary: vec3f) -> f32 {
-    let px = bary / max(fwidth(bary), vec3f(1e-6));
+// A fragment's pixel distance from the line of each side opposite a corner, from its
+// barycentrics' screen-space derivatives (the wireframe's; mesh_pixels.wgsl's resolve
+// works them out from its corners instead).
+fn side_pixels(bary: vec3f) -> vec3f {
+    return bary / max(fwidth(bary), vec3f(1e-6));
+}
+
+// Pixel distance to the nearest real (non-interior) side; px: side_pixels.
+fn wire_distance(tri: u32, px: vec3f) -> f32 {
     let dist = array<f32, 3>(px.z, px.x, px.y);
     var best = 1e30;
     for (var s = 0u; s < 3u; s++) {
@@ -336,13 +342,19 @@ fn fs_main(raw: VertexOut, @builtin(front_facing) front: bool) -> @location(0) v
     } else if (!front) {
         n = -n;
     }
-    return surface_color(in, n, front);
+    var px = vec3f(1e30);
+    // fwidth needs uniform control flow: the branch depends on a uniform only.
+    if (WIREFRAME && u_structure.edge_width > 0.0) {
+        px = side_pixels(in.bary);
+    }
+    return surface_color(in, n, front, px);
 }
 
 // A fragment's color (its scene output) from its values, its shading normal n (toward
-// the viewer's side) and whether it is on the triangle's front; also the shading of
+// the viewer's side), whether it is on the triangle's front and its pixel distances from
+// the sides' lines (side_pixels; read with WIREFRAME); also the shading of
 // mesh_pixels.wgsl's resolve.
-fn surface_color(in: Varyings, n: vec3f, front: bool) -> vec4f {
+fn surface_color(in: Varyings, n: vec3f, front: bool, px: vec3f) -> vec4f {
     let f = frag_values(in);
     var color = base_color(in, f);
     if (!front) {
@@ -354,9 +366,8 @@ fn surface_color(in: Varyings, n: vec3f, front: bool) -> vec4f {
     }
     var rgb = light_surface(color.rgb, n);
     let width = u_structure.edge_width;
-    // fwidth needs uniform control flow: the branch depends on a uniform only.
     if (WIREFRAME && width > 0.0) {
-        let wire = wire_distance_coverage(wire_distance(in.tri, in.bary), width);
+        let wire = wire_distance_coverage(wire_distance(in.tri, px), width);
         let edge = light_surface(srgb_to_linear(u_structure.edge_color.rgb), n);
         rgb = mix(rgb, edge, wire);
     }
