@@ -107,6 +107,20 @@ def test_splatted_sphere_shades_as_its_draw(offscreen_128, monkeypatch, shading)
     _assert_splatted_picture(mesh, monkeypatch)
 
 
+@pytest.mark.parametrize("style", ["checker", "grid", "local_rad"])
+def test_a_splatted_parameterization_draws_its_lines_as_listed(offscreen_128, monkeypatch,
+                                                                style):
+    """A parameterization's checks, grid lines and rings take their widths from the UV's
+    screen rates, which the resolve works out from each triangle's corners."""
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_parameterization_quantity("uv", 2.0 * verts[:, :2], enabled=True,
+                                       viz_style=style)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    _assert_splatted_picture(mesh, monkeypatch)
+
+
 def test_splatted_pixels_meet_other_structures_in_depth(offscreen_128, monkeypatch):
     """A cloud half in front of the field and half behind it, and a second mesh through
     it: each pixel shows the nearest of them."""

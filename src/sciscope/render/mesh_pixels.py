@@ -17,8 +17,9 @@ triangles and the rest of the scene in the depth buffer. (1.3M-face sphere at 12
 The coverage test is watertight (each edge's function is evaluated from its lower vertex
 id, so two triangles sharing it agree); where the rasterizer's fill rule gives a center
 on an edge to one side, the nearer triangle takes it here, and a center within its
-1/256-pixel snapping of a mesh's outline may fall the other way. Only the vertex-rate draw
-(vertex values; no wireframe, isolines, picking or per-triangle values) is splatted. With
+1/256-pixel snapping of a mesh's outline may fall the other way. What the draw's fragments
+take from screen derivatives, the resolve works out from the triangle's corners (the
+wireframe's distances, a parameterization's rates); isolines and picking stay listed. With
 slice planes, only triangles that no plane may cut (a sliced-away nearest triangle would
 hide the one behind it): the cull lists the others, and the draw's fragments test them.
 """

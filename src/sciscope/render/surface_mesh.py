@@ -370,7 +370,6 @@ class SurfaceMeshRenderer(StructureRenderer):
         return choice and not self.is_transparent() and \
             len(self._cutting_planes(frame)) <= MAX_CULL_PLANES and \
             not constants.get("ISOLINES") and \
-            constants["QUANTITY_KIND"] != KIND_PARAM and \
             can_splat(self.device, frame.width, frame.height)
 
     def draw(self, pass_kind: str, rpass, frame) -> None:

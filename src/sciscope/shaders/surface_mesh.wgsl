@@ -252,7 +252,33 @@ struct FragValues {
     radius_width: f32,
 };
 
-fn frag_values(in: Varyings) -> FragValues {
+// What a fragment's shading takes from its screen-space neighborhood: each side's pixel
+// distance (side_pixels; read with WIREFRAME) and, for a parameterization, the UV's and
+// its length's rates (fwidth). The draw's fragments take them from derivatives
+// (screen_rates); mesh_pixels.wgsl's resolve works them out from its triangle's corners.
+struct ScreenRates {
+    side_px: vec3f,
+    uv_width: vec2f,
+    radius_width: f32,
+};
+
+fn screen_rates(in: Varyings) -> ScreenRates {
+    var rates: ScreenRates;
+    rates.side_px = vec3f(1e30);
+    rates.uv_width = vec2f(0.0);
+    rates.radius_width = 0.0;
+    // Derivatives need uniform control flow: these branches depend on uniforms only.
+    if (WIREFRAME && u_structure.edge_width > 0.0) {
+        rates.side_px = side_pixels(in.bary);
+    }
+    if (QUANTITY_KIND == 3u) {  // an override constant
+        rates.uv_width = fwidth(in.uv);
+        rates.radius_width = fwidth(length(in.uv));
+    }
+    return rates;
+}
+
+fn frag_values(in: Varyings, rates: ScreenRates) -> FragValues {
     var f: FragValues;
     f.value = in.value;
     f.missing = false;
@@ -262,12 +288,8 @@ fn frag_values(in: Varyings) -> FragValues {
         f.missing = s.y == 0.0;
     }
     f.value_width = fwidth(f.value);
-    f.uv_width = vec2f(0.0);
-    f.radius_width = 0.0;
-    if (QUANTITY_KIND == 3u) {  // uniform: an override constant
-        f.uv_width = fwidth(in.uv);
-        f.radius_width = fwidth(length(in.uv));
-    }
+    f.uv_width = rates.uv_width;
+    f.radius_width = rates.radius_width;
     return f;
 }
 
@@ -342,20 +364,14 @@ fn fs_main(raw: VertexOut, @builtin(front_facing) front: bool) -> @location(0) v
     } else if (!front) {
         n = -n;
     }
-    var px = vec3f(1e30);
-    // fwidth needs uniform control flow: the branch depends on a uniform only.
-    if (WIREFRAME && u_structure.edge_width > 0.0) {
-        px = side_pixels(in.bary);
-    }
-    return surface_color(in, n, front, px);
+    return surface_color(in, n, front, screen_rates(in));
 }
 
 // A fragment's color (its scene output) from its values, its shading normal n (toward
-// the viewer's side), whether it is on the triangle's front and its pixel distances from
-// the sides' lines (side_pixels; read with WIREFRAME); also the shading of
-// mesh_pixels.wgsl's resolve.
-fn surface_color(in: Varyings, n: vec3f, front: bool, px: vec3f) -> vec4f {
-    let f = frag_values(in);
+// the viewer's side), whether it is on the triangle's front and its screen rates; also
+// the shading of mesh_pixels.wgsl's resolve.
+fn surface_color(in: Varyings, n: vec3f, front: bool, rates: ScreenRates) -> vec4f {
+    let f = frag_values(in, rates);
     var color = base_color(in, f);
     if (!front) {
         if (BACK_POLICY == 1u) {
@@ -367,7 +383,7 @@ fn surface_color(in: Varyings, n: vec3f, front: bool, px: vec3f) -> vec4f {
     var rgb = light_surface(color.rgb, n);
     let width = u_structure.edge_width;
     if (WIREFRAME && width > 0.0) {
-        let wire = wire_distance_coverage(wire_distance(in.tri, px), width);
+        let wire = wire_distance_coverage(wire_distance(in.tri, rates.side_px), width);
         let edge = light_surface(srgb_to_linear(u_structure.edge_color.rgb), n);
         rgb = mix(rgb, edge, wire);
     }
