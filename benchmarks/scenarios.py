@@ -115,12 +115,16 @@ def frame_metrics(ps, settings: Settings,
     return metrics
 
 
-def run_points(ps, n: int, settings: Settings) -> dict[str, list[float]]:
-    """Register ``n`` points, time frames, then time position updates plus a frame."""
+def run_points(ps, n: int, settings: Settings,
+               render_mode: str = "sphere") -> dict[str, list[float]]:
+    """Register ``n`` points (drawn as ``render_mode``), time frames, then time position
+    updates plus a frame."""
     pts = random_points(n)
     moved = pts + 0.01 * random_points(n, seed=SEED + 1)
     t0 = time.perf_counter()
     cloud = ps.register_point_cloud("points", pts)
+    if render_mode != "sphere":
+        cloud.set_point_render_mode(render_mode)
     metrics = {"register": [time.perf_counter() - t0]}
     metrics.update(frame_metrics(ps, settings, metrics))
     targets = [pts, moved]
@@ -208,16 +212,22 @@ def tet_grid(cubes: int = TET_GRID_CUBES) -> tuple[np.ndarray, np.ndarray]:
 
 
 def run_surface(ps, verts: np.ndarray, faces: np.ndarray, settings: Settings,
-                transparency: float | None = None) -> dict[str, list[float]]:
+                transparency: float | None = None,
+                variant: Callable[[object, object, np.ndarray], None] | None = None
+                ) -> dict[str, list[float]]:
     """Register a mesh with its z coordinate as an enabled vertex scalar; time frames.
 
-    ``transparency``: 'pretty' (depth-peeled) transparency with this mesh transparency."""
+    ``transparency``: 'pretty' (depth-peeled) transparency with this mesh transparency;
+    ``variant``: called with the library, the mesh and ``verts`` after the registration
+    (timed with it), to show the mesh another way."""
     def register():
         mesh = ps.register_surface_mesh("mesh", verts, faces)
         mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
         if transparency is not None:
             ps.set_transparency_mode("pretty")
             mesh.set_transparency(transparency)
+        if variant is not None:
+            variant(ps, mesh, verts)
 
     metrics = {"register": [timed(register)]}
     metrics.update(frame_metrics(ps, settings, metrics))
@@ -241,6 +251,22 @@ def orbit(ps, verts: np.ndarray) -> Callable[[], object]:
         ps.screenshot_to_buffer(transparent_bg=False)
 
     return frame
+
+
+def sliced(ps, mesh, verts: np.ndarray) -> None:
+    """A scene slice plane as each library adds it (through the origin, normal +x, drawn):
+    the sphere cut in half."""
+    ps.add_scene_slice_plane()
+
+
+def wireframe(ps, mesh, verts: np.ndarray) -> None:
+    mesh.set_edge_width(1.0)
+
+
+def checker(ps, mesh, verts: np.ndarray) -> None:
+    """The vertices' x and y as a parameterization, shown as a checker (it replaces the
+    scalar)."""
+    mesh.add_parameterization_quantity("xy", verts[:, :2], enabled=True)
 
 
 def run_mesh(ps, settings: Settings) -> dict[str, list[float]]:
@@ -322,10 +348,14 @@ SCENARIOS: dict[str, Callable[..., dict[str, list[float]]]] = {
     "points_1e5": lambda ps, s: run_points(ps, 100_000, s),
     "points_1e6": lambda ps, s: run_points(ps, 1_000_000, s),
     "points_1e7": lambda ps, s: run_points(ps, 10_000_000, s),
+    "points_quads": lambda ps, s: run_points(ps, 100_000, s, render_mode="quad"),
     "mesh_327k": run_mesh,
     "mesh_1.3m": lambda ps, s: run_surface(ps, *icosphere(BIG_ICOSPHERE_SUBDIVISIONS), s),
     "mesh_5m": lambda ps, s: run_surface(ps, *wavy_grid(), s),
     "mesh_pretty": lambda ps, s: run_surface(ps, *icosphere(), s, transparency=0.5),
+    "mesh_sliced": lambda ps, s: run_surface(ps, *icosphere(), s, variant=sliced),
+    "mesh_wireframe": lambda ps, s: run_surface(ps, *icosphere(), s, variant=wireframe),
+    "mesh_checker": lambda ps, s: run_surface(ps, *icosphere(), s, variant=checker),
     "volume_mesh_280k": run_volume_mesh,
     "volume_grid_128": run_volume_grid,
     "curves_1e4": lambda ps, s: run_curves(ps, 10_000, s),
