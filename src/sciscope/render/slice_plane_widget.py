@@ -59,6 +59,8 @@ class SlicePlaneWidgets:
                 else:
                     renderer = CurveNetworkRenderer(
                         frame, _handle(nodes, edges, plane.get_color()))
+                    # Its tubes' pipelines start building beside the frame's other work.
+                    renderer.prefetch_pipelines(frame)
                 self._handles[name] = (key, renderer)
             renderer = self._handles[name][1]
             renderer.sync(frame)

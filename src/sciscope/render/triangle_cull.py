@@ -262,9 +262,13 @@ class TriangleCull:
             if not wait:  # for the list of the view that may hold still next frame
                 frame.after_submit.append(lambda: self._pipelines(True, soon=True))
             return False
-        pipelines = self._pipelines(repeated, soon=not wait, splat=splat, sliced=sliced)
-        if not wait and any(isinstance(p, Future) for p in pipelines):
-            return False  # drawn whole while a worker builds them
+        # Every stage's build starts on a worker before any is waited for: a frame that
+        # waits has them built side by side.
+        pipelines = self._pipelines(repeated, soon=True, splat=splat, sliced=sliced)
+        if any(isinstance(p, Future) for p in pipelines):
+            if not wait:
+                return False  # drawn whole while a worker builds them
+            pipelines = self._pipelines(repeated, splat=splat, sliced=sliced)
         # Only a frame that culls makes and fills the textures (a first frame that draws
         # whole spares lavapipe their allocation and packing).
         pack = self._bind(positions, indices, vertices, triangles,
