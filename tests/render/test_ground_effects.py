@@ -165,3 +165,32 @@ def test_reflection_keeps_back_face_culling(offscreen_128, policy):
         assert below.sum() == 0
     else:
         assert below.sum() > 20
+
+
+@pytest.mark.parametrize("mode", ["shadow_only", "tile_reflection"])
+def test_light_and_mirror_passes_cull_a_closed_mesh_hidden_side(offscreen_128, monkeypatch,
+                                                                mode):
+    """A closed sphere's shadow and reflection passes draw only the side their camera can
+    see, once the scene view's analysis knows its orientation: the same picture (but at
+    a silhouette pixel or two, which the rasterizer's fill rule gave a back face)."""
+    import trimesh
+
+    from sciscope.render import surface_mesh
+    from sciscope.render.engine import get_engine
+
+    monkeypatch.setattr(surface_mesh, "CULL_MIN_TRIANGLES", 0)  # analyze the small sphere
+    m = trimesh.creation.icosphere(subdivisions=3)
+    mesh = ps.register_surface_mesh("sphere", np.asarray(m.vertices) * 0.5 + [0, 0.8, 0],
+                                    np.asarray(m.faces))
+    ps.set_ground_plane_mode(mode)
+    ps.look_at((0.3, 1.6, 2.5), (0, 0.4, 0))
+    ps.screenshot_to_buffer()
+    r = next(x for x in get_engine().frame_graph.renderers.values() if x.structure is mesh)
+    culls = r.stats["hidden_side_culls"]
+    img = ps.screenshot_to_buffer()
+    assert r.stats["hidden_side_culls"] >= culls + 2  # the scene pass and the other one
+    monkeypatch.setattr(type(r), "_side_hidden_from", lambda self, frame, view, near: "none")
+    ref = ps.screenshot_to_buffer()
+    assert (ref[..., 3] > 0).sum() > 1000
+    diff = np.abs(img.astype(int) - ref.astype(int)).max(-1)
+    assert (diff > 3).sum() <= 2, (diff > 3).sum()

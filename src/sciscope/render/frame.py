@@ -76,6 +76,9 @@ class FrameContext:
     #: drawn from the scene camera (False: the ground's mirror and light passes), so
     #: renderers may skip what that camera cannot see
     main_view: bool = True
+    #: the (view matrix, near plane) of a pass drawn from another camera than the scene's
+    #: (the ground's mirror and light passes), for renderers that cull what it cannot see
+    other_view: tuple[np.ndarray, float] | None = None
     #: this frame's splatted structures (splat.py), or None (a pick frame)
     splats: Any = None
     #: the format of the scene pass's color target: the HDR target, or the 8-bit sRGB

@@ -159,7 +159,8 @@ class GroundEffects:
                                         frame.length_scale,
                                         cam.projection_mode == "orthographic", slice_count)
             color, depth = self._reflection_targets(frame.width, frame.height)
-            self._draw(encoder, frame, opaque, "mirror", data, color, depth)
+            near = cam.clip_planes(frame.length_scale)[0]
+            self._draw(encoder, frame, opaque, "mirror", data, color, depth, (view, near))
             refl_color = color
         elif mode == "shadow_only":
             view, proj = light_matrices(scene, drawn_bounds(frame, opaque))
@@ -168,7 +169,9 @@ class GroundEffects:
             data = camera_uniform_bytes(scene, view, proj, s, s, frame.length_scale, True,
                                         slice_count)
             color, depth = self._shadow_targets()
-            self._draw(encoder, frame, opaque, "light", data, color, depth, size=(s, s))
+            near = proj[2, 3] / proj[2, 2]  # depth 0 (light_matrices' orthographic z map)
+            self._draw(encoder, frame, opaque, "light", data, color, depth, (view, near),
+                       size=(s, s))
             shadow_depth = depth
         key = (id(refl_color), id(shadow_depth))
         if key != self._bind_key:
@@ -178,14 +181,15 @@ class GroundEffects:
             ])
             self._bind_key = key
 
-    def _draw(self, encoder, frame, opaque, name, data, color, depth, size=None) -> None:
+    def _draw(self, encoder, frame, opaque, name, data, color, depth, view,
+              size=None) -> None:
         self.device.queue.write_buffer(self.uniforms[name], 0, data)
         width, height = size if size is not None else (frame.width, frame.height)
         from .frame import HDR_FORMAT
 
         sub = dataclasses.replace(frame, camera_bind_group=self.bind_groups[name],
                                   width=width, height=height, main_view=False,
-                                  color_format=HDR_FORMAT)
+                                  other_view=view, color_format=HDR_FORMAT)
         rpass = begin_cleared_pass(encoder, color, depth)
         for r in opaque:
             r.draw_with_drawers("opaque", rpass, sub)

@@ -290,7 +290,25 @@ class SurfaceMeshRenderer(StructureRenderer):
             cull = self._hidden_side(frame)
             self.stats["hidden_side_culls"] += cull != "none"
             return cull
+        if pass_kind == "opaque" and frame.other_view is not None:
+            return self._side_hidden_from(frame, *frame.other_view)
         return "none"
+
+    def _side_hidden_from(self, frame, view: np.ndarray, near: float) -> str:
+        """The side another camera's pass (the ground's mirror and light) may cull: the
+        one the scene view's analysis found for the mesh's present shape, where the mesh
+        lies wholly in front of that camera ('none' until the analysis is in)."""
+        shape = self._shape_key
+        mesh: SurfaceMesh = self.structure
+        if self._never_side_culled(frame) or shape is None or \
+                shape[0] != (mesh.data_version, mesh.options.transform.tobytes()):
+            return "none"
+        _, sign, (low, high) = shape
+        if sign == 0 or not box_in_front(low, high, view, near):
+            return "none"
+        side = "back" if sign > 0 else "front"
+        self.stats["hidden_side_culls"] += 1
+        return side
 
     def encode_compute(self, encoder, frame) -> None:
         """Before the scene pass: a big mesh culls its triangles that cover no pixel center
