@@ -40,9 +40,19 @@ def _listed_picture(monkeypatch):
         return ps.screenshot_to_buffer()
 
 
-def _assert_splatted_picture(mesh, monkeypatch, min_splatted: float = 0.5):
+def _whole_picture(monkeypatch):
+    """The frame drawn from every triangle, neither culled nor splatted."""
+    with monkeypatch.context() as m:
+        m.setattr(triangle_cull, "SPLAT_PIXELS", False)
+        for name in SIZE_THRESHOLDS:
+            m.setattr(triangle_cull, name, 10**12)
+        return ps.screenshot_to_buffer()
+
+
+def _assert_splatted_picture(mesh, monkeypatch, min_splatted: float = 0.5, reference=None):
     """This frame splats (most of) the mesh's kept triangles and draws the listed draw's
-    picture: channels within 3 of it but at a few pixels where a center lies on an edge."""
+    picture (or ``reference()``'s): channels within 3 of it but at a few pixels where a
+    center lies on an edge. Returns the picture and the triangles left listed."""
     r = _renderer(mesh)
     resolves = r.stats["pixel_resolves"]
     img = ps.screenshot_to_buffer()
@@ -50,15 +60,18 @@ def _assert_splatted_picture(mesh, monkeypatch, min_splatted: float = 0.5):
     cull = r._triangle_cull
     left = cull.kept_triangles()
     hits = np.frombuffer(get_engine().device.queue.read_buffer(cull.hits), np.uint64)
-    ref = _listed_picture(monkeypatch)
-    listed = cull.kept_triangles()
-    assert left < (1.0 - min_splatted) * listed, (left, listed)
+    if reference is None:
+        ref = _listed_picture(monkeypatch)
+        listed = cull.kept_triangles()
+        assert left < (1.0 - min_splatted) * listed, (left, listed)
+    else:
+        ref = reference()
     covered = int((ref[..., 3] > 0).sum())
     assert covered > 2000
     assert (hits != 0).sum() > 0.3 * covered
     diff = np.abs(img.astype(int) - ref.astype(int)).max(-1)
     assert (diff > 3).sum() <= max(2, covered // 500), (diff > 3).sum()
-    return img
+    return img, left
 
 
 @pytest.mark.parametrize("view", ["whole", "orthographic", "transformed", "from_below"])
@@ -80,7 +93,7 @@ def test_splatted_height_field_is_the_listed_picture(offscreen_128, monkeypatch,
         mesh.set_back_face_color((0.9, 0.1, 0.1))
         ps.look_at((0.3, -2.0, -2.2), (0, 0, 0))
     ps.screenshot_to_buffer()
-    img = _assert_splatted_picture(mesh, monkeypatch)
+    img, _ = _assert_splatted_picture(mesh, monkeypatch)
     if view == "from_below":
         shown = img[img[..., 3] > 0]
         assert (shown[:, 0].astype(int) - shown[:, 2] > 60).mean() > 0.8  # the red back
@@ -226,24 +239,9 @@ def test_a_sliced_mesh_splats_what_no_plane_may_cut(offscreen_256, monkeypatch, 
     if cut == "ignored":
         mesh.set_ignore_slice_plane(plane, True)
     ps.screenshot_to_buffer()
-    r = _renderer(mesh)
-    resolves = r.stats["pixel_resolves"]
-    img = ps.screenshot_to_buffer()
-    assert r.stats["pixel_resolves"] == resolves + 1
-    cull = r._triangle_cull
-    listed = cull.kept_triangles()
-    hits = np.frombuffer(get_engine().device.queue.read_buffer(cull.hits), np.uint64)
-    with monkeypatch.context() as whole:
-        whole.setattr(triangle_cull, "SPLAT_PIXELS", False)
-        for name in SIZE_THRESHOLDS:
-            whole.setattr(triangle_cull, name, 10**12)
-        ref = ps.screenshot_to_buffer()
-    covered = int((ref[..., 3] > 0).sum())
-    assert covered > 2000
-    assert (hits != 0).sum() > 0.3 * covered
-    assert listed < 0.2 * mesh.n_faces(), listed
-    diff = np.abs(img.astype(int) - ref.astype(int)).max(-1)
-    assert (diff > 3).sum() <= max(2, covered // 500), (diff > 3).sum()
+    _, left = _assert_splatted_picture(mesh, monkeypatch,
+                                       reference=lambda: _whole_picture(monkeypatch))
+    assert left < 0.2 * mesh.n_faces(), left
 
 
 def test_screen_rect_holds_the_box_image(offscreen_128):

@@ -97,16 +97,21 @@ fn fs_pixels(@builtin(position) frag: vec4f) -> PixelOut {
     // normal over the doubled area. The wireframe's distances are each weight over its
     // gradient's L1 length (the rasterizer's fwidth of the barycentrics); the UV's rates
     // its corners' UVs through the gradients.
-    let ga = vec2f(b.y - c.y, c.x - b.x) / area;
-    let gb = vec2f(c.y - a.y, a.x - c.x) / area;
-    let gc = vec2f(a.y - b.y, b.x - a.x) / area;
     var rates: ScreenRates;
-    rates.side_px = w / max(vec3f(l1(ga), l1(gb), l1(gc)), vec3f(1e-6));
-    let uv_dx = c0.uv * ga.x + c1.uv * gb.x + c2.uv * gc.x;
-    let uv_dy = c0.uv * ga.y + c1.uv * gb.y + c2.uv * gc.y;
-    rates.uv_width = abs(uv_dx) + abs(uv_dy);
-    rates.radius_width = (abs(dot(in.uv, uv_dx)) + abs(dot(in.uv, uv_dy))) /
-        max(length(in.uv), 1e-20);
+    rates.side_px = vec3f(1e30);
+    rates.uv_width = vec2f(0.0);
+    rates.radius_width = 0.0;
+    if (WIREFRAME || QUANTITY_KIND == 3u) {  // override constants: compiled out otherwise
+        let ga = vec2f(b.y - c.y, c.x - b.x) / area;
+        let gb = vec2f(c.y - a.y, a.x - c.x) / area;
+        let gc = vec2f(a.y - b.y, b.x - a.x) / area;
+        rates.side_px = w / max(vec3f(l1(ga), l1(gb), l1(gc)), vec3f(1e-6));
+        let uv_dx = c0.uv * ga.x + c1.uv * gb.x + c2.uv * gc.x;
+        let uv_dy = c0.uv * ga.y + c1.uv * gb.y + c2.uv * gc.y;
+        rates.uv_width = abs(uv_dx) + abs(uv_dy);
+        rates.radius_width = (abs(dot(in.uv, uv_dx)) + abs(dot(in.uv, uv_dy))) /
+            max(length(in.uv), 1e-20);
+    }
     var out: PixelOut;
     out.color = surface_color(in, n, front, rates);
     out.depth = 1.0 - bitcast<f32>(hit.y);
