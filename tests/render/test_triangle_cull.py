@@ -304,3 +304,24 @@ def test_a_slice_plane_leaves_out_the_triangles_it_cuts_whole(offscreen_128, mon
     ps.screenshot_to_buffer()
     assert _assert_culled_picture(mesh, monkeypatch, most_culled=False) == unsliced
 
+
+
+def test_a_transformed_mesh_is_culled_by_its_planes_in_world_space(offscreen_128,
+                                                                    monkeypatch):
+    """The planes reach the cull in the mesh's model space (rotated, scaled, moved), their
+    distances still the world's: the whole sliced draw's picture, from fewer triangles."""
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    mesh.set_transform(np.array([[0.0, -1.5, 0.0, 0.3], [1.5, 0.0, 0.0, 0.0],
+                                 [0.0, 0.0, 1.5, 0.0], [0.0, 0.0, 0.0, 1.0]]))
+    ps.look_at((0.0, -3.0, 3.0), (0.3, 0, 0))
+    ps.screenshot_to_buffer()
+    unsliced = _renderer(mesh)._triangle_cull.kept_triangles()
+    plane = ps.add_scene_slice_plane()
+    plane.set_draw_plane(False)
+    plane.set_draw_widget(False)
+    plane.set_pose((0.6, 0.2, 0.0), (1.0, 0.5, 0.0))
+    ps.screenshot_to_buffer()
+    kept = _assert_culled_picture(mesh, monkeypatch, most_culled=False)
+    assert kept < 0.6 * unsliced, (kept, unsliced)
