@@ -325,3 +325,24 @@ def test_a_transformed_mesh_is_culled_by_its_planes_in_world_space(offscreen_128
     ps.screenshot_to_buffer()
     kept = _assert_culled_picture(mesh, monkeypatch, most_culled=False)
     assert kept < 0.6 * unsliced, (kept, unsliced)
+
+
+def test_planes_a_mesh_ignores_leave_its_triangles_to_the_others(offscreen_128, monkeypatch):
+    """Of two planes, the one the mesh ignores culls none of its triangles; the other culls
+    as it alone would: the whole sliced draw's picture."""
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    planes = [ps.add_scene_slice_plane() for _ in range(2)]
+    for plane in planes:
+        plane.set_draw_plane(False)
+        plane.set_draw_widget(False)
+    planes[0].set_pose((0.3, 0.0, 0.0), (1.0, 0.0, 0.0))  # ignored: would keep x > 0.3
+    planes[1].set_pose((0.0, -0.2, 0.0), (0.0, -1.0, 0.0))  # keeps y < -0.2
+    mesh.set_ignore_slice_plane(planes[0], True)
+    ps.screenshot_to_buffer()
+    both = _assert_culled_picture(mesh, monkeypatch, most_culled=False)
+    planes[0].set_active(False)
+    ps.screenshot_to_buffer()
+    assert _assert_culled_picture(mesh, monkeypatch, most_culled=False) == both
