@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+import textwrap
+
 import numpy as np
 import pytest
 
@@ -162,3 +166,28 @@ def test_remove_volume_grid():
     _grid()
     ps.remove_volume_grid("g")
     assert not ps.has_volume_grid("g")
+
+
+def test_enabling_an_isosurface_imports_libigl_in_the_background():
+    """libigl's import (scipy.sparse with it) starts on a thread when an isosurface is
+    turned on, so that the first isosurface need not wait for all of it; once a process."""
+    code = textwrap.dedent("""
+        import sys
+        import numpy as np
+        import sciscope as ps
+        from sciscope.structures import volume_grid
+
+        grid = ps.register_volume_grid("g", (8, 8, 8), (-1, -1, -1), (1, 1, 1))
+        q = grid.add_scalar_quantity("v", np.linspace(0, 1, 512), defined_on="nodes")
+        before = "igl" in sys.modules
+        q.set_isosurface_viz_enabled(True)
+        thread = volume_grid.import_marching_cubes_soon()
+        thread.join(60)
+        q.set_isosurface_viz_enabled(True)
+        print("IGL", before, "igl" in sys.modules, thread.name,
+              volume_grid.import_marching_cubes_soon() is thread)
+    """)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "IGL False True sciscope-igl-import True" in out.stdout, out.stdout

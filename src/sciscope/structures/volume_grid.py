@@ -8,6 +8,7 @@ are accepted too (a sciscope extension).
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -69,6 +70,8 @@ class VolumeGridScalarQuantity(ScalarQuantity):
     def set_isosurface_viz_enabled(self, val: bool) -> None:
         self._node_only("set_isosurface_viz_enabled")
         self.isosurface_viz_enabled = check_bool("val", val)
+        if self.isosurface_viz_enabled:
+            import_marching_cubes_soon()
         self._touch()
 
     def get_isosurface_viz_enabled(self) -> bool:
@@ -127,6 +130,27 @@ class VolumeGridScalarQuantity(ScalarQuantity):
 
     def register_isosurface_as_mesh_with_name(self, mesh_name: str):
         return self.register_isosurface_as_mesh(mesh_name)
+
+
+_igl_import: list[threading.Thread] = []  # the one background import, once started
+
+
+def import_marching_cubes_soon() -> threading.Thread:
+    """Start importing libigl on a thread, once a process: its import (scipy.sparse among
+    it) is ~230 ms of a small CPU's first isosurface, which it can take while the script
+    goes on (a window opening, other data loading). A failure is left for the frame's own
+    import to report."""
+    if not _igl_import:
+        def load() -> None:
+            try:
+                import igl  # noqa: F401
+            except Exception:  # (reported by _marching_cubes' import)
+                pass
+
+        thread = threading.Thread(target=load, name="sciscope-igl-import", daemon=True)
+        _igl_import.append(thread)
+        thread.start()
+    return _igl_import[0]
 
 
 def _marching_cubes(grid: VolumeGrid, values: np.ndarray,
