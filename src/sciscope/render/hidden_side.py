@@ -70,7 +70,7 @@ def vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
     process's first search of the 327k-face sphere takes 28-41 ms (56-69 with whole-mesh
     temporaries; scipy's breadth-first search, with scipy imported, 40-55)."""
     t = np.asarray(triangles)
-    dtype = np.int32 if n_vertices < 2**31 else np.int64
+    dtype = _label_dtype(n_vertices)
     root = np.arange(n_vertices, dtype=dtype)
     spare = np.empty_like(root)
     corners = [np.ascontiguousarray(t[:, c], dtype) for c in range(3)]
@@ -100,6 +100,11 @@ def vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
     return root
 
 
+def _label_dtype(n_vertices: int) -> type:
+    """The integer type of the piece labels of ``n_vertices`` vertices."""
+    return np.int32 if n_vertices < 2**31 else np.int64
+
+
 #: meshes from this many triangles note in the user cache (sciscope/_cache.py), under the
 #: digest of their triangles, whether they are one piece: hashing a 327k-face sphere's
 #: triangles takes ~3 ms, its search 16-50 (a first frame's share of two busy cores)
@@ -127,7 +132,7 @@ def known_vertex_pieces(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
     if found:
         return found[0]
     if one_piece.shape == (1,) and one_piece[0] == 1:
-        return np.zeros(n_vertices, np.int32 if n_vertices < 2**31 else np.int64)
+        return np.zeros(n_vertices, _label_dtype(n_vertices))
     return vertex_pieces(t, n_vertices)
 
 

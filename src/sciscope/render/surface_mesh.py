@@ -299,16 +299,25 @@ class SurfaceMeshRenderer(StructureRenderer):
         one the scene view's analysis found for the mesh's present shape, where the mesh
         lies wholly in front of that camera ('none' until the analysis is in)."""
         shape = self._shape_key
-        mesh: SurfaceMesh = self.structure
-        if self._never_side_culled(frame) or shape is None or \
-                shape[0] != (mesh.data_version, mesh.options.transform.tobytes()):
+        if self._never_side_culled(frame) or shape is None or shape[0] != self._shape_now():
             return "none"
-        _, sign, (low, high) = shape
+        side = self._side_seen_from(view, near)
+        self.stats["hidden_side_culls"] += side != "none"
+        return side
+
+    def _shape_now(self) -> tuple:
+        """What the hidden side's analysis depends on besides the topology."""
+        mesh: SurfaceMesh = self.structure
+        return mesh.data_version, mesh.options.transform.tobytes()
+
+    def _side_seen_from(self, view: np.ndarray, near: float) -> str:
+        """The side the analyzed shape (``_shape_key``) hides from a camera with this view
+        matrix and near plane: 'back' or 'front', or 'none' where it lies partly behind
+        the near plane or encloses no clear volume."""
+        _, sign, (low, high) = self._shape_key
         if sign == 0 or not box_in_front(low, high, view, near):
             return "none"
-        side = "back" if sign > 0 else "front"
-        self.stats["hidden_side_culls"] += 1
-        return side
+        return "back" if sign > 0 else "front"
 
     def encode_compute(self, encoder, frame) -> None:
         """Before the scene pass: a big mesh culls its triangles that cover no pixel center
@@ -320,7 +329,8 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants = self.draw_constants("opaque", frame)
         indexed = self._vertex_rate("opaque", constants)
         cull = self._cull_mode("opaque", frame)
-        splat = self._splats_pixels(frame, constants)
+        planes = self._cutting_planes(frame)
+        splat = self._splats_pixels(frame, constants, planes)
         # Under the sizes culled for every view, only the views in which it is dense: its
         # screen box decides (False where this frame does not need it).
         rect = screen_rect(frame, *self.structure.bounding_box()) if splat and \
@@ -334,7 +344,6 @@ class SurfaceMeshRenderer(StructureRenderer):
             self._ensure_topology()
         if self._triangle_cull is None:
             self._triangle_cull = TriangleCull(self.device, self.shared, self.structure.name)
-        planes = self._cutting_planes(frame)
         if splat:
             if self._pixels is None:
                 self._pixels = MeshPixels(self)
@@ -376,17 +385,18 @@ class SurfaceMeshRenderer(StructureRenderer):
         mask = self.slice_ignore_mask(frame)
         return [p for i, p in enumerate(planes) if not (mask >> i) & 1]
 
-    def _splats_pixels(self, frame, constants: dict) -> bool:
+    def _splats_pixels(self, frame, constants: dict, planes: list) -> bool:
         """Whether this frame's cull splats the small triangles (mesh_pixels.py): on CPU
         rasterizers (on GPUs from GPU_SPLAT_MIN_TRIANGLES), for opaque meshes without
         isolines (whose widths are screen derivatives) cut by no more slice planes than
-        the cull tests (it lists the triangles they may cut)."""
+        the cull tests (it lists the triangles they may cut; ``planes``:
+        :meth:`_cutting_planes`)."""
         choice = triangle_cull.SPLAT_PIXELS
         if choice is None:
             choice = not on_a_gpu(None) or \
                 self.n_triangles() >= triangle_cull.GPU_SPLAT_MIN_TRIANGLES
         return choice and not self.is_transparent() and \
-            len(self._cutting_planes(frame)) <= MAX_CULL_PLANES and \
+            len(planes) <= MAX_CULL_PLANES and \
             not constants.get("ISOLINES") and \
             can_splat(self.device, frame.width, frame.height)
 
@@ -449,7 +459,6 @@ class SurfaceMeshRenderer(StructureRenderer):
     def _hidden_side(self, frame) -> str:
         """'back' ('front' for an inside-out mesh) when the scene view cannot show that side
         of this mesh (see hidden_side.py), else 'none'."""
-        mesh: SurfaceMesh = self.structure
         src = self._index_source
         if self._never_side_culled(frame):
             return "none"
@@ -461,20 +470,17 @@ class SurfaceMeshRenderer(StructureRenderer):
                 # orientation checks (~0.2 s for a million triangles) wait for the next
                 # one, so the first picture is not held up by them.
                 return "none"
-        m = mesh.options.transform
-        key = (mesh.data_version, m.tobytes())
+        key = self._shape_now()
         if self._shape_key is None or self._shape_key[0] != key:
             if background:
                 if not self._side_from_worker(key):
                     return "none"
             else:
                 self._find_side(key, frame)
-        _, sign, (low, high) = self._shape_key
         cam = frame.scene.camera
-        near = cam.clip_planes(frame.length_scale)[0]
-        if sign == 0 or not box_in_front(low, high, cam.view, near):
-            return "none"
-        side = "back" if sign > 0 else "front"
+        side = self._side_seen_from(cam.view, cam.clip_planes(frame.length_scale)[0])
+        if side == "none":
+            return side
         if background and self._side_pipeline_ready != side:
             if isinstance(self._start_pipeline("opaque", frame, side), Future):
                 return "none"  # drawn whole until its culling pipeline is built

@@ -81,8 +81,8 @@ INITIAL_ARGS = np.array([0, 1, 0, 0, 0, 0, 0, 0], np.uint32)
 #: the vertex stage projects in its own order of float operations
 MARGIN = 1.0 / 128.0
 CULL_SIGNS = {"none": 0, "back": 1, "front": -1}
-#: slice planes the cull tests (triangle_cull.wgsl SLICE_CULL): a mesh cut by more is
-#: culled without them, its triangles then never splatted
+#: slice planes the cull tests (triangle_cull.wgsl SLICE_CULL; its uniform's mat4x4f holds
+#: one a column): a mesh cut by more is culled without them, its triangles never splatted
 MAX_CULL_PLANES = 4
 #: the world distance from a slice plane within which a vertex's side is unsure, per unit
 #: of the scene's length scale (the draw's fragments test interpolated positions)
@@ -241,7 +241,7 @@ class TriangleCull:
         if sliced:
             u["slice_count"] = len(slice_planes)
             u["slice_margin"] = SLICE_MARGIN * frame.length_scale
-            planes = np.zeros((4, 4), np.float32)
+            planes = np.zeros((MAX_CULL_PLANES, 4), np.float32)
             planes[:len(slice_planes)] = slice_planes
             u["slice_planes"] = planes  # a row each: the mat4x4f's columns
         key = (u.tobytes(), data_version, indices, splat)
