@@ -335,6 +335,8 @@ class FrameGraph:
             self.peel.prefetch()
             if draw_ground:
                 self.ground.prefetch(scene, frame.color_format, peel=True)
+        elif self.peel.splats.active:  # (their buffers are kept while frames peel)
+            self.peel.splats.release()
 
         encoder = self.device.create_command_encoder(label="frame")
         self.gpu_timer.begin(encoder)

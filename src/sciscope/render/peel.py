@@ -18,6 +18,10 @@ unknown), each later one as many as the counts allow, until a pass finds nothing
 The picture is the one all passes give, for a fraction of the passes (a closed mesh over
 the ground: 3 of 8), on the first frame too.
 
+Big point clouds are splatted in each layer (render/splat.py): before the layer's pass, a
+compute pass keeps each pixel's nearest sphere behind the last layer and counts the
+spheres behind it there, as the peeling test counts fragments.
+
 A frame that is read back waits for the GPU anyway, so it does not stop between chunks:
 it draws the layers the previous frame found in one go and its counts are looked at with
 its pixels (:meth:`PeelPass.confirm`); where they show more layers behind the last one,
@@ -39,6 +43,7 @@ from . import pipeline_builds
 from .device import on_a_gpu
 from .resources import BU, SS, TU
 from .shader import shader_module
+from .splat import Splats
 
 #: None: on a GPU each layer goes in a submit of its own, so that the GPU draws the layers
 #: before it while it is recorded (a 'pretty' 327k-face sphere at 1080p, an H200 host:
@@ -70,6 +75,8 @@ class PeelPass:
              "texture": {"sample_type": "unfilterable-float", "view_dimension": "2d"}},
         ])
         self._pipelines: dict[str, wgpu.GPURenderPipeline] = {}
+        #: the layers' splatted structures (big point clouds), apart from the opaque ones
+        self.splats = Splats(device, shared)
         self._size: tuple[int, int] | None = None
         self.passes_drawn = 0  # of the last frame (for tests)
         #: non-empty layers the last frame found (None: unknown)
@@ -223,7 +230,10 @@ class PeelPass:
             {"texture": scene_depth, "mip_level": 0, "origin": (0, 0, 0)},
             {"texture": self.depths[write], "mip_level": 0, "origin": (0, 0, 0)},
             (frame.width, frame.height, 1))
-        sub = dataclasses.replace(frame, camera_bind_group=self.camera_groups[read], peel=True)
+        sub = dataclasses.replace(frame, camera_bind_group=self.camera_groups[read], peel=True,
+                                  splats=None if frame.splats is None else self.splats)
+        if sub.splats is not None:  # (reads the counts cleared above)
+            self.splats.encode(encoder, sub, renderers)
         rpass = encoder.begin_render_pass(
             color_attachments=[{"view": self.layer_view, "load_op": "clear",
                                 "store_op": "store", "clear_value": (0, 0, 0, 0)}],

@@ -144,12 +144,16 @@ class PointCloudRenderer(StructureRenderer):
         return element, {"index": element}
 
     splat_shader = "point_splat.wgsl"
+    #: its resolve writes the depths of the splat's hits (splat_ray_point), so that the
+    #: layers of 'pretty' transparency can be splatted too
+    peel_splat = True
 
     def splat_elements(self) -> int:
         return self.structure.n_points()
 
     def can_splat(self, frame) -> bool:
-        """Whether this (opaque) cloud may be splatted in the scene pass (render/splat.py)."""
+        """Whether this cloud may be splatted in the scene pass or a peeling layer
+        (render/splat.py)."""
         pc: PointCloud = self.structure
         return splat.splat_wanted(pc.n_points()) and not self.chunks
 

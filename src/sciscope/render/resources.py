@@ -362,9 +362,11 @@ class SharedResources:
             label="camera", entries=[uniform_entry(0, CAMERA, ALL_STAGES),
                                      storage_entry(1, ALL_STAGES),
                                      # 2: previous peel layer's depth, 3: its
-                                     # fragment counts (render/peel.py)
-                                     texture_entry(2, sample_type="depth"),
-                                     {"binding": 3, "visibility": SS.FRAGMENT,
+                                     # fragment counts (render/peel.py; the splat
+                                     # passes of a peeled layer read them too)
+                                     texture_entry(2, sample_type="depth",
+                                                   visibility=ALL_STAGES),
+                                     {"binding": 3, "visibility": SS.FRAGMENT | SS.COMPUTE,
                                       "buffer": {"type": "storage"}}],
         )
         # Bound as binding 2 of camera bind groups that do not peel.

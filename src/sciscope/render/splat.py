@@ -18,6 +18,10 @@ other elements skip their pixels where every tile they cover already holds neare
 Elements with a footprint wider than :data:`MAX_SIDE` pixels, or crossing the near plane,
 are listed by the first pass and rasterized from an indirect draw.
 
+Transparent point clouds are splatted in each layer of 'pretty' transparency (by the
+peeling pass's own :class:`Splats`, render/peel.py): a pixel keeps its nearest hit behind
+the last layer, and every hit behind it is counted as the layer's fragments are.
+
 A renderer (or a self-drawing quantity's drawer) takes part through ``splat_shader`` (its
 entry shader), ``splat_elements()``, ``can_splat(frame)``, ``splat_constants(frame)``,
 ``scene_constants(frame)`` (the constants its scene-pass draws pass to :meth:`Splats.draw`)
@@ -59,9 +63,10 @@ CPU_SPLAT_MIN_ELEMENTS = 8_000
 #: the widest footprint, in pixels, an element is splatted with
 MAX_SIDE = 32
 #: storage buffers one stage of a splat pipeline may see (a tube network's compute stage:
-#: the camera's slice planes, 5 curve buffers, 4 splat buffers); devices with fewer
+#: the camera's slice planes and peel counts, 5 curve buffers, 4 splat buffers); devices
+#: with fewer
 #: ('max-storage-buffers-per-shader-stage', 8 in WebGPU's defaults) rasterize everything
-SPLAT_STORAGE_BUFFERS = 10
+SPLAT_STORAGE_BUFFERS = 11
 #: the device features of the one-pass splat, whose hits are 64-bit words
 PACKED_FEATURES = frozenset({"shader-int64", "shader-int64-atomic-all-ops"})
 #: whether the one-pass splat is used where the device can (tests turn it off)
@@ -97,10 +102,11 @@ def _rw_storage(binding: int) -> dict:
 
 
 def splatted(renderer, pass_kind: str, frame) -> bool:
-    """Whether ``renderer``'s draw for ``pass_kind`` is this frame's splat (opaque, scene
-    view, chosen by :meth:`Splats.encode`); its ``draw`` then calls ``frame.splats.draw``."""
-    return pass_kind == "opaque" and frame.splats is not None and \
-        frame.splats.draws(renderer, frame)
+    """Whether ``renderer``'s draw for ``pass_kind`` is this frame's splat (opaque, or a
+    peeling layer's; scene view; chosen by :meth:`Splats.encode`); its ``draw`` then
+    calls ``frame.splats.draw``."""
+    return pass_kind == ("transparent" if frame.peel else "opaque") and \
+        frame.splats is not None and frame.splats.draws(renderer, frame)
 
 
 def splat_wanted(elements: int) -> bool:
@@ -251,7 +257,11 @@ class Splats:
         return tuple(np.frombuffer(read(b), np.uint32) for b in self.targets)
 
     def encode(self, encoder: wgpu.GPUCommandEncoder, frame, opaque: list) -> None:
-        """Splat this frame's eligible renderers of ``opaque``; before the scene pass."""
+        """Splat this frame's eligible renderers of ``opaque``; before the scene pass. In
+        a depth-peeling layer's context (``frame.peel``), ``opaque`` are the transparent
+        renderers, splatted before the layer's pass: each pixel keeps its nearest hit
+        behind the last layer, and every such hit is counted as the layer's fragments
+        are (snippets/peel.wgsl)."""
         pixels = frame.width * frame.height
         if not self._frame_fits(frame):
             opaque = []
@@ -269,7 +279,8 @@ class Splats:
         # Dense enough: every TILE_STRIDE-th element first, each tile's smallest held key,
         # then the other elements, tested against the tiles (snippets/splat.wgsl).
         counts = [r.splat_elements() for r in chosen]
-        tiled = TILE_TEST and sum(counts) >= TILE_MIN_DENSITY * pixels
+        # (Not in a peeling layer: an element the tiles hide would go uncounted.)
+        tiled = TILE_TEST and not frame.peel and sum(counts) >= TILE_MIN_DENSITY * pixels
         depth_phases = (TILE_SAMPLE, TILE_REST) if tiled else (TILE_ALL,)
         # The id pass (without 64-bit hits) takes every element.
         phases = depth_phases if packed or not tiled else (*depth_phases, TILE_ALL)
@@ -326,6 +337,8 @@ class Splats:
     def _fits(self, r, frame) -> bool:
         """Whether renderer or drawer ``r`` is splatted in ``frame`` (its listed elements fit
         one binding)."""
+        if frame.peel and not getattr(r, "peel_splat", False):
+            return False
         return bool(getattr(r, "can_splat", None)) and r.can_splat(frame) and \
             4 * r.splat_elements() <= storage_binding_limit(self.device)
 
@@ -336,7 +349,8 @@ class Splats:
         if not self._frame_fits(frame) or not self._fits(r, frame):
             return
         pixels = frame.width * frame.height
-        tiled = TILE_TEST and r.splat_elements() >= TILE_MIN_DENSITY * pixels
+        tiled = TILE_TEST and not frame.peel and \
+            r.splat_elements() >= TILE_MIN_DENSITY * pixels
         self._start_pipelines(r, frame, tiled, self._packs(pixels))
 
     def _start_pipelines(self, r, frame, tiled: bool, packed: bool) -> None:
@@ -375,7 +389,9 @@ class Splats:
         """The listed elements' and the resolve's pipelines (Futures of them if ``soon``)."""
         layouts = self._layouts(renderer)
         constants = {**constants, **renderer.splat_constants(frame)}
-        return [build_pipeline(frame, self._shader(renderer, packed), layouts, constants, False,
+        # (transparent in a peeling layer: build_pipeline makes it the layer's)
+        return [build_pipeline(frame, self._shader(renderer, packed), layouts, constants,
+                               frame.peel,
                                vertex_input=vertex_input, fragment_entry=fragment, soon=soon)
                 for vertex_input, fragment in ((LISTED, "fs_main"), (RESOLVE, "fs_resolve"))]
 
@@ -407,6 +423,8 @@ class Splats:
                           packed: bool | None = None) -> wgpu.GPUComputePipeline:
         constants = {**renderer.splat_constants(frame),
                      "SPLAT_ID_TILES": tiled and stage == "cs_id"}
+        if frame.peel:
+            constants["PEEL"] = True
         layouts = self._layouts(renderer, compute=True, packed=packed)
         shader = self._shader(renderer, packed)
         key = (shader, stage, tuple(id(g) for g in layouts), tuple(sorted(constants.items())))
@@ -423,6 +441,8 @@ class Splats:
         return self.shared.pipeline(key, build, soon)
 
     def release(self) -> None:
+        """Free every structure's splat buffers (none is splatted until the next encode)."""
         for _, state in self._structures.values():
             state.release()
         self._structures = {}
+        self.active = set()

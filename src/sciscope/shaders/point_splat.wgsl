@@ -38,7 +38,7 @@ fn quad_footprint(c: vec3f, r: f32, cut: bool) -> Footprint {
 
 // Where ray xy meets a QUAD_MODE point's plane (view space).
 fn quad_ray_hit(xy: vec2f, c: vec3f) -> vec3f {
-    return select(-c.z * vec3f(xy, -1.0), vec3f(xy, c.z), SPLAT_ORTHO);
+    return splat_ray_point(xy, -c.z);
 }
 
 fn splat_front(fp: Footprint, xy: vec2f) -> f32 {

@@ -17,17 +17,28 @@ fn peel_discard(frag_xy: vec2f, depth: f32) {
     if (PEEL) {
         let last = vec2i(textureDimensions(t_peel_depth)) - vec2i(1);
         let texel = clamp(vec2i(frag_xy), vec2i(0), last);
-        if (depth <= textureLoad(t_peel_depth, texel, 0) + PEEL_EPSILON) {
+        if (!peel_behind(texel, depth)) {
             discard;
         }
-        // Counted before the depth test: fragments behind the opaque scene or discarded
-        // later only ever ask for one pass more.
-        let pixel = 1u + u32(texel.y) * u32(last.x + 1) + u32(texel.x);
-        let kept = atomicAdd(&b_peel_counts[pixel], 1u) + 1u;
-        // A load first: most fragments find the most already that high, and a GPU
-        // serializes the atomic writes of all its threads to this one word.
-        if (kept > 1u && kept > atomicLoad(&b_peel_counts[0])) {
-            atomicMax(&b_peel_counts[0], kept);
-        }
+        peel_count(texel);
+    }
+}
+
+// Whether a hit at `depth` in pixel `texel` is behind the previous layer.
+fn peel_behind(texel: vec2i, depth: f32) -> bool {
+    return depth > textureLoad(t_peel_depth, texel, 0) + PEEL_EPSILON;
+}
+
+// Counts a hit behind the previous layer in pixel `texel` (also done by the splat passes
+// of snippets/splat.wgsl, for their hits). Counted before the depth test: fragments
+// behind the opaque scene or discarded later only ever ask for one pass more.
+fn peel_count(texel: vec2i) {
+    let width = u32(textureDimensions(t_peel_depth).x);
+    let pixel = 1u + u32(texel.y) * width + u32(texel.x);
+    let kept = atomicAdd(&b_peel_counts[pixel], 1u) + 1u;
+    // A load first: most fragments find the most already that high, and a GPU
+    // serializes the atomic writes of all its threads to this one word.
+    if (kept > 1u && kept > atomicLoad(&b_peel_counts[0])) {
+        atomicMax(&b_peel_counts[0], kept);
     }
 }

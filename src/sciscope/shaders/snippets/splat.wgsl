@@ -9,6 +9,9 @@
 //             and this is the only pass
 //   cs_id     otherwise, the same rays again: where an element's key is the pixel's, its
 //             id is kept
+// In a layer of depth peeling (PEEL, render/peel.py) only hits behind the last layer are
+// kept, and the depth pass counts each of them as that layer's fragments are counted
+// (snippets/peel.wgsl).
 // Dense structures take the depth pass in two phases (u_splat.phase): every
 // u_splat.sample_stride-th element first, then cs_tiles keeps each tile's farthest held
 // key, then the other elements, passing over an element whose nearest possible hit is
@@ -212,6 +215,13 @@ fn sphere_pixel_hit(frag: vec4f, center: vec3f, radius: f32) -> vec3f {
         minus_z = select((dot(xy, center.xy) - center.z) / (dot(xy, xy) + 1.0), -center.z,
                          SPLAT_ORTHO);
     }
+    return splat_ray_point(xy, minus_z);
+}
+
+// The view-space point at -z `minus_z` on ray xy. A resolve writes the depth of this
+// point, so that a peeling layer's splat finds the depths of the last layer bit for bit
+// (entries whose resolve does, peel_splat in render/splat.py).
+fn splat_ray_point(xy: vec2f, minus_z: f32) -> vec3f {
     return select(minus_z * vec3f(xy, -1.0), vec3f(xy, -minus_z), SPLAT_ORTHO);
 }
 
@@ -272,16 +282,35 @@ fn splat_pixel(work: SplatWork, pixel: vec2u, rays: PixelRays, ids_pass: bool) {
     let i = pixel.y * u_splat.width + pixel.x;
     // A plain load first: most pixels of a dense cloud already hold a nearer hit.
     let held = held_key(i);
-    if (held > work.bound) {
+    let nearer_held = held > work.bound;
+    // A peeling layer's depth pass counts every hit behind the last layer, held or not.
+    let counted = PEEL && !ids_pass;
+    if (nearer_held && !counted) {
         return;
     }
     var fp: Footprint;
     fp.p0 = work.p0;
     fp.p1 = work.p1;
     fp.flags = work.flags;
-    let minus_z = splat_front(fp, vec2f(pixel) * rays.scale + rays.offset);
+    let xy = vec2f(pixel) * rays.scale + rays.offset;
+    let minus_z = splat_front(fp, xy);
     if (minus_z == SPLAT_MISS) {
         return;
+    }
+    if (PEEL) {
+        // Only hits behind the last layer count; one behind a held hit is, as that one
+        // is. (The id pass tests them too: it must find the depth pass's keys bit for
+        // bit, and the same code gives them.)
+        if (!nearer_held &&
+            !peel_behind(vec2i(pixel), depth_of_view_point(splat_ray_point(xy, minus_z)))) {
+            return;
+        }
+        if (counted) {
+            peel_count(vec2i(pixel));
+        }
+        if (nearer_held) {
+            return;
+        }
     }
     let key = depth_key(minus_z);
 #if PACKED_HITS
