@@ -115,16 +115,19 @@ def frame_metrics(ps, settings: Settings,
     return metrics
 
 
-def run_points(ps, n: int, settings: Settings,
-               render_mode: str = "sphere") -> dict[str, list[float]]:
-    """Register ``n`` points (drawn as ``render_mode``), time frames, then time position
-    updates plus a frame."""
+def run_points(ps, n: int, settings: Settings, render_mode: str = "sphere",
+               transparency: float = 1.0) -> dict[str, list[float]]:
+    """Register ``n`` points (drawn as ``render_mode``, at ``transparency``, in 'pretty'
+    transparency below 1), time frames, then time position updates plus a frame."""
     pts = random_points(n)
     moved = pts + 0.01 * random_points(n, seed=SEED + 1)
     t0 = time.perf_counter()
     cloud = ps.register_point_cloud("points", pts)
     if render_mode != "sphere":
         cloud.set_point_render_mode(render_mode)
+    if transparency != 1.0:
+        ps.set_transparency_mode("pretty")
+        cloud.set_transparency(transparency)
     metrics = {"register": [time.perf_counter() - t0]}
     metrics.update(frame_metrics(ps, settings, metrics))
     targets = [pts, moved]
@@ -349,6 +352,7 @@ SCENARIOS: dict[str, Callable[..., dict[str, list[float]]]] = {
     "points_1e6": lambda ps, s: run_points(ps, 1_000_000, s),
     "points_1e7": lambda ps, s: run_points(ps, 10_000_000, s),
     "points_quads": lambda ps, s: run_points(ps, 100_000, s, render_mode="quad"),
+    "points_pretty": lambda ps, s: run_points(ps, 100_000, s, transparency=0.5),
     "mesh_327k": run_mesh,
     "mesh_1.3m": lambda ps, s: run_surface(ps, *icosphere(BIG_ICOSPHERE_SUBDIVISIONS), s),
     "mesh_5m": lambda ps, s: run_surface(ps, *wavy_grid(), s),

@@ -3,10 +3,14 @@ transparency quantities, render images and the ground in 'pretty' peeling."""
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
 import sciscope as ps
+from sciscope.core.scene import scene
+from sciscope.render.engine import get_engine
 
 from .pixels import linear_of_srgb, srgb_u8_of_linear, world_to_pixel
 
@@ -415,3 +419,69 @@ def _sphere_arrays(radius: float):
 
     m = trimesh.creation.icosphere(subdivisions=3, radius=radius)
     return np.asarray(m.vertices), np.asarray(m.faces)
+
+
+# --- the ground drawn under the layers --------------------------------------------------------
+def _ground_passes(monkeypatch, peeled: bool) -> tuple[np.ndarray, int]:
+    """A 'pretty' frame with the ground forced into the layers (``peeled``) or placed as
+    the frame finds; its pixels and the layers it found."""
+    from sciscope.render import ground as ground_module
+
+    peel = get_engine().frame_graph.peel
+    if peeled:
+        monkeypatch.setattr(ground_module.GroundRenderer, "behind", lambda *a: False)
+    peel.layers_found = None
+    shot = _shot()
+    monkeypatch.undo()
+    return shot, peel.layers_found
+
+
+def _ground_is_behind() -> bool:
+    """What the frame graph's ground finds of the transparent structures drawn last."""
+    graph = get_engine().frame_graph
+    transparent = [r for r in graph.renderers.values() if r.is_transparent()]
+    assert transparent
+    frame = SimpleNamespace(scene=scene, length_scale=scene.length_scale)
+    return graph.ground.behind(frame, transparent)
+
+
+def test_a_ground_behind_everything_peeled_is_no_layer_and_the_same_picture(offscreen_128,
+                                                                            monkeypatch):
+    v, f = _sphere_arrays(0.6)
+    m = ps.register_surface_mesh("ball", v, f, color=(0.2, 0.5, 0.9))
+    m.set_transparency(0.5)
+    c = ps.register_point_cloud("c", np.random.default_rng(1).uniform(-0.5, 0.5, (60, 3)))
+    c.set_transparency(0.5)
+    ps.set_ground_plane_mode("tile")
+    ps.look_at((0.0, 1.0, 3.0), (0.0, 0.0, 0.0))
+    peeled, peeled_layers = _ground_passes(monkeypatch, peeled=True)
+    under, under_layers = _ground_passes(monkeypatch, peeled=False)
+    assert _ground_is_behind()
+    assert np.abs(peeled - under).max() <= 1
+    assert under_layers == peeled_layers - 1  # the ball's two sides, not the ground after
+    assert np.abs(under[120, 64, :3] - 255).max() > 40  # the bottom rows show the ground
+
+
+@pytest.mark.parametrize("reach", ["mesh below", "points' radius", "vectors"])
+def test_the_ground_stays_a_layer_where_something_peeled_reaches_below_it(offscreen_128,
+                                                                           monkeypatch, reach):
+    ps.set_ground_plane_mode("tile")
+    if reach == "mesh below":  # a wall standing half below a manual ground
+        wall = ps.register_surface_mesh("wall", [[-1, -0.5, 0], [1, -0.5, 0], [1, 0.5, 0],
+                                                 [-1, 0.5, 0]], [[0, 1, 2], [0, 2, 3]])
+        wall.set_transparency(0.5)
+        ps.set_ground_plane_height(0.0)
+    else:
+        c = ps.register_point_cloud("c", [[0.0, 0.0, 0.0], [0.5, 0.5, 0.0]])
+        c.set_radius(0.2, relative=False)  # its spheres reach below their centers' box
+        c.set_transparency(0.5)
+        if reach == "vectors":  # tiny spheres, arrows down from them
+            c.set_radius(1e-3, relative=False)
+            c.add_vector_quantity("down", [[0, -1.0, 0], [0, -1.0, 0]], vectortype="ambient",
+                                  enabled=True, radius=0.05)
+    ps.look_at((0.0, 1.0, 3.0), (0.0, 0.0, 0.0))
+    peeled, peeled_layers = _ground_passes(monkeypatch, peeled=True)
+    found, found_layers = _ground_passes(monkeypatch, peeled=False)
+    assert not _ground_is_behind()
+    assert found_layers == peeled_layers
+    assert np.abs(peeled - found).max() <= 1

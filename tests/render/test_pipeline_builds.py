@@ -306,8 +306,9 @@ def test_a_new_closed_mesh_starts_its_analysis_before_its_sync(offscreen_128, mo
 def test_a_pretty_first_frame_builds_its_peeling_pipelines_on_workers(offscreen_128,
                                                                       monkeypatch):
     """A translucent mesh in 'pretty' mode starts its peeling draw's pipeline before its
-    first sync, and the layers' blends, the peeled ground and the composite are built on
-    workers too: the first frame makes none of them on the drawing thread."""
+    first sync, and the layers' blends, the ground (under the layers: the mesh is above
+    it) and the composite are built on workers too: the first frame makes none of them on
+    the drawing thread."""
     from sciscope.render.surface_mesh import SurfaceMeshRenderer
 
     device = get_engine().device
@@ -334,7 +335,7 @@ def test_a_pretty_first_frame_builds_its_peeling_pipelines_on_workers(offscreen_
     first = ps.screenshot_to_buffer(transparent_bg=False)
     made = [e for e in events if e[0] == "made"]
     labels = {label.split("?")[0] for _, label, _ in made}
-    assert {"surface_mesh.wgsl", "peel under", "peel over", "ground peel",
+    assert {"surface_mesh.wgsl", "peel under", "peel over", "ground",
             "composite"} <= labels, made
     on_main = [label for _, label, thread in made if not thread.startswith("sciscope-pipeline")]
     assert on_main == [], made

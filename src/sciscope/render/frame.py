@@ -331,10 +331,15 @@ class FrameGraph:
         # 'pretty': the ground, translucent render images and drawn slice planes are peeled
         # with the structures.
         peel = mode == "pretty" and (bool(transparent) or images_blend)
+        # The ground is peeled unless it lies behind everything peeled: then the scene
+        # pass draws it, under the layers, and no layer holds it.
+        ground_peeled = peel and draw_ground and (
+            images_blend or bool(self.slice_plane_renderer.drawn_planes(scene))
+            or not self.ground.behind(frame, transparent))
         if peel:
             self.peel.prefetch()
             if draw_ground:
-                self.ground.prefetch(scene, frame.color_format, peel=True)
+                self.ground.prefetch(scene, frame.color_format, peel=ground_peeled)
         elif self.peel.splats.active:  # (their buffers are kept while frames peel)
             self.peel.splats.release()
 
@@ -356,7 +361,7 @@ class FrameGraph:
         if draw_scene:
             self.render_images.draw(rpass, frame, "opaque")
             self.image_quads.draw(rpass, frame, "opaque")
-        if draw_ground and not peel:
+        if draw_ground and not ground_peeled:
             self.ground.draw(rpass, frame)
         if draw_scene and not peel:  # after the ground, which writes no depth
             self.render_images.draw(rpass, frame, "translucent")
@@ -372,7 +377,7 @@ class FrameGraph:
         if peel:
             layers = ([self.render_images, self.image_quads, self.slice_plane_renderer]
                       if draw_scene else []) + \
-                ([self.ground] if draw_ground else [])
+                ([self.ground] if ground_peeled else [])
             encoder = self.peel.peel(encoder, self._submit, frame, transparent,
                                      int(scene.options.transparency_render_passes), depth,
                                      self.camera_uniform, self.slice_plane_array.buffer,

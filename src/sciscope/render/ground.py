@@ -3,7 +3,9 @@
 'tile_reflection' and 'shadow_only' read the textures of render/ground_effects.py
 (bind group 2), recorded by the frame graph before the scene pass. In 'pretty'
 transparency the ground is one of the peeled layers (:meth:`GroundRenderer.draw_layer`),
-so transparent structures in front of or behind its translucent parts blend in order.
+so transparent structures in front of or behind its translucent parts blend in order;
+unless everything peeled lies above it (:meth:`GroundRenderer.behind`), when it is the
+farthest layer of every pixel and is drawn in the scene pass instead, under the layers.
 """
 
 from __future__ import annotations
@@ -61,6 +63,22 @@ class GroundRenderer:
         with ``peel`` the depth-peeling layers' one."""
         self._get_pipeline(peel, GROUND_MODE_CODES[scene.options.ground_plane_mode],
                            color_format, soon=True)
+
+    def behind(self, frame, peeled: list) -> bool:
+        """Whether the ground lies behind everything the renderers ``peeled`` draw, from
+        any eye: all of it above the ground plane (a ray from an eye above meets the
+        plane after it; from below, the ground is faded out)."""
+        scene = frame.scene
+        height = scene.ground_height()
+        up = axis_vector(scene.camera.up_dir)
+        for r in peeled:
+            margin = None if r.drawers else r.drawn_margin(frame)
+            if margin is None:
+                return False
+            low, high = r.structure.bounding_box()
+            if min(float(np.dot(up, low)), float(np.dot(up, high))) - margin <= height:
+                return False
+        return True
 
     def draw_layer(self, rpass: wgpu.GPURenderPassEncoder, frame) -> None:
         """Draw the ground into one depth-peeling layer (render/peel.py)."""

@@ -50,6 +50,7 @@ class PointCloudRenderer(StructureRenderer):
         self.radii: wgpu.GPUBuffer | None = None
         self._data_version = -1
         self._radii_key = None
+        self._largest_radius = 0.0  # of the radii uploaded
         self._matcap_baked = False
         #: (first point, point count, group 1, group 2) per draw when split, else []
         self.chunks: list[tuple[int, int, wgpu.GPUBindGroup, wgpu.GPUBindGroup]] = []
@@ -71,6 +72,7 @@ class PointCloudRenderer(StructureRenderer):
         elif radii_key != self._radii_key:
             self.radii = write_storage(self.device, self.radii, radii, f"{pc.name} radii")
             self._radii_key = radii_key
+            self._largest_radius = float(radii.max()) if radii.size else 0.0
         shown = self.shown_quantity()
         self.quantity.sync(shown, frame.length_scale, alpha=self.alpha_quantity())
         self.write_structure_uniform(
@@ -139,6 +141,14 @@ class PointCloudRenderer(StructureRenderer):
             self.chunks.append((start, count, group1, group2))
         self._chunk_key = key
         self._bind_key = None  # group 1 of bind_structure_group is stale once split
+
+    def drawn_margin(self, frame) -> float:
+        """The largest radius (a square's corner reaches sqrt(2) of it)."""
+        pc: PointCloud = self.structure
+        radius = pc.options.radius.resolve(frame.length_scale)
+        if pc.options.radius_quantity is not None:
+            radius = max(radius, self._largest_radius)
+        return np.sqrt(2.0) * max(radius, 0.0)
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return element, {"index": element}

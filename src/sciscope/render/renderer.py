@@ -190,6 +190,12 @@ class StructureRenderer:
             self.stats["uniform_writes"] += 1
         self._uniform_key = key
 
+    def drawn_margin(self, frame: FrameContext) -> float | None:
+        """How far in world units what this renderer draws (its quantities' drawers
+        aside) may reach past its structure's bounding box; None: not known (the ground
+        is then peeled with it: render/ground.py)."""
+        return None
+
     def draw_with_drawers(self, pass_kind: str, rpass, frame: FrameContext) -> None:
         """This structure's draws for one pass, then those of its self-drawing quantities."""
         self.draw(pass_kind, rpass, frame)

@@ -177,6 +177,10 @@ class SurfaceMeshRenderer(StructureRenderer):
         self._topology_pending = None
         self.bind_structure_group(self._matcap, self._structure_buffers())
 
+    def drawn_margin(self, frame) -> float:
+        """Nothing a mesh draws reaches past its vertices."""
+        return 0.0
+
     def sync(self, frame) -> None:
         mesh: SurfaceMesh = self.structure
         smooth = bool(mesh.options.smooth_shade)
