@@ -1,5 +1,6 @@
-"""Big point clouds splatted in the layers of 'pretty' transparency: the peeled raster
-picture, the same layer count, listed points and other peeled structures among them."""
+"""Big point clouds, tube networks and arrows splatted in the layers of 'pretty'
+transparency: the peeled raster picture, the same layer count, listed elements and other
+peeled structures among them."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import sciscope as ps
 from sciscope.render import splat as splat_module
 from sciscope.render.engine import get_engine
 
-from .test_splat import _assert_same_picture, _cloud, splat_mode  # noqa: F401 (autouse)
+from .test_splat import _assert_same_picture, _cloud, _walk, splat_mode  # noqa: F401
 
 pytestmark = pytest.mark.render
 
@@ -95,6 +96,38 @@ def test_wide_points_of_a_splatted_layer_are_rasterized_from_the_list(offscreen_
     assert _peel().splats.state(renderer).listed_count(3) == 30
     _assert_same_picture(raster, splat)
     assert splat_layers == raster_layers
+
+
+@pytest.mark.parametrize("case", ["tubes", "tubes ortho", "arrows", "tubes and a cloud"])
+def test_splatted_tube_and_arrow_layers_draw_the_peeled_raster_picture(offscreen_256,
+                                                                       monkeypatch, case):
+    rng = np.random.default_rng(7)
+    ps.set_ground_plane_mode("none")
+    ps.look_at((0, 0.3, 2.0), (0, 0, 0))
+    if case == "arrows":  # on a transparent cloud of tiny spheres
+        pc = ps.register_point_cloud("anchors", rng.normal(size=(1500, 3)) * 0.4)
+        pc.set_radius(0.004, relative=False)
+        pc.add_vector_quantity("v", rng.normal(size=(1500, 3)) * 0.08, enabled=True,
+                               radius=0.01, length=0.1)
+        pc.set_transparency(0.5)
+    else:
+        cn = _walk()
+        cn.add_scalar_quantity("s", rng.normal(size=cn.n_nodes()), enabled=True)
+        cn.set_transparency(0.5)
+        if case == "tubes ortho":
+            ps.set_view_projection_mode("orthographic")
+        elif case == "tubes and a cloud":
+            _cloud(n=2000).set_transparency(0.5)
+    raster, splat, raster_layers, splat_layers = _raster_and_splat_layers(monkeypatch)
+    _assert_same_picture(raster, splat, min_covered=500)
+    assert splat_layers == raster_layers
+    renderers = get_engine().frame_graph.renderers.values()
+    splatted = [r for r in renderers for r in (r, *r.drawers.values())
+                if id(r) in _peel().splats.active]
+    kinds = {type(r).__name__ for r in splatted}
+    assert kinds == {"arrows": {"PointCloudRenderer", "VectorDrawer"},
+                     "tubes and a cloud": {"CurveNetworkRenderer", "PointCloudRenderer"}
+                     }.get(case, {"CurveNetworkRenderer"})
 
 
 def test_simple_transparency_does_not_splat_a_cloud(offscreen_256, monkeypatch):

@@ -161,6 +161,9 @@ class CurveNetworkRenderer(StructureRenderer):
         return curve_pick(self.structure, element, sub)
 
     splat_shader = "curve_splat.wgsl"
+    #: its resolve writes the depths of the splat's hits (splat_resolve_depth), so that
+    #: the layers of 'pretty' transparency can be splatted too
+    peel_splat = True
 
     def splat_elements(self) -> int:
         return self.structure.n_edges() + self.structure.n_nodes()

@@ -154,8 +154,8 @@ class PointCloudRenderer(StructureRenderer):
         return element, {"index": element}
 
     splat_shader = "point_splat.wgsl"
-    #: its resolve writes the depths of the splat's hits (splat_ray_point), so that the
-    #: layers of 'pretty' transparency can be splatted too
+    #: its resolve writes the depths of the splat's hits (splat_resolve_depth), so that
+    #: the layers of 'pretty' transparency can be splatted too
     peel_splat = True
 
     def splat_elements(self) -> int:

@@ -179,7 +179,8 @@ class StructureSplat:
                 for phase in phases}
             self.draw_group = self._group(
                 splats.draw_layout, [(0, self.uniforms[phases[0]]), (6, splats.targets[-1]),
-                                     (7, self.listed), (8, self.args)])
+                                     (7, self.listed), (8, self.args),
+                                     (9, splats.targets[0])])  # the keys, for a peeled layer
             self._key = key
 
     def _group(self, layout, items: list) -> wgpu.GPUBindGroup:
@@ -207,7 +208,8 @@ class Splats:
         self.draw_layout = device.create_bind_group_layout(
             label="splat draw",
             entries=[uniform_entry(0, SPLAT), storage_entry(6, SS.FRAGMENT),
-                     storage_entry(7, SS.VERTEX), storage_entry(8, SS.VERTEX)])
+                     storage_entry(7, SS.VERTEX), storage_entry(8, SS.VERTEX),
+                     storage_entry(9, SS.FRAGMENT)])
         self.initial_args = device.create_buffer_with_data(
             data=INITIAL_ARGS.tobytes(), usage=BU.COPY_SRC)
         self.size = (0, 0)

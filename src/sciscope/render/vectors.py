@@ -157,6 +157,8 @@ class VectorDrawer(QuantityDrawer):
 
     # --- splatting (render/splat.py) ------------------------------------------------------
     splat_shader = "vector_splat.wgsl"
+    #: as the tubes' (render/curve_network.py)
+    peel_splat = True
 
     @property
     def splat_name(self) -> str:

@@ -389,10 +389,13 @@ fn fs_pick(in: VertexOut) -> PickOut {
 @fragment
 #early_depth_test(greater_equal)
 fn fs_main(in: VertexOut) -> FragmentOut {
-    return shade_element(in);
+    let out = shade_element(in);
+    peel_discard(in.clip.xy, out.depth);
+    return out;
 }
 
-// The lit fragment of `in`'s element where its ray hits it (discarded on a miss).
+// The lit fragment of `in`'s element where its ray hits it (discarded on a miss; not
+// tested against a peeled layer).
 fn shade_element(in: VertexOut) -> FragmentOut {
     let eh = element_hit(in);
     if (!eh.hit) {
@@ -416,6 +419,5 @@ fn shade_element(in: VertexOut) -> FragmentOut {
     var out: FragmentOut;
     out.color = scene_output(vec4f(rgb, base.a * u_structure.alpha * alpha_at(in.ids, axial)));
     out.depth = depth;
-    peel_discard(in.clip.xy, depth);
     return out;
 }

@@ -85,5 +85,9 @@ fn fs_resolve(@builtin(position) frag: vec4f) -> FragmentOut {
     in.radii = element.radii;
     in.ids = element.ids;
     in.line_t = 0.0;
-    return shade_element(in);
+    var out = shade_element(in);
+    if (PEEL) {
+        out.depth = splat_resolve_depth(frag);
+    }
+    return out;
 }

@@ -71,5 +71,8 @@ fn fs_resolve(@builtin(position) frag: vec4f) -> ImpostorOut {
     var out: ImpostorOut;
     out.color = scene_output(shade_point(point, normal));
     out.depth = depth_of_view_point(hit);
+    if (PEEL) {
+        out.depth = splat_resolve_depth(frag);
+    }
     return out;
 }

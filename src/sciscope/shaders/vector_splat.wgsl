@@ -61,5 +61,9 @@ fn fs_resolve(@builtin(position) frag: vec4f) -> FragmentOut {
     in.tail = a.tail;
     in.tip = a.tip;
     in.radius = a.radius;
-    return shade_arrow(in);
+    var out = shade_arrow(in);
+    if (PEEL) {
+        out.depth = splat_resolve_depth(frag);
+    }
+    return out;
 }

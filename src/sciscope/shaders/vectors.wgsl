@@ -191,10 +191,13 @@ struct FragmentOut {
 @fragment
 #early_depth_test(greater_equal)
 fn fs_main(in: VertexOut) -> FragmentOut {
-    return shade_arrow(in);
+    let out = shade_arrow(in);
+    peel_discard(in.clip.xy, out.depth);
+    return out;
 }
 
-// The lit fragment of `in`'s arrow where its ray hits it (discarded on a miss).
+// The lit fragment of `in`'s arrow where its ray hits it (discarded on a miss; not tested
+// against a peeled layer).
 fn shade_arrow(in: VertexOut) -> FragmentOut {
     let o = view_ray_origin(in.view_pos);
     let d = view_ray_dir(in.view_pos);
@@ -206,6 +209,5 @@ fn shade_arrow(in: VertexOut) -> FragmentOut {
     var out: FragmentOut;
     out.color = scene_output(vec4f(light_surface(base, hit.normal), u_vector.alpha));
     out.depth = depth_of_view_point(o + hit.t * d);
-    peel_discard(in.clip.xy, out.depth);
     return out;
 }

@@ -27,7 +27,7 @@
 //   fn splat_front(fp: Footprint, xy: vec2f) -> f32  the hit's -z on ray xy, or SPLAT_MISS
 // Bind group 3 (compute): u_splat, s_hits or s_keys and s_ids, s_listed, s_listed_args,
 //              s_tiles;
-//              (draw):    u_splat, r_hits or r_ids, r_listed, r_listed_args.
+//              (draw):    u_splat, r_hits or r_ids (and r_keys), r_listed, r_listed_args.
 // Includes snippets/camera.wgsl.
 #include "snippets/camera.wgsl"
 #struct SplatUniforms
@@ -55,6 +55,9 @@
 #endif
 @group(3) @binding(7) var<storage, read> r_listed: array<u32>;
 @group(3) @binding(8) var<storage, read> r_listed_args: array<u32, 8>;
+#if !PACKED_HITS
+@group(3) @binding(9) var<storage, read> r_keys: array<u32>;  // (for splat_resolve_depth)
+#endif
 
 // The camera projection, as an override (see point_vertex in point_cloud.wgsl).
 override SPLAT_ORTHO: bool = false;
@@ -218,9 +221,7 @@ fn sphere_pixel_hit(frag: vec4f, center: vec3f, radius: f32) -> vec3f {
     return splat_ray_point(xy, minus_z);
 }
 
-// The view-space point at -z `minus_z` on ray xy. A resolve writes the depth of this
-// point, so that a peeling layer's splat finds the depths of the last layer bit for bit
-// (entries whose resolve does, peel_splat in render/splat.py).
+// The view-space point at -z `minus_z` on ray xy.
 fn splat_ray_point(xy: vec2f, minus_z: f32) -> vec3f {
     return select(minus_z * vec3f(xy, -1.0), vec3f(xy, -minus_z), SPLAT_ORTHO);
 }
@@ -525,6 +526,27 @@ fn splat_pixel_element(frag: vec4f) -> u32 {
         discard;
     }
     return id - u_splat.id_base - 1u;
+}
+
+// The depth a peeling layer's resolve writes: that of the hit its pixel holds, from the -z
+// the compute pass kept (in its key), so that the next layer tests the number this one
+// tested. (A hit found again by the shading can differ in its last bits, and more where a
+// ray grazes its element.)
+fn splat_resolve_depth(frag: vec4f) -> f32 {
+    let pixel = vec2u(frag.xy);
+    let i = pixel.y * u_splat.width + pixel.x;
+#if PACKED_HITS
+    let key = r_hits[i].y;
+#else
+    let key = r_keys[i];
+#endif
+    return depth_of_view_point(splat_ray_point(splat_pixel_ray(frag), key_minus_z(key)));
+}
+
+// The -z of a depth key (depth_key's inverse).
+fn key_minus_z(key: u32) -> f32 {
+    let k = ~key;
+    return bitcast<f32>(select(~k, k & 0x7fffffffu, (k & 0x80000000u) != 0u));
 }
 
 // The ray of a resolve fragment, as in the compute passes.
