@@ -18,9 +18,9 @@ unknown), each later one as many as the counts allow, until a pass finds nothing
 The picture is the one all passes give, for a fraction of the passes (a closed mesh over
 the ground: 3 of 8), on the first frame too.
 
-Big point clouds are splatted in each layer (render/splat.py): before the layer's pass, a
-compute pass keeps each pixel's nearest sphere behind the last layer and counts the
-spheres behind it there, as the peeling test counts fragments.
+Big point clouds, tube networks and arrows are splatted in each layer (render/splat.py):
+before the layer's pass, a compute pass keeps each pixel's nearest element behind the last
+layer and counts the elements behind it there, as the peeling test counts fragments.
 
 A frame that is read back waits for the GPU anyway, so it does not stop between chunks:
 it draws the layers the previous frame found in one go and its counts are looked at with
@@ -75,7 +75,8 @@ class PeelPass:
              "texture": {"sample_type": "unfilterable-float", "view_dimension": "2d"}},
         ])
         self._pipelines: dict[str, wgpu.GPURenderPipeline] = {}
-        #: the layers' splatted structures (big point clouds), apart from the opaque ones
+        #: the layers' splatted structures (big clouds, tubes, arrows), apart from the
+        #: opaque ones
         self.splats = Splats(device, shared)
         self._size: tuple[int, int] | None = None
         self.passes_drawn = 0  # of the last frame (for tests)

@@ -18,9 +18,10 @@ other elements skip their pixels where every tile they cover already holds neare
 Elements with a footprint wider than :data:`MAX_SIDE` pixels, or crossing the near plane,
 are listed by the first pass and rasterized from an indirect draw.
 
-Transparent point clouds are splatted in each layer of 'pretty' transparency (by the
-peeling pass's own :class:`Splats`, render/peel.py): a pixel keeps its nearest hit behind
-the last layer, and every hit behind it is counted as the layer's fragments are.
+Transparent point clouds, tube networks and arrows (``peel_splat``) are splatted in each
+layer of 'pretty' transparency, by the peeling pass's own :class:`Splats` (render/peel.py):
+a pixel keeps its nearest hit behind the last layer, every hit behind it is counted as the
+layer's fragments are, and the resolve writes the depth the compute pass tested.
 
 A renderer (or a self-drawing quantity's drawer) takes part through ``splat_shader`` (its
 entry shader), ``splat_elements()``, ``can_splat(frame)``, ``splat_constants(frame)``,
@@ -64,8 +65,8 @@ CPU_SPLAT_MIN_ELEMENTS = 8_000
 MAX_SIDE = 32
 #: storage buffers one stage of a splat pipeline may see (a tube network's compute stage:
 #: the camera's slice planes and peel counts, 5 curve buffers, 4 splat buffers); devices
-#: with fewer
-#: ('max-storage-buffers-per-shader-stage', 8 in WebGPU's defaults) rasterize everything
+#: with fewer ('max-storage-buffers-per-shader-stage', 8 in WebGPU's defaults) rasterize
+#: everything
 SPLAT_STORAGE_BUFFERS = 11
 #: the device features of the one-pass splat, whose hits are 64-bit words
 PACKED_FEATURES = frozenset({"shader-int64", "shader-int64-atomic-all-ops"})
@@ -351,8 +352,7 @@ class Splats:
         if not self._frame_fits(frame) or not self._fits(r, frame):
             return
         pixels = frame.width * frame.height
-        tiled = TILE_TEST and not frame.peel and \
-            r.splat_elements() >= TILE_MIN_DENSITY * pixels
+        tiled = TILE_TEST and r.splat_elements() >= TILE_MIN_DENSITY * pixels
         self._start_pipelines(r, frame, tiled, self._packs(pixels))
 
     def _start_pipelines(self, r, frame, tiled: bool, packed: bool) -> None:
