@@ -168,9 +168,10 @@ def test_remove_volume_grid():
     assert not ps.has_volume_grid("g")
 
 
-def test_enabling_an_isosurface_imports_libigl_in_the_background():
-    """libigl's import (scipy.sparse with it) starts on a thread when an isosurface is
-    turned on, so that the first isosurface need not wait for all of it; once a process."""
+def test_enabling_an_isosurface_makes_it_in_the_background():
+    """The isosurface (libigl's import with it: scipy.sparse) is made on a thread when it
+    is turned on, as polyscope makes it when the quantity is added, and the frame's call
+    then finds it made."""
     code = textwrap.dedent("""
         import sys
         import numpy as np
@@ -178,16 +179,56 @@ def test_enabling_an_isosurface_imports_libigl_in_the_background():
         from sciscope.structures import volume_grid
 
         grid = ps.register_volume_grid("g", (8, 8, 8), (-1, -1, -1), (1, 1, 1))
-        q = grid.add_scalar_quantity("v", np.linspace(0, 1, 512), defined_on="nodes")
-        before = "igl" in sys.modules
-        q.set_isosurface_viz_enabled(True)
-        thread = volume_grid.import_marching_cubes_soon()
+        q = grid.add_scalar_quantity("v", np.linspace(0, 1, 512), defined_on="nodes",
+                                     enable_isosurface_viz=True, isosurface_level=0.3)
+        thread = q._iso_thread
         thread.join(60)
-        q.set_isosurface_viz_enabled(True)
-        print("IGL", before, "igl" in sys.modules, thread.name,
-              volume_grid.import_marching_cubes_soon() is thread)
+        made = q._iso_cache
+        calls = []
+        real = volume_grid._marching_cubes
+        volume_grid._marching_cubes = lambda *a: calls.append(a) or real(*a)
+        V, F = q.isosurface()
+        print("IGL", "igl" in sys.modules, thread.name, made[0][1], len(calls), len(F) > 0)
     """)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=120)
     assert out.returncode == 0, out.stderr
-    assert "IGL False True sciscope-igl-import True" in out.stdout, out.stdout
+    assert "IGL True sciscope-isosurface 0.3 0 True" in out.stdout, out.stdout
+
+
+def test_libigl_is_not_imported_before_an_isosurface_is_turned_on():
+    code = textwrap.dedent("""
+        import sys
+        import numpy as np
+        import sciscope as ps
+
+        grid = ps.register_volume_grid("g", (8, 8, 8), (-1, -1, -1), (1, 1, 1))
+        q = grid.add_scalar_quantity("v", np.linspace(0, 1, 512), defined_on="nodes",
+                                     enabled=True)
+        print("IGL", "igl" in sys.modules)
+    """)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "IGL False" in out.stdout, out.stdout
+
+
+def test_the_isosurface_is_made_again_only_for_new_values_or_level(monkeypatch):
+    from sciscope.structures import volume_grid
+
+    grid = _grid((4, 4, 4))
+    values = np.linspace(0, 1, 4 * 4 * 4)
+    q = grid.add_scalar_quantity("v", values, defined_on="nodes", isosurface_level=0.5)
+    calls = []
+    real = volume_grid._marching_cubes
+    monkeypatch.setattr(volume_grid, "_marching_cubes",
+                        lambda *a: calls.append(a[2]) or real(*a))
+    first = q.isosurface()
+    q.set_isosurface_color((1.0, 0.0, 0.0))
+    q.set_gridcube_viz_enabled(False)
+    assert q.isosurface() is first and calls == [0.5]
+    q.set_isosurface_level(0.25)
+    q.isosurface()
+    q.update_values(values[::-1].copy())
+    q.isosurface()
+    assert calls == [0.5, 0.25, 0.25]

@@ -49,7 +49,11 @@ class VolumeGridScalarQuantity(ScalarQuantity):
         self.isosurface_level = 0.0
         self.isosurface_color: tuple[float, float, float] | None = None  # set once valid
         self.slice_planes_affect_isosurface = True
+        #: ((values, level), (V, F)) of the last isosurface made, under _iso_lock (the
+        #: frame and the thread of compute_isosurface_soon both make it)
         self._iso_cache: tuple | None = None
+        self._iso_lock = threading.Lock()
+        self._iso_thread: threading.Thread | None = None
 
     # --- options (polyscope's setters) ---------------------------------------------------
     def _touch(self) -> None:
@@ -71,7 +75,7 @@ class VolumeGridScalarQuantity(ScalarQuantity):
         self._node_only("set_isosurface_viz_enabled")
         self.isosurface_viz_enabled = check_bool("val", val)
         if self.isosurface_viz_enabled:
-            import_marching_cubes_soon()
+            self.compute_isosurface_soon()
         self._touch()
 
     def get_isosurface_viz_enabled(self) -> bool:
@@ -102,13 +106,34 @@ class VolumeGridScalarQuantity(ScalarQuantity):
     # --- isosurface -------------------------------------------------------------------------
     def isosurface(self) -> tuple[np.ndarray, np.ndarray]:
         """(V, 3) float32 object-space vertices and (F, 3) uint32 triangles of the level
-        set at ``isosurface_level`` (marching cubes, libigl); cached per data version."""
+        set at ``isosurface_level`` (marching cubes, libigl); made again only for other
+        values or another level (not for a color, say)."""
         self._node_only("isosurface")
-        key = (self.data_version, self.isosurface_level)
-        if self._iso_cache is None or self._iso_cache[0] != key:
-            self._iso_cache = (key, _marching_cubes(self.structure, self.values,
-                                                    self.isosurface_level))
-        return self._iso_cache[1]
+        with self._iso_lock:  # (a computation under way on the thread is waited for)
+            values, level = self.values, self.isosurface_level
+            cached = self._iso_cache
+            if cached is None or cached[0][0] is not values or cached[0][1] != level:
+                cached = self._iso_cache = ((values, level),
+                                            _marching_cubes(self.structure, values, level))
+            return cached[1]
+
+    def compute_isosurface_soon(self) -> None:
+        """Start making the isosurface on a thread (libigl's import with it, which pulls in
+        scipy.sparse: ~230 ms of a small CPU), as polyscope makes it when the quantity is
+        added; the first frame that shows it then waits for the rest, if any. A failure
+        is left for the frame's own call to report."""
+        if self._iso_thread is not None and self._iso_thread.is_alive():
+            return
+
+        def make() -> None:
+            try:
+                self.isosurface()
+            except Exception:  # (reported by the frame's call)
+                pass
+
+        self._iso_thread = threading.Thread(target=make, name="sciscope-isosurface",
+                                            daemon=True)
+        self._iso_thread.start()
 
     def register_isosurface_as_mesh(self, mesh_name: str | None = None):
         """Register the current isosurface as a SurfaceMesh (named after the grid and the
@@ -130,27 +155,6 @@ class VolumeGridScalarQuantity(ScalarQuantity):
 
     def register_isosurface_as_mesh_with_name(self, mesh_name: str):
         return self.register_isosurface_as_mesh(mesh_name)
-
-
-_igl_import: list[threading.Thread] = []  # the one background import, once started
-
-
-def import_marching_cubes_soon() -> threading.Thread:
-    """Start importing libigl on a thread, once a process: its import (scipy.sparse among
-    it) is ~230 ms of a small CPU's first isosurface, which it can take while the script
-    goes on (a window opening, other data loading). A failure is left for the frame's own
-    import to report."""
-    if not _igl_import:
-        def load() -> None:
-            try:
-                import igl  # noqa: F401
-            except Exception:  # (reported by _marching_cubes' import)
-                pass
-
-        thread = threading.Thread(target=load, name="sciscope-igl-import", daemon=True)
-        _igl_import.append(thread)
-        thread.start()
-    return _igl_import[0]
 
 
 def _marching_cubes(grid: VolumeGrid, values: np.ndarray,
@@ -306,17 +310,17 @@ class VolumeGrid(Structure):
         grid_args = {k: options.pop(k) for k in _GRID_SCALAR_ARGS if k in options}
         enabled = q._configure(dict(options), "add_scalar_quantity")
         mesh_name = grid_args.pop("register_isosurface_as_mesh_with_name", None)
+        # (the isosurface turned on last: its thread starts with the level set)
         for key, setter in (("enable_gridcube_viz", q.set_gridcube_viz_enabled),
-                            ("enable_isosurface_viz", q.set_isosurface_viz_enabled),
                             ("isosurface_level", q.set_isosurface_level),
                             ("isosurface_color", q.set_isosurface_color),
                             ("slice_planes_affect_isosurface",
-                             q.set_slice_planes_affect_isosurface)):
+                             q.set_slice_planes_affect_isosurface),
+                            ("enable_isosurface_viz", q.set_isosurface_viz_enabled)):
             if grid_args.get(key) is not None:
                 setter(grid_args[key])
         if q.isosurface_color is None:
             q.isosurface_color = next_unique_color()
-        q._iso_cache = None
         self._attach(q, enabled)
         if mesh_name is not None:
             q.register_isosurface_as_mesh(mesh_name)
