@@ -452,6 +452,8 @@ def test_a_ground_behind_everything_peeled_is_no_layer_and_the_same_picture(offs
     m.set_transparency(0.5)
     c = ps.register_point_cloud("c", np.random.default_rng(1).uniform(-0.5, 0.5, (60, 3)))
     c.set_transparency(0.5)
+    ps.register_curve_network("ring", [[-0.8, 0.0, 0.0], [0.0, 0.0, 0.8], [0.8, 0.0, 0.0]],
+                              "line").set_transparency(0.5)
     ps.set_ground_plane_mode("tile")
     ps.look_at((0.0, 1.0, 3.0), (0.0, 0.0, 0.0))
     peeled, peeled_layers = _ground_passes(monkeypatch, peeled=True)
@@ -462,7 +464,8 @@ def test_a_ground_behind_everything_peeled_is_no_layer_and_the_same_picture(offs
     assert np.abs(under[120, 64, :3] - 255).max() > 40  # the bottom rows show the ground
 
 
-@pytest.mark.parametrize("reach", ["mesh below", "points' radius", "vectors"])
+@pytest.mark.parametrize("reach", ["mesh below", "points' radius", "tubes' radius",
+                                   "vectors"])
 def test_the_ground_stays_a_layer_where_something_peeled_reaches_below_it(offscreen_128,
                                                                            monkeypatch, reach):
     ps.set_ground_plane_mode("tile")
@@ -471,6 +474,11 @@ def test_the_ground_stays_a_layer_where_something_peeled_reaches_below_it(offscr
                                                  [-1, 0.5, 0]], [[0, 1, 2], [0, 2, 3]])
         wall.set_transparency(0.5)
         ps.set_ground_plane_height(0.0)
+    elif reach == "tubes' radius":  # a thick tube along the bottom of its nodes' box
+        tube = ps.register_curve_network("tube", [[-0.5, 0.0, 0.0], [0.5, 0.0, 0.0],
+                                                  [0.0, 0.6, 0.0]], "line")
+        tube.set_radius(0.15, relative=False)
+        tube.set_transparency(0.5)
     else:
         c = ps.register_point_cloud("c", [[0.0, 0.0, 0.0], [0.5, 0.5, 0.0]])
         c.set_radius(0.2, relative=False)  # its spheres reach below their centers' box

@@ -69,6 +69,7 @@ class CurveNetworkRenderer(StructureRenderer):
         self._data_version = -1
         self._radii_key = None
         self._has_radii = (False, False)
+        self._largest_radius = 0.0  # of the radii uploaded and the uniform one
         self._node_values_key = None
         self._alpha = (None, None)  # (key, what the alpha buffer holds)
 
@@ -94,6 +95,9 @@ class CurveNetworkRenderer(StructureRenderer):
                 self._write(name, radii)
         self._has_radii = (node is not None, edge is not None)
         self._radii_key = key
+        self._largest_radius = max([cn.options.radius.resolve(frame.length_scale)] +
+                                   [float(r.max()) for r in (node, edge)
+                                    if r is not None and r.size])
 
     def _sync_node_values(self, q) -> None:
         """Node spheres show an edge quantity as the mean over their incident edges."""
@@ -156,6 +160,10 @@ class CurveNetworkRenderer(StructureRenderer):
         self._matcap_baked = self.shared.matcap_baked(
             *self._matcap_arguments(self.shown_quantity()))
         return [constants for constants, _, _ in self._raster_draws(self.scene_constants(frame))]
+
+    def drawn_margin(self, frame) -> float:
+        """The largest tube radius (a tube and its joints reach that far past the nodes)."""
+        return max(self._largest_radius, 0.0)
 
     def interpret_pick(self, element: int, sub: int) -> tuple[int, dict]:
         return curve_pick(self.structure, element, sub)
