@@ -234,3 +234,43 @@ def test_render_device_info(offscreen_64):
     assert info["adapter"] and info["backend"]
     assert info["limits"]["max-buffer-size"] > 0
     assert isinstance(info["features"], list)
+
+
+# --- the shared placeholder and quantity group ---------------------------------------------
+def _engine_graph():
+    from sciscope.render.engine import get_engine
+
+    return get_engine().frame_graph
+
+
+def _renderer_of(structure):
+    return next(r for r in _engine_graph().renderers.values() if r.structure is structure)
+
+
+def test_structures_without_data_share_one_placeholder_and_quantity_group(offscreen_64):
+    square = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]]
+    a = ps.register_curve_network("a", square, "loop", radius=0.05)
+    b = ps.register_curve_network("b", np.array(square) + [0, 0, 1.0], "loop", radius=0.05)
+    ps.look_at((0.5, 0.5, 4.0), (0.5, 0.5, 0.5))
+    ps.set_ground_plane_mode("none")
+    before = ps.screenshot_to_buffer()
+    shared = _engine_graph().shared
+    ra, rb = _renderer_of(a), _renderer_of(b)
+    assert ra.quantity.bind_group is rb.quantity.bind_group is shared.empty_quantity_group()
+    assert ra.buffers["node_radii"] is shared.no_storage
+    # Four node radii fill 16 bytes, the placeholder's size: they get a buffer of their
+    # own, and the other network keeps its zeros.
+    a.add_scalar_quantity("r", [0.2, 0.2, 0.2, 0.2])
+    a.set_node_radius_quantity("r", autoscale=False)
+    a.add_scalar_quantity("s", [0.0, 1.0, 2.0, 3.0], enabled=True)
+    after = ps.screenshot_to_buffer()
+    assert ra.buffers["node_radii"] is not shared.no_storage
+    assert ra.quantity.bind_group is not shared.empty_quantity_group()
+    assert rb.quantity.bind_group is shared.empty_quantity_group()
+    assert (np.abs(after.astype(int) - before).max(-1) > 30).sum() > 50  # thicker, colored
+    # Removing a structure leaves the placeholder (destroyed, it would fail the next
+    # frame's validation): the other network is still drawn.
+    ps.remove_curve_network("a")
+    ps.register_point_cloud("p", np.zeros((3, 3)))
+    shot = ps.screenshot_to_buffer()
+    assert (np.abs(shot.astype(int) - shot[0, 0]).max(-1) > 30).sum() > 50

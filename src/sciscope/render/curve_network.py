@@ -18,7 +18,6 @@ from .pick import curve_pick
 from .renderer import StructureRenderer, register_renderer
 from .resources import (
     ALL_STAGES,
-    create_storage,
     sampler_entry,
     storage_entry,
     texture_entry,
@@ -59,11 +58,7 @@ class CurveNetworkRenderer(StructureRenderer):
             + [storage_entry(b, ALL_STAGES) for b in range(3, 3 + len(BUFFERS))],
         )
         self._matcap_baked = False
-        empty = np.zeros(4, np.float32)
-        self.buffers: dict[str, wgpu.GPUBuffer] = {
-            key: create_storage(self.device, empty, f"{structure.name} no {key}")
-            for key in BUFFERS
-        }
+        self.buffers: dict[str, wgpu.GPUBuffer] = dict.fromkeys(BUFFERS, self.shared.no_storage)
         self.buffers["edges"] = write_storage(self.device, None, structure.edges,
                                               f"{structure.name} edges")
         self._data_version = -1
@@ -223,5 +218,6 @@ class CurveNetworkRenderer(StructureRenderer):
 
     def release(self) -> None:
         for buf in self.buffers.values():
-            buf.destroy()
+            if buf is not self.shared.no_storage:
+                buf.destroy()
         super().release()

@@ -19,7 +19,6 @@ from .resources import (
     ALL_STAGES,
     chunk_base_entry,
     chunk_elements,
-    create_storage,
     sampler_entry,
     storage_binding_limit,
     storage_entry,
@@ -68,7 +67,7 @@ class PointCloudRenderer(StructureRenderer):
                      pc.options.radius, pc.options.radius_autoscale, frame.length_scale)
         if radii is None:
             if self.radii is None:
-                self.radii = create_storage(self.device, np.zeros(4, np.float32), "no radii")
+                self.radii = self.shared.no_storage
         elif radii_key != self._radii_key:
             self.radii = write_storage(self.device, self.radii, radii, f"{pc.name} radii")
             self._radii_key = radii_key

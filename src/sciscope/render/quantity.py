@@ -241,6 +241,10 @@ class QuantityBinding:
 
         ``extend``: None, or (key, fn(q, values) -> values) applied to the values before
         upload (volume mesh slices append values at their cut points)."""
+        if q is None and alpha is None:  # the group every such structure shares
+            self.bind_group = self.shared.empty_quantity_group()
+            self._bind_key = None  # (a quantity shown later binds its own group)
+            return
         alpha_key = (alpha, alpha.data_version) if alpha is not None else None
         if alpha_key != self._alpha_seen:
             data = alpha.values if alpha is not None else _NO_VALUES
@@ -293,8 +297,10 @@ class QuantityBinding:
                      alpha_stride: int) -> wgpu.GPUBindGroup:
         """The bind group of elements ``start .. start + count`` only, for draws split at
         the storage-binding limit; strides in bytes per element (0: bind the whole buffer)."""
-        return self._group(storage_window(self.values_buf, start, count, value_stride),
-                           storage_window(self.alpha_buf, start, count, alpha_stride))
+        placeholder = self.shared.no_storage
+        return self._group(
+            storage_window(self.values_buf or placeholder, start, count, value_stride),
+            storage_window(self.alpha_buf or placeholder, start, count, alpha_stride))
 
     def _group(self, values: dict, alpha: dict) -> wgpu.GPUBindGroup:
         return self.device.create_bind_group(

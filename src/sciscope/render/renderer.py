@@ -308,7 +308,7 @@ class StructureRenderer:
             d.release()
         self.drawers = {}
         for value in list(vars(self).values()):
-            if isinstance(value, wgpu.GPUBuffer):
+            if isinstance(value, wgpu.GPUBuffer) and value is not self.shared.no_storage:
                 value.destroy()
 
 

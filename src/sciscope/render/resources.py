@@ -65,10 +65,12 @@ def check_buffer_size(device: wgpu.GPUDevice, nbytes: int, label: str) -> None:
 
 def write_storage(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer | None, data: np.ndarray,
                   label: str, usage: int = 0) -> wgpu.GPUBuffer:
-    """Write into ``buf`` when the size matches; otherwise make a new buffer (with the extra
-    ``usage`` flags of :func:`create_storage`)."""
+    """Write into ``buf`` when the size matches; otherwise (or where ``buf`` cannot be
+    written: the shared placeholder, ``SharedResources.no_storage``) make a new buffer
+    (with the extra ``usage`` flags of :func:`create_storage`)."""
     raw = np.ascontiguousarray(data)
-    if buf is not None and buf.size == max(MIN_BUFFER, (raw.nbytes + 3) // 4 * 4):
+    if buf is not None and buf.usage & BU.COPY_DST and \
+            buf.size == max(MIN_BUFFER, (raw.nbytes + 3) // 4 * 4):
         if raw.nbytes:
             write_buffer(device, buf, raw)
         return buf
@@ -390,7 +392,11 @@ class SharedResources:
         self._linear: dict[str, tuple[int, np.ndarray]] = {}
         self._quad_index: tuple[wgpu.GPUBuffer | None, int] = (None, 0)
         self._colormaps: dict[str, wgpu.GPUTextureView] = {}
-        self._empty_quantity = None
+        #: bound where a structure has no such data: 16 zero bytes, shared, so it is
+        #: never written (no COPY_DST: write_storage makes a new buffer) nor destroyed
+        self.no_storage = device.create_buffer(label="no data", size=MIN_BUFFER,
+                                               usage=BU.STORAGE)
+        self._empty_quantity: wgpu.GPUBindGroup | None = None
         self._pipelines: dict[tuple, wgpu.GPURenderPipeline] = {}
         self._chunk_bases: dict[int, wgpu.GPUBuffer] = {}
 
@@ -508,6 +514,23 @@ class SharedResources:
                 layers = _SRGB_U8_LINEAR_F32[material_srgb_u8(name)]
             cached = self._linear[name] = (version, layers)
         return cached[1]
+
+    def empty_quantity_group(self) -> wgpu.GPUBindGroup:
+        """The quantity group (group 2) of a structure that shows no quantity and no
+        transparency quantity: the same for all of them (its uniform all zeros)."""
+        if self._empty_quantity is None:
+            uniform = self.device.create_buffer(label="no quantity", size=QUANTITY.size,
+                                                usage=BU.UNIFORM)
+            self._empty_quantity = self.device.create_bind_group(
+                layout=self.quantity_layout, entries=[
+                    {"binding": 0, "resource": {"buffer": uniform}},
+                    {"binding": 1, "resource": {"buffer": self.no_storage}},
+                    {"binding": 2, "resource": self.colormap_view("viridis")},
+                    {"binding": 3, "resource": self.sampler},
+                    {"binding": 4, "resource": self.empty_data_texture},
+                    {"binding": 5, "resource": {"buffer": self.no_storage}},
+                ])
+        return self._empty_quantity
 
     def colormap_view(self, name: str) -> wgpu.GPUTextureView:
         """A colormap's table as a row of linear rgba16float texels: decoded from sRGB
