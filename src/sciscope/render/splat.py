@@ -259,17 +259,18 @@ class Splats:
             return words[:, 1], words[:, 0]
         return tuple(np.frombuffer(read(b), np.uint32) for b in self.targets)
 
-    def encode(self, encoder: wgpu.GPUCommandEncoder, frame, opaque: list) -> None:
-        """Splat this frame's eligible renderers of ``opaque``; before the scene pass. In
-        a depth-peeling layer's context (``frame.peel``), ``opaque`` are the transparent
-        renderers, splatted before the layer's pass: each pixel keeps its nearest hit
-        behind the last layer, and every such hit is counted as the layer's fragments
-        are (snippets/peel.wgsl)."""
+    def encode(self, encoder: wgpu.GPUCommandEncoder, frame, renderers: list) -> None:
+        """Splat this frame's eligible ``renderers`` (the opaque ones); before the scene
+        pass. In a depth-peeling layer's context (``frame.peel``) they are the transparent
+        ones, splatted before the layer's pass: each pixel keeps its nearest hit behind
+        the last layer, and every such hit is counted as the layer's fragments are
+        (snippets/peel.wgsl)."""
         pixels = frame.width * frame.height
         if not self._frame_fits(frame):
-            opaque = []
+            renderers = []
         packed = self._packs(pixels)
-        candidates = [c for r in opaque for c in (r, *getattr(r, "drawers", {}).values())]
+        candidates = [c for r in renderers
+                      for c in (r, *getattr(r, "drawers", {}).values())]
         chosen = [r for r in candidates if self._fits(r, frame)]
         self.active = {id(r) for r in chosen}
         for key in [k for k in self._structures if k not in self.active]:
