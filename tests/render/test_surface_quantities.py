@@ -135,3 +135,43 @@ def test_vertex_transparency_interpolates(offscreen_128):
     for col in (40, 64, 88):
         x = (col + 0.5 - 64) / PX_PER_UNIT
         assert abs(img[64, col, 3] - (x + 1) / 2 * 255) <= 2, col
+
+
+# Changes made after a frame, each against the same change made before the first frame:
+# the per-frame caches (quantity uniform, draw constants) must see every one of them.
+AFTER_A_FRAME = {
+    "map range": lambda mesh, q: q.set_vminmax((0.0, 0.5)),
+    "colormap": lambda mesh, q: q.set_cmap("reds"),
+    "isolines": lambda mesh, q: q.set_isolines_enabled(True),
+    "isoline darkness": lambda mesh, q: (q.set_isolines_enabled(True),
+                                         q.set_isoline_darkness(0.0)),
+    "values": lambda mesh, q: q.update_values(SQUARES_V[:, 1]),
+    "material": lambda mesh, q: mesh.set_material("flat"),
+    "quantity off": lambda mesh, q: q.set_enabled(False),
+}
+
+
+def _scalar_squares(change=None) -> tuple:
+    ps.remove_all_structures()
+    mesh = ps.register_surface_mesh("squares", SQUARES_V, SQUARES_F, color=(0.2, 0.5, 0.8))
+    q = mesh.add_scalar_quantity("x", SQUARES_V[:, 0], enabled=True)
+    _front_view()
+    if change is not None:
+        change(mesh, q)
+    return mesh, q
+
+
+@pytest.mark.parametrize("name", sorted(AFTER_A_FRAME))
+def test_quantity_and_material_changes_after_a_frame_are_drawn(offscreen_128, name):
+    change = AFTER_A_FRAME[name]
+    _scalar_squares()
+    unchanged = ps.screenshot_to_buffer(transparent_bg=False)
+    _scalar_squares(change)
+    expected = ps.screenshot_to_buffer(transparent_bg=False)
+    mesh, q = _scalar_squares()
+    ps.screenshot_to_buffer(transparent_bg=False)
+    ps.screenshot_to_buffer(transparent_bg=False)
+    change(mesh, q)
+    after = ps.screenshot_to_buffer(transparent_bg=False)
+    assert np.abs(expected.astype(int) - unchanged).max() > 20  # the change shows
+    np.testing.assert_array_equal(after, expected)

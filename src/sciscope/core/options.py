@@ -62,6 +62,8 @@ class Options:
 
     def __post_init__(self) -> None:
         self._versions = dict.fromkeys(TIERS, 0)
+        #: every change of any tier (one number for caches keyed on all of them)
+        self.change_count = 0
         self._user_set = set()
 
     @classmethod
@@ -84,6 +86,7 @@ class Options:
             return
         setattr(self, name, value)
         self._versions[tier] += 1
+        self.change_count += 1
 
     def set_passive(self, name: str, value: Any) -> None:
         """Change a default only if the user never set this option."""

@@ -224,7 +224,7 @@ class QuantityBinding:
         self._seen: object = _UNSET
         self._image_seen: object = _UNSET
         self._bind_key: tuple | None = None
-        self._uniform_empty = False
+        self._uniform_seen: object = _UNSET
         self._cmap = "viridis"
         # Bumped when a buffer or texture is replaced (ids of dropped objects get reused).
         self._resource_gen = 0
@@ -277,14 +277,20 @@ class QuantityBinding:
                 self.image_view = view
                 self._resource_gen += 1
             self._image_seen = image_key
-        if q is not None:
-            u = QUANTITY.new()
-            painter.write(q, u, length_scale)
-            write_if_changed(self.device, self.uniform, u.tobytes())
-            self._uniform_empty = False
-        elif not self._uniform_empty:  # no quantity: zeros, written once
-            write_if_changed(self.device, self.uniform, _ZERO_UNIFORM)
-            self._uniform_empty = True
+        # The record is built only when what it is made of changed: the quantity, its
+        # data and options, the length scale (with many structures, building it every
+        # frame was a third of each one's sync).
+        uniform_key = (painter.values_key(q), q.options.change_count, length_scale) \
+            if q is not None else None
+        if uniform_key != self._uniform_seen:
+            if q is None:
+                data = _ZERO_UNIFORM
+            else:
+                u = QUANTITY.new()
+                painter.write(q, u, length_scale)
+                data = u.tobytes()
+            write_if_changed(self.device, self.uniform, data)
+            self._uniform_seen = uniform_key
         cmap = painter.cmap(q) if q is not None else "viridis"
         bind_key = (self._resource_gen, cmap)
         if bind_key != self._bind_key:

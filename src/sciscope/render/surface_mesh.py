@@ -11,6 +11,7 @@ from concurrent.futures import Future
 import numpy as np
 import wgpu
 
+from ..core.materials import material_version
 from ..structures.surface_mesh import SurfaceMesh
 from . import pipeline_builds, triangle_cull
 from .device import on_a_gpu
@@ -18,7 +19,7 @@ from .hidden_side import box_in_front, hidden_side_sign, is_closed, vertex_piece
 from .layout import STRUCTURE
 from .mesh_pixels import RESOLVE_INPUT, SHADER, MeshPixels, can_splat, screen_rect
 from .pick import mesh_pick
-from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR
+from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR, painter_for
 from .renderer import StructureRenderer, VertexInput, register_renderer
 from .resources import (
     BU,
@@ -135,6 +136,7 @@ class SurfaceMeshRenderer(StructureRenderer):
                                           f"{structure.name} placeholder")
         self._matcap = None
         self._matcap_baked = False
+        self._constants: tuple = (None, {})  # (key, draw_constants' dict for it)
         self.stats["hidden_side_culls"] = 0
         self.stats["culled_list_draws"] = 0
         self._triangle_cull: TriangleCull | None = None
@@ -274,16 +276,25 @@ class SurfaceMeshRenderer(StructureRenderer):
         return self.structure.triangulation.n_triangles
 
     def draw_constants(self, pass_kind: str, frame) -> dict:
-        """The override constants of this mesh's pipelines for ``pass_kind``."""
-        constants = self.base_constants()
+        """The override constants of this mesh's pipelines for ``pass_kind`` (the same
+        for every pass; callers do not change the dict)."""
         q = self.shown_quantity()
-        constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.sample_location, 0) if q else 0
-        constants["SLICED"] = bool(frame.scene.slice_planes.active_planes())
         o = self.structure.options
+        sliced = bool(frame.scene.slice_planes.active_planes())
+        # Made again only when what they are made of changed (twice a frame otherwise).
+        key = (painter_for(q).values_key(q) if q is not None else None,
+               q.options.change_count if q is not None else 0, self.alpha_quantity(),
+               o.change_count, material_version(), sliced, self._matcap_baked)
+        if key == self._constants[0]:
+            return self._constants[1]
+        constants = self.base_constants()
+        constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.sample_location, 0) if q else 0
+        constants["SLICED"] = sliced
         constants["WIREFRAME"] = o.edge_width > 0
         constants["SMOOTH"] = bool(o.smooth_shade)
         constants["BACK_POLICY"] = BACK_POLICY_CODES[o.back_face_policy]
         constants["MATCAP_BAKED"] = self._matcap_baked
+        self._constants = (key, constants)
         return constants
 
     def _cull_mode(self, pass_kind: str, frame) -> str:
