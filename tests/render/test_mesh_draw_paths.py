@@ -45,6 +45,49 @@ def test_vertex_values_draw_indexed_like_their_corner_values(offscreen_128):
     np.testing.assert_array_equal(by_vertex, by_corner)
 
 
+@pytest.mark.parametrize("style", ["checker", "grid", "local_check", "local_rad"])
+def test_vertex_parameterizations_draw_indexed_like_their_corner_ones(offscreen_128, style):
+    """A parameterization by vertex interpolates its UVs like vertex values: the indexed
+    draw; by corner: the per-corner draw. Same UVs, same pattern, same picture."""
+    verts, faces = _sphere()
+    mesh = ps.register_surface_mesh("sphere", verts, faces)
+    ps.look_at((0.3, 0.4, 3.0), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    uv = 3.0 * verts[:, :2]
+    n = r.stats["indexed_draws"]
+    mesh.add_parameterization_quantity("uv", uv, enabled=True, viz_style=style)
+    by_vertex = ps.screenshot_to_buffer()
+    assert r.stats["indexed_draws"] == n + 1
+    mesh.add_parameterization_quantity("uvc", uv[faces.reshape(-1)], defined_on="corners",
+                                       enabled=True, viz_style=style)
+    by_corner = ps.screenshot_to_buffer()
+    assert r.stats["indexed_draws"] == n + 1
+    rgb = by_vertex[..., :3].astype(int)
+    assert np.ptp(rgb[by_vertex[..., 3] > 0], axis=0).max() > 60  # a pattern, not one color
+    assert np.abs(rgb - by_corner[..., :3]).max() <= 1
+
+
+def test_checker_islands_read_their_labels_per_face(offscreen_128):
+    """Island colors are read by face: that parameterization draws per corner, and the
+    labels show (two islands, two base colors)."""
+    verts, faces = _sphere()
+    mesh = ps.register_surface_mesh("sphere", verts, faces)
+    ps.look_at((0.3, 0.4, 3.0), (0, 0, 0))
+    q = mesh.add_parameterization_quantity("uv", 3.0 * verts[:, :2], enabled=True)
+    plain = ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    n = r.stats["indexed_draws"]
+    q.set_island_labels((verts[faces[:, 0], 0] > 0).astype(int))
+    q.set_viz_style("checker_islands")
+    islands = ps.screenshot_to_buffer()
+    assert r.stats["indexed_draws"] == n
+    assert np.abs(islands.astype(int) - plain.astype(int)).max() > 50
+    q.set_viz_style("checker")
+    np.testing.assert_array_equal(ps.screenshot_to_buffer(), plain)
+    assert r.stats["indexed_draws"] == n + 1
+
+
 def test_wireframe_and_pick_use_the_per_corner_draw(offscreen_128):
     verts, faces = _sphere()
     mesh = ps.register_surface_mesh("sphere", verts, faces)

@@ -464,12 +464,18 @@ class SurfaceMeshRenderer(StructureRenderer):
 
     def _vertex_rate(self, pass_kind: str, constants: dict) -> bool:
         """Whether this draw's fragments need nothing per triangle or corner: no picking
-        (barycentrics), wireframe, face/corner/edge values or alpha, parameterization."""
+        (barycentrics), wireframe, face/corner/edge values or alpha, checker islands
+        (their labels are read by face)."""
         return (self._index_source is not None and pass_kind != "pick"
                 and not constants["WIREFRAME"]
                 and constants["QUANTITY_LOCATION"] == LOCATION_CODES["vertices"]
-                and constants["QUANTITY_KIND"] != KIND_PARAM
+                and not (constants["QUANTITY_KIND"] == KIND_PARAM and self._island_colors())
                 and constants["ALPHA_LOCATION"] in (0, LOCATION_CODES["vertices"] + 1))
+
+    def _island_colors(self) -> bool:
+        """Whether the shown parameterization colors its checker by island label."""
+        q = self.shown_quantity()
+        return q.options.viz_style == "checker_islands" and q.island_labels is not None
 
     def _hidden_side(self, frame) -> str:
         """'back' ('front' for an inside-out mesh) when the scene view cannot show that side
