@@ -406,3 +406,28 @@ def test_a_dense_mesh_under_the_size_thresholds_splats_its_new_views(offscreen_1
     assert covered > 2000
     diff = np.abs(img.astype(int) - whole.astype(int)).max(-1)
     assert (diff > 3).sum() <= max(2, covered // 500), (diff > 3).sum()
+
+
+def test_a_big_mesh_splats_only_where_its_triangles_are_dense(offscreen_128, monkeypatch):
+    """A mesh of the sizes culled for every view splats the views in which it has at
+    least the dense count of triangles a pixel of its screen box; the same view at SSAA 2
+    (four times the pixels) draws the culled list, with the list's picture."""
+    verts, faces = _height_field()
+    mesh = ps.register_surface_mesh("field", verts, faces)
+    mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
+    ps.look_at((0.4, -2.2, 2.2), (0, 0, 0))
+    ps.screenshot_to_buffer()
+    r = _renderer(mesh)
+    frame = r._culled_frame[0]
+    x, y, w, h = mesh_pixels.screen_rect(frame, *mesh.bounding_box())
+    # Dense at this size, not at four times its pixels.
+    monkeypatch.setattr(triangle_cull, "DENSE_MIN_TRIANGLES", len(faces) // 2)
+    monkeypatch.setattr(triangle_cull, "DENSE_TRIANGLES_PER_PIXEL", len(faces) / (2 * w * h))
+    _assert_splatted_picture(mesh, monkeypatch)
+    ps.set_SSAA_factor(2)
+    resolves, runs = r.stats["pixel_resolves"], r._triangle_cull.runs
+    img = ps.screenshot_to_buffer()
+    assert r.stats["pixel_resolves"] == resolves  # not splatted
+    assert r._triangle_cull.runs == runs + 1 and r._culled_frame[2]  # the list is drawn
+    assert r._triangle_cull.kept_triangles() > 0.3 * mesh.n_faces()
+    np.testing.assert_array_equal(img, _listed_picture(monkeypatch))

@@ -346,12 +346,17 @@ class SurfaceMeshRenderer(StructureRenderer):
         cull = self._cull_mode("opaque", frame)
         planes = self._cutting_planes(frame)
         splat = self._splats_pixels(frame, constants, planes)
-        # Under the sizes culled for every view, only the views in which it is dense: its
-        # screen box decides (False where this frame does not need it).
+        # Splatted only in the views in which it is dense: its screen box decides (False
+        # where this frame does not need it). Under the sizes culled for every view, that
+        # also decides whether it is culled; a bigger mesh is culled either way, but its
+        # triangles seen closer, or at an SSAA factor, cover more pixels than they cost
+        # the rasterizer (the 327k sphere at SSAA 2, steady frames: 216-226 ms splatted,
+        # 121-122 drawn from the list).
         rect = screen_rect(frame, *self.structure.bounding_box()) if splat and \
-            triangle_cull.DENSE_MIN_TRIANGLES <= n_tri < triangle_cull.CULL_SPLAT_MIN_TRIANGLES \
-            else False
+            n_tri >= triangle_cull.DENSE_MIN_TRIANGLES else False
         dense = rect is not False and _dense(n_tri, rect, cull)
+        if n_tri >= triangle_cull.CULL_SPLAT_MIN_TRIANGLES and rect is not False:
+            splat = dense
         if n_tri < triangle_cull.CULL_STILL_MIN_TRIANGLES and not dense:
             self._culled_frame = (frame, cull, False, indexed, False)  # drawn whole
             return
