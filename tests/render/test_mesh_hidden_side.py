@@ -165,6 +165,36 @@ def test_sums_in_chunks_equal_the_whole_mesh_sums(monkeypatch):
     assert orientation(faces, verts) == 1 and orientation(faces[:, ::-1], verts) == -1
 
 
+def test_one_piece_is_judged_by_its_whole_sum(monkeypatch):
+    """A mesh known to be one piece is judged by the sum of its triangles' volumes, made
+    in bands on the cast threads: the per-triangle volumes' sum, and no per-triangle
+    array is made for it."""
+    from concurrent.futures import Future
+
+    from sciscope.core.validation import cast_threads
+    from sciscope.render import hidden_side
+    from sciscope.structures import polygons
+
+    verts, faces = _sphere()
+    pieces = np.zeros(len(verts), np.int32)
+    total = polygons.triangle_volume_sum(verts, faces, *cast_threads())
+    assert total == pytest.approx(polygons.triangle_volumes(verts, faces).sum(), rel=1e-9)
+    assert total == pytest.approx(6 * 4 / 3 * np.pi, rel=0.02)  # a unit sphere's
+    monkeypatch.setattr(polygons, "SUM_CHUNK_TRIANGLES", 100)  # bands of many chunks
+    assert polygons.triangle_volume_sum(verts, faces, *cast_threads()) == \
+        pytest.approx(total, rel=1e-9)
+
+    def per_triangle(*args):
+        raise AssertionError("per-triangle volumes made for one piece")
+
+    monkeypatch.setattr(hidden_side, "triangle_volumes", per_triangle)
+    assert orientation(faces, verts, pieces) == 1
+    assert orientation(faces[:, ::-1], verts, pieces) == -1
+    done = Future()
+    done.set_result(pieces)
+    assert orientation(faces, verts, done) == 1
+
+
 @pytest.mark.parametrize("inside_out", [False, True])
 def test_orientation_from_the_normals_volume_terms(inside_out):
     """The per-vertex terms kept with a mesh's normals judge each piece as the triangles

@@ -91,6 +91,34 @@ def test_unchanged_frame_issues_no_queue_writes(offscreen_64, queue_writes):
     assert [b.label for b in queue_writes if id(b) in owned] == ["p"]  # only the positions
 
 
+def test_a_flat_mesh_update_writes_its_positions_alone(offscreen_64, queue_writes):
+    """Flat shading binds zeros for the normals: moved vertices rewrite the positions
+    only, and the picture is that of the mesh registered where they moved to; smooth
+    shading then writes real normals."""
+    import trimesh
+
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    verts, faces = np.asarray(sphere.vertices), np.asarray(sphere.faces)
+    moved = verts * [1.3, 0.8, 1.0]
+    ps.set_ground_plane_mode("none")  # (placed by the scene's extents)
+    ps.look_at((0.4, 0.5, 3.0), (0, 0, 0))
+    mesh = ps.register_surface_mesh("m", verts, faces, color=(0.3, 0.6, 0.9))
+    ps.screenshot_to_buffer()
+    r = get_engine().frame_graph.renderers[id(mesh)]
+    queue_writes.clear()
+    mesh.update_vertex_positions(moved)
+    img = ps.screenshot_to_buffer()
+    written = [b.label for b in queue_writes if b in r.buffers.values()]
+    assert written == ["m positions"]
+    mesh.set_smooth_shade(True)
+    ps.screenshot_to_buffer()
+    assert "m normals" in [b.label for b in queue_writes]
+    mesh.remove()
+    fresh = ps.register_surface_mesh("m", moved, faces, color=(0.3, 0.6, 0.9))
+    fresh.set_smooth_shade(False)
+    np.testing.assert_array_equal(img, ps.screenshot_to_buffer())
+
+
 @pytest.mark.parametrize("values", [4096, 4099, 3 * 1001])
 def test_big_writes_split_over_threads_arrive_whole(offscreen_64, monkeypatch, values):
     """A write over PARALLEL_WRITE_BYTES goes in parts from the cast threads; the buffer

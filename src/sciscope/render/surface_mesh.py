@@ -23,6 +23,7 @@ from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR, painter_for
 from .renderer import StructureRenderer, VertexInput, register_renderer
 from .resources import (
     BU,
+    MIN_BUFFER,
     sampler_entry,
     storage_entry,
     texture_entry,
@@ -188,10 +189,16 @@ class SurfaceMeshRenderer(StructureRenderer):
         smooth = bool(mesh.options.smooth_shade)
         if mesh.data_version != self._data_version or smooth != self._smooth_normals:
             positions, normals = self.vertex_arrays(smooth)
+            uploads = [("positions", positions)]
             # Flat shading takes its normals from screen-space derivatives: without smooth
-            # shading no vertex normal is computed, and zeros fill the bound buffer.
-            packed = octahedral_u32(normals) if smooth else np.zeros(len(positions), np.uint32)
-            for key, arr in (("positions", positions), ("normals", packed)):
+            # shading no vertex normal is computed, and zeros fill the bound buffer (once:
+            # moved vertices leave them zeros).
+            held = self.buffers.get("normals")
+            if smooth or self._smooth_normals or held is None or \
+                    held.size != max(MIN_BUFFER, 4 * len(positions)):
+                uploads.append(("normals", octahedral_u32(normals) if smooth else
+                                np.zeros(len(positions), np.uint32)))
+            for key, arr in uploads:
                 self.buffers[key] = write_storage(self.device, self.buffers.get(key), arr,
                                                   f"{mesh.name} {key}", usage=BU.VERTEX)
             self._data_version, self._smooth_normals = mesh.data_version, smooth

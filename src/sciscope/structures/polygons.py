@@ -8,6 +8,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from .._threads import run_bands
 from ..core.validation import as_array
 
 NO_EDGE = np.uint32(0xFFFFFFFF)
@@ -252,14 +253,38 @@ def triangle_volumes(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray
     return out
 
 
+def triangle_volume_sum(positions: np.ndarray, triangles: np.ndarray,
+                        pool=None, workers: int = 1) -> float:
+    """The sum of :func:`triangle_volumes` (six times the volume a closed surface
+    encloses), without the per-triangle array: chunks summed in bands, on ``pool``'s
+    threads where given (numpy's gathers and products release the interpreter lock)."""
+    columns = coordinate_columns(positions)
+    t = np.asarray(triangles)
+    n = t.shape[0]
+
+    def band(rows: slice) -> float:
+        total = 0.0
+        for start in range(rows.start, min(rows.stop, n), SUM_CHUNK_TRIANGLES):
+            part = t[start:min(start + SUM_CHUNK_TRIANGLES, rows.stop, n)]
+            _, (x0, y0, z0), (cx, cy, cz) = _cross_of_columns(columns, part)
+            volume = np.multiply(x0, cx, dtype=np.float64)
+            volume += y0 * cy
+            volume += z0 * cz
+            total += float(volume.sum())
+        return total
+
+    return sum(run_bands(pool, workers, n, band))
+
+
 def _cross_of_columns(columns: tuple, triangles: np.ndarray) -> tuple:
     """:func:`triangle_cross` from :func:`coordinate_columns`."""
     x, y, z = columns
     t = np.asarray(triangles).astype(np.intp, copy=False)
     i, j, k = (np.ascontiguousarray(t[:, c]) for c in range(3))
-    x0, y0, z0 = x[i], y[i], z[i]
-    ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
-    bx, by, bz = x[k] - x0, y[k] - y0, z[k] - z0
+    # take: faster gathers than fancy indexing (327k triangles: 5.1-6.2 -> 4.4 ms)
+    x0, y0, z0 = x.take(i), y.take(i), z.take(i)
+    ax, ay, az = x.take(j) - x0, y.take(j) - y0, z.take(j) - z0
+    bx, by, bz = x.take(k) - x0, y.take(k) - y0, z.take(k) - z0
     return (i, j, k), (x0, y0, z0), (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
 
 
