@@ -222,9 +222,13 @@ def run_surface(ps, verts: np.ndarray, faces: np.ndarray, settings: Settings,
 
     ``transparency``: 'pretty' (depth-peeled) transparency with this mesh transparency;
     ``variant``: called with the library, the mesh and ``verts`` after the registration
-    (timed with it), to show the mesh another way."""
+    (timed with it), to show the mesh another way. The plain mesh (neither) also times
+    vertex position updates plus a frame, from the last view of the swing."""
+    held = []
+
     def register():
         mesh = ps.register_surface_mesh("mesh", verts, faces)
+        held.append(mesh)
         mesh.add_scalar_quantity("z", verts[:, 2], enabled=True)
         if transparency is not None:
             ps.set_transparency_mode("pretty")
@@ -235,6 +239,15 @@ def run_surface(ps, verts: np.ndarray, faces: np.ndarray, settings: Settings,
     metrics = {"register": [timed(register)]}
     metrics.update(frame_metrics(ps, settings, metrics))
     metrics["orbit_frame"] = sample(orbit(ps, verts), settings)
+    if variant is None and transparency is None:
+        targets = [verts, verts * 1.01]
+
+        def update_and_frame():
+            targets.reverse()
+            held[0].update_vertex_positions(targets[0])
+            ps.screenshot_to_buffer(transparent_bg=False)
+
+        metrics["update_frame"] = sample(update_and_frame, settings)
     return metrics
 
 
