@@ -274,3 +274,29 @@ def test_structures_without_data_share_one_placeholder_and_quantity_group(offscr
     ps.register_point_cloud("p", np.zeros((3, 3)))
     shot = ps.screenshot_to_buffer()
     assert (np.abs(shot.astype(int) - shot[0, 0]).max(-1) > 30).sum() > 50
+
+
+def test_a_mesh_binds_the_placeholder_for_data_it_lacks(offscreen_64):
+    """A mesh drawn indexed with a scalar and no transparency quantity binds the shared
+    placeholder for its topology and its alpha; a transparency quantity shown later gets
+    a buffer of its own, and removing the mesh leaves the placeholder for the rest."""
+    verts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
+    faces = np.array([[0, 1, 2], [0, 2, 3]])
+    a = ps.register_surface_mesh("a", verts, faces)
+    a.add_scalar_quantity("x", verts[:, 0], enabled=True)
+    ps.register_surface_mesh("b", verts + [1.5, 0, 0], faces, color=(0.9, 0.2, 0.2))
+    ps.screenshot_to_buffer()
+    shared = _engine_graph().shared
+    ra = _renderer_of(a)
+    assert ra._structure_buffers()[2] is shared.no_storage  # (no per-triangle ids)
+    assert ra.quantity.alpha_buf is shared.no_storage
+    ps.set_transparency_mode("simple")
+    a.add_transparency_quantity("t", [0.2, 0.4, 0.6, 0.8], enabled=True)
+    ps.screenshot_to_buffer()
+    assert ra.quantity.alpha_buf is not shared.no_storage
+    assert ra.quantity.alpha_buf.size == 16
+    ps.set_transparency_mode("none")
+    a.remove()
+    shot = ps.screenshot_to_buffer()
+    red = (shot[..., 0] > 150) & (shot[..., 1] < 100)
+    assert red.sum() > 50  # 'b' is still drawn

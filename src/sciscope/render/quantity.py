@@ -248,7 +248,7 @@ class QuantityBinding:
         alpha_key = (alpha, alpha.data_version) if alpha is not None else None
         if alpha_key != self._alpha_seen:
             data = alpha.values if alpha is not None else _NO_VALUES
-            buf = write_storage(self.device, self.alpha_buf, data, f"{self.label} alpha")
+            buf = self._stored(self.alpha_buf, data, f"{self.label} alpha")
             if buf is not self.alpha_buf:
                 self.alpha_buf = buf
                 self._resource_gen += 1
@@ -261,8 +261,7 @@ class QuantityBinding:
             values = painter.values(q) if q is not None else _NO_VALUES
             if extend is not None and q is not None:
                 values = extend[1](q, values)
-            buf = write_storage(self.device, self.values_buf, values,
-                                f"{self.label} quantity values")
+            buf = self._stored(self.values_buf, values, f"{self.label} quantity values")
             if buf is not self.values_buf:
                 self.values_buf = buf
                 self._resource_gen += 1
@@ -298,6 +297,14 @@ class QuantityBinding:
             self.bind_group = self._group(storage_binding(self.device, self.values_buf),
                                           storage_binding(self.device, self.alpha_buf))
             self._bind_key = bind_key
+
+    def _stored(self, buf: wgpu.GPUBuffer | None, data: np.ndarray,
+                label: str) -> wgpu.GPUBuffer:
+        """``buf`` written with ``data`` (or a new buffer for it); for no data, the shared
+        placeholder (a buffer each was two of a small mesh's eight in its first frame)."""
+        if data is _NO_VALUES:
+            return self.shared.no_storage
+        return write_storage(self.device, buf, data, label)
 
     def window_group(self, start: int, count: int, value_stride: int,
                      alpha_stride: int) -> wgpu.GPUBindGroup:

@@ -133,8 +133,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         self.stats["indexed_draws"] = 0
         self._topology_pending: dict | None = None  # arrays not uploaded yet
         #: bound in place of topology not uploaded (see _structure_buffers)
-        self._placeholder = write_storage(self.device, None, np.zeros(4, np.uint32),
-                                          f"{structure.name} placeholder")
+        self._placeholder = self.shared.no_storage
         self._matcap = None
         self._matcap_baked = False
         self._constants: tuple = (None, {})  # (key, draw_constants' dict for it)
