@@ -172,7 +172,7 @@ def orientation(triangles: np.ndarray, positions: np.ndarray,
     if not isinstance(pieces, Future) and not pieces.any():
         # One piece (every vertex in piece 0): its volume is the whole sum, and no
         # per-triangle array or piece gather is made (a 327k-face sphere moved each
-        # frame: ~9 -> ~3 ms a frame).
+        # frame: 11-13 -> 6 ms a frame).
         volumes = np.array([volume_terms.sum() / 3.0 if volume_terms is not None else
                             triangle_volume_sum(p, t, *cast_threads())])
     else:
