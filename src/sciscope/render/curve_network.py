@@ -217,7 +217,5 @@ class CurveNetworkRenderer(StructureRenderer):
         return draws
 
     def release(self) -> None:
-        for buf in self.buffers.values():
-            if buf is not self.shared.no_storage:
-                buf.destroy()
+        self.destroy_owned(self.buffers.values())
         super().release()

@@ -307,9 +307,13 @@ class StructureRenderer:
         for d in self.drawers.values():
             d.release()
         self.drawers = {}
-        for value in list(vars(self).values()):
-            if isinstance(value, wgpu.GPUBuffer) and value is not self.shared.no_storage:
-                value.destroy()
+        self.destroy_owned(v for v in list(vars(self).values()) if isinstance(v, wgpu.GPUBuffer))
+
+    def destroy_owned(self, buffers) -> None:
+        """Destroy ``buffers``, leaving the shared placeholder (other structures bind it)."""
+        for buf in buffers:
+            if buf is not self.shared.no_storage:
+                buf.destroy()
 
 
 def record_bundle(device: wgpu.GPUDevice, pass_kind: str, items: list,

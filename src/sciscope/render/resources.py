@@ -42,11 +42,17 @@ def create_storage(device: wgpu.GPUDevice, data: np.ndarray, label: str,
     """
     check_buffer_size(device, np.asarray(data).nbytes, label)
     raw = np.ascontiguousarray(data)
-    size = max(MIN_BUFFER, (raw.nbytes + 3) // 4 * 4)
+    size = storage_size(raw.nbytes)
     buf = device.create_buffer(label=label, size=size, usage=BU.STORAGE | BU.COPY_DST | usage)
     if raw.nbytes:
         write_buffer(device, buf, raw)
     return buf
+
+
+def storage_size(nbytes: int) -> int:
+    """The size of the storage buffer :func:`create_storage` makes for ``nbytes`` (and
+    :func:`write_storage` writes into)."""
+    return max(MIN_BUFFER, (nbytes + 3) // 4 * 4)
 
 
 def max_buffer_size(device: wgpu.GPUDevice) -> int:
@@ -69,8 +75,7 @@ def write_storage(device: wgpu.GPUDevice, buf: wgpu.GPUBuffer | None, data: np.n
     written: the shared placeholder, ``SharedResources.no_storage``) make a new buffer
     (with the extra ``usage`` flags of :func:`create_storage`)."""
     raw = np.ascontiguousarray(data)
-    if buf is not None and buf.usage & BU.COPY_DST and \
-            buf.size == max(MIN_BUFFER, (raw.nbytes + 3) // 4 * 4):
+    if buf is not None and buf.usage & BU.COPY_DST and buf.size == storage_size(raw.nbytes):
         if raw.nbytes:
             write_buffer(device, buf, raw)
         return buf

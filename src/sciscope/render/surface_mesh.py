@@ -23,9 +23,9 @@ from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR, painter_for
 from .renderer import StructureRenderer, VertexInput, register_renderer
 from .resources import (
     BU,
-    MIN_BUFFER,
     sampler_entry,
     storage_entry,
+    storage_size,
     texture_entry,
     uniform_entry,
     write_storage,
@@ -194,7 +194,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             # moved vertices leave them zeros).
             held = self.buffers.get("normals")
             if smooth or self._smooth_normals or held is None or \
-                    held.size != max(MIN_BUFFER, 4 * len(positions)):
+                    held.size != storage_size(4 * len(positions)):
                 uploads.append(("normals", octahedral_u32(normals) if smooth else
                                 np.zeros(len(positions), np.uint32)))
             for key, arr in uploads:
@@ -589,8 +589,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         return self._index[1]
 
     def release(self) -> None:
-        for buf in self.buffers.values():
-            buf.destroy()
+        self.destroy_owned(self.buffers.values())
         if self._index is not None:
             self._index[1].destroy()
         if self._triangle_cull is not None:
