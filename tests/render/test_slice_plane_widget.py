@@ -20,6 +20,14 @@ from .test_window import _env_with_display, xvfb_display  # noqa: F401
 pytestmark = pytest.mark.render
 
 
+@pytest.fixture(autouse=True)
+def _no_panels():
+    """Screenshots with the UI then show the handles alone."""
+    ps.set_build_gui(False)
+    yield
+    ps.set_build_gui(True)
+
+
 def _front_view() -> None:
     ps.set_window_size(128, 128)
     ps.set_ground_plane_mode("none")
@@ -36,6 +44,11 @@ def _plane(center=(0.3, -0.2, 0.0)):
     return plane
 
 
+def _shot() -> np.ndarray:
+    """A screenshot with the UI, which the handles are part of."""
+    return ps.screenshot_to_buffer(include_UI=True)
+
+
 def _covered_near(mask: np.ndarray, xy, r: int = 1) -> bool:
     x, y = int(np.floor(xy[0])), int(np.floor(xy[1]))  # pixel i spans [i, i + 1)
     return bool(mask[y - r:y + r + 1, x - r:x + r + 1].any())
@@ -44,7 +57,7 @@ def _covered_near(mask: np.ndarray, xy, r: int = 1) -> bool:
 def test_handle_drawn_at_projected_center_only_when_enabled():
     _front_view()
     plane = _plane()
-    img = ps.screenshot_to_buffer()
+    img = _shot()
     mask = alpha_mask(img)
     c = project(scene, [plane.get_center()], 128, 128)[0]
     assert _covered_near(mask, c)
@@ -52,6 +65,13 @@ def test_handle_drawn_at_projected_center_only_when_enabled():
     assert mask[y, x] and img[y, x, 0] > 200 and img[y, x, 2] < 60, img[y, x]
     assert mask.sum() < 0.05 * mask.size  # a small handle, not a plane
     plane.set_draw_widget(False)
+    assert not alpha_mask(_shot()).any()
+
+
+def test_screenshots_without_the_ui_leave_the_handle_out():
+    _front_view()
+    _plane()
+    assert alpha_mask(_shot()).any()
     assert not alpha_mask(ps.screenshot_to_buffer()).any()
 
 
@@ -62,7 +82,7 @@ def test_handle_is_not_cut_by_any_plane():
     other.set_draw_widget(False)
     other.set_draw_plane(False)
     other.set_pose((1.0, 0, 0), (1, 0, 0))
-    mask = alpha_mask(ps.screenshot_to_buffer())
+    mask = alpha_mask(_shot())
     assert _covered_near(mask, project(scene, [plane.get_center() + [0.2, 0, 0]], 128, 128)[0])
 
 
@@ -71,7 +91,7 @@ def test_dragged_handle_follows_the_plane():
     plane = _plane()
     drag_widget(scene, plane, 64, 64, 84, 64, 128, 128)
     assert plane.get_center()[0] > 0.3
-    mask = alpha_mask(ps.screenshot_to_buffer())
+    mask = alpha_mask(_shot())
     tip = project(scene, [plane.get_center() + [0.4, 0, 0]], 128, 128)[0]
     assert _covered_near(mask, tip)
     old_ring_x = project(scene, [[0.3, -0.2, 0.0]], 128, 128)[0][0]

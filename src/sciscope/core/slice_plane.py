@@ -160,7 +160,8 @@ class SlicePlane:
     def set_draw_widget(self, val: bool) -> None:
         """Draw the plane's handle (arrow along the normal and a ring, on by default);
         dragging it in the window moves the plane along its normal
-        (core/slice_plane_widget.py)."""
+        (core/slice_plane_widget.py). Like the rest of the UI, screenshots show it only
+        with ``include_UI=True``."""
         self._draw_widget = check_bool("val", val)
         self._bump()
 

@@ -298,7 +298,9 @@ class FrameGraph:
         if draw_scene:
             self.point_batches.prefetch(frame)
         shown = self._sync_renderers(frame, batch=True) if draw_scene else []
-        handles = self.slice_plane_widgets.sync(frame)
+        # Handles are part of the UI, as polyscope's gizmos: drawn in frames that draw it
+        # (windows, notebook canvases, screenshots with include_UI=True).
+        handles = self.slice_plane_widgets.sync(frame) if ui is not None else []
         color, depth, color_view, depth_view = self._scene_targets(sw, sh)
         # (batched clouds are opaque: point_batch.batchable)
         batched = self.point_batches.taken
