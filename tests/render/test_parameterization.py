@@ -175,6 +175,33 @@ def test_checker_islands_darken_alternate_cells(offscreen_128):
     np.testing.assert_allclose(dark, np.round(base * 0.5), atol=2)
 
 
+STYLE_CYCLE = ["checker", "grid", "local_check", "local_rad", "checker_islands", "checker"]
+
+
+def _styled_square(style: str):
+    mesh = _unit_square()
+    q = mesh.add_parameterization_quantity("uv", UNIT_V[:, :2], enabled=True, viz_style=style,
+                                           island_labels=[0, 1], checker_size=0.2)
+    _front_view(1.0)
+    return q
+
+
+@pytest.mark.parametrize("step", range(len(STYLE_CYCLE) - 1))
+def test_a_style_changed_after_a_frame_draws_that_style(offscreen_128, step):
+    """Each style is compiled into the mesh's pipelines: a change after a frame draws the
+    picture of the style set from the start."""
+    old, new = STYLE_CYCLE[step], STYLE_CYCLE[step + 1]
+    _styled_square(new)
+    expected = ps.screenshot_to_buffer()
+    ps.remove_all_structures()
+    q = _styled_square(old)
+    before = ps.screenshot_to_buffer()
+    q.set_viz_style(new)
+    after = ps.screenshot_to_buffer()
+    assert np.abs(expected.astype(int) - before).max() > 40  # the styles differ
+    np.testing.assert_array_equal(after, expected)
+
+
 @pytest.mark.parametrize("style", ["local_check", "local_rad"])
 def test_local_styles_color_by_angle(offscreen_256, style):
     """Centered UVs: the colormap runs with the angle around (0, 0), starting at -x."""

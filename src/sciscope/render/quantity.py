@@ -127,11 +127,15 @@ class ParameterizationPainter(Painter):
     def cmap(self, q: ParameterizationQuantity) -> str:
         return q.options.cmap
 
+    @staticmethod
+    def style(q: ParameterizationQuantity) -> str:
+        """The style drawn: islands without labels are a plain checker."""
+        style = q.options.viz_style
+        return "checker" if style == "checker_islands" and q.island_labels is None else style
+
     def write(self, q: ParameterizationQuantity, u: np.ndarray, length_scale: float) -> None:
         o = q.options
-        style = o.viz_style
-        if style == "checker_islands" and q.island_labels is None:
-            style = "checker"
+        style = self.style(q)
         colors = q.get_grid_colors() if style == "grid" else q.get_checker_colors()
         u["param_style"] = PARAM_STYLES[style]
         u["param_color_a"] = (*colors[0], 1.0)

@@ -19,7 +19,14 @@ from .hidden_side import box_in_front, hidden_side_sign, is_closed, vertex_piece
 from .layout import STRUCTURE
 from .mesh_pixels import RESOLVE_INPUT, SHADER, MeshPixels, can_splat, screen_rect
 from .pick import mesh_pick
-from .quantity import KIND_COLOR, KIND_PARAM, KIND_SCALAR, painter_for
+from .quantity import (
+    KIND_COLOR,
+    KIND_PARAM,
+    KIND_SCALAR,
+    PARAM_STYLES,
+    ParameterizationPainter,
+    painter_for,
+)
 from .renderer import StructureRenderer, VertexInput, register_renderer
 from .resources import (
     BU,
@@ -300,6 +307,10 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants["SMOOTH"] = bool(o.smooth_shade)
         constants["BACK_POLICY"] = BACK_POLICY_CODES[o.back_face_policy]
         constants["MATCAP_BAKED"] = self._matcap_baked
+        if constants["QUANTITY_KIND"] == KIND_PARAM:
+            # The style drawn, the others' code left out (snippets/parameterization.wgsl).
+            # Meshes only: a point cloud's flat checker compiled so crashed lavapipe.
+            constants["PARAM_STYLE"] = PARAM_STYLES[ParameterizationPainter.style(q)]
         self._constants = (key, constants)
         return constants
 

@@ -109,8 +109,10 @@ fn fs_pixels(@builtin(position) frag: vec4f) -> PixelOut {
         let uv_dx = c0.uv * ga.x + c1.uv * gb.x + c2.uv * gc.x;
         let uv_dy = c0.uv * ga.y + c1.uv * gb.y + c2.uv * gc.y;
         rates.uv_width = abs(uv_dx) + abs(uv_dy);
-        rates.radius_width = (abs(dot(in.uv, uv_dx)) + abs(dot(in.uv, uv_dy))) /
-            max(length(in.uv), 1e-20);
+        if (QUANTITY_KIND == 3u && param_style() == 3u) {
+            rates.radius_width = (abs(dot(in.uv, uv_dx)) + abs(dot(in.uv, uv_dy))) /
+                max(length(in.uv), 1e-20);
+        }
     }
     var out: PixelOut;
     out.color = surface_color(in, n, front, rates);

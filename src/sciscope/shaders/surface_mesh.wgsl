@@ -273,7 +273,9 @@ fn screen_rates(in: Varyings) -> ScreenRates {
     }
     if (QUANTITY_KIND == 3u) {  // an override constant
         rates.uv_width = fwidth(in.uv);
-        rates.radius_width = fwidth(length(in.uv));
+        if (param_style() == 3u) {
+            rates.radius_width = fwidth(length(in.uv));
+        }
     }
     return rates;
 }
@@ -299,7 +301,11 @@ fn base_color(in: Varyings, f: FragValues) -> vec4f {
         return vec4f(srgb_to_linear(u_structure.color.rgb), 1.0);
     }
     if (QUANTITY_KIND == 3u) {
-        return param_color(in.uv, f.uv_width, f.radius_width, b_tri_face[in.tri]);
+        var face = 0u;
+        if (param_style() == 4u) {  // (island labels)
+            face = b_tri_face[in.tri];
+        }
+        return param_color(in.uv, f.uv_width, f.radius_width, face);
     }
     if (QUANTITY_KIND == 4u) {
         if (f.missing) {

@@ -1,9 +1,20 @@
 // parameterization: patterns drawn from UV coordinates, evaluated per fragment.
 // Uses the quantity snippet's u_quantity, b_qvalues (island labels after the UVs) and
 // t_cmap, and the color snippet. Bindings: none of its own.
-// Styles (u_quantity.param_style): 0 checker, 1 grid, 2 local_check, 3 local_rad,
-// 4 checker_islands. Colors are mixed in their sRGB encoding, as polyscope does, so the
-// same options give the same pixels.
+// Styles: 0 checker, 1 grid, 2 local_check, 3 local_rad, 4 checker_islands. Colors are
+// mixed in their sRGB encoding, as polyscope does, so the same options give the same
+// pixels.
+// Override PARAM_STYLE (render/quantity.py): the style drawn, the others' code left out
+// (lavapipe runs every side of a branch on a uniform: the five styles cost a checkered
+// fragment all their work); its default leaves the choice to u_quantity.param_style.
+override PARAM_STYLE: u32 = 255u;
+
+fn param_style() -> u32 {
+    if (PARAM_STYLE == 255u) {
+        return u_quantity.param_style;
+    }
+    return PARAM_STYLE;
+}
 
 // +1 on [0, 1), -1 on [1, 2) (period 2), with each jump blurred over one pixel.
 // x_width: fwidth(x), taken by the caller in uniform control flow.
@@ -36,8 +47,9 @@ fn angular_color(uv: vec2f) -> vec3f {
     return linear_to_srgb(textureSampleLevel(t_cmap, smp_cmap, vec2f(t, 0.5), 0.0).rgb);
 }
 
-// Linear RGBA of the pattern at uv. uv_width: fwidth(uv); radius_width: fwidth(length(uv)),
-// both taken in uniform control flow. face: the polygon, for island labels.
+// Linear RGBA of the pattern at uv. uv_width: fwidth(uv); radius_width: fwidth(length(uv))
+// (read by style 3 only), both taken in uniform control flow. face: the polygon, for
+// island labels (style 4).
 fn param_color(uv: vec2f, uv_width: vec2f, radius_width: f32, face: u32) -> vec4f {
     let size = u_quantity.checker_size;
     let cell = uv / size;
@@ -45,7 +57,7 @@ fn param_color(uv: vec2f, uv_width: vec2f, radius_width: f32, face: u32) -> vec4
     let color_a = u_quantity.param_color_a.rgb;
     let color_b = u_quantity.param_color_b.rgb;
     let dark = u_quantity.alt_darkness;
-    let style = u_quantity.param_style;
+    let style = param_style();
     var srgb: vec3f;
     if (style == 1u) {
         let lw = u_quantity.grid_line_width;
