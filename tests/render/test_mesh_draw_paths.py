@@ -105,7 +105,10 @@ def test_wireframe_and_pick_use_the_per_corner_draw(offscreen_128):
     wired = ps.screenshot_to_buffer()
     assert r.stats["indexed_draws"] == n + 1
     assert r.buffers["tri_vertices"].size >= faces.size * 4
-    assert r.buffers["tri_corners"].size >= faces.size * 4
+    # A triangle mesh's wireframe reads the triangles' vertices alone: every side is an
+    # edge, and a vertex scalar needs no corner or face ids.
+    assert not {"tri_corners", "tri_face", "tri_halfedges"} & set(r.buffers)
+    assert not {"corners", "face", "halfedge"} & set(vars(mesh.triangulation))
     mesh.set_edge_width(0.0)
     plain = ps.screenshot_to_buffer()
     assert r.stats["indexed_draws"] == n + 2

@@ -82,6 +82,21 @@ def unread_varyings(pass_kind: str, constants: dict, indexed: bool) -> list[str]
     return [name for name, left_out in unread.items() if left_out]
 
 
+def _topology_read(constants: dict) -> list[str]:
+    """The per-triangle arrays (TOPOLOGY_BUFFERS) that a non-indexed surface_mesh.wgsl
+    draw with these override ``constants`` reads (edge ids come with their quantity)."""
+    location, alpha = constants["QUANTITY_LOCATION"], constants["ALPHA_LOCATION"] - 1
+    read = {
+        "tri_vertices": True,
+        "tri_corners": LOCATION_CODES["corners"] in (location, alpha),
+        "tri_face": LOCATION_CODES["faces"] in (location, alpha) or
+        constants.get("PARAM_STYLE") == PARAM_STYLES["checker_islands"],
+        "tri_halfedges": location == LOCATION_CODES["halfedges"] or
+        (constants["WIREFRAME"] and not constants["WIRE_EVERY_SIDE"]),
+    }
+    return [name for name, needed in read.items() if needed]
+
+
 def _dense(triangles: int, rect, cull_mode: str) -> bool:
     """Whether a mesh of ``triangles`` is dense enough in the screen box ``rect`` (x, y, w,
     h, or None off the target) to be culled and splatted for every new view (see
@@ -176,15 +191,22 @@ class SurfaceMeshRenderer(StructureRenderer):
         order = ("positions", "normals") + TOPOLOGY_BUFFERS
         return [self.buffers.get(k, self._placeholder) for k in order]
 
-    def _ensure_topology(self) -> None:
-        """Upload the per-triangle topology for a non-indexed draw, once."""
-        if not self._topology_pending:
+    def _ensure_topology(self, constants: dict) -> None:
+        """Upload the per-triangle arrays a non-indexed draw with ``constants`` reads,
+        each once (a wireframe with a vertex scalar: the triangles' vertices alone)."""
+        pending = self._topology_pending
+        needed = [k for k in _topology_read(constants) if k in pending] if pending else []
+        if not needed:
             return
-        for key, array_of in self._topology_pending.items():
-            self.buffers[key] = write_storage(self.device, None, array_of(),
+        for key in needed:
+            self.buffers[key] = write_storage(self.device, None, pending.pop(key)(),
                                               f"{self.structure.name} {key}")
-        self._topology_pending = None
         self.bind_structure_group(self._matcap, self._structure_buffers())
+
+    def wire_every_side(self) -> bool:
+        """Whether each side of each drawn triangle is an edge of the mesh (no polygon was
+        split): the wireframe then reads no halfedge ids."""
+        return self.structure.n_faces() == self.n_triangles()
 
     def drawn_margin(self, frame) -> float:
         """Nothing a mesh draws reaches past its vertices."""
@@ -304,6 +326,7 @@ class SurfaceMeshRenderer(StructureRenderer):
         constants["QUANTITY_LOCATION"] = LOCATION_CODES.get(q.sample_location, 0) if q else 0
         constants["SLICED"] = sliced
         constants["WIREFRAME"] = o.edge_width > 0
+        constants["WIRE_EVERY_SIDE"] = constants["WIREFRAME"] and self.wire_every_side()
         constants["SMOOTH"] = bool(o.smooth_shade)
         constants["BACK_POLICY"] = BACK_POLICY_CODES[o.back_face_policy]
         constants["MATCAP_BAKED"] = self._matcap_baked
@@ -378,7 +401,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             self._culled_frame = (frame, cull, False, indexed, False)  # drawn whole
             return
         if not indexed:
-            self._ensure_topology()
+            self._ensure_topology(constants)
         if self._triangle_cull is None:
             self._triangle_cull = TriangleCull(self.device, self.shared, self.structure.name)
         if splat:
@@ -451,7 +474,7 @@ class SurfaceMeshRenderer(StructureRenderer):
             indexed = self._vertex_rate(pass_kind, constants)
         self.stats["indexed_draws"] += indexed
         if not indexed:
-            self._ensure_topology()
+            self._ensure_topology(constants)
         if listed:  # the triangles culled for this frame: their vertex or corner ids
             self.stats["culled_list_draws"] += 1
             index, indirect = self._triangle_cull.kept, self._triangle_cull.args

@@ -43,6 +43,9 @@ class VolumeMeshRenderer(SurfaceMeshRenderer):
         self._cull_key = None
         super().__init__(frame, structure)
 
+    def wire_every_side(self) -> bool:
+        return False  # (quads and slice polygons are split; their diagonals are not drawn)
+
     def _cut_planes(self, scene) -> list[tuple[np.ndarray, float]]:
         ignored = self.structure.ignored_slice_planes()
         return [(p.get_normal(), p.offset()) for p in scene.slice_planes.active_planes()

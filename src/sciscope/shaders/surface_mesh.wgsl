@@ -34,6 +34,8 @@ override SLICED: bool = true;
 // Shading switches as constants, not uniforms: lavapipe runs both sides of a branch on a
 // uniform (masked), so code behind a switch that is off still cost every fragment.
 override WIREFRAME: bool = true;  // edge_width > 0
+// Every side of every triangle is a mesh edge (no polygon was split): no halfedge reads.
+override WIRE_EVERY_SIDE: bool = false;
 override SMOOTH: bool = true;  // smooth_shade
 override BACK_POLICY: u32 = 0u;  // BACK_POLICY_CODES in render/surface_mesh.py
 const NO_EDGE: u32 = 0xffffffffu;
@@ -343,6 +345,9 @@ fn side_pixels(bary: vec3f) -> vec3f {
 
 // Pixel distance to the nearest real (non-interior) side; px: side_pixels.
 fn wire_distance(tri: u32, px: vec3f) -> f32 {
+    if (WIRE_EVERY_SIDE) {
+        return min(px.x, min(px.y, px.z));
+    }
     let dist = array<f32, 3>(px.z, px.x, px.y);
     var best = 1e30;
     for (var s = 0u; s < 3u; s++) {
