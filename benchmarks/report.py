@@ -16,8 +16,8 @@ TABLE_METRICS = {
     "many_structures": ("register_200", "first_frame_cold", "first_frame_200", "frame_200",
                         "gpu_frame_200", "register_1000", "first_frame_1000", "frame_1000",
                         "gpu_frame_1000"),
-    "default": ("register", "first_frame_cold", "first_frame", "frame", "orbit_frame",
-                "gpu_frame", "update_frame"),
+    "default": ("register", "first_frame_cold", "first_frame", "first_picture", "frame",
+                "orbit_frame", "gpu_frame", "update_frame"),
 }
 
 

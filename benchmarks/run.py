@@ -111,12 +111,22 @@ def run_scenario(name: str, lib: str, args, cwd: str) -> dict:
             for name, samples in more["metrics"].items():
                 if name == "first_frame" or name.startswith("register"):
                     result["metrics"].setdefault(name, []).extend(samples)
+    _add_first_pictures(result.get("metrics", {}))
     if cold is not None and not result.get("error"):
         if cold.get("error"):
             result["first_frame_cold_error"] = cold["error"]
         else:
             result["metrics"]["first_frame_cold"] = cold["metrics"]["first_frame"]
     return result
+
+
+def _add_first_pictures(metrics: dict) -> None:
+    """``first_picture``: each process's registration plus its first frame, the wait
+    for the first picture (the libraries split the uploads differently between the two:
+    polyscope's registration makes the GPU buffers, sciscope's first frame does)."""
+    registers, firsts = metrics.get("register"), metrics.get("first_frame")
+    if registers and firsts and len(registers) == len(firsts):
+        metrics["first_picture"] = [r + f for r, f in zip(registers, firsts, strict=True)]
 
 
 def run_cold_start(lib_names, args, cwd: str) -> dict[str, dict]:
