@@ -4,9 +4,10 @@
 // Styles: 0 checker, 1 grid, 2 local_check, 3 local_rad, 4 checker_islands. Colors are
 // mixed in their sRGB encoding, as polyscope does, so the same options give the same
 // pixels.
-// Override PARAM_STYLE (render/quantity.py): the style drawn, the others' code left out
-// (lavapipe runs every side of a branch on a uniform: the five styles cost a checkered
-// fragment all their work); its default leaves the choice to u_quantity.param_style.
+// Override PARAM_STYLE (meshes set it, render/surface_mesh.py): the style drawn, the
+// others' code left out (lavapipe runs every side of a branch on a uniform: the five
+// styles cost a checkered fragment all their work); its default, which point clouds
+// keep, leaves the choice to u_quantity.param_style.
 override PARAM_STYLE: u32 = 255u;
 
 fn param_style() -> u32 {
