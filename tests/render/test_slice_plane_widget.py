@@ -118,11 +118,18 @@ DRAG_SCRIPT = textwrap.dedent(
     ps.look_at((0, 0, 5), (0, 0, 0))
     plane = ps.add_scene_slice_plane()
     plane.set_pose((0.0, 0.0, 0.0), (1, 0, 0))
+    plane.set_color((1.0, 0.5, 0.0))
     app.show(forFrames=1)
     canvas = app.window.get_canvas()
     w, h = canvas.get_logical_size()
     a, b = project(scene, [[0, 0, 0], [0.2 * scene.length_scale, 0, 0]], w, h)
     start = 0.5 * (a + b)  # the middle of the arrow's shaft
+    # The window draws the handle (its UI); a screenshot without the UI leaves it out.
+    row, col = int(start[1]), int(start[0])
+    shown = app.read_window_pixels()
+    shot = ps.screenshot_to_buffer()
+    handle_px = {"window": shown[row, col, :3].tolist(), "shot": shot[row, col, :3].tolist(),
+                 "same_size": list(shown.shape) == list(shot.shape)}
     eye = scene.camera.position.copy()
     base = {"modifiers": (), "ntouches": 0, "touches": {}}
     x, y = float(start[0]), float(start[1])
@@ -135,7 +142,8 @@ DRAG_SCRIPT = textwrap.dedent(
     app.frame_tick()
     px = float(np.linalg.norm(b - a)) / (0.2 * scene.length_scale)  # pixels per unit
     out = {"center": plane.get_center().tolist(), "expected_x": 30.0 / px,
-           "camera_moved": float(np.linalg.norm(scene.camera.position - eye))}
+           "camera_moved": float(np.linalg.norm(scene.camera.position - eye)),
+           "handle_px": handle_px}
     print("RESULT " + json.dumps(out))
     """
 )
@@ -147,6 +155,11 @@ def test_window_drag_on_handle_moves_plane_not_camera(xvfb_display, tmp_path):  
     lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT ")]
     assert proc.returncode == 0 and lines, proc.stderr[-3000:]
     out = json.loads(lines[-1][len("RESULT "):])
+    px = out["handle_px"]
+    assert px["same_size"], px
+    r, g, b = px["window"]
+    assert r > 200 and 80 < g < 180 and b < 80, px  # the plane's orange
+    assert px["shot"] != px["window"], px
     assert out["camera_moved"] < 1e-9
     cx, cy, cz = out["center"]
     assert abs(cy) < 1e-9 and abs(cz) < 1e-9
