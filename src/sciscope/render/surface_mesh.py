@@ -154,8 +154,6 @@ class SurfaceMeshRenderer(StructureRenderer):
         self._side_pipeline_ready: str | None = None  # the culled side whose pipeline exists
         self.stats["indexed_draws"] = 0
         self._topology_pending: dict | None = None  # arrays not uploaded yet
-        #: bound in place of topology not uploaded (see _structure_buffers)
-        self._placeholder = self.shared.no_storage
         self._matcap = None
         self._matcap_baked = False
         self._constants: tuple = (None, {})  # (key, draw_constants' dict for it)
@@ -186,10 +184,10 @@ class SurfaceMeshRenderer(StructureRenderer):
         self._index_source = mesh.triangle_vertices
 
     def _structure_buffers(self) -> list[wgpu.GPUBuffer]:
-        """Group 1's storage buffers in binding order (the placeholder for topology not
-        uploaded yet)."""
+        """Group 1's storage buffers in binding order (the shared placeholder for topology
+        not uploaded yet)."""
         order = ("positions", "normals") + TOPOLOGY_BUFFERS
-        return [self.buffers.get(k, self._placeholder) for k in order]
+        return [self.buffers.get(k, self.shared.no_storage) for k in order]
 
     def _ensure_topology(self, constants: dict) -> None:
         """Upload the per-triangle arrays a non-indexed draw with ``constants`` reads,
